@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.22)
+project(cort VERSION 0.1.0 LANGUAGES CXX)
+
+# Release with -O3 unless told otherwise: every figure we quote is measured on this build.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(CORT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CORT_BUILD_BENCHMARKS "Build cort-bench (Google Benchmark)" ON)
+
+# Real evaluation data used by the data-driven tests and benchmarks; tests skip when absent.
+set(CORT_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Folder holding kitti/ and mot15/ evaluation data")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+add_subdirectory(common)
+add_subdirectory(tools)
+
+if(CORT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

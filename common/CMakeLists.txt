@@ -1,0 +1,52 @@
+# cort_core: the tracker itself. Eigen and the C++ standard library only, no middleware.
+add_library(cort_core
+  core/src/class_names.cpp
+  core/src/geometry.cpp
+  core/src/kalman_filter.cpp
+  core/src/cost_matrix.cpp
+  core/src/linear_assignment.cpp
+  core/src/hungarian.cpp
+  core/src/assignment.cpp
+  core/src/track_report.cpp
+  core/src/tracker_config.cpp
+  core/src/embedding_history.cpp
+  core/src/track_lifecycle.cpp
+  core/src/class_groups.cpp
+  core/src/class_solver.cpp
+  core/src/worker_pool.cpp
+  core/src/tracker.cpp
+)
+target_include_directories(cort_core PUBLIC core/include)
+target_link_libraries(cort_core PUBLIC Eigen3::Eigen Threads::Threads)
+
+# cort_io: file formats. Standard library only, on top of the core's types.
+add_library(cort_io
+  io/src/parse_error.cpp
+  io/src/mot.cpp
+  io/src/kitti.cpp
+  io/src/pointrcnn.cpp
+  io/src/embeddings.cpp
+)
+target_include_directories(cort_io PUBLIC io/include)
+target_link_libraries(cort_io PUBLIC cort_core)
+
+# cort_config: the YAML configuration, kept out of the core so the core stays framework-free.
+add_library(cort_config
+  config/src/tracker_config_yaml.cpp
+)
+target_include_directories(cort_config PUBLIC config/include)
+target_link_libraries(cort_config PUBLIC cort_core PRIVATE yaml-cpp)
+
+# The deploy/config presets are compiled in, so `--config kitti` works from any folder and the
+# binaries never depend on where the source tree is.
+file(GLOB CORT_PRESET_FILES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/deploy/config/*.yaml")
+# Re-run CMake when a preset changes, so the compiled-in text never goes stale.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CORT_PRESET_FILES})
+set(CORT_PRESET_ENTRIES "")
+foreach(preset_file ${CORT_PRESET_FILES})
+  get_filename_component(preset_name "${preset_file}" NAME_WE)
+  file(READ "${preset_file}" preset_text)
+  string(APPEND CORT_PRESET_ENTRIES "    {\"${preset_name}\", R\"cortpreset(${preset_text})cortpreset\"},\n")
+endforeach()
+configure_file(config/src/presets.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/presets.cpp" @ONLY)
+target_sources(cort_config PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/presets.cpp")

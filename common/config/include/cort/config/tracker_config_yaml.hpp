@@ -1,0 +1,32 @@
+#pragma once
+// The tracker's YAML configuration (deploy/config/README.md documents every key).
+//
+// Strict on purpose: an unknown or misspelt key, a wrong type or an out-of-range value is an
+// error naming the file, line and key, because a silently ignored "out_patiense: 60" is a
+// tracker that quietly runs with the default.
+
+#include <stdexcept>
+#include <string>
+
+#include "cort/tracker_config.hpp"
+
+namespace cort::config {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct CortConfig {
+  TrackerConfig tracker;
+  TrackerMode mode = TrackerMode::Cort;  // key `mode`; applied by the caller (a CLI may override)
+};
+
+// Throws ConfigError "FILE:LINE: message".
+CortConfig loadConfig(const std::string& path);
+CortConfig parseConfig(const std::string& yaml, const std::string& source = "<config>");
+
+// The configuration as YAML, every key present: what `--print-config` shows.
+std::string toYaml(const CortConfig& config);
+
+}  // namespace cort::config

@@ -1,0 +1,31 @@
+# MOTChallenge (pedestrians, mostly 25-30 frames/s). MOT det files carry no class: every
+# detection is the one class below. See README.md for every key.
+classes: [pedestrian]
+groups: per-class
+mode: cort
+threads: 0
+parallel_min_pairs: 400
+detection:
+  min_score: 0.0
+track:
+  in_patience: 2
+  out_patience: 30
+  init_score: 0.0
+stage1:
+  metric: ciou
+  max_cost: 0.7
+stage2:
+  enabled: true
+  history: 10
+  max_cost: 0.3
+motion:
+  std_position: 0.05
+  std_velocity: 0.00625
+  std_measurement: 0.05
+assignment:
+  solver: jonker-volgenant
+  dummy_margin: 1.0
+output:
+  box: filtered
+  tentative: false
+  dead_reckoned: false

@@ -1,0 +1,33 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Data the data-driven tests read; they skip with a message when it is absent.
+set(CORT_TEST_ENV "CORT_SHARED_DATA=${CORT_SHARED_DATA}")
+
+function(cort_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE cort_core cort_io cort_config cort_synth GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    CORT_TRACK_BIN="$<TARGET_FILE:cort-track>"
+    CORT_SYNTH_BIN="$<TARGET_FILE:cort-synth>"
+    CORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} PROPERTIES ENVIRONMENT "${CORT_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+cort_add_test(geometry_test unit/geometry_test.cpp)
+cort_add_test(kalman_filter_test unit/kalman_filter_test.cpp)
+cort_add_test(assignment_test unit/assignment_test.cpp)
+cort_add_test(track_lifecycle_test unit/track_lifecycle_test.cpp)
+cort_add_test(embedding_history_test unit/embedding_history_test.cpp)
+cort_add_test(class_groups_test unit/class_groups_test.cpp)
+cort_add_test(class_solver_test unit/class_solver_test.cpp)
+cort_add_test(tracker_test unit/tracker_test.cpp)
+cort_add_test(worker_pool_test unit/worker_pool_test.cpp)
+cort_add_test(config_test unit/config_test.cpp)
+cort_add_test(io_test unit/io_test.cpp)
+cort_add_test(synthetic_scene_test unit/synthetic_scene_test.cpp)
+cort_add_test(golden_test integration/golden_test.cpp)
+cort_add_test(cort_track_cli_test integration/cort_track_cli_test.cpp)
+add_dependencies(cort_track_cli_test cort-track cort-synth)
+add_dependencies(golden_test cort-track)

@@ -1,0 +1,131 @@
+#include "cort/config/tracker_config_yaml.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "cort/config/presets.hpp"
+
+namespace cort::config {
+namespace {
+
+std::string errorOf(const std::string& yaml) {
+  try {
+    parseConfig(yaml, "test.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, EmptyFileIsTheDefaults) {
+  const CortConfig c = parseConfig("", "empty.yaml");
+  const TrackerConfig d;
+  EXPECT_EQ(c.tracker.lifecycle.in_patience, d.lifecycle.in_patience);
+  EXPECT_EQ(c.tracker.stage2.history, d.stage2.history);
+  EXPECT_EQ(c.mode, TrackerMode::Cort);
+}
+
+TEST(Config, ReadsEveryKey) {
+  const CortConfig c = parseConfig(R"(
+classes: [Car, Van, Pedestrian]
+groups:
+  - name: vehicles
+    classes: [Car, Van]
+mode: iou-only
+threads: 3
+parallel_min_pairs: 50
+detection: {min_score: 0.1}
+track: {in_patience: 4, out_patience: 12, init_score: 0.6}
+stage1: {metric: giou, max_cost: 0.8}
+stage2: {enabled: false, history: 7, max_cost: 0.2}
+motion: {std_position: 0.1, std_velocity: 0.01, std_measurement: 0.2}
+assignment: {solver: hungarian, dummy_margin: 2.5}
+output: {box: detection, tentative: true, dead_reckoned: true}
+)");
+  const TrackerConfig& t = c.tracker;
+  EXPECT_EQ(t.classes.size(), 3u);
+  ASSERT_EQ(t.groups.size(), 1u);
+  EXPECT_EQ(t.groups[0].name, "vehicles");
+  EXPECT_EQ(c.mode, TrackerMode::IouOnly);
+  EXPECT_EQ(t.threads, 3);
+  EXPECT_EQ(t.parallel_min_pairs, 50);
+  EXPECT_DOUBLE_EQ(t.min_score, 0.1);
+  EXPECT_EQ(t.lifecycle.in_patience, 4);
+  EXPECT_EQ(t.lifecycle.out_patience, 12);
+  EXPECT_DOUBLE_EQ(t.init_score, 0.6);
+  EXPECT_EQ(t.stage1.metric, BoxMetric::Giou);
+  EXPECT_DOUBLE_EQ(t.stage1.max_cost, 0.8);
+  EXPECT_FALSE(t.stage2.enabled);
+  EXPECT_EQ(t.stage2.history, 7);
+  EXPECT_DOUBLE_EQ(t.motion.std_measurement, 0.2);
+  EXPECT_EQ(t.assignment.solver, SolverKind::Hungarian);
+  EXPECT_DOUBLE_EQ(t.assignment.dummy_margin, 2.5);
+  EXPECT_EQ(t.output.box, ReportedBox::Detection);
+  EXPECT_TRUE(t.output.tentative);
+  EXPECT_TRUE(t.output.dead_reckoned);
+
+  // toYaml writes it all back.
+  const CortConfig again = parseConfig(toYaml(c), "round-trip");
+  EXPECT_EQ(toYaml(again), toYaml(c));
+}
+
+TEST(Config, UnknownKeyNamesFileLineAndKey) {
+  const std::string e = errorOf("track:\n  in_patience: 2\n  out_patiense: 60\n");
+  EXPECT_NE(e.find("test.yaml:3"), std::string::npos) << e;
+  EXPECT_NE(e.find("track.out_patiense"), std::string::npos) << e;
+  EXPECT_NE(e.find("out_patience"), std::string::npos) << e;  // lists the known keys
+  EXPECT_NE(errorOf("colour: red\n").find("unknown key 'colour'"), std::string::npos);
+}
+
+TEST(Config, WrongTypesAndRangesAreErrors) {
+  EXPECT_NE(errorOf("track: {in_patience: two}\n").find("track.in_patience"), std::string::npos);
+  EXPECT_NE(errorOf("stage1: {metric: euclid}\n").find("expected one of iou"), std::string::npos);
+  EXPECT_NE(errorOf("track: {out_patience: 0}\n").find("track.out_patience must be >= 1"), std::string::npos);
+  EXPECT_NE(errorOf("stage2: {max_cost: 3}\n").find("stage2.max_cost"), std::string::npos);
+  EXPECT_NE(errorOf("stage1: {max_cost: .nan}\n").find("finite"), std::string::npos);
+  EXPECT_NE(errorOf("classes: [a, A]\n").find("listed twice"), std::string::npos);
+  EXPECT_NE(errorOf("classes: [a, b]\ngroups: a+c\n").find("'c'"), std::string::npos);
+  EXPECT_NE(errorOf("track: [1, 2]\n").find("must be a mapping"), std::string::npos);
+  EXPECT_NE(errorOf("track: {in_patience: 2\n").find("test.yaml:"), std::string::npos);  // YAML syntax
+}
+
+TEST(Config, GroupStrings) {
+  EXPECT_TRUE(parseConfig("classes: [a, b]\ngroups: all\n").tracker.monolithic_groups);
+  EXPECT_EQ(parseConfig("classes: [a, b, c]\ngroups: a+b\n").tracker.groups.size(), 1u);
+  EXPECT_TRUE(parseConfig("classes: [a, b]\ngroups: per-class\n").tracker.groups.empty());
+}
+
+TEST(Config, ShippedPresetsParseAndMatchTheirFiles) {
+  const auto names = presetNames();
+  for (const char* expected : {"default", "kitti", "mot"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
+  }
+  for (const auto& name : names) {
+    EXPECT_NO_THROW(parseConfig(*presetYaml(name), name)) << name;
+  }
+  // The compiled-in text is the file in deploy/config (the build embeds it).
+  const char* source = CORT_SOURCE_DIR;
+  for (const auto& name : names) {
+    const auto path = std::filesystem::path(source) / "deploy" / "config" / (name + ".yaml");
+    const CortConfig from_file = loadConfig(path.string());
+    EXPECT_EQ(toYaml(from_file), toYaml(parseConfig(*presetYaml(name), name))) << name;
+  }
+}
+
+TEST(Config, DefaultPresetSpellsOutTheBuiltInDefaults) {
+  // deploy/config/default.yaml documents the defaults; it must not drift from the code.
+  CortConfig file = parseConfig(*presetYaml("default"), "default");
+  CortConfig code;
+  code.tracker.classes = file.tracker.classes;
+  EXPECT_EQ(toYaml(file), toYaml(code));
+}
+
+TEST(Config, MissingFileIsAnError) {
+  EXPECT_THROW(loadConfig("/nonexistent/cort.yaml"), ConfigError);
+}
+
+}  // namespace
+}  // namespace cort::config

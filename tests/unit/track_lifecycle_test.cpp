@@ -1,0 +1,56 @@
+#include "cort/track_lifecycle.hpp"
+
+#include <gtest/gtest.h>
+
+namespace cort {
+namespace {
+
+TEST(TrackLifecycle, ConfirmsAfterInPatienceConsecutiveMatches) {
+  TrackLifecycle t({/*in_patience=*/2, /*out_patience=*/3});
+  EXPECT_EQ(t.state(), TrackState::Tentative);
+  EXPECT_EQ(t.hits(), 1u);
+  t.beginFrame();
+  t.onMatch();
+  EXPECT_EQ(t.state(), TrackState::Tentative);
+  t.beginFrame();
+  t.onMatch();
+  EXPECT_EQ(t.state(), TrackState::Effective);
+  EXPECT_EQ(t.hits(), 3u);
+  EXPECT_EQ(t.age(), 2u);
+}
+
+TEST(TrackLifecycle, TentativeTrackThatMissesIsDeleted) {
+  TrackLifecycle t({2, 30});
+  t.beginFrame();
+  t.onMatch();
+  t.beginFrame();
+  t.onMiss();
+  EXPECT_EQ(t.state(), TrackState::Deleted);
+}
+
+TEST(TrackLifecycle, EffectiveTrackIsDeletedAtOutPatienceMisses) {
+  TrackLifecycle t({0, 3});
+  EXPECT_EQ(t.state(), TrackState::Effective);  // in_patience 0: confirmed at birth
+  t.onMiss();
+  t.onMiss();
+  EXPECT_EQ(t.state(), TrackState::Effective);
+  EXPECT_EQ(t.misses(), 2u);
+  t.onMatch();  // a match resets the miss counter
+  EXPECT_EQ(t.misses(), 0u);
+  t.onMiss();
+  t.onMiss();
+  EXPECT_EQ(t.state(), TrackState::Effective);
+  t.onMiss();
+  EXPECT_EQ(t.state(), TrackState::Deleted);
+  t.onMatch();  // nothing brings a deleted track back
+  EXPECT_EQ(t.state(), TrackState::Deleted);
+}
+
+TEST(TrackLifecycle, OutPatienceOneDeletesOnFirstMiss) {
+  TrackLifecycle t({0, 1});
+  t.onMiss();
+  EXPECT_TRUE(t.isDeleted());
+}
+
+}  // namespace
+}  // namespace cort

@@ -1,0 +1,20 @@
+add_subdirectory(synth)
+
+
+add_executable(cort-track
+  cort-track/main.cpp
+  cort-track/sequence_source.cpp
+  cort-track/progress_bar.cpp
+)
+target_include_directories(cort-track PRIVATE cort-track)
+target_link_libraries(cort-track PRIVATE cort_core cort_io cort_config CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+if(CORT_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(cort-bench
+    cort-bench/assignment_bench.cpp
+    cort-bench/tracker_bench.cpp
+  )
+  target_link_libraries(cort-bench PRIVATE cort_core cort_io cort_synth benchmark::benchmark nlohmann_json::nlohmann_json)
+  target_compile_definitions(cort-bench PRIVATE CORT_SHARED_DATA="${CORT_SHARED_DATA}")
+endif()

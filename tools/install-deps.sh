@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages CORT needs to build, test and benchmark. Idempotent and quiet
+# when everything is present.
+#
+#   tools/install-deps.sh          install what is missing (uses sudo when not root)
+#   tools/install-deps.sh --check  list what is missing; exit 1 if anything is
+set -euo pipefail
+
+PACKAGES=(
+  g++ cmake ninja-build          # toolchain
+  libeigen3-dev                  # the core's only dependency
+  libyaml-cpp-dev                # deploy/config YAML
+  libcli11-dev                   # command-line tools
+  nlohmann-json3-dev             # JSON reports
+  libgtest-dev libgmock-dev      # tests
+  libbenchmark-dev               # cort-bench
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [[ "${1:-}" == "--check" ]]; then
+  if ((${#missing[@]})); then
+    printf 'missing: %s\n' "${missing[@]}"
+    exit 1
+  fi
+  echo "all ${#PACKAGES[@]} packages present"
+  exit 0
+elif [[ $# -gt 0 ]]; then
+  echo "usage: $0 [--check]" >&2
+  exit 2
+fi
+
+((${#missing[@]})) || exit 0
+
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then
+  command -v sudo >/dev/null || { echo "install-deps: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+  SUDO="sudo"
+fi
+echo "install-deps: installing ${missing[*]}"
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "install-deps: done"

@@ -1,0 +1,10 @@
+# cort_synth: the deterministic synthetic scene generator (library) and its CLI, cort-synth.
+add_library(cort_synth src/synthetic_scene.cpp)
+target_include_directories(cort_synth PUBLIC include)
+target_link_libraries(cort_synth PUBLIC cort_core cort_io)
+# Byte-identical scenes on every platform need every a*b+c rounded twice: an FMA (which some
+# compilers contract to by default on targets that have one) rounds once.
+target_compile_options(cort_synth PRIVATE -ffp-contract=off)
+
+add_executable(cort-synth cort_synth_main.cpp)
+target_link_libraries(cort-synth PRIVATE cort_synth CLI11::CLI11)

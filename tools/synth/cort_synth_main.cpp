@@ -1,0 +1,438 @@
+// cort-synth: writes a deterministic synthetic multi-class scene (detections, embeddings and
+// ground truth) in the formats cort-track reads. See --help.
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "cort/class_names.hpp"
+#include "cort/io/formats.hpp"
+#include "cort/synth/synthetic_scene.hpp"
+
+namespace {
+
+constexpr int kExitWriteError = 1;
+constexpr int kExitBadOptions = 2;
+
+// Thrown for option values CLI11 accepts syntactically but that make no scene.
+class OptionError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+std::string_view trim(std::string_view text) {
+  const auto blank = [](char c) { return c == ' ' || c == '\t'; };
+  while (!text.empty() && blank(text.front())) text.remove_prefix(1);
+  while (!text.empty() && blank(text.back())) text.remove_suffix(1);
+  return text;
+}
+
+// "a, b,c" -> {"a", "b", "c"}; an empty or all-blank list is no items.
+std::vector<std::string> splitList(std::string_view list) {
+  std::vector<std::string> items;
+  if (trim(list).empty()) return items;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = list.find(',', start);
+    items.emplace_back(trim(list.substr(start, comma - start)));
+    if (comma == std::string_view::npos) return items;
+    start = comma + 1;
+  }
+}
+
+std::string joinNames(const cort::ClassNames& classes) {
+  std::string text;
+  for (const std::string& name : classes.names()) text += (text.empty() ? "" : ",") + name;
+  return text;
+}
+
+cort::ClassNames parseClasses(const std::string& list) {
+  const std::vector<std::string> names = splitList(list);
+  if (names.empty()) throw OptionError("--classes: no class names given");
+  for (const std::string& name : names) {
+    if (name.empty()) throw OptionError("--classes '" + list + "': empty class name");
+    if (name.find_first_of(" \t") != std::string::npos) {
+      throw OptionError("--classes: '" + name + "' contains whitespace (KITTI files are "
+                        "whitespace-separated)");
+    }
+    // The KITTI reader skips DontCare rows, so such detections would silently vanish.
+    if (cort::ClassNames({"DontCare"}).find(name)) {
+      throw OptionError("--classes: 'DontCare' is reserved by the KITTI format");
+    }
+  }
+  try {
+    return cort::ClassNames(names);
+  } catch (const std::invalid_argument& error) {
+    throw OptionError(std::string("--classes: ") + error.what());
+  }
+}
+
+std::vector<int> parseCounts(const std::string& list, const cort::ClassNames& classes) {
+  std::vector<int> counts;
+  for (const std::string& item : splitList(list)) {
+    int value = 0;
+    const char* end = item.data() + item.size();
+    const auto [parsed_end, error] = std::from_chars(item.data(), end, value);
+    if (item.empty() || error != std::errc() || parsed_end != end || value < 0) {
+      throw OptionError("--objects '" + list + "': '" + item +
+                        "' is not a non-negative integer");
+    }
+    counts.push_back(value);
+  }
+  if (counts.size() != classes.size()) {
+    throw OptionError("--objects gives " + std::to_string(counts.size()) +
+                      " counts but --classes names " + std::to_string(classes.size()) +
+                      " classes; give one count per class, in the same order");
+  }
+  return counts;
+}
+
+// "Car:Van,Cyclist:Pedestrian" -> flicker_to by class id (empty when the list is empty).
+std::vector<int> parseFlicker(const std::string& list, const cort::ClassNames& classes) {
+  const std::vector<std::string> pairs = splitList(list);
+  if (pairs.empty()) return {};
+  std::vector<int> flicker_to(classes.size(), -1);
+  const auto lookup = [&](std::string_view name, const std::string& pair) {
+    const std::optional<cort::ClassId> id = classes.find(name);
+    if (!id) {
+      throw OptionError("--flicker '" + pair + "': unknown class '" + std::string(name) +
+                        "' (--classes is " + joinNames(classes) + ")");
+    }
+    return *id;
+  };
+  for (const std::string& pair : pairs) {
+    const std::size_t colon = pair.find(':');
+    if (colon == std::string::npos) {
+      throw OptionError("--flicker '" + pair + "': expected FROM:TO, e.g. Car:Van");
+    }
+    const cort::ClassId from = lookup(trim(std::string_view(pair).substr(0, colon)), pair);
+    const cort::ClassId to = lookup(trim(std::string_view(pair).substr(colon + 1)), pair);
+    if (flicker_to[static_cast<std::size_t>(from)] != -1) {
+      throw OptionError("--flicker: class '" + classes.name(from) + "' is given twice");
+    }
+    flicker_to[static_cast<std::size_t>(from)] = to;
+  }
+  return flicker_to;
+}
+
+// Shortest text that reads back as the same double, so the regenerate command is exact.
+std::string exactNumber(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+// Option check with a message in the option's own terms ("--miss-rate: '2' is not a number in
+// [0, 1]"). CLI::Range would let NaN through and print its bounds as "0.000000".
+// validateSceneSpec checks the same bounds again; this only gives the nicer message.
+CLI::Validator numberThat(bool (*accept)(double, double, double), double low, double high,
+                          const std::string& requirement) {
+  return CLI::Validator(
+      [=](std::string& input) -> std::string {
+        double value = 0.0;
+        if (CLI::detail::lexical_cast(input, value) && accept(value, low, high)) return {};
+        return "'" + input + "' is not " + requirement;
+      },
+      "");
+}
+
+bool inClosedRange(double value, double low, double high) {
+  return value >= low && value <= high;  // false for NaN
+}
+
+bool finiteAbove(double value, double low, double /*unused*/) {
+  return std::isfinite(value) && value > low;
+}
+
+bool finiteAtLeast(double value, double low, double /*unused*/) {
+  return std::isfinite(value) && value >= low;
+}
+
+// "%.15g": bounds as people write them (1000000, not to_chars' shortest "1e+06").
+std::string readableNumber(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.15g", value);
+  return buffer;
+}
+
+CLI::Validator numberIn(double low, double high) {
+  return numberThat(inClosedRange, low, high,
+                    "a number in [" + readableNumber(low) + ", " + readableNumber(high) + "]");
+}
+
+std::string shellQuote(const std::string& argument) {
+  constexpr const char* kSafe =
+      "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+./:,=@%";
+  const bool safe = !argument.empty() && argument.find_first_not_of(kSafe) == std::string::npos;
+  if (safe) return argument;
+  std::string quoted = "'";
+  for (char c : argument) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+std::string joinCounts(const std::vector<int>& counts) {
+  std::string text;
+  for (std::size_t i = 0; i < counts.size(); ++i) {
+    text += (i ? "," : "") + std::to_string(counts[i]);
+  }
+  return text;
+}
+
+std::string flickerText(const std::vector<int>& flicker_to, const cort::ClassNames& classes) {
+  std::string text;
+  for (std::size_t c = 0; c < flicker_to.size(); ++c) {
+    if (flicker_to[c] < 0) continue;
+    text += (text.empty() ? "" : ",") + classes.name(static_cast<cort::ClassId>(c)) + ":" +
+            classes.name(flicker_to[c]);
+  }
+  return text;
+}
+
+// Every option spelled out (not just the ones given), so the command still reproduces the scene
+// if a default changes.
+std::string regenerateCommand(const cort::synth::SceneSpec& spec, const cort::ClassNames& classes,
+                              const std::string& output) {
+  std::string command = "cort-synth";
+  const auto add = [&](const char* option, const std::string& value) {
+    command += std::string(" ") + option + " " + shellQuote(value);
+  };
+  add("--classes", joinNames(classes));
+  add("--objects", joinCounts(spec.objects_per_class));
+  add("--frames", std::to_string(spec.frames));
+  add("--width", exactNumber(spec.width));
+  add("--height", exactNumber(spec.height));
+  add("--miss-rate", exactNumber(spec.miss_rate));
+  add("--occlusion-rate", exactNumber(spec.occlusion_rate));
+  add("--fp-rate", exactNumber(spec.false_positive_rate));
+  add("--flicker", flickerText(spec.flicker_to, classes));
+  add("--flicker-rate", exactNumber(spec.flicker_rate));
+  add("--box-noise", exactNumber(spec.box_noise));
+  add("--embedding-dim", std::to_string(spec.embedding_dim));
+  add("--embedding-noise", exactNumber(spec.embedding_noise));
+  add("--seed", std::to_string(spec.seed));
+  add("--output", output);
+  return command;
+}
+
+std::string describeScene(const cort::synth::SceneSpec& spec, const cort::ClassNames& classes,
+                          const cort::synth::Scene& scene, const std::string& output) {
+  std::size_t detection_count = 0;
+  for (const cort::Frame& frame : scene.detections.frames) {
+    detection_count += frame.detections.size();
+  }
+  std::int64_t identities = 0;
+  for (const cort::io::TrackedBox& row : scene.ground_truth) {
+    identities = std::max(identities, row.id);  // ids are 1..N
+  }
+  const std::string flicker = flickerText(spec.flicker_to, classes);
+
+  std::ostringstream text;
+  text << "description: synthetic multi-class scene written by cort-synth\n"
+       << "command: " << regenerateCommand(spec, classes, output) << "\n"
+       << "classes: " << joinNames(classes) << "\n"
+       << "objects_per_class: " << joinCounts(spec.objects_per_class) << "\n"
+       << "frames: " << spec.frames << " (numbered 0.." << spec.frames - 1 << ")\n"
+       << "image_size: " << exactNumber(spec.width) << "x" << exactNumber(spec.height) << "\n"
+       << "miss_rate: " << exactNumber(spec.miss_rate) << "\n"
+       << "occlusion_rate: " << exactNumber(spec.occlusion_rate) << "\n"
+       << "false_positive_rate: " << exactNumber(spec.false_positive_rate) << "\n"
+       << "flicker: " << (flicker.empty() ? "none" : flicker) << "\n"
+       << "flicker_rate: " << exactNumber(spec.flicker_rate) << "\n"
+       << "box_noise: " << exactNumber(spec.box_noise) << "\n"
+       << "embedding_dim: " << spec.embedding_dim << "\n"
+       << "embedding_noise: " << exactNumber(spec.embedding_noise) << "\n"
+       << "seed: " << spec.seed << "\n"
+       << "detections: " << detection_count << "\n"
+       << "ground_truth_rows: " << scene.ground_truth.size() << "\n"
+       << "identities: " << identities << "\n"
+       << "files: detections.txt gt.txt" << (spec.embedding_dim > 0 ? " embeddings.csv" : "")
+       << " scene.txt\n";
+  return text.str();
+}
+
+// Creates `path` and lets `write` fill it; throws std::runtime_error naming the file on failure.
+template <typename Write>
+void writeFile(const std::filesystem::path& path, Write write) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error("cannot open " + path.string() + " for writing");
+  write(out);
+  out.close();
+  if (!out) throw std::runtime_error("failed writing " + path.string());
+}
+
+constexpr const char* kFooter = R"(Output files (in --output DIR, created if missing; overwritten):
+  detections.txt  detections in KITTI tracking label_02 layout, 0-based frames, score in the
+                  last column (true detections 0.5..1, false positives 0.05..0.45), rows of one
+                  frame in a shuffled order; frames without detections have no rows
+  embeddings.csv  frame,index,v0..vD-1 per detection (index = its row within the frame in
+                  detections.txt); only when --embedding-dim > 0
+  gt.txt          ground truth in KITTI label_02 layout: every object in every frame it is in
+                  the image, box clipped to the image, id >= 1, occluded = 2 while occluded
+  scene.txt       the parameters (key: value per line), counts, and the exact command that
+                  regenerates the scene
+
+The same options give byte-identical files on every platform.
+Exit status: 0 success, 1 output could not be written, 2 bad option values.
+
+Example (the README demo scene, about 620 kB):
+  cort-synth --classes Car,Pedestrian,Cyclist --objects 4,3,2 --frames 200 --embedding-dim 16 \
+             --flicker Cyclist:Pedestrian --flicker-rate 0.1 --seed 1 --output demo
+)";
+
+int run(int argc, char** argv) {
+  cort::synth::SceneSpec spec;
+  std::string classes_text = "Car,Pedestrian,Cyclist";
+  std::string objects_text = "4,3,2";
+  std::string flicker_text;
+  spec.flicker_rate = 0.1;
+  std::string output;
+
+  CLI::App app{
+      "cort-synth: writes a deterministic synthetic multi-class tracking scene: objects of each "
+      "class moving at constant velocity with small random accelerations, replaced by new "
+      "identities entering from an edge when they leave the image, and the detections a "
+      "detector would report for them (misses, occlusions, false positives, class flicker, "
+      "noisy boxes and appearance embeddings).",
+      "cort-synth"};
+  app.footer(kFooter);
+  app.add_option("--classes", classes_text,
+                 "Comma-separated class names; the position is the class id. Car/Van/Truck/Tram, "
+                 "Pedestrian/Person and Cyclist get KITTI-like box sizes, others a generic size")
+      ->capture_default_str();
+  app.add_option("--objects", objects_text,
+                 "Comma-separated number of concurrent objects per class, same order as --classes")
+      ->capture_default_str();
+  app.add_option("--frames", spec.frames, "Number of frames (1.." +
+                                              std::to_string(cort::synth::kMaxFrames) + ")")
+      ->check(numberIn(1, cort::synth::kMaxFrames))
+      ->capture_default_str();
+  const CLI::Validator positive = numberThat(finiteAbove, 0.0, 0.0, "a positive number");
+  const CLI::Validator non_negative = numberThat(finiteAtLeast, 0.0, 0.0, "a number >= 0");
+  const CLI::Validator probability = numberIn(0.0, 1.0);
+  app.add_option("--width", spec.width, "Image width in pixels")
+      ->check(positive)
+      ->capture_default_str();
+  app.add_option("--height", spec.height, "Image height in pixels")
+      ->check(positive)
+      ->capture_default_str();
+  app.add_option("--miss-rate", spec.miss_rate,
+                 "Probability (0..1) that a visible object is not detected in a frame")
+      ->check(probability)
+      ->capture_default_str();
+  app.add_option("--occlusion-rate", spec.occlusion_rate,
+                 "Probability (0..1) per frame that an object starts an occlusion of 5..25 frames "
+                 "without detections")
+      ->check(probability)
+      ->capture_default_str();
+  app.add_option("--fp-rate", spec.false_positive_rate,
+                 "Expected false detections per frame (Poisson mean, 0.." +
+                     std::to_string(static_cast<int>(cort::synth::kMaxFalsePositiveRate)) +
+                     "), random class, low score")
+      ->check(numberIn(0.0, cort::synth::kMaxFalsePositiveRate))
+      ->capture_default_str();
+  app.add_option("--flicker", flicker_text,
+                 "Class flicker as comma-separated FROM:TO class names, e.g. Car:Van: a true "
+                 "detection of FROM is reported as TO with probability --flicker-rate "
+                 "(default: none)");
+  app.add_option("--flicker-rate", spec.flicker_rate,
+                 "Probability (0..1) of a flicker for classes listed in --flicker")
+      ->check(probability)
+      ->capture_default_str();
+  app.add_option("--box-noise", spec.box_noise,
+                 "Std of the detection corner noise, relative to the box size")
+      ->check(non_negative)
+      ->capture_default_str();
+  app.add_option("--embedding-dim", spec.embedding_dim,
+                 "Appearance embedding dimension (0.." +
+                     std::to_string(cort::synth::kMaxEmbeddingDim) + "; 0 = no embeddings.csv)")
+      ->check(numberIn(0, cort::synth::kMaxEmbeddingDim))
+      ->capture_default_str();
+  app.add_option("--embedding-noise", spec.embedding_noise,
+                 "Std of the gaussian noise added per component to a detection's unit identity "
+                 "vector")
+      ->check(non_negative)
+      ->capture_default_str();
+  app.add_option("--seed", spec.seed, "Random seed (0..4294967295)")->capture_default_str();
+  app.add_option("--output", output, "Output directory (created if missing)")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    if (error.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) {
+      return app.exit(error);  // --help
+    }
+    std::cerr << "cort-synth: " << error.what() << "\nRun 'cort-synth --help' for usage.\n";
+    return kExitBadOptions;
+  }
+
+  cort::ClassNames classes;
+  try {
+    classes = parseClasses(classes_text);
+    spec.objects_per_class = parseCounts(objects_text, classes);
+    spec.flicker_to = parseFlicker(flicker_text, classes);
+    if (output.empty()) throw OptionError("--output: empty directory name");
+    cort::synth::validateSceneSpec(spec, classes);
+  } catch (const std::exception& error) {  // OptionError or std::invalid_argument
+    std::cerr << "cort-synth: " << error.what() << "\nRun 'cort-synth --help' for usage.\n";
+    return kExitBadOptions;
+  }
+
+  const cort::synth::Scene scene = cort::synth::generateScene(spec, classes);
+
+  try {
+    const std::filesystem::path directory(output);
+    std::error_code error;
+    std::filesystem::create_directories(directory, error);
+    if (error || !std::filesystem::is_directory(directory)) {
+      throw std::runtime_error("cannot create output directory " + output +
+                               (error ? ": " + error.message() : ""));
+    }
+    writeFile(directory / "detections.txt", [&](std::ostream& out) {
+      cort::io::writeKittiDetections(out, scene.detections, classes);
+    });
+    const std::filesystem::path embeddings_path = directory / "embeddings.csv";
+    if (spec.embedding_dim > 0) {
+      writeFile(embeddings_path,
+                [&](std::ostream& out) { cort::io::writeEmbeddings(out, scene.detections); });
+    } else {
+      // A stale file from an earlier run with embeddings would not match these detections.
+      std::filesystem::remove(embeddings_path, error);
+    }
+    writeFile(directory / "gt.txt",
+              [&](std::ostream& out) { cort::io::writeKittiTracks(out, scene.ground_truth); });
+    writeFile(directory / "scene.txt", [&](std::ostream& out) {
+      out << describeScene(spec, classes, scene, output);
+    });
+  } catch (const std::exception& error) {
+    std::cerr << "cort-synth: " << error.what() << "\n";
+    return kExitWriteError;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& error) {
+    // Not expected (options are validated first); reported rather than terminating.
+    std::cerr << "cort-synth: internal error: " << error.what() << "\n";
+    return kExitWriteError;
+  }
+}
