@@ -4,7 +4,7 @@ classes: [car, truck, bus, motorbike, bicycle, pedestrian]
 groups: per-class
 mode: cort
 threads: 0
-parallel_min_pairs: 400
+parallel_min_pairs: 300
 detection:
   min_score: 0.0
 track:

@@ -4,7 +4,7 @@ classes: [Car, Van, Truck, Pedestrian, Person_sitting, Cyclist, Tram, Misc]
 groups: per-class
 mode: cort
 threads: 0
-parallel_min_pairs: 400
+parallel_min_pairs: 300
 detection:
   # PointRCNN scores are logistic(logit): 0.5 keeps the detections the detector itself calls
   # more likely than not. Issue 3 tunes this preset with cort-eval.

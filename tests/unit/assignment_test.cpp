@@ -200,9 +200,15 @@ constexpr int kRandomTrials = 3000;
 // ---------------------------------------------------------------------------------------------
 // Jonker–Volgenant against the references.
 
-TEST(JonkerVolgenantTest, UngatedMatchesBruteForceOnRandomMatrices) {
+// Both solvers, ungated: the optimal complete assignment of the smaller side.
+template <typename Solver>
+class UngatedOptimality : public ::testing::Test {};
+using BothSolvers = ::testing::Types<JonkerVolgenantSolver, HungarianSolver>;
+TYPED_TEST_SUITE(UngatedOptimality, BothSolvers);
+
+TYPED_TEST(UngatedOptimality, MatchesBruteForceOnRandomMatrices) {
   std::mt19937 rng(20240601);
-  JonkerVolgenantSolver solver;
+  TypeParam solver;
   for (int trial = 0; trial < kRandomTrials; ++trial) {
     const RandomProblem problem = randomProblem(rng);
     const Assignment a = solver.solve(problem.cost, kInf);
@@ -212,6 +218,7 @@ TEST(JonkerVolgenantTest, UngatedMatchesBruteForceOnRandomMatrices) {
     ASSERT_NEAR(a.total_cost, bruteForceOptimum(problem.cost), kTol);
   }
 }
+
 
 TEST(JonkerVolgenantTest, GatedMatchesExhaustiveOptimumOnRandomMatrices) {
   std::mt19937 rng(777);
@@ -279,18 +286,6 @@ TEST(JonkerVolgenantTest, GatePrefersMoreAdmissibleMatches) {
 // ---------------------------------------------------------------------------------------------
 // Hungarian against the references.
 
-TEST(HungarianTest, UngatedMatchesBruteForceOnRandomMatrices) {
-  std::mt19937 rng(31337);
-  HungarianSolver solver;
-  for (int trial = 0; trial < kRandomTrials; ++trial) {
-    const RandomProblem problem = randomProblem(rng);
-    const Assignment a = solver.solve(problem.cost, kInf);
-    SCOPED_TRACE("trial " + std::to_string(trial) + ": " + describe(problem.cost));
-    expectWellFormed(problem.cost, a, kInf);
-    expectComplete(problem.cost, a);
-    ASSERT_NEAR(a.total_cost, bruteForceOptimum(problem.cost), kTol);
-  }
-}
 
 TEST(HungarianTest, GatedIsUngatedOptimumFilteredByGate) {
   std::mt19937 rng(2718);

@@ -59,7 +59,7 @@ TEST(Tracker, OutputIsIdenticalForAnyThreadCount) {
     c.threads = 1;
     const auto one = run(c, scene.detections);
     for (int threads : {2, 3, 8}) {
-      for (int min_pairs : {0, 400}) {  // 0: every frame goes through the pool
+      for (int min_pairs : {0, 300}) {  // 0: every frame goes through the pool
         c.threads = threads;
         c.parallel_min_pairs = min_pairs;
         SCOPED_TRACE(std::string(toString(mode)) + ", threads " + std::to_string(threads) + ", min pairs " +

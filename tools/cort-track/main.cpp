@@ -33,7 +33,7 @@ constexpr const char* kDescription = R"(cort-track: Class-Oriented Real-time Tra
 Tracks every sequence of INPUT and writes one result file per sequence.
 
 INPUT layouts (--format auto tells them apart):
-  kitti      a KITTI tracking label_02-layout file with an 18th score column in [0, 1]
+  kitti      a KITTI tracking label_02-layout file with an 18th column, the score
              (frame id type trunc occl alpha x1 y1 x2 y2 h w l x y z ry score), or a folder of
              such <sequence>.txt files
   mot        a MOTChallenge det.txt, a sequence folder holding det/det.txt (and seqinfo.ini for

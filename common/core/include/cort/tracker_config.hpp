@@ -57,7 +57,7 @@ struct TrackerConfig {
   // A frame whose groups hold fewer (tracks + 1) x (detections + 1) pairs than this, summed, is
   // solved on the calling thread: handing work to another core costs a few microseconds, more
   // than a small frame takes. Results are identical either way.
-  int parallel_min_pairs = 400;
+  int parallel_min_pairs = 300;
   double min_score = 0.0;          // detections scored below are not tracked at all
   double init_score = 0.0;         // a detection must score at least this to start a track
   LifecycleParams lifecycle;
