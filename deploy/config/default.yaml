@@ -18,7 +18,12 @@ stage2:
   enabled: true
   history: 10
   max_cost: 0.3
+recovery:
+  enabled: false
+  min_score: 0.1
+  max_cost: 0.5
 motion:
+  reupdate_after_misses: false
   std_position: 0.05
   std_velocity: 0.00625
   std_measurement: 0.05

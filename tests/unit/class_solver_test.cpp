@@ -171,3 +171,38 @@ TEST(ClassSolverScenario, CrowdedFrameMatchesEveryTrackToItsOwnDetection) {
 
 }  // namespace
 }  // namespace cort
+
+namespace cort {
+namespace {
+
+TEST(ClassSolverScenario, ReupdateReplaysTheGapAsIfInterpolatedBoxesHadBeenSeen) {
+  // A car speeds up from 5 to 15 px/frame while hidden for 4 frames. With the re-update, the
+  // filter must end exactly where a filter that saw straight-line boxes through the gap ends;
+  // without it, it ends somewhere else (it dead-reckoned at the old speed).
+  const double before = 100 + 5 * 10, after = before + 15 * 5;
+  auto run = [&](bool reupdate, bool show_gap) {
+    Scenario s;
+    s.config.reupdate_after_misses = reupdate;
+    s.config.stage1.max_cost = 1.9;  // let the re-match happen despite the jump
+    s.solver = std::make_unique<ClassSolver>(ClassGroup{"car", {0}}, s.config);
+    for (int i = 1; i <= 10; ++i) s.step({carAt(100 + 5.0 * i)});
+    for (int k = 1; k <= 4; ++k) {
+      if (show_gap) {
+        s.step({carAt(before + (after - before) * k / 5.0)});
+      } else {
+        s.step({});
+      }
+    }
+    const auto r = s.step({carAt(after)});
+    EXPECT_EQ(r.size(), 1u);
+    return r[0];
+  };
+  const TrackReport replayed = run(true, false), seen = run(false, true), plain = run(false, false);
+  EXPECT_NEAR(replayed.vx, seen.vx, 1e-9);
+  EXPECT_NEAR(replayed.box.x1, seen.box.x1, 1e-9);
+  EXPECT_NEAR(replayed.box.x2, seen.box.x2, 1e-9);
+  EXPECT_GT(std::abs(plain.vx - seen.vx), 0.01) << "the re-update must make a difference";
+}
+
+}  // namespace
+}  // namespace cort

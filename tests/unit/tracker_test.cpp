@@ -239,3 +239,46 @@ TEST(Tracker, ReportRules) {
 
 }  // namespace
 }  // namespace cort
+
+namespace cort {
+namespace {
+
+TEST(Tracker, LowScoreRecoveryKeepsTracksButStartsNone) {
+  TrackerConfig c = baseConfig();
+  c.min_score = 0.5;
+  c.recovery.enabled = true;
+  c.recovery.min_score = 0.1;
+  Tracker tracker(c);
+  Frame f;
+  for (int i = 0; i < 4; ++i) {
+    f.number = i;
+    f.detections = {{0, 0.9f, Box::fromXywh(100 + 2.0 * i, 100, 80, 50)}};
+    tracker.step(f);
+  }
+  f.number = 4;
+  f.detections = {{0, 0.3f, Box::fromXywh(108, 100, 80, 50)},   // the car, half hidden
+                  {0, 0.3f, Box::fromXywh(600, 100, 80, 50)},   // clutter
+                  {0, 0.05f, Box::fromXywh(900, 100, 80, 50)}};  // below recovery.min_score
+  const auto& r = tracker.step(f);
+  EXPECT_EQ(r.ignored_detections, 1);
+  ASSERT_EQ(r.tracks.size(), 1u);
+  EXPECT_EQ(r.tracks[0].id, 1u);
+  EXPECT_EQ(r.tracks[0].detection_index, 0);
+  EXPECT_EQ(r.tracks[0].misses, 0u);
+
+  c.recovery.enabled = false;  // without recovery the car misses and nothing else happens
+  Tracker plain(c);
+  for (int i = 0; i < 4; ++i) {
+    Frame g;
+    g.number = i;
+    g.detections = {{0, 0.9f, Box::fromXywh(100 + 2.0 * i, 100, 80, 50)}};
+    plain.step(g);
+  }
+  const auto& p = plain.step(f);
+  ASSERT_EQ(p.tracks.size(), 1u);
+  EXPECT_EQ(p.tracks[0].misses, 1u);
+  EXPECT_EQ(p.ignored_detections, 3);
+}
+
+}  // namespace
+}  // namespace cort

@@ -192,9 +192,16 @@ CortConfig parseConfig(const std::string& yaml, const std::string& source) {
                   {"history", [&](const YAML::Node& v) { t.stage2.history = s.integer(v, "history"); }},
                   {"max_cost", [&](const YAML::Node& v) { t.stage2.max_cost = s.number(v, "max_cost"); }}});
        }},
+      {"recovery", [&](const YAML::Node& n) {
+         Section s(n, "recovery", source);
+         s.visit({{"enabled", [&](const YAML::Node& v) { t.recovery.enabled = s.boolean(v, "enabled"); }},
+                  {"min_score", [&](const YAML::Node& v) { t.recovery.min_score = s.number(v, "min_score"); }},
+                  {"max_cost", [&](const YAML::Node& v) { t.recovery.max_cost = s.number(v, "max_cost"); }}});
+       }},
       {"motion", [&](const YAML::Node& n) {
          Section s(n, "motion", source);
-         s.visit({{"std_position", [&](const YAML::Node& v) { t.motion.std_position = s.number(v, "std_position"); }},
+         s.visit({{"reupdate_after_misses", [&](const YAML::Node& v) { t.reupdate_after_misses = s.boolean(v, "reupdate_after_misses"); }},
+                  {"std_position", [&](const YAML::Node& v) { t.motion.std_position = s.number(v, "std_position"); }},
                   {"std_velocity", [&](const YAML::Node& v) { t.motion.std_velocity = s.number(v, "std_velocity"); }},
                   {"std_measurement", [&](const YAML::Node& v) { t.motion.std_measurement = s.number(v, "std_measurement"); }}});
        }},
@@ -261,7 +268,12 @@ std::string toYaml(const CortConfig& c) {
   out << YAML::Key << "enabled" << YAML::Value << t.stage2.enabled;
   out << YAML::Key << "history" << YAML::Value << t.stage2.history;
   out << YAML::Key << "max_cost" << YAML::Value << t.stage2.max_cost << YAML::EndMap;
+  out << YAML::Key << "recovery" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "enabled" << YAML::Value << t.recovery.enabled;
+  out << YAML::Key << "min_score" << YAML::Value << t.recovery.min_score;
+  out << YAML::Key << "max_cost" << YAML::Value << t.recovery.max_cost << YAML::EndMap;
   out << YAML::Key << "motion" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "reupdate_after_misses" << YAML::Value << t.reupdate_after_misses;
   out << YAML::Key << "std_position" << YAML::Value << t.motion.std_position;
   out << YAML::Key << "std_velocity" << YAML::Value << t.motion.std_velocity;
   out << YAML::Key << "std_measurement" << YAML::Value << t.motion.std_measurement << YAML::EndMap;

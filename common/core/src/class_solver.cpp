@@ -5,9 +5,14 @@
 //   3. stage 2   leftover *effective* tracks x leftover detections,
 //                cost 1 - max_k cos(f_track_k, f_detection), gated; skipped when the frame has
 //                no embeddings (the paper's IoU-only mode) or stage 2 is disabled
+//   3b. recovery (optional, off by default) effective tracks still unmatched x low-score
+//                detections, on the stage-1 metric; low-score detections never start tracks
 //   4. lifecycle matched tracks update; unmatched tentative tracks are deleted (they had their
 //                one chance in stage 1); unmatched effective tracks count a miss and are deleted
 //                at out_patience; leftover detections scoring >= init_score start tentative tracks
+//
+// "Detections" in stages 1 and 2 are those scoring at least detection.min_score; the Tracker
+// only passes lower ones when recovery is on.
 //
 // Stage 2 only sees effective tracks because a tentative track has no appearance history worth
 // trusting yet: the paper deletes a tentative track that fails stage 1.
@@ -40,6 +45,7 @@ StageTimings& StageTimings::operator+=(const StageTimings& o) {
   detections += o.detections;
   stage1_matches += o.stage1_matches;
   stage2_matches += o.stage2_matches;
+  recovery_matches += o.recovery_matches;
   return *this;
 }
 
@@ -50,6 +56,9 @@ ClassSolver::ClassSolver(ClassGroup group, const TrackerConfig& config)
       lifecycle_(config.lifecycle),
       motion_(config.motion),
       output_(config.output),
+      recovery_(config.recovery),
+      min_score_(config.min_score),
+      reupdate_(config.reupdate_after_misses),
       init_score_(config.init_score),
       solver_(makeAssignmentSolver(config.assignment.solver, config.assignment.dummy_margin)) {
   ClassId max_id = 0;
@@ -72,21 +81,27 @@ const std::vector<TrackReport>& ClassSolver::step(const Frame& frame,
 
   auto start = Clock::now();
   predict();
+  high_.clear();
+  low_.clear();
+  for (int d : detections) {
+    (frame.detections[static_cast<std::size_t>(d)].score >= min_score_ ? high_ : low_).push_back(d);
+  }
   timings_.predict_us = microsecondsSince(start);
 
   start = Clock::now();
-  matchGeometry(frame, detections);
+  matchGeometry(frame, high_);
   timings_.stage1_us = microsecondsSince(start);
 
   if (stage2_.enabled && frame.hasEmbeddings() && !open_tracks_.empty() &&
       !open_detections_.empty()) {
     start = Clock::now();
-    matchAppearance(frame, detections);
+    matchAppearance(frame, high_);
     timings_.stage2_us = microsecondsSince(start);
   }
 
   start = Clock::now();
-  finishFrame(frame, detections);
+  if (!low_.empty()) recoverWithLowScores(frame);
+  finishFrame(frame, high_);
   timings_.lifecycle_us = microsecondsSince(start);
   return reports_;
 }
@@ -162,9 +177,44 @@ void ClassSolver::matchAppearance(const Frame& frame, const std::vector<int>& de
   timings_.stage2_matches = static_cast<int>(result.matches.size());
 }
 
+void ClassSolver::recoverWithLowScores(const Frame& frame) {
+  stage_rows_.clear();
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    const Track& t = tracks_[i];
+    if (t.stage == MatchStage::None && t.lifecycle.isEffective()) stage_rows_.push_back(static_cast<int>(i));
+  }
+  if (stage_rows_.empty()) return;
+  track_boxes_.clear();
+  for (int i : stage_rows_) track_boxes_.push_back(tracks_[static_cast<std::size_t>(i)].filter.box());
+  detection_boxes_.clear();
+  for (int d : low_) detection_boxes_.push_back(frame.detections[static_cast<std::size_t>(d)].box);
+  fillBoxCosts(stage1_.metric, track_boxes_, detection_boxes_, cost_);
+  const Assignment result = solver_->solve(cost_, recovery_.max_cost);
+  for (const auto& [row, col] : result.matches) {
+    applyMatch(tracks_[static_cast<std::size_t>(stage_rows_[static_cast<std::size_t>(row)])], frame,
+               low_[static_cast<std::size_t>(col)], MatchStage::Geometry);
+  }
+  timings_.recovery_matches = static_cast<int>(result.matches.size());
+}
+
 void ClassSolver::applyMatch(Track& track, const Frame& frame, int detection, MatchStage stage) {
   const Detection& det = frame.detections[static_cast<std::size_t>(detection)];
+  const std::uint32_t missed = track.lifecycle.misses();
+  if (reupdate_ && missed > 0) {
+    // Replay the gap from the last observed state on a straight line to this detection.
+    track.filter = track.last_observed;
+    for (std::uint32_t k = 1; k <= missed; ++k) {
+      const double w = static_cast<double>(k) / static_cast<double>(missed + 1);
+      const Box& a = track.last_detection;
+      const Box& b = det.box;
+      track.filter.predict();
+      track.filter.update({a.x1 + w * (b.x1 - a.x1), a.y1 + w * (b.y1 - a.y1), a.x2 + w * (b.x2 - a.x2),
+                           a.y2 + w * (b.y2 - a.y2)});
+    }
+    track.filter.predict();
+  }
   track.filter.update(det.box);
+  if (reupdate_) track.last_observed = track.filter;
   track.lifecycle.onMatch();
   track.vote.add(positionInGroup(det.class_id), det.score);
   track.last_detection = det.box;
@@ -196,6 +246,7 @@ void ClassSolver::finishFrame(const Frame& frame, const std::vector<int>& detect
     Track t;
     t.local_id = next_local_id_++;
     t.filter = KalmanBoxFilter(det.box, motion_);
+    if (reupdate_) t.last_observed = t.filter;
     t.lifecycle = TrackLifecycle(lifecycle_);
     t.vote = ClassVote(group_.classes.size());
     t.vote.add(positionInGroup(det.class_id), det.score);

@@ -81,9 +81,11 @@ const FrameResult& Tracker::step(const Frame& frame) {
   result_.ignored_detections = 0;
 
   for (auto& d : group_detections_) d.clear();
+  // Low scorers reach the solvers only as recovery candidates; ClassSolver splits them off.
+  const double floor = config_.recovery.enabled ? config_.recovery.min_score : config_.min_score;
   for (std::size_t i = 0; i < frame.detections.size(); ++i) {
     const Detection& d = frame.detections[i];
-    if (d.score < config_.min_score) {
+    if (d.score < floor) {
       ++result_.ignored_detections;
       continue;
     }

@@ -51,6 +51,11 @@ void validate(const TrackerConfig& c) {
   require(c.stage2.history >= 1 && c.stage2.history <= 1024, "stage2.history must be in [1, 1024]");
   require(std::isfinite(c.stage2.max_cost) && c.stage2.max_cost > 0.0 && c.stage2.max_cost <= 2.0,
           "stage2.max_cost must be in (0, 2]");
+  require(std::isfinite(c.recovery.min_score), "recovery.min_score must be finite");
+  require(!c.recovery.enabled || c.recovery.min_score <= c.min_score,
+          "recovery.min_score must not exceed detection.min_score");
+  require(std::isfinite(c.recovery.max_cost) && c.recovery.max_cost > 0.0 && c.recovery.max_cost <= 2.0,
+          "recovery.max_cost must be in (0, 2]");
   require(std::isfinite(c.motion.std_position) && c.motion.std_position > 0.0,
           "motion.std_position must be > 0");
   require(std::isfinite(c.motion.std_velocity) && c.motion.std_velocity > 0.0,

@@ -29,6 +29,7 @@ struct StageTimings {
   int detections = 0;
   int stage1_matches = 0;
   int stage2_matches = 0;
+  int recovery_matches = 0;
 
   double total_us() const { return predict_us + stage1_us + stage2_us + lifecycle_us; }
   StageTimings& operator+=(const StageTimings& o);
@@ -52,6 +53,7 @@ class ClassSolver {
   void predict();
   void matchGeometry(const Frame& frame, const std::vector<int>& detections);
   void matchAppearance(const Frame& frame, const std::vector<int>& detections);
+  void recoverWithLowScores(const Frame& frame);
   void applyMatch(Track& track, const Frame& frame, int detection, MatchStage stage);
   void finishFrame(const Frame& frame, const std::vector<int>& detections);
   TrackReport report(const Track& track) const;
@@ -64,6 +66,9 @@ class ClassSolver {
   LifecycleParams lifecycle_;
   MotionNoise motion_;
   OutputParams output_;
+  RecoveryParams recovery_;
+  double min_score_;
+  bool reupdate_;
   double init_score_;
   std::unique_ptr<AssignmentSolver> solver_;
 
@@ -76,7 +81,8 @@ class ClassSolver {
   std::vector<int> open_tracks_;      // track positions still unmatched
   std::vector<int> open_detections_;  // positions in `detections` still unmatched
   std::vector<char> detection_taken_;
-  std::vector<int> stage_rows_, stage_cols_;
+  std::vector<int> stage_rows_;
+  std::vector<int> high_, low_;  // this frame's detections at or above / below min_score
   EmbeddingMatrix normalized_;  // this frame's detection embeddings, L2-normalised
   std::vector<TrackReport> reports_;
   StageTimings timings_;

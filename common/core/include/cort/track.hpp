@@ -40,6 +40,7 @@ struct Track {
   EmbeddingHistory appearance;  // sized on the first embedding (the model fixes the dimension)
   ClassVote vote;
   Box last_detection;
+  KalmanBoxFilter last_observed;  // the filter right after the last match (for re-updates)
   float last_score = 0.0f;
   // This frame's match: index in Frame::detections, or -1.
   std::int32_t detection_index = -1;

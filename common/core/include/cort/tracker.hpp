@@ -27,7 +27,7 @@ struct FrameResult {
   StageTimings timings;          // summed over the groups
   double match_wall_us = 0.0;    // wall time of the per-group phase (what parallelism shortens)
   double total_us = 0.0;         // the whole step
-  int ignored_detections = 0;    // scored below detection.min_score
+  int ignored_detections = 0;    // scored below detection.min_score (and recovery.min_score)
 };
 
 // Whether a track belongs in the output for this frame under `output` (the tentative and

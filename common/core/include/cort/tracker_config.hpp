@@ -31,6 +31,16 @@ struct StageTwoParams {
   double max_cost = 0.3;   // admissible when 1 - max cos < max_cost
 };
 
+// Low-score recovery (ByteTrack's second association): detections scoring in
+// [min_score, detection.min_score) never start tracks, but an effective track left unmatched
+// by both stages may take one on geometry. Partly occluded objects score low, and this keeps their
+// tracks alive without letting clutter start new ones.
+struct RecoveryParams {
+  bool enabled = false;
+  double min_score = 0.1;
+  double max_cost = 0.5;  // on the stage-1 metric: 1 - CIoU < 0.5
+};
+
 struct AssignmentParams {
   SolverKind solver = SolverKind::JonkerVolgenant;
   double dummy_margin = 1.0;  // k in V = max + k (Hungarian only)
@@ -63,7 +73,12 @@ struct TrackerConfig {
   LifecycleParams lifecycle;
   StageOneParams stage1;
   StageTwoParams stage2;
+  RecoveryParams recovery;
   MotionNoise motion;
+  // Observation-centric re-update (OC-SORT): when a track is matched again after misses, replay
+  // the missed frames with observations interpolated between the last detection and this one,
+  // so the velocity is not left corrupted by a long stretch of dead reckoning.
+  bool reupdate_after_misses = false;
   AssignmentParams assignment;
   OutputParams output;
 };
