@@ -15,6 +15,7 @@ add_library(cort_core
   core/src/class_solver.cpp
   core/src/worker_pool.cpp
   core/src/tracker.cpp
+  core/src/offline_track_buffer.cpp
 )
 target_include_directories(cort_core PUBLIC core/include)
 target_link_libraries(cort_core PUBLIC Eigen3::Eigen Threads::Threads)

@@ -34,3 +34,6 @@ output:
   box: filtered
   tentative: false
   dead_reckoned: false
+offline:
+  backfill_tentative: false
+  max_interpolation_gap: 0

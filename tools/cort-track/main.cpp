@@ -17,6 +17,7 @@
 #include "cort/config/presets.hpp"
 #include "cort/config/tracker_config_yaml.hpp"
 #include "cort/io/formats.hpp"
+#include "cort/offline_track_buffer.hpp"
 #include "cort/tracker.hpp"
 #include "progress_bar.hpp"
 #include "sequence_source.hpp"
@@ -103,10 +104,28 @@ double median(std::vector<double> v) {
 // Runs one sequence once; writes results only when `out` is given.
 void trackSequence(const TrackerConfig& config, const io::DetectionSequence& seq, bool mot_output,
                    std::ostream* out, SequenceStats& stats, double& total_us, double& match_us,
-                   ProgressBar& bar, std::size_t bar_base, std::size_t bar_frames) {
+                   ProgressBar& bar, std::size_t bar_base) {
   Tracker tracker(config);
   std::vector<TrackReport> reported;
   std::vector<char> seen;
+  const auto write = [&](std::int64_t frame, const std::vector<TrackReport>& rows) {
+    for (const TrackReport& t : rows) {
+      if (seen.size() <= t.id) seen.resize(t.id + 1, 0);
+      if (!seen[t.id]) {
+        seen[t.id] = 1;
+        ++stats.tracks;
+      }
+    }
+    stats.result_rows += rows.size();
+    if (mot_output) {
+      io::writeMotResults(*out, frame, rows);
+    } else {
+      io::writeKittiResults(*out, frame, rows, tracker.classes());
+    }
+  };
+  // Offline refinement needs the whole sequence before it can write anything.
+  const bool offline = out != nullptr && config.offline.enabled();
+  OfflineTrackBuffer buffer(config.offline, config.output);
   total_us = 0.0;
   match_us = 0.0;
   for (std::size_t f = 0; f < seq.frames.size(); ++f) {
@@ -115,27 +134,20 @@ void trackSequence(const TrackerConfig& config, const io::DetectionSequence& seq
     total_us += result.total_us;
     match_us += result.match_wall_us;
     stats.max_us = std::max(stats.max_us, result.total_us);
-    if (out != nullptr) {
+    if (offline) {
+      buffer.add(result);
+    } else if (out != nullptr) {
       reported.clear();
       for (const TrackReport& t : result.tracks) {
-        if (!isReported(t, config.output)) continue;
-        reported.push_back(t);
-        if (seen.size() <= t.id) seen.resize(t.id + 1, 0);
-        if (!seen[t.id]) {
-          seen[t.id] = 1;
-          ++stats.tracks;
-        }
+        if (isReported(t, config.output)) reported.push_back(t);
       }
-      stats.result_rows += reported.size();
-      if (mot_output) {
-        io::writeMotResults(*out, frame.number, reported);
-      } else {
-        io::writeKittiResults(*out, frame.number, reported, tracker.classes());
-      }
+      write(frame.number, reported);
     }
-    if ((f & 63) == 0) bar.update(bar_base + f, seq.name);
+    if ((f & 63) == 0) bar.update(bar_base + f * 1000 / std::max<std::size_t>(1, seq.frames.size()), seq.name);
   }
-  (void)bar_frames;
+  if (offline) {
+    for (const auto& [frame, rows] : buffer.finish()) write(frame, rows);
+  }
 }
 
 }  // namespace
@@ -231,7 +243,7 @@ int main(int argc, char** argv) {
                   "us/frame", "match us", "frames/s");
     }
     for (const auto& in : inputs) {
-      bar.update(step_index * 1000, in.name + " (reading)");
+      bar.update(step_index * modes.size() * 1000, in.name + " (reading)");
       const io::DetectionSequence seq = tools::loadSequence(in, classes);
       std::size_t dets = 0;
       for (const auto& f : seq.frames) dets += f.detections.size();
@@ -259,8 +271,8 @@ int main(int argc, char** argv) {
           }
           double total = 0.0, matched = 0.0;
           ProgressBar& b = bar;
-          trackSequence(c, seq, mot_output, r == 0 ? &file : nullptr, s, total, matched, b, step_index * 1000,
-                        seq.frames.size());
+          trackSequence(c, seq, mot_output, r == 0 ? &file : nullptr, s, total, matched, b,
+                        (step_index * modes.size() + m) * 1000);
           if (r == 0) {
             file.close();
             if (!file) throw std::runtime_error(s.output + ": write failed");

@@ -210,6 +210,11 @@ CortConfig parseConfig(const std::string& yaml, const std::string& source) {
          s.visit({{"solver", [&](const YAML::Node& v) { t.assignment.solver = s.choice(v, "solver", kSolvers); }},
                   {"dummy_margin", [&](const YAML::Node& v) { t.assignment.dummy_margin = s.number(v, "dummy_margin"); }}});
        }},
+      {"offline", [&](const YAML::Node& n) {
+         Section s(n, "offline", source);
+         s.visit({{"backfill_tentative", [&](const YAML::Node& v) { t.offline.backfill_tentative = s.boolean(v, "backfill_tentative"); }},
+                  {"max_interpolation_gap", [&](const YAML::Node& v) { t.offline.max_interpolation_gap = s.integer(v, "max_interpolation_gap"); }}});
+       }},
       {"output", [&](const YAML::Node& n) {
          Section s(n, "output", source);
          s.visit({{"box", [&](const YAML::Node& v) { t.output.box = s.choice(v, "box", kBoxes); }},
@@ -284,6 +289,9 @@ std::string toYaml(const CortConfig& c) {
   out << YAML::Key << "box" << YAML::Value << label(kBoxes, t.output.box);
   out << YAML::Key << "tentative" << YAML::Value << t.output.tentative;
   out << YAML::Key << "dead_reckoned" << YAML::Value << t.output.dead_reckoned << YAML::EndMap;
+  out << YAML::Key << "offline" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "backfill_tentative" << YAML::Value << t.offline.backfill_tentative;
+  out << YAML::Key << "max_interpolation_gap" << YAML::Value << t.offline.max_interpolation_gap << YAML::EndMap;
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }

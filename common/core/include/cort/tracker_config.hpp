@@ -58,6 +58,14 @@ struct OutputParams {
   bool dead_reckoned = false;  // also write effective tracks that missed this frame
 };
 
+// Offline refinement for batch runs (see offline_track_buffer.hpp); the real-time tracker ignores it.
+struct OfflineParams {
+  bool backfill_tentative = false;
+  int max_interpolation_gap = 0;  // 0 = off
+
+  bool enabled() const { return backfill_tentative || max_interpolation_gap > 0; }
+};
+
 struct TrackerConfig {
   std::vector<std::string> classes = {"object"};
   // Empty: one group per class. See ClassGroups for the rules.
@@ -81,6 +89,7 @@ struct TrackerConfig {
   bool reupdate_after_misses = false;
   AssignmentParams assignment;
   OutputParams output;
+  OfflineParams offline;
 };
 
 // Applies a mode on top of a configuration: Monolithic forces one group and the Hungarian
