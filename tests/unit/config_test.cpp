@@ -129,3 +129,36 @@ TEST(Config, MissingFileIsAnError) {
 
 }  // namespace
 }  // namespace cort::config
+
+namespace cort::config {
+namespace {
+
+TEST(Config, OverridesApplyOnTopOfTheFile) {
+  const CortConfig c = parseConfig("track: {out_patience: 30}\n", "f.yaml",
+                                   {"track.out_patience=12", "stage2.enabled=false", "classes=[a, b]", "groups=a+b"});
+  EXPECT_EQ(c.tracker.lifecycle.out_patience, 12);
+  EXPECT_FALSE(c.tracker.stage2.enabled);
+  EXPECT_EQ(c.tracker.classes.size(), 2u);
+  EXPECT_EQ(c.tracker.groups.size(), 1u);
+  EXPECT_EQ(parseConfig("", "empty", {"offline.max_interpolation_gap=4"}).tracker.offline.max_interpolation_gap, 4);
+}
+
+TEST(Config, BadOverridesNameTheOverride) {
+  const auto error = [](const std::string& o) {
+    try {
+      parseConfig("threads: 2\n", "f.yaml", {o});
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("track.out_patiense=3").find("--set track.out_patiense=3: "), std::string::npos);
+  EXPECT_NE(error("track.out_patiense=3").find("unknown key"), std::string::npos);
+  EXPECT_NE(error("nonsense").find("expected KEY=VALUE"), std::string::npos);
+  EXPECT_NE(error("track..x=1").find("empty key"), std::string::npos);
+  EXPECT_NE(error("threads.x=1").find("not a section"), std::string::npos);
+  EXPECT_NE(error("track.in_patience=[").find("not valid YAML"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace cort::config

@@ -74,11 +74,12 @@ struct SequenceStats {
   std::string output;
 };
 
-config::CortConfig loadConfiguration(const std::string& name_or_path, InputFormat format) {
+config::CortConfig loadConfiguration(const std::string& name_or_path, InputFormat format,
+                                     const std::vector<std::string>& overrides) {
   std::string chosen = name_or_path;
   if (chosen.empty()) chosen = format == InputFormat::Mot ? "mot" : "kitti";
-  if (fs::is_regular_file(chosen)) return config::loadConfig(chosen);
-  if (const auto yaml = config::presetYaml(chosen)) return config::parseConfig(*yaml, "preset " + chosen);
+  if (fs::is_regular_file(chosen)) return config::loadConfig(chosen, overrides);
+  if (const auto yaml = config::presetYaml(chosen)) return config::parseConfig(*yaml, "preset " + chosen, overrides);
   std::string known;
   for (const auto& n : config::presetNames()) known += (known.empty() ? "" : ", ") + n;
   throw config::ConfigError(chosen + ": no such configuration file or preset (presets: " + known + ")");
@@ -157,6 +158,7 @@ int main(int argc, char** argv) {
   app.get_formatter()->column_width(34);
   std::string input, format_name = "auto", config_name, groups, modes_arg = "cort", output,
                      output_format, embeddings, json_path, sequences_arg;
+  std::vector<std::string> overrides;
   int threads = -1;
   int repeat = 1;
   bool quiet = false, print_config = false;
@@ -164,6 +166,8 @@ int main(int argc, char** argv) {
   app.add_option("input", input, "Detections: a file, a sequence folder or a folder of sequences")->required();
   app.add_option("--format", format_name, "Input layout: auto, kitti, mot, pointrcnn")->capture_default_str();
   app.add_option("-c,--config", config_name, "YAML file or preset name (default: kitti, or mot for MOT input)");
+  app.add_option("--set", overrides, "Override a configuration key, e.g. --set track.out_patience=20 (repeatable)")
+      ->type_name("KEY=VALUE")->allow_extra_args(false)->take_all();
   app.add_option("-e,--embeddings", embeddings, "Embeddings CSV, or a folder of <sequence>.csv");
   app.add_option("-o,--output", output, "Result file (one sequence) or folder (default: out/cort-track)");
   app.add_option("--output-format", output_format, "mot or kitti (default: mot for MOT input, else kitti)");
@@ -191,7 +195,7 @@ int main(int argc, char** argv) {
     const auto inputs = tools::discoverSequences(input, format, splitList(sequences_arg), embeddings, notes);
     const InputFormat detected = inputs.front().format;
 
-    config::CortConfig loaded = loadConfiguration(config_name, detected);
+    config::CortConfig loaded = loadConfiguration(config_name, detected, overrides);
     TrackerConfig& base = loaded.tracker;
     if (threads >= 0) base.threads = threads;
     if (!groups.empty()) {

@@ -152,15 +152,65 @@ void readGroups(const Section& top, const YAML::Node& n, CortConfig& c) {
   }
 }
 
+
+CortConfig fromNode(const YAML::Node& root, const std::string& source);
+
+// Sets root[a][b]... = value for "a.b=value", creating mappings on the way.
+void applyOverride(YAML::Node& root, const std::string& override_text) {
+  const auto fail = [&](const std::string& why) { throw ConfigError("--set " + override_text + ": " + why); };
+  const auto eq = override_text.find('=');
+  if (eq == std::string::npos || eq == 0) fail("expected KEY=VALUE, e.g. track.out_patience=20");
+  const std::string path = override_text.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(override_text.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    fail("the value is not valid YAML (" + e.msg + ")");
+  }
+  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  std::vector<std::string> keys;
+  for (std::size_t start = 0;;) {
+    const auto dot = path.find('.', start);
+    keys.push_back(path.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (keys.back().empty()) fail("empty key in '" + path + "'");
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  // yaml-cpp nodes are handles: walking with a copy and assigning through it edits `root`.
+  std::vector<YAML::Node> chain{root};
+  for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+    YAML::Node next = chain.back()[keys[i]];
+    if (next.IsDefined() && !next.IsMap()) fail("'" + keys[i] + "' is not a section");
+    if (!next.IsDefined()) chain.back()[keys[i]] = YAML::Node(YAML::NodeType::Map);
+    chain.push_back(chain.back()[keys[i]]);
+  }
+  chain.back()[keys.back()] = value;
+}
+
 }  // namespace
 
-CortConfig parseConfig(const std::string& yaml, const std::string& source) {
+CortConfig parseConfig(const std::string& yaml, const std::string& source,
+                       const std::vector<std::string>& overrides) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml);
   } catch (const YAML::ParserException& e) {
     throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
+  for (const auto& o : overrides) {
+    applyOverride(root, o);
+    try {
+      (void)fromNode(root, source);
+    } catch (const ConfigError& e) {
+      throw ConfigError("--set " + o + ": " + e.what());
+    }
+  }
+  return fromNode(root, source);
+}
+
+namespace {
+
+CortConfig fromNode(const YAML::Node& root, const std::string& source) {
   CortConfig c;
   if (root.IsNull()) return c;  // an empty file is the defaults
   Section top(root, "", source);
@@ -230,12 +280,14 @@ CortConfig parseConfig(const std::string& yaml, const std::string& source) {
   return c;
 }
 
-CortConfig loadConfig(const std::string& path) {
+}  // namespace
+
+CortConfig loadConfig(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path + ": cannot open configuration file");
   std::ostringstream text;
   text << in.rdbuf();
-  return parseConfig(text.str(), path);
+  return parseConfig(text.str(), path, overrides);
 }
 
 std::string toYaml(const CortConfig& c) {

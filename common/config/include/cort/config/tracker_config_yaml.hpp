@@ -7,6 +7,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "cort/tracker_config.hpp"
 
@@ -23,8 +24,12 @@ struct CortConfig {
 };
 
 // Throws ConfigError "FILE:LINE: message".
-CortConfig loadConfig(const std::string& path);
-CortConfig parseConfig(const std::string& yaml, const std::string& source = "<config>");
+// `overrides` are "key.path=value" strings (the CLIs' --set), applied on top of the file; the
+// value is YAML, so lists work ("classes=[car, bus]"). A bad override is reported as
+// "--set key=value: message".
+CortConfig loadConfig(const std::string& path, const std::vector<std::string>& overrides = {});
+CortConfig parseConfig(const std::string& yaml, const std::string& source = "<config>",
+                       const std::vector<std::string>& overrides = {});
 
 // The configuration as YAML, every key present: what `--print-config` shows.
 std::string toYaml(const CortConfig& config);
