@@ -1,6 +1,6 @@
 # KITTI tracking (10 frames/s, 1242x375). The class list is KITTI's own, so label_02 files and
 # PointRCNN detections read without renaming. See README.md for every key.
-classes: [Car, Van, Truck, Pedestrian, Person_sitting, Cyclist, Tram, Misc]
+classes: [Car, Van, Truck, Pedestrian, Person, Cyclist, Tram, Misc]
 groups: per-class
 mode: cort
 threads: 0

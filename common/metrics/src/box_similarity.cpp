@@ -1,6 +1,7 @@
 #include "cort/metrics/box_similarity.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace cort::metrics {
@@ -24,7 +25,10 @@ double iouGivenAreas(const Box& a, const Box& b, double area_a, double area_b) {
   double uni = area_a + area_b - inter;
   if (area_a <= 0 + kEps || area_b <= 0 + kEps || uni <= 0 + kEps) inter = 0.0;
   if (uni <= 0 + kEps) uni = 1.0;
-  return inter / uni;
+  const double iou = inter / uni;
+  // Only coordinates near the double range (|x| ~ 1e308) overflow into inf - inf = NaN here;
+  // numpy would hand TrackEval a NaN that scipy then rejects. Such boxes overlap nothing.
+  return std::isfinite(iou) ? iou : 0.0;
 }
 
 std::vector<double> areas(const std::vector<Box>& boxes) {
@@ -54,7 +58,8 @@ Eigen::MatrixXd boxIou(const std::vector<Box>& rows, const std::vector<Box>& col
 double boxIoa(const Box& a, const Box& b) {
   const double area_a = signedArea(a);
   if (!(area_a > 0 + kEps)) return 0.0;
-  return intersection(a, b) / area_a;
+  const double ioa = intersection(a, b) / area_a;
+  return std::isfinite(ioa) ? ioa : 0.0;  // see iouGivenAreas
 }
 
 Eigen::MatrixXd boxIoa(const std::vector<Box>& rows, const std::vector<Box>& cols) {

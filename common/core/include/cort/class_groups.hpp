@@ -37,7 +37,7 @@ class ClassGroups {
   static ClassGroups single(const ClassNames& classes);  // the monolithic baseline, named "all"
 
   // "per-class", "all", or groups separated by ',' with classes joined by '+', e.g.
-  // "car+van+truck,pedestrian+person_sitting".
+  // "car+van+truck,pedestrian+person".
   static ClassGroups parse(std::string_view spec, const ClassNames& classes);
   static std::vector<ClassGroupSpec> parseSpecs(std::string_view spec);
 

@@ -9,6 +9,7 @@
 // IoU: the intersection is zeroed when either area or the union is <= eps, and a union <= eps
 // is replaced by 1, so an inverted (x1 < x0) or empty box has IoU 0 with everything.
 // IoA (do_ioa=True): intersection / area of the first box, 0 when that area is <= eps.
+// A result that overflows to NaN (coordinates near 1e308) is 0.
 // eps is np.finfo('float').eps = 2^-52.
 
 #include <vector>

@@ -2,9 +2,6 @@
 // A metric field under its TrackEval name, for writers (JSON, CSV, tables) that list every field
 // without knowing each metric's struct.
 
-#include <array>
-#include <vector>
-
 namespace cort::metrics {
 
 struct NamedValue {
