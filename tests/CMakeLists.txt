@@ -11,6 +11,7 @@ function(cort_add_test name)
   target_compile_definitions(${name} PRIVATE
     CORT_TRACK_BIN="$<TARGET_FILE:cort-track>"
     CORT_SYNTH_BIN="$<TARGET_FILE:cort-synth>"
+    CORT_EVAL_BIN="$<TARGET_FILE:cort-eval>"
     CORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} PROPERTIES ENVIRONMENT "${CORT_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -36,3 +37,5 @@ cort_add_test(metrics_test unit/metrics_test.cpp)
 cort_add_test(metrics_reference_test integration/metrics_reference_test.cpp)
 target_link_libraries(metrics_test PRIVATE cort_metrics)
 target_link_libraries(metrics_reference_test PRIVATE cort_metrics)
+cort_add_test(accuracy_test integration/accuracy_test.cpp)
+add_dependencies(accuracy_test cort-track cort-eval)

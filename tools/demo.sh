@@ -7,6 +7,6 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${CORT_BUILD_DIR:-$root/build}"
 "$root/tools/build.sh"
 sample="$root/deploy/samples/synthetic"
-"$build/tools/cort-track" "$sample/detections.txt" -e "$sample/embeddings.csv" \
+"$build/tools/cort-track" "$sample/detections.txt" -e "$sample/embeddings.csv" -c synthetic \
   -m cort,monolithic,iou-only -r 5 -o "$root/out/demo" --json "$root/out/demo/timing.json" "$@"
 echo "demo: tracks in $root/out/demo/cort/synthetic.txt, timings in $root/out/demo/timing.json"

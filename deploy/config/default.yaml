@@ -37,3 +37,4 @@ output:
 offline:
   backfill_tentative: false
   max_interpolation_gap: 0
+  min_track_hits: 0

@@ -121,7 +121,9 @@ TEST(CortTrackCli, MotSequenceFolderGivesMotResults) {
   writeFile(dir / "seqs" / "S1" / "det" / "det.txt", det);
   fs::create_directories(dir / "seqs" / "NoDet" / "gt");
   writeFile(dir / "seqs" / "NoDet" / "seqinfo.ini", "[Sequence]\nname=NoDet\nseqLength=3\n");
-  const auto r = runCommand(trackCmd((dir / "seqs").string() + " -o " + (dir / "out").string()));
+  // The default preset (not the tuned mot one) so that the expected rows follow from the rules.
+  const auto r = runCommand(trackCmd((dir / "seqs").string() + " -c default --set classes=[pedestrian] -o " +
+                                     (dir / "out").string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("skipping"), std::string::npos) << "the folder without det/ is reported";
   const auto rows = cort::io::readMotTracks((dir / "out" / "S1.txt").string());

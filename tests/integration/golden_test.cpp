@@ -31,7 +31,7 @@ TEST(Golden, DemoSampleMatchesTheGoldenResultFile) {
   const fs::path sample = kSource / "deploy" / "samples" / "synthetic";
   ASSERT_TRUE(fs::exists(sample / "detections.txt")) << sample;
   const fs::path out = testing::scratchDir("golden-demo");
-  track((sample / "detections.txt").string() + " -e " + (sample / "embeddings.csv").string() + " -o " +
+  track((sample / "detections.txt").string() + " -e " + (sample / "embeddings.csv").string() + " -c synthetic -o " +
         (out / "demo.txt").string());
   const std::string produced = testing::readFile(out / "demo.txt");
   const fs::path golden = kSource / "tests" / "golden" / "synthetic-demo-cort.txt";

@@ -79,5 +79,17 @@ TEST(OfflineTrackBuffer, InterpolationReplacesDeadReckonedRows) {
   EXPECT_TRUE(out[10].second.empty());  // deleted
 }
 
+TEST(OfflineTrackBuffer, DropsTracksWithTooFewHits) {
+  // Every report of track 1 says 3 hits: a limit of 4 drops it whole, 3 keeps it.
+  for (int limit : {4, 3}) {
+    OfflineTrackBuffer buffer({false, 0, limit}, OutputParams{});
+    for (auto f : sequence()) {
+      for (auto& t : f.tracks) t.hits = 3;
+      buffer.add(f);
+    }
+    EXPECT_EQ(buffer.finish()[2].second.size(), limit == 4 ? 0u : 1u) << limit;
+  }
+}
+
 }  // namespace
 }  // namespace cort

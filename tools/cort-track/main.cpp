@@ -174,8 +174,8 @@ int main(int argc, char** argv) {
   app.add_option("-t,--threads", threads, "Worker threads; 0 = one per core (default: config `threads`)");
   app.add_option("-g,--groups", groups, "Class groups: per-class, all, or e.g. 'Car+Van+Truck,Pedestrian'");
   app.add_option("-m,--mode", modes_arg,
-                 "cort, monolithic or iou-only; a comma list (cort,monolithic) compares them side by side")
-      ->capture_default_str();
+                 "cort, monolithic or iou-only (default: the configuration's `mode`); a comma list "
+                 "(cort,monolithic) compares them side by side");
   app.add_option("-s,--sequences", sequences_arg, "Only these sequences (comma list)");
   app.add_option("-r,--repeat", repeat, "Track each sequence N times and report the median time (results written once)")
       ->check(CLI::Range(1, 1000));
@@ -207,6 +207,8 @@ int main(int argc, char** argv) {
         base.groups = ClassGroups::parseSpecs(groups);
       }
     }
+    // The configuration's `mode` applies unless --mode says otherwise.
+    if (app.count("--mode") == 0) modes_arg = toString(loaded.mode);
     std::vector<ModeRun> modes;
     for (const auto& m : splitList(modes_arg)) modes.push_back({parseTrackerMode(m), m});
     if (modes.empty()) throw std::invalid_argument("--mode needs at least one mode");

@@ -263,7 +263,8 @@ CortConfig fromNode(const YAML::Node& root, const std::string& source) {
       {"offline", [&](const YAML::Node& n) {
          Section s(n, "offline", source);
          s.visit({{"backfill_tentative", [&](const YAML::Node& v) { t.offline.backfill_tentative = s.boolean(v, "backfill_tentative"); }},
-                  {"max_interpolation_gap", [&](const YAML::Node& v) { t.offline.max_interpolation_gap = s.integer(v, "max_interpolation_gap"); }}});
+                  {"max_interpolation_gap", [&](const YAML::Node& v) { t.offline.max_interpolation_gap = s.integer(v, "max_interpolation_gap"); }},
+                  {"min_track_hits", [&](const YAML::Node& v) { t.offline.min_track_hits = s.integer(v, "min_track_hits"); }}});
        }},
       {"output", [&](const YAML::Node& n) {
          Section s(n, "output", source);
@@ -343,7 +344,8 @@ std::string toYaml(const CortConfig& c) {
   out << YAML::Key << "dead_reckoned" << YAML::Value << t.output.dead_reckoned << YAML::EndMap;
   out << YAML::Key << "offline" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "backfill_tentative" << YAML::Value << t.offline.backfill_tentative;
-  out << YAML::Key << "max_interpolation_gap" << YAML::Value << t.offline.max_interpolation_gap << YAML::EndMap;
+  out << YAML::Key << "max_interpolation_gap" << YAML::Value << t.offline.max_interpolation_gap;
+  out << YAML::Key << "min_track_hits" << YAML::Value << t.offline.min_track_hits << YAML::EndMap;
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }

@@ -37,6 +37,9 @@ std::vector<std::pair<std::int64_t, std::vector<TrackReport>>> OfflineTrackBuffe
     const bool confirmed = std::any_of(life.begin(), life.end(), [](const auto& e) {
       return e.second->state == TrackState::Effective;
     });
+    std::uint32_t hits = 0;
+    for (const auto& e : life) hits = std::max(hits, e.second->hits);
+    if (hits < static_cast<std::uint32_t>(offline_.min_track_hits)) continue;
     std::size_t last_match = life.size();  // index in `life` of the previous matched report
     for (std::size_t i = 0; i < life.size(); ++i) {
       const auto [f, r] = life[i];

@@ -64,6 +64,7 @@ void validate(const TrackerConfig& c) {
           "motion.std_measurement must be > 0");
   require(c.offline.max_interpolation_gap >= 0 && c.offline.max_interpolation_gap <= 10000,
           "offline.max_interpolation_gap must be in [0, 10000]");
+  require(c.offline.min_track_hits >= 0, "offline.min_track_hits must be >= 0");
   require(std::isfinite(c.assignment.dummy_margin) && c.assignment.dummy_margin > 0.0,
           "assignment.dummy_margin must be > 0");
   const ClassNames names(c.classes);  // throws on duplicates

@@ -7,6 +7,8 @@
 //   max_interpolation_gap  a gap of up to this many frames between two matches of the same track
 //                          reports boxes interpolated on a straight line between the two matched
 //                          boxes, instead of nothing (or the dead-reckoned prediction)
+//   min_track_hits         a track matched fewer times than this over its whole life is dropped:
+//                          short-lived tracks are mostly clutter that happened to persist
 //
 // Memory is the whole sequence's reports: fine for files, which is the only place it is used.
 

@@ -62,8 +62,9 @@ struct OutputParams {
 struct OfflineParams {
   bool backfill_tentative = false;
   int max_interpolation_gap = 0;  // 0 = off
+  int min_track_hits = 0;         // drop whole tracks matched fewer times than this; 0 = off
 
-  bool enabled() const { return backfill_tentative || max_interpolation_gap > 0; }
+  bool enabled() const { return backfill_tentative || max_interpolation_gap > 0 || min_track_hits > 0; }
 };
 
 struct TrackerConfig {
