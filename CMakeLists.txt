@@ -28,6 +28,7 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 
 add_subdirectory(common)
 add_subdirectory(tools)
+add_subdirectory(services)
 
 if(CORT_BUILD_TESTS)
   enable_testing()

@@ -37,5 +37,14 @@ cort_add_test(metrics_test unit/metrics_test.cpp)
 cort_add_test(metrics_reference_test integration/metrics_reference_test.cpp)
 target_link_libraries(metrics_test PRIVATE cort_metrics)
 target_link_libraries(metrics_reference_test PRIVATE cort_metrics)
+cort_add_test(stream_joiner_test unit/stream_joiner_test.cpp)
+target_link_libraries(stream_joiner_test PRIVATE cort_service)
 cort_add_test(accuracy_test integration/accuracy_test.cpp)
 add_dependencies(accuracy_test cort-track cort-eval)
+
+# The DDS layer is optional (services/ skips itself without Fast DDS). Each DDS test uses its own
+# domain id, set in the test itself (dds_smoke_test: 101).
+if(TARGET cort_dds)
+  cort_add_test(dds_smoke_test integration/dds_smoke_test.cpp)
+  target_link_libraries(dds_smoke_test PRIVATE cort_dds)
+endif()

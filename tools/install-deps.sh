@@ -14,6 +14,7 @@ PACKAGES=(
   nlohmann-json3-dev             # JSON reports
   libgtest-dev libgmock-dev      # tests
   libbenchmark-dev               # cort-bench
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools   # DDS service (services/, idl/)
 )
 
 missing=()

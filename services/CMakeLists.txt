@@ -1,0 +1,44 @@
+# The DDS layer: messages generated from idl/cort.idl, the cort_dds library and the examples.
+# Everything here is optional: without Fast DDS and fastddsgen the rest of the project (core,
+# tools, tests) still builds, so a machine without the middleware can still develop the tracker.
+# cort_service: the tracker service's middleware-free logic, testable without DDS.
+add_library(cort_service tracker/stream_joiner.cpp)
+target_include_directories(cort_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cort_service PUBLIC cort_core)
+
+find_package(fastcdr QUIET)
+find_package(fastrtps QUIET)
+find_program(FASTDDSGEN fastddsgen)
+if(NOT fastcdr_FOUND OR NOT fastrtps_FOUND OR NOT FASTDDSGEN)
+  message(WARNING "Fast DDS (libfastrtps-dev, libfastcdr-dev) or fastddsgen not found: "
+                  "skipping services/ (run tools/install-deps.sh)")
+  return()
+endif()
+
+# --- cort_idl: the generated message types ---------------------------------------------------
+set(CORT_IDL_FILE ${PROJECT_SOURCE_DIR}/idl/cort.idl)
+set(CORT_IDL_DIR ${CMAKE_CURRENT_BINARY_DIR}/idl)
+set(CORT_IDL_OUTPUTS
+  ${CORT_IDL_DIR}/cort.h
+  ${CORT_IDL_DIR}/cort.cxx
+  ${CORT_IDL_DIR}/cortPubSubTypes.h
+  ${CORT_IDL_DIR}/cortPubSubTypes.cxx)
+# -replace: without it fastddsgen keeps stale files and still exits 0.
+# No -typeobject: peers lacking the same type objects (the discovery server too) crash.
+add_custom_command(
+  OUTPUT ${CORT_IDL_OUTPUTS}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CORT_IDL_DIR}
+  COMMAND ${FASTDDSGEN} -replace -cs -d ${CORT_IDL_DIR} ${CORT_IDL_FILE}
+  DEPENDS ${CORT_IDL_FILE}
+  COMMENT "fastddsgen idl/cort.idl"
+  VERBATIM)
+
+add_library(cort_idl STATIC ${CORT_IDL_DIR}/cort.cxx ${CORT_IDL_DIR}/cortPubSubTypes.cxx)
+target_include_directories(cort_idl PUBLIC ${CORT_IDL_DIR})
+target_link_libraries(cort_idl PUBLIC fastrtps fastcdr)
+# Generated code is not ours to fix; keep our -Wall -Wextra -Wpedantic output about our code.
+target_compile_options(cort_idl PRIVATE -w)
+set_target_properties(cort_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_subdirectory(dds)
+add_subdirectory(examples/track_subscriber)

@@ -1,0 +1,10 @@
+# cort_dds: the participant, typed readers and writers, QoS/topic names and conversions that every
+# CORT DDS process shares.
+add_library(cort_dds
+  src/participant.cpp
+  src/qos.cpp
+  src/convert.cpp
+  src/shutdown_signal.cpp
+)
+target_include_directories(cort_dds PUBLIC include)
+target_link_libraries(cort_dds PUBLIC cort_idl cort_core Threads::Threads)

@@ -1,0 +1,82 @@
+#pragma once
+// A bounded, thread-safe FIFO between a DDS listener thread and the thread that processes samples.
+//
+// When full, the OLDEST element is dropped and counted: a real-time consumer that fell behind
+// should see the newest frames, and the listener thread must never block (a blocked listener
+// stalls Fast DDS's reception for every reader sharing it).
+
+#include <chrono>
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+
+namespace cort::dds {
+
+template <class T>
+class BlockingQueue {
+ public:
+  explicit BlockingQueue(std::size_t capacity) : capacity_(capacity) {
+    if (capacity_ == 0) throw std::invalid_argument("BlockingQueue capacity must be positive");
+  }
+
+  // Never blocks. Returns false when an old element had to be dropped to make room.
+  bool push(T value) {
+    bool dropped = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (items_.size() >= capacity_) {
+        items_.pop_front();
+        ++dropped_;
+        dropped = true;
+      }
+      items_.push_back(std::move(value));
+    }
+    ready_.notify_one();
+    return !dropped;
+  }
+
+  // The oldest element, or nothing after `timeout` or once close() was called and the queue is
+  // empty.
+  template <class Rep, class Period>
+  std::optional<T> pop(std::chrono::duration<Rep, Period> timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (!ready_.wait_for(lock, timeout, [&] { return !items_.empty() || closed_; })) return std::nullopt;
+    if (items_.empty()) return std::nullopt;
+    T value = std::move(items_.front());
+    items_.pop_front();
+    return value;
+  }
+
+  // Wakes every waiting pop(), e.g. on shutdown.
+  void close() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      closed_ = true;
+    }
+    ready_.notify_all();
+  }
+
+  std::size_t size() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return items_.size();
+  }
+  std::size_t capacity() const { return capacity_; }
+  std::uint64_t dropped() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return dropped_;
+  }
+
+ private:
+  const std::size_t capacity_;
+  mutable std::mutex mutex_;
+  std::condition_variable ready_;
+  std::deque<T> items_;
+  std::uint64_t dropped_ = 0;
+  bool closed_ = false;
+};
+
+}  // namespace cort::dds

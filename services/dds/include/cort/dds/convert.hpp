@@ -1,0 +1,61 @@
+#pragma once
+// Conversions between cort_core's types and the DDS messages, and validation of incoming
+// messages. Conversion is where untrusted bytes become tracker input, so every incoming message
+// is checked here and errors name the topic, the frame and the field:
+//   "cort/detections frame 12: detections[3].box.x1 is NaN"
+// Class ids are not checked here: only the Tracker knows its configured classes and it rejects
+// unknown ones itself.
+
+#include <cstdint>
+#include <string>
+
+#include "cort/detection.hpp"
+#include "cort/tracker.hpp"
+#include "cort.h"
+
+namespace cort::dds {
+
+// Limits on incoming messages, so a corrupt or hostile message cannot make us allocate without
+// bound or track a frame for seconds.
+inline constexpr std::size_t kMaxDetections = 100000;
+inline constexpr std::uint32_t kMaxEmbeddingDimension = 4096;
+inline constexpr std::size_t kMaxTracks = 100000;
+
+// Where a sensor frame came from, carried beside the Frame (which knows only its number).
+struct StreamInfo {
+  std::string stream;
+  std::int64_t stamp_ns = 0;
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+};
+
+// --- cort::Frame <-> msg::Detections (+ msg::Embeddings) --------------------------------------
+// Boxes narrow from double to float: detectors produce float boxes, so nothing real is lost.
+msg::Detections toDetectionsMessage(const Frame& frame, const StreamInfo& info);
+// Empty values (dimension 0) when the frame has no embeddings.
+msg::Embeddings toEmbeddingsMessage(const Frame& frame, const std::string& stream, const std::string& model);
+
+// Throws std::invalid_argument (see the header comment) for an empty stream, more than
+// kMaxDetections detections, or a non-finite or negative-size box or non-finite score.
+void validate(const msg::Detections& message);
+// Also checks that `embeddings` belongs to `detections` (stream and frame) and holds exactly
+// count x dimension finite values.
+void validate(const msg::Embeddings& embeddings, const msg::Detections& detections);
+
+// Validates, then converts. `embeddings` may be null: the frame is then tracked IoU-only.
+Frame toFrame(const msg::Detections& detections, const msg::Embeddings* embeddings = nullptr);
+
+// --- cort::TrackReport / FrameResult <-> msg::Track / msg::Tracks ----------------------------
+msg::Track toTrackMessage(const TrackReport& report);
+// Throws std::invalid_argument for a state or stage outside the enums.
+TrackReport toTrackReport(const msg::Track& message);
+
+// Every track of `result` (alive and deleted; Track.state tells them apart).
+msg::Tracks toTracksMessage(const FrameResult& result, const std::string& stream, std::int64_t stamp_ns,
+                            bool iou_only);
+// Throws std::invalid_argument for more than kMaxTracks tracks, non-finite boxes, or bad
+// state/stage values. The per-stage counters of StageTimings are not on the wire and come back 0.
+void validate(const msg::Tracks& message);
+FrameResult toFrameResult(const msg::Tracks& message);
+
+}  // namespace cort::dds

@@ -1,0 +1,60 @@
+#pragma once
+// One DDS domain participant per process, owned RAII-style, with the topics its endpoints share.
+//
+// Destroy every Writer and Reader made from a Participant before the Participant.
+//
+// Teardown matters: Fast DDS refuses to delete a participant that still has children
+// (PRECONDITION_NOT_MET), and a participant that is never deleted leaves fastrtps_* files in
+// /dev/shm. The destructor therefore deletes the contained entities first, then the participant.
+
+#include <map>
+#include <mutex>
+#include <string>
+
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+class Topic;
+}  // namespace eprosima::fastdds::dds
+
+namespace cort::dds {
+
+// The domain for `requested` >= 0, else CORT_DOMAIN_ID from the environment, else 0.
+// Throws std::invalid_argument for a value outside 0..232 (Fast DDS's port arithmetic
+// overflows above 232).
+int resolveDomainId(int requested = -1);
+
+class Participant {
+ public:
+  // Default transports (shared memory + UDPv4). `domain_id` < 0 means resolveDomainId().
+  // Throws std::runtime_error if the participant cannot be created.
+  explicit Participant(const std::string& name, int domain_id = -1);
+  ~Participant();
+
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  eprosima::fastdds::dds::DomainParticipant& get() const { return *participant_; }
+  int domainId() const { return domain_id_; }
+
+  // The participant's topic `name` of type PubSubType, created (and the type registered) on first
+  // use. Fast DDS allows one Topic object per name per participant, so a writer and a reader of
+  // the same topic in one process must share it; the participant owns topics and deletes them
+  // in its destructor. Throws std::runtime_error when the name is already used with another type.
+  template <class PubSubType>
+  eprosima::fastdds::dds::Topic& topic(const std::string& name) {
+    return topic(name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
+  }
+  eprosima::fastdds::dds::Topic& topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
+  const std::string& name() const { return name_; }
+
+ private:
+  std::string name_;
+  int domain_id_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  std::mutex topics_mutex_;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+};
+
+}  // namespace cort::dds

@@ -1,0 +1,61 @@
+#pragma once
+// The one place that names CORT's topics and chooses their QoS. Every tool and service uses
+// these, so writers and readers always agree (mismatched QoS silently fails to match).
+// services/dds/README.md has the same information as a table; keep both in step.
+
+#include <cstdint>
+#include <string>
+
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+namespace cort::dds {
+
+namespace topic {
+inline constexpr const char* kDetections = "cort/detections";
+inline constexpr const char* kEmbeddings = "cort/embeddings";
+inline constexpr const char* kTracks = "cort/tracks";
+inline constexpr const char* kImages = "cort/images";
+inline constexpr const char* kSolverStatus = "cort/solver_status";
+// A class group's traffic between the tracker and its remote solver.
+std::string groupFrames(const std::string& group);  // "cort/group/<group>/frames"
+std::string groupTracks(const std::string& group);  // "cort/group/<group>/tracks"
+}  // namespace topic
+
+// Sensor streams may choose: RELIABLE for offline replays and tests (no frame may be lost),
+// BEST_EFFORT for live cameras where a late frame is worth less than the next one.
+enum class Reliability { Reliable, BestEffort };
+
+// The writer and reader QoS of one topic, always chosen together.
+struct EndpointQos {
+  eprosima::fastdds::dds::DataWriterQos writer;
+  eprosima::fastdds::dds::DataReaderQos reader;
+};
+
+// History depths, per instance (= per stream, the key).
+inline constexpr std::int32_t kDetectionsDepth = 256;  // 2 KB messages: ~35k msg/s at 256, 6k at 32
+inline constexpr std::int32_t kTracksDepth = 1024;     // lets a recorder absorb a hiccup
+inline constexpr std::int32_t kImagesDepth = 4;        // large; only the newest matter
+inline constexpr std::int32_t kGroupDepth = 256;
+inline constexpr std::int32_t kSolverStatusDepth = 1;
+// Streams (instances) a reader or writer keeps at once.
+inline constexpr std::int32_t kMaxStreams = 64;
+// Remote solvers are declared not alive this long after they stop asserting liveliness.
+inline constexpr double kSolverLeaseSeconds = 0.5;
+
+// cort/detections and cort/embeddings: KEEP_LAST 256, VOLATILE.
+EndpointQos detectionsQos(Reliability reliability = Reliability::Reliable);
+EndpointQos embeddingsQos(Reliability reliability = Reliability::Reliable);
+// cort/tracks: RELIABLE, KEEP_LAST 1024, VOLATILE (a late joiner must not get a flood of old
+// frames).
+EndpointQos tracksQos();
+// cort/images: KEEP_LAST 4, VOLATILE, BEST_EFFORT by default.
+EndpointQos imagesQos(Reliability reliability = Reliability::BestEffort);
+// cort/solver_status: RELIABLE + TRANSIENT_LOCAL (TRANSIENT_LOCAL needs RELIABLE: a late
+// BEST_EFFORT reader gets nothing), KEEP_LAST 1, LIVELINESS AUTOMATIC with a 0.5 s lease.
+EndpointQos solverStatusQos();
+// cort/group/<group>/frames and .../tracks: RELIABLE, KEEP_LAST 256, VOLATILE. A lost group
+// frame would desynchronise the remote solver's tracks, hence RELIABLE.
+EndpointQos groupQos();
+
+}  // namespace cort::dds

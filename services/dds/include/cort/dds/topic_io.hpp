@@ -1,0 +1,212 @@
+#pragma once
+// Typed, RAII DDS endpoints: Writer<T, PubSubType> and Reader<T, PubSubType>, where T is a
+// generated message (cort::msg::Detections) and PubSubType its generated type support
+// (cort::msg::DetectionsPubSubType).
+//
+// Each endpoint owns its own Publisher/Subscriber and DataWriter/DataReader; the topic belongs to
+// the Participant (see participant.hpp). Destroy endpoints before their Participant.
+
+#include <chrono>
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+#include "cort/dds/blocking_queue.hpp"
+#include "cort/dds/participant.hpp"
+#include "cort/dds/qos.hpp"
+
+namespace cort::dds {
+
+namespace detail {
+
+// Counts matched remote endpoints and lets a thread wait for a number of them. Matching takes
+// 30-180 ms alone and about 1 s when many participants start together, so writing before it
+// completes loses samples even on a RELIABLE topic (VOLATILE durability).
+class MatchCounter {
+ public:
+  void update(int current) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      matched_ = current;
+    }
+    changed_.notify_all();
+  }
+  template <class Rep, class Period>
+  bool waitFor(int count, std::chrono::duration<Rep, Period> timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return changed_.wait_for(lock, timeout, [&] { return matched_ >= count; });
+  }
+  int matched() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return matched_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::condition_variable changed_;
+  int matched_ = 0;
+};
+
+inline eprosima::fastrtps::Duration_t toDuration(std::chrono::nanoseconds timeout) {
+  const auto ns = timeout.count() < 0 ? 0 : timeout.count();
+  return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ns / 1000000000),
+                                            static_cast<std::uint32_t>(ns % 1000000000));
+}
+
+}  // namespace detail
+
+template <class T, class PubSubType>
+class Writer {
+ public:
+  // Throws std::runtime_error if an entity cannot be created (e.g. inconsistent QoS).
+  Writer(Participant& participant, const std::string& topic_name, const EndpointQos& qos)
+      : participant_(participant), topic_name_(topic_name) {
+    namespace fdds = eprosima::fastdds::dds;
+    fdds::Topic& topic = participant_.topic<PubSubType>(topic_name_);
+    publisher_ = participant_.get().create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    if (publisher_ == nullptr) throw std::runtime_error("cannot create publisher for " + topic_name_);
+    writer_ = publisher_->create_datawriter(&topic, qos.writer, &listener_);
+    if (writer_ == nullptr) {
+      participant_.get().delete_publisher(publisher_);
+      throw std::runtime_error("cannot create writer for " + topic_name_ + " (inconsistent QoS?)");
+    }
+  }
+
+  ~Writer() {
+    // The writer first: the listener must not be called once it is gone.
+    publisher_->delete_datawriter(writer_);
+    participant_.get().delete_publisher(publisher_);
+  }
+
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  // False when Fast DDS refuses the sample (e.g. a RELIABLE history stays full past
+  // max_blocking_time).
+  bool write(const T& sample) {
+    // The C API takes void*; it does not modify the sample.
+    return writer_->write(const_cast<T*>(&sample));
+  }
+
+  // True once at least `count` readers are matched.
+  template <class Rep, class Period>
+  bool waitForReaders(int count, std::chrono::duration<Rep, Period> timeout) {
+    return listener_.matches.waitFor(count, timeout);
+  }
+
+  // RELIABLE only: true once every matched reader acknowledged every sample. Call before exit,
+  // or the last samples may never arrive.
+  template <class Rep, class Period>
+  bool waitForAcknowledgments(std::chrono::duration<Rep, Period> timeout) {
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout);
+    return writer_->wait_for_acknowledgments(detail::toDuration(ns)) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
+
+  int matchedReaders() const { return listener_.matches.matched(); }
+  const std::string& topicName() const { return topic_name_; }
+  eprosima::fastdds::dds::DataWriter& get() const { return *writer_; }
+
+ private:
+  struct Listener : eprosima::fastdds::dds::DataWriterListener {
+    void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                                const eprosima::fastdds::dds::PublicationMatchedStatus& status) override {
+      matches.update(status.current_count);
+    }
+    detail::MatchCounter matches;
+  };
+
+  Participant& participant_;
+  std::string topic_name_;
+  Listener listener_;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+};
+
+template <class T, class PubSubType>
+class Reader {
+ public:
+  // `capacity`: samples buffered between the listener and take(); beyond it the oldest are
+  // dropped and counted (dropped()).
+  Reader(Participant& participant, const std::string& topic_name, const EndpointQos& qos,
+         std::size_t capacity = 256)
+      : participant_(participant), topic_name_(topic_name), listener_(capacity) {
+    namespace fdds = eprosima::fastdds::dds;
+    fdds::Topic& topic = participant_.topic<PubSubType>(topic_name_);
+    subscriber_ = participant_.get().create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    if (subscriber_ == nullptr) throw std::runtime_error("cannot create subscriber for " + topic_name_);
+    reader_ = subscriber_->create_datareader(&topic, qos.reader, &listener_);
+    if (reader_ == nullptr) {
+      participant_.get().delete_subscriber(subscriber_);
+      throw std::runtime_error("cannot create reader for " + topic_name_ + " (inconsistent QoS?)");
+    }
+  }
+
+  ~Reader() {
+    listener_.queue.close();
+    subscriber_->delete_datareader(reader_);
+    participant_.get().delete_subscriber(subscriber_);
+  }
+
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  // The oldest received sample, or nothing after `timeout`.
+  template <class Rep, class Period>
+  std::optional<T> take(std::chrono::duration<Rep, Period> timeout) {
+    return listener_.queue.pop(timeout);
+  }
+
+  template <class Rep, class Period>
+  bool waitForWriters(int count, std::chrono::duration<Rep, Period> timeout) {
+    return listener_.matches.waitFor(count, timeout);
+  }
+
+  int matchedWriters() const { return listener_.matches.matched(); }
+  std::uint64_t dropped() const { return listener_.queue.dropped(); }
+  BlockingQueue<T>& queue() { return listener_.queue; }
+  const std::string& topicName() const { return topic_name_; }
+  eprosima::fastdds::dds::DataReader& get() const { return *reader_; }
+
+ private:
+  // Runs on a Fast DDS thread: it only moves samples into the queue, so a slow consumer never
+  // delays reception (and never holds DDS locks while tracking).
+  struct Listener : eprosima::fastdds::dds::DataReaderListener {
+    explicit Listener(std::size_t capacity) : queue(capacity) {}
+    void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+      eprosima::fastdds::dds::SampleInfo info;
+      T sample;
+      while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        if (info.valid_data) queue.push(std::move(sample));  // valid_data false: dispose/unregister
+        sample = T();
+      }
+    }
+    void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                                 const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
+      matches.update(status.current_count);
+    }
+    BlockingQueue<T> queue;
+    detail::MatchCounter matches;
+  };
+
+  Participant& participant_;
+  std::string topic_name_;
+  Listener listener_;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+};
+
+}  // namespace cort::dds

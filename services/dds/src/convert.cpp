@@ -1,0 +1,228 @@
+#include "cort/dds/convert.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "cort/dds/qos.hpp"
+
+namespace cort::dds {
+
+namespace {
+
+// "cort/detections frame 12: " — the prefix of every validation error.
+std::string where(const char* topic_name, std::int64_t frame) {
+  return std::string(topic_name) + " frame " + std::to_string(frame) + ": ";
+}
+
+// nullptr when finite, else " is NaN" / " is infinite" (the tail of an error message).
+const char* nonFinite(float value) {
+  if (std::isnan(value)) return " is NaN";
+  if (std::isinf(value)) return " is infinite";
+  return nullptr;
+}
+
+void checkBox(const msg::Box& box, const std::string& prefix, const std::string& field) {
+  const float corners[] = {box.x1(), box.y1(), box.x2(), box.y2()};
+  const char* names[] = {"x1", "y1", "x2", "y2"};
+  for (int c = 0; c < 4; ++c)
+    if (const char* problem = nonFinite(corners[c])) throw std::invalid_argument(prefix + field + "." + names[c] + problem);
+  if (box.x2() < box.x1()) throw std::invalid_argument(prefix + field + " has negative width");
+  if (box.y2() < box.y1()) throw std::invalid_argument(prefix + field + " has negative height");
+}
+
+msg::Box toBoxMessage(const Box& box) {
+  msg::Box m;
+  m.x1(static_cast<float>(box.x1));
+  m.y1(static_cast<float>(box.y1));
+  m.x2(static_cast<float>(box.x2));
+  m.y2(static_cast<float>(box.y2));
+  return m;
+}
+
+Box toBox(const msg::Box& m) { return {m.x1(), m.y1(), m.x2(), m.y2()}; }
+
+}  // namespace
+
+msg::Detections toDetectionsMessage(const Frame& frame, const StreamInfo& info) {
+  msg::Detections m;
+  m.stream(info.stream);
+  m.frame(frame.number);
+  m.stamp_ns(info.stamp_ns);
+  m.width(info.width);
+  m.height(info.height);
+  m.detections().reserve(frame.detections.size());
+  for (const Detection& d : frame.detections) {
+    msg::Detection md;
+    md.class_id(d.class_id);
+    md.score(d.score);
+    md.box(toBoxMessage(d.box));
+    m.detections().push_back(std::move(md));
+  }
+  return m;
+}
+
+msg::Embeddings toEmbeddingsMessage(const Frame& frame, const std::string& stream, const std::string& model) {
+  msg::Embeddings m;
+  m.stream(stream);
+  m.frame(frame.number);
+  m.model(model);
+  if (frame.hasEmbeddings()) {
+    m.dimension(static_cast<std::uint32_t>(frame.embeddings.cols()));
+    // EmbeddingMatrix is row-major, so its storage is already the wire layout.
+    m.values().assign(frame.embeddings.data(), frame.embeddings.data() + frame.embeddings.size());
+  }
+  return m;
+}
+
+void validate(const msg::Detections& message) {
+  const std::string prefix = where(topic::kDetections, message.frame());
+  if (message.stream().empty()) throw std::invalid_argument(prefix + "stream is empty");
+  const auto& detections = message.detections();
+  if (detections.size() > kMaxDetections)
+    throw std::invalid_argument(prefix + "detections has " + std::to_string(detections.size()) +
+                                " elements, more than the limit of " + std::to_string(kMaxDetections));
+  for (std::size_t i = 0; i < detections.size(); ++i) {
+    const std::string field = "detections[" + std::to_string(i) + "]";
+    if (const char* problem = nonFinite(detections[i].score())) throw std::invalid_argument(prefix + field + ".score" + problem);
+    checkBox(detections[i].box(), prefix, field + ".box");
+  }
+}
+
+void validate(const msg::Embeddings& embeddings, const msg::Detections& detections) {
+  const std::string prefix = where(topic::kEmbeddings, embeddings.frame());
+  if (embeddings.stream() != detections.stream())
+    throw std::invalid_argument(prefix + "stream '" + embeddings.stream() + "' differs from the detections' '" +
+                                detections.stream() + "'");
+  if (embeddings.frame() != detections.frame())
+    throw std::invalid_argument(prefix + "frame differs from the detections' frame " +
+                                std::to_string(detections.frame()));
+  const std::size_t count = detections.detections().size();
+  const std::uint32_t dimension = embeddings.dimension();
+  if (dimension > kMaxEmbeddingDimension)
+    throw std::invalid_argument(prefix + "dimension " + std::to_string(dimension) + " is above the limit of " +
+                                std::to_string(kMaxEmbeddingDimension));
+  if (dimension == 0 && count > 0 && !embeddings.values().empty())
+    throw std::invalid_argument(prefix + "dimension is 0 but values is not empty");
+  const std::size_t expected = count * dimension;
+  if (embeddings.values().size() != expected)
+    throw std::invalid_argument(prefix + "values has " + std::to_string(embeddings.values().size()) +
+                                " elements, expected " + std::to_string(count) + " detections x " +
+                                std::to_string(dimension) + " = " + std::to_string(expected));
+  const auto& values = embeddings.values();
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (const char* problem = nonFinite(values[i]))
+      throw std::invalid_argument(prefix + "values[" + std::to_string(i) + "]" + problem);
+}
+
+Frame toFrame(const msg::Detections& detections, const msg::Embeddings* embeddings) {
+  validate(detections);
+  Frame frame;
+  frame.number = detections.frame();
+  frame.detections.reserve(detections.detections().size());
+  for (const msg::Detection& md : detections.detections())
+    frame.detections.push_back(Detection{md.class_id(), md.score(), toBox(md.box())});
+  if (embeddings != nullptr) {
+    validate(*embeddings, detections);
+    // dimension 0 means "no embeddings for this frame": track it IoU-only.
+    if (embeddings->dimension() > 0 && !frame.detections.empty()) {
+      frame.embeddings = Eigen::Map<const EmbeddingMatrix>(embeddings->values().data(),
+                                                           static_cast<Eigen::Index>(frame.detections.size()),
+                                                           static_cast<Eigen::Index>(embeddings->dimension()));
+    }
+  }
+  return frame;
+}
+
+msg::Track toTrackMessage(const TrackReport& report) {
+  msg::Track m;
+  m.id(report.id);
+  m.class_id(report.class_id);
+  m.box(toBoxMessage(report.box));
+  m.vx(static_cast<float>(report.vx));
+  m.vy(static_cast<float>(report.vy));
+  m.state(static_cast<std::uint8_t>(report.state));
+  m.age(report.age);
+  m.hits(report.hits);
+  m.misses(report.misses);
+  m.detection_index(report.detection_index);
+  m.stage(static_cast<std::uint8_t>(report.stage));
+  m.score(report.score);
+  return m;
+}
+
+TrackReport toTrackReport(const msg::Track& m) {
+  if (m.state() > static_cast<std::uint8_t>(TrackState::Deleted))
+    throw std::invalid_argument("track " + std::to_string(m.id()) + ": state " + std::to_string(m.state()) +
+                                " is not a TrackState");
+  if (m.stage() > static_cast<std::uint8_t>(MatchStage::Appearance))
+    throw std::invalid_argument("track " + std::to_string(m.id()) + ": stage " + std::to_string(m.stage()) +
+                                " is not a MatchStage");
+  TrackReport r;
+  r.id = m.id();
+  r.class_id = m.class_id();
+  r.box = toBox(m.box());
+  r.vx = m.vx();
+  r.vy = m.vy();
+  r.state = static_cast<TrackState>(m.state());
+  r.age = m.age();
+  r.hits = m.hits();
+  r.misses = m.misses();
+  r.detection_index = m.detection_index();
+  r.stage = static_cast<MatchStage>(m.stage());
+  r.score = m.score();
+  return r;
+}
+
+msg::Tracks toTracksMessage(const FrameResult& result, const std::string& stream, std::int64_t stamp_ns,
+                            bool iou_only) {
+  msg::Tracks m;
+  m.stream(stream);
+  m.frame(result.frame);
+  m.stamp_ns(stamp_ns);
+  m.iou_only(iou_only);
+  msg::StageTimings& t = m.timings();
+  t.predict_us(static_cast<float>(result.timings.predict_us));
+  t.stage1_us(static_cast<float>(result.timings.stage1_us));
+  t.stage2_us(static_cast<float>(result.timings.stage2_us));
+  t.lifecycle_us(static_cast<float>(result.timings.lifecycle_us));
+  t.match_wall_us(static_cast<float>(result.match_wall_us));
+  t.total_us(static_cast<float>(result.total_us));
+  m.tracks().reserve(result.tracks.size());
+  for (const TrackReport& report : result.tracks) m.tracks().push_back(toTrackMessage(report));
+  return m;
+}
+
+void validate(const msg::Tracks& message) {
+  const std::string prefix = where(topic::kTracks, message.frame());
+  if (message.stream().empty()) throw std::invalid_argument(prefix + "stream is empty");
+  const auto& tracks = message.tracks();
+  if (tracks.size() > kMaxTracks)
+    throw std::invalid_argument(prefix + "tracks has " + std::to_string(tracks.size()) +
+                                " elements, more than the limit of " + std::to_string(kMaxTracks));
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    const std::string field = "tracks[" + std::to_string(i) + "]";
+    checkBox(tracks[i].box(), prefix, field + ".box");
+    if (tracks[i].state() > static_cast<std::uint8_t>(TrackState::Deleted))
+      throw std::invalid_argument(prefix + field + ".state " + std::to_string(tracks[i].state()) + " is not a TrackState");
+    if (tracks[i].stage() > static_cast<std::uint8_t>(MatchStage::Appearance))
+      throw std::invalid_argument(prefix + field + ".stage " + std::to_string(tracks[i].stage()) + " is not a MatchStage");
+  }
+}
+
+FrameResult toFrameResult(const msg::Tracks& message) {
+  validate(message);
+  FrameResult result;
+  result.frame = message.frame();
+  const msg::StageTimings& t = message.timings();
+  result.timings.predict_us = t.predict_us();
+  result.timings.stage1_us = t.stage1_us();
+  result.timings.stage2_us = t.stage2_us();
+  result.timings.lifecycle_us = t.lifecycle_us();
+  result.match_wall_us = t.match_wall_us();
+  result.total_us = t.total_us();
+  result.tracks.reserve(message.tracks().size());
+  for (const msg::Track& track : message.tracks()) result.tracks.push_back(toTrackReport(track));
+  return result;
+}
+
+}  // namespace cort::dds

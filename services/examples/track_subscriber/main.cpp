@@ -1,0 +1,136 @@
+// cort-track-subscriber: the smallest program that consumes CORT's tracks.
+//
+// It uses only the types fastddsgen generates from idl/cort.idl and the plain Fast DDS API, not
+// cort_dds, to show what any other DDS application needs: the IDL, the topic name
+// "cort/tracks" and a compatible QoS (services/dds/README.md). Prints one line per message:
+//   STREAM FRAME N_TRACKS
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <thread>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+#include "cort.h"
+#include "cortPubSubTypes.h"
+
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void onSignal(int) { g_stop = true; }
+
+// Prints from the Fast DDS thread: printing is all this program does, so there is nothing to
+// hand the sample to.
+struct TracksPrinter : fdds::DataReaderListener {
+  void on_data_available(fdds::DataReader* reader) override {
+    cort::msg::Tracks tracks;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&tracks, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      std::cout << tracks.stream() << ' ' << tracks.frame() << ' ' << tracks.tracks().size() << std::endl;
+      if (limit > 0 && ++received >= limit) g_stop = true;
+    }
+  }
+  long limit = 0;
+  std::atomic<long> received{0};
+};
+
+void usage(std::ostream& out) {
+  out << "usage: cort-track-subscriber [--domain N] [--count N]\n"
+         "Prints 'STREAM FRAME N_TRACKS' for each message on the DDS topic cort/tracks.\n"
+         "  --domain N  DDS domain id, 0..232 (default: $CORT_DOMAIN_ID or 0)\n"
+         "  --count N   exit after N messages (default: run until SIGINT/SIGTERM)\n"
+         "  --help      this text\n";
+}
+
+bool parseNumber(const char* text, long max, long& value) {
+  char* end = nullptr;
+  value = std::strtol(text, &end, 10);
+  return end != text && *end == '\0' && value >= 0 && value <= max;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  long domain = 0;
+  if (const char* env = std::getenv("CORT_DOMAIN_ID"); env != nullptr && *env != '\0' && !parseNumber(env, 232, domain)) {
+    std::cerr << "cort-track-subscriber: CORT_DOMAIN_ID='" << env << "' is not a domain id in 0..232\n";
+    return 2;
+  }
+  long count = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      usage(std::cout);
+      return 0;
+    }
+    const bool takes_value = arg == "--domain" || arg == "--count";
+    if (!takes_value || i + 1 >= argc) {
+      std::cerr << "cort-track-subscriber: " << (takes_value ? "missing value for " : "unknown option ") << arg << "\n";
+      usage(std::cerr);
+      return 2;
+    }
+    long& target = arg == "--domain" ? domain : count;
+    if (!parseNumber(argv[++i], arg == "--domain" ? 232 : 1000000000L, target)) {
+      std::cerr << "cort-track-subscriber: bad value '" << argv[i] << "' for " << arg << "\n";
+      return 2;
+    }
+  }
+
+  // A clean exit deletes the participant; dying in the signal would leave /dev/shm files.
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipant* participant =
+      factory->create_participant(static_cast<fdds::DomainId_t>(domain), fdds::PARTICIPANT_QOS_DEFAULT);
+  if (participant == nullptr) {
+    std::cerr << "cort-track-subscriber: cannot create a participant on domain " << domain << "\n";
+    return 1;
+  }
+  int status = 0;
+  TracksPrinter printer;
+  printer.limit = count;
+  fdds::TypeSupport type(new cort::msg::TracksPubSubType());
+  type.register_type(participant);
+  fdds::Topic* topic = participant->create_topic("cort/tracks", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  fdds::Subscriber* subscriber = topic ? participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT) : nullptr;
+
+  // Compatible with CORT's writer (RELIABLE, VOLATILE, KEEP_LAST 1024). RELIABLE so that no
+  // frame is lost; the resource limit must be at least the depth or creation fails.
+  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+  qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 1024;
+  qos.resource_limits().max_samples_per_instance = 1024;
+  qos.resource_limits().max_instances = 64;
+  qos.resource_limits().max_samples = 1024 * 64;
+  qos.resource_limits().allocated_samples = 100;
+  fdds::DataReader* reader = subscriber ? subscriber->create_datareader(topic, qos, &printer) : nullptr;
+  if (reader == nullptr) {
+    std::cerr << "cort-track-subscriber: cannot subscribe to cort/tracks\n";
+    status = 1;
+  } else {
+    while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+
+  // Children first: a participant with children cannot be deleted.
+  participant->delete_contained_entities();
+  factory->delete_participant(participant);
+  return status;
+}

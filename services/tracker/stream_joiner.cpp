@@ -1,0 +1,87 @@
+#include "stream_joiner.hpp"
+
+#include <algorithm>
+#include <climits>
+
+namespace cort::service {
+
+StreamJoiner::StreamJoiner(bool expect_embeddings, std::chrono::microseconds max_wait, std::size_t max_pending)
+    : expect_embeddings_(expect_embeddings), max_wait_(max_wait), max_pending_(std::max<std::size_t>(1, max_pending)) {}
+
+void StreamJoiner::addDetections(const std::string& stream, Frame frame, Clock::time_point now) {
+  StreamState& s = streams_[stream];
+  Pending p{std::move(frame), now + max_wait_, false};
+  const auto early = s.early.find(p.frame.number);
+  if (early != s.early.end()) {
+    if (static_cast<std::size_t>(early->second.rows()) == p.frame.detections.size()) {
+      p.frame.embeddings = std::move(early->second);
+      p.has_embeddings = true;
+    } else {
+      ++stats_.mismatched_embeddings;
+    }
+    s.early.erase(early);
+  }
+  s.frames.push_back(std::move(p));
+}
+
+void StreamJoiner::addEmbeddings(const std::string& stream, std::int64_t frame, EmbeddingMatrix embeddings,
+                                 Clock::time_point) {
+  StreamState& s = streams_[stream];
+  if (frame <= s.last_released) {
+    ++stats_.stale_embeddings;
+    return;
+  }
+  for (Pending& p : s.frames) {
+    if (p.frame.number != frame) continue;
+    if (static_cast<std::size_t>(embeddings.rows()) != p.frame.detections.size()) {
+      ++stats_.mismatched_embeddings;
+      return;
+    }
+    p.frame.embeddings = std::move(embeddings);
+    p.has_embeddings = true;
+    return;
+  }
+  // Before its frame: keep it, boundedly (the oldest goes first).
+  s.early[frame] = std::move(embeddings);
+  while (s.early.size() > max_pending_) s.early.erase(s.early.begin());
+}
+
+std::vector<JoinedFrame> StreamJoiner::release(Clock::time_point now) {
+  std::vector<JoinedFrame> out;
+  for (auto& [name, s] : streams_) {
+    // Frames leave in arrival order: a later frame never overtakes an earlier one that waits.
+    while (!s.frames.empty()) {
+      Pending& p = s.frames.front();
+      const bool ready = !expect_embeddings_ || p.has_embeddings;
+      const bool timed_out = now >= p.deadline;
+      const bool overflow = s.frames.size() > max_pending_;
+      if (!ready && !timed_out && !overflow) break;
+      JoinedFrame j{name, std::move(p.frame), expect_embeddings_ && !p.has_embeddings};
+      if (j.iou_only) {
+        j.frame.embeddings.resize(0, 0);
+        ++(timed_out ? stats_.late : stats_.overflow);
+      } else if (expect_embeddings_) {
+        ++stats_.joined;
+      }
+      s.last_released = std::max(s.last_released, j.frame.number);
+      s.frames.pop_front();
+      out.push_back(std::move(j));
+    }
+    // Early embeddings for frames already released can never be used.
+    while (!s.early.empty() && s.early.begin()->first <= s.last_released) {
+      s.early.erase(s.early.begin());
+      ++stats_.stale_embeddings;
+    }
+  }
+  return out;
+}
+
+StreamJoiner::Clock::time_point StreamJoiner::nextDeadline() const {
+  auto next = Clock::time_point::max();
+  for (const auto& [name, s] : streams_) {
+    if (!s.frames.empty()) next = std::min(next, s.frames.front().deadline);
+  }
+  return next;
+}
+
+}  // namespace cort::service

@@ -1,0 +1,76 @@
+#pragma once
+// Joins each stream's detection frames with their embeddings, waiting a bounded time.
+//
+// The re-ID process publishes embeddings some milliseconds after the detector publishes the
+// detections they belong to, or not at all. The tracker cannot stall on a missing embedding
+// message, so a frame waits at most `max_wait` and is then tracked IoU-only (stage 2 skipped),
+// and the event is counted. Embeddings that arrive after their frame was released are counted and
+// dropped. Everything is bounded: at most `max_pending` frames wait per stream.
+//
+// No DDS in here: the service feeds it from its readers, and the tests feed it directly with
+// a fake clock.
+
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "cort/detection.hpp"
+
+namespace cort::service {
+
+struct JoinedFrame {
+  std::string stream;
+  Frame frame;             // embeddings filled when they arrived in time
+  bool iou_only = false;   // embeddings were expected but late or missing
+};
+
+struct JoinStats {
+  std::uint64_t joined = 0;          // frames released with their embeddings
+  std::uint64_t late = 0;            // frames released IoU-only after max_wait
+  std::uint64_t overflow = 0;        // frames released IoU-only because max_pending was reached
+  std::uint64_t stale_embeddings = 0;  // embeddings for a frame already released (dropped)
+  std::uint64_t mismatched_embeddings = 0;  // row count differs from the detection count (dropped)
+};
+
+class StreamJoiner {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  // expect_embeddings = false: every frame is released as soon as it arrives.
+  StreamJoiner(bool expect_embeddings, std::chrono::microseconds max_wait, std::size_t max_pending = 64);
+
+  void addDetections(const std::string& stream, Frame frame, Clock::time_point now);
+  void addEmbeddings(const std::string& stream, std::int64_t frame, EmbeddingMatrix embeddings,
+                     Clock::time_point now);
+
+  // Frames ready at `now`, per stream in arrival order. Call after every add and on a timer.
+  std::vector<JoinedFrame> release(Clock::time_point now);
+
+  // When the next waiting frame times out (Clock::time_point::max() when none waits).
+  Clock::time_point nextDeadline() const;
+
+  const JoinStats& stats() const { return stats_; }
+
+ private:
+  struct Pending {
+    Frame frame;
+    Clock::time_point deadline;
+    bool has_embeddings = false;
+  };
+  struct StreamState {
+    std::deque<Pending> frames;
+    std::map<std::int64_t, EmbeddingMatrix> early;  // embeddings that came before their frame
+    std::int64_t last_released = INT64_MIN;
+  };
+
+  bool expect_embeddings_;
+  std::chrono::microseconds max_wait_;
+  std::size_t max_pending_;
+  std::map<std::string, StreamState> streams_;
+  JoinStats stats_;
+};
+
+}  // namespace cort::service

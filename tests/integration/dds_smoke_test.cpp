@@ -1,0 +1,171 @@
+// DDS smoke test: the cort_dds foundation end to end in one process. A Writer and a Reader of
+// cort/detections exchange 100 frames RELIABLE with no loss and identical content after the
+// cort::Frame -> message -> cort::Frame round trip; validation errors name topic and field.
+//
+// Domain 101 is this test's alone: tests sharing a domain (and a topic) see each other's samples
+// and, started together over SHM, sometimes never match.
+
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cort/dds/convert.hpp"
+#include "cort/dds/participant.hpp"
+#include "cort/dds/qos.hpp"
+#include "cort/dds/topic_io.hpp"
+#include "cortPubSubTypes.h"
+
+namespace {
+
+using namespace std::chrono_literals;
+using cort::dds::Reader;
+using cort::dds::Writer;
+
+constexpr int kDomain = 101;
+using DetectionsWriter = Writer<cort::msg::Detections, cort::msg::DetectionsPubSubType>;
+using DetectionsReader = Reader<cort::msg::Detections, cort::msg::DetectionsPubSubType>;
+
+// Values exactly representable as float, so the double -> float -> double round trip is exact.
+cort::Frame makeFrame(int number) {
+  cort::Frame frame;
+  frame.number = number;
+  const int count = number % 7;  // includes empty frames
+  for (int i = 0; i < count; ++i) {
+    const double x = 10.0 * i + number * 0.5;
+    frame.detections.push_back({i % 3, 0.25f + 0.125f * static_cast<float>(i), {x, 20.0, x + 30.25, 80.5}});
+  }
+  return frame;
+}
+
+void expectSameFrame(const cort::Frame& a, const cort::Frame& b) {
+  ASSERT_EQ(a.number, b.number);
+  ASSERT_EQ(a.detections.size(), b.detections.size());
+  for (std::size_t i = 0; i < a.detections.size(); ++i) {
+    EXPECT_EQ(a.detections[i].class_id, b.detections[i].class_id);
+    EXPECT_EQ(a.detections[i].score, b.detections[i].score);
+    EXPECT_EQ(a.detections[i].box, b.detections[i].box);
+  }
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(DdsSmoke, ReliableDetectionsArriveCompleteAndIdentical) {
+  cort::dds::Participant participant("dds_smoke_test", kDomain);
+  ASSERT_EQ(participant.domainId(), kDomain);
+  const auto qos = cort::dds::detectionsQos(cort::dds::Reliability::Reliable);
+  DetectionsReader reader(participant, cort::dds::topic::kDetections, qos, 256);
+  DetectionsWriter writer(participant, cort::dds::topic::kDetections, qos);
+  ASSERT_TRUE(writer.waitForReaders(1, 10s)) << "writer never matched the reader";
+  ASSERT_TRUE(reader.waitForWriters(1, 10s));
+
+  constexpr int kMessages = 100;
+  const cort::dds::StreamInfo info{"cam0", 1700000000000000000LL, 1242, 375};
+  for (int n = 0; n < kMessages; ++n) ASSERT_TRUE(writer.write(cort::dds::toDetectionsMessage(makeFrame(n), info)));
+  EXPECT_TRUE(writer.waitForAcknowledgments(10s));
+
+  for (int n = 0; n < kMessages; ++n) {
+    auto message = reader.take(5s);
+    ASSERT_TRUE(message.has_value()) << "message " << n << " of " << kMessages << " never arrived";
+    EXPECT_EQ(message->stream(), "cam0");
+    EXPECT_EQ(message->stamp_ns(), info.stamp_ns);
+    EXPECT_EQ(message->width(), 1242u);
+    EXPECT_EQ(message->height(), 375u);
+    expectSameFrame(makeFrame(n), cort::dds::toFrame(*message));
+  }
+  EXPECT_FALSE(reader.take(100ms).has_value()) << "more messages than were written";
+  EXPECT_EQ(reader.dropped(), 0u);
+}
+
+TEST(DdsSmoke, EmbeddingsRoundTrip) {
+  cort::Frame frame = makeFrame(5);
+  frame.embeddings.resize(5, 3);
+  for (int r = 0; r < 5; ++r)
+    for (int c = 0; c < 3; ++c) frame.embeddings(r, c) = static_cast<float>(r * 3 + c) * 0.5f;
+  const auto detections = cort::dds::toDetectionsMessage(frame, {"cam0", 0, 0, 0});
+  const auto embeddings = cort::dds::toEmbeddingsMessage(frame, "cam0", "test-model");
+  EXPECT_EQ(embeddings.dimension(), 3u);
+  const cort::Frame back = cort::dds::toFrame(detections, &embeddings);
+  expectSameFrame(frame, back);
+  EXPECT_EQ(back.embeddings, frame.embeddings);
+}
+
+TEST(DdsSmoke, ValidationErrorsNameTopicAndField) {
+  auto detections = cort::dds::toDetectionsMessage(makeFrame(12), {"cam0", 0, 0, 0});
+  ASSERT_EQ(detections.detections().size(), 5u);
+  detections.detections()[3].box().x2(std::numeric_limits<float>::quiet_NaN());
+  EXPECT_EQ(errorOf([&] { cort::dds::validate(detections); }), "cort/detections frame 12: detections[3].box.x2 is NaN");
+
+  detections = cort::dds::toDetectionsMessage(makeFrame(12), {"cam0", 0, 0, 0});
+  detections.detections()[1].score(std::numeric_limits<float>::infinity());
+  EXPECT_EQ(errorOf([&] { cort::dds::toFrame(detections); }),
+            "cort/detections frame 12: detections[1].score is infinite");
+
+  detections = cort::dds::toDetectionsMessage(makeFrame(12), {"cam0", 0, 0, 0});
+  detections.detections().resize(cort::dds::kMaxDetections + 1);
+  EXPECT_NE(errorOf([&] { cort::dds::validate(detections); }).find("cort/detections frame 12: detections has 100001"),
+            std::string::npos);
+
+  detections = cort::dds::toDetectionsMessage(makeFrame(12), {"cam0", 0, 0, 0});
+  cort::msg::Embeddings embeddings;
+  embeddings.stream("cam0");
+  embeddings.frame(12);
+  embeddings.dimension(4);
+  embeddings.values().assign(19, 0.0f);
+  EXPECT_EQ(errorOf([&] { cort::dds::toFrame(detections, &embeddings); }),
+            "cort/embeddings frame 12: values has 19 elements, expected 5 detections x 4 = 20");
+
+  // Unknown class ids pass: only the Tracker knows the configured classes.
+  detections.detections()[0].class_id(999);
+  EXPECT_NO_THROW(cort::dds::validate(detections));
+}
+
+TEST(DdsSmoke, TracksRoundTrip) {
+  cort::FrameResult result;
+  result.frame = 7;
+  result.match_wall_us = 12.5;
+  result.total_us = 20.0;
+  result.timings.stage1_us = 3.0;
+  cort::TrackReport report;
+  report.id = 42;
+  report.class_id = 2;
+  report.box = {1.0, 2.0, 3.0, 4.0};
+  report.vx = 0.5;
+  report.state = cort::TrackState::Effective;
+  report.hits = 3;
+  report.detection_index = 1;
+  report.stage = cort::MatchStage::Appearance;
+  report.score = 0.75f;
+  result.tracks.push_back(report);
+  const auto message = cort::dds::toTracksMessage(result, "cam0", 99, false);
+  const cort::FrameResult back = cort::dds::toFrameResult(message);
+  ASSERT_EQ(back.tracks.size(), 1u);
+  EXPECT_EQ(back.frame, 7);
+  EXPECT_EQ(back.total_us, 20.0);
+  EXPECT_EQ(back.timings.stage1_us, 3.0);
+  const cort::TrackReport& r = back.tracks[0];
+  EXPECT_EQ(r.id, 42u);
+  EXPECT_EQ(r.box, report.box);
+  EXPECT_EQ(r.state, cort::TrackState::Effective);
+  EXPECT_EQ(r.stage, cort::MatchStage::Appearance);
+  EXPECT_EQ(r.detection_index, 1);
+  EXPECT_EQ(r.vx, 0.5);
+
+  auto bad = message;
+  bad.tracks()[0].state(9);
+  EXPECT_EQ(errorOf([&] { cort::dds::validate(bad); }), "cort/tracks frame 7: tracks[0].state 9 is not a TrackState");
+}
+
+}  // namespace

@@ -1,0 +1,101 @@
+#include "tracker/stream_joiner.hpp"
+
+#include <gtest/gtest.h>
+
+namespace cort::service {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = StreamJoiner::Clock;
+
+Frame frameOf(std::int64_t n, int detections) {
+  Frame f;
+  f.number = n;
+  for (int i = 0; i < detections; ++i) f.detections.push_back({0, 0.9f, {0, 0, 10, 10}});
+  return f;
+}
+
+EmbeddingMatrix rows(int n) { return EmbeddingMatrix::Ones(n, 4); }
+
+TEST(StreamJoiner, JoinsEmbeddingsThatArriveInTime) {
+  StreamJoiner j(true, 5ms);
+  const auto t0 = Clock::time_point{};
+  j.addDetections("cam0", frameOf(1, 2), t0);
+  EXPECT_TRUE(j.release(t0 + 1ms).empty());  // waiting for its embeddings
+  j.addEmbeddings("cam0", 1, rows(2), t0 + 2ms);
+  const auto out = j.release(t0 + 2ms);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_FALSE(out[0].iou_only);
+  EXPECT_EQ(out[0].frame.embeddings.rows(), 2);
+  EXPECT_EQ(j.stats().joined, 1u);
+}
+
+TEST(StreamJoiner, LateFrameIsTrackedIouOnlyAndItsEmbeddingsDropped) {
+  StreamJoiner j(true, 5ms);
+  const auto t0 = Clock::time_point{};
+  j.addDetections("cam0", frameOf(1, 1), t0);
+  EXPECT_EQ(j.nextDeadline(), t0 + 5ms);
+  const auto out = j.release(t0 + 5ms);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_TRUE(out[0].iou_only);
+  EXPECT_FALSE(out[0].frame.hasEmbeddings());
+  EXPECT_EQ(j.stats().late, 1u);
+  j.addEmbeddings("cam0", 1, rows(1), t0 + 6ms);
+  EXPECT_EQ(j.stats().stale_embeddings, 1u);
+}
+
+TEST(StreamJoiner, EmbeddingsBeforeDetectionsAreHeld) {
+  StreamJoiner j(true, 5ms);
+  const auto t0 = Clock::time_point{};
+  j.addEmbeddings("cam0", 7, rows(3), t0);
+  j.addDetections("cam0", frameOf(7, 3), t0 + 1ms);
+  const auto out = j.release(t0 + 1ms);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_TRUE(out[0].frame.hasEmbeddings());
+}
+
+TEST(StreamJoiner, FramesLeaveInOrderAndStreamsAreIndependent) {
+  StreamJoiner j(true, 5ms);
+  const auto t0 = Clock::time_point{};
+  j.addDetections("cam0", frameOf(1, 1), t0);
+  j.addDetections("cam0", frameOf(2, 1), t0);
+  j.addDetections("cam1", frameOf(1, 1), t0);
+  j.addEmbeddings("cam0", 2, rows(1), t0);  // frame 2 is ready, but frame 1 still waits
+  j.addEmbeddings("cam1", 1, rows(1), t0);
+  auto out = j.release(t0 + 1ms);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].stream, "cam1");
+  out = j.release(t0 + 5ms);  // frame 1 of cam0 times out, then frame 2 follows joined
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].frame.number, 1);
+  EXPECT_TRUE(out[0].iou_only);
+  EXPECT_EQ(out[1].frame.number, 2);
+  EXPECT_FALSE(out[1].iou_only);
+}
+
+TEST(StreamJoiner, MismatchedEmbeddingsAreCountedNotUsed) {
+  StreamJoiner j(true, 5ms);
+  const auto t0 = Clock::time_point{};
+  j.addDetections("cam0", frameOf(1, 2), t0);
+  j.addEmbeddings("cam0", 1, rows(3), t0);
+  EXPECT_EQ(j.stats().mismatched_embeddings, 1u);
+  EXPECT_TRUE(j.release(t0 + 5ms).front().iou_only);
+}
+
+TEST(StreamJoiner, BoundedPendingAndNoWaitWithoutEmbeddings) {
+  StreamJoiner j(true, 1h, 4);
+  const auto t0 = Clock::time_point{};
+  for (int f = 0; f < 10; ++f) j.addDetections("cam0", frameOf(f, 1), t0);
+  const auto out = j.release(t0);
+  EXPECT_EQ(out.size(), 6u);  // all but max_pending released IoU-only
+  EXPECT_EQ(j.stats().overflow, 6u);
+
+  StreamJoiner plain(false, 1h);
+  plain.addDetections("cam0", frameOf(0, 1), t0);
+  const auto p = plain.release(t0);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_FALSE(p[0].iou_only);
+}
+
+}  // namespace
+}  // namespace cort::service
