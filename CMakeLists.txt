@@ -27,8 +27,9 @@ find_package(nlohmann_json 3 REQUIRED)
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 add_subdirectory(common)
-add_subdirectory(tools)
+# services/ first: tools/ builds cort-replay and cort-record only when cort_dds exists.
 add_subdirectory(services)
+add_subdirectory(tools)
 
 if(CORT_BUILD_TESTS)
   enable_testing()

@@ -42,3 +42,6 @@ set_target_properties(cort_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_subdirectory(dds)
 add_subdirectory(examples/track_subscriber)
+
+# The tracker service (needs cort_dds).
+add_subdirectory(tracker)

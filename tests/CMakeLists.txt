@@ -43,8 +43,22 @@ cort_add_test(accuracy_test integration/accuracy_test.cpp)
 add_dependencies(accuracy_test cort-track cort-eval)
 
 # The DDS layer is optional (services/ skips itself without Fast DDS). Each DDS test uses its own
-# domain id, set in the test itself (dds_smoke_test: 101).
+# domain id, set in the test itself (dds_smoke_test: 101, tracker_service_test: 121-123).
 if(TARGET cort_dds)
   cort_add_test(dds_smoke_test integration/dds_smoke_test.cpp)
   target_link_libraries(dds_smoke_test PRIVATE cort_dds)
+  # cort-replay and cort-record against this test process (domains 111-113), and the whole
+  # replay -> tracker -> record pipeline (114, 115).
+  cort_add_test(replay_record_test integration/replay_record_test.cpp)
+  target_link_libraries(replay_record_test PRIVATE cort_dds)
+  target_compile_definitions(replay_record_test PRIVATE
+    CORT_REPLAY_BIN="$<TARGET_FILE:cort-replay>"
+    CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"
+    CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>")
+  add_dependencies(replay_record_test cort-replay cort-record cort-tracker cort-track cort-synth)
+  # cort-tracker as a child process against this test process (domains 121-123).
+  cort_add_test(tracker_service_test integration/tracker_service_test.cpp)
+  target_link_libraries(tracker_service_test PRIVATE cort_dds)
+  target_compile_definitions(tracker_service_test PRIVATE CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>")
+  add_dependencies(tracker_service_test cort-tracker)
 endif()

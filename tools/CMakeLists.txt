@@ -19,3 +19,8 @@ if(CORT_BUILD_BENCHMARKS)
   target_compile_definitions(cort-bench PRIVATE CORT_SHARED_DATA="${CORT_SHARED_DATA}")
 endif()
 add_subdirectory(cort-eval)
+
+if(TARGET cort_dds)
+  add_subdirectory(cort-replay)
+  add_subdirectory(cort-record)
+endif()

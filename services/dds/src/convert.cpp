@@ -15,14 +15,14 @@ std::string where(const char* topic_name, std::int64_t frame) {
 }
 
 // nullptr when finite, else " is NaN" / " is infinite" (the tail of an error message).
-const char* nonFinite(float value) {
+const char* nonFinite(double value) {
   if (std::isnan(value)) return " is NaN";
   if (std::isinf(value)) return " is infinite";
   return nullptr;
 }
 
 void checkBox(const msg::Box& box, const std::string& prefix, const std::string& field) {
-  const float corners[] = {box.x1(), box.y1(), box.x2(), box.y2()};
+  const double corners[] = {box.x1(), box.y1(), box.x2(), box.y2()};
   const char* names[] = {"x1", "y1", "x2", "y2"};
   for (int c = 0; c < 4; ++c)
     if (const char* problem = nonFinite(corners[c])) throw std::invalid_argument(prefix + field + "." + names[c] + problem);
@@ -32,10 +32,10 @@ void checkBox(const msg::Box& box, const std::string& prefix, const std::string&
 
 msg::Box toBoxMessage(const Box& box) {
   msg::Box m;
-  m.x1(static_cast<float>(box.x1));
-  m.y1(static_cast<float>(box.y1));
-  m.x2(static_cast<float>(box.x2));
-  m.y2(static_cast<float>(box.y2));
+  m.x1(box.x1);
+  m.y1(box.y1);
+  m.x2(box.x2);
+  m.y2(box.y2);
   return m;
 }
 
@@ -138,8 +138,8 @@ msg::Track toTrackMessage(const TrackReport& report) {
   m.id(report.id);
   m.class_id(report.class_id);
   m.box(toBoxMessage(report.box));
-  m.vx(static_cast<float>(report.vx));
-  m.vy(static_cast<float>(report.vy));
+  m.vx(report.vx);
+  m.vy(report.vy);
   m.state(static_cast<std::uint8_t>(report.state));
   m.age(report.age);
   m.hits(report.hits);

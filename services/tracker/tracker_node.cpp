@@ -1,0 +1,299 @@
+#include "tracker_node.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "cort/dds/convert.hpp"
+#include "cort/dds/shutdown_signal.hpp"
+
+namespace cort::service {
+
+namespace {
+
+constexpr double kHistogramMinUs = 0.1;
+constexpr double kHistogramGrowth = 1.01;
+// Longest single wait on a queue: bounds how late a shutdown request or the idle timeout is seen.
+constexpr auto kPollSlice = std::chrono::milliseconds(100);
+// While frames wait for embeddings we block on the embeddings queue, and look at the detections
+// queue at least this often (other streams' frames must not wait for one stream's embeddings).
+constexpr auto kJoinSlice = std::chrono::milliseconds(2);
+// Messages taken from one queue per loop iteration before the joiner gets to release frames.
+constexpr int kDrainBatch = 64;
+constexpr std::size_t kQueueCapacity = 1024;
+
+std::string hostName() {
+  char name[256] = {};
+  if (::gethostname(name, sizeof(name) - 1) != 0) return "unknown";
+  return name;
+}
+
+// The checks cort::dds::validate(Embeddings, Detections) makes that need no detections: the
+// joiner checks the row count against the frame when both are there.
+void validateEmbeddings(const msg::Embeddings& m) {
+  const std::string prefix = std::string(dds::topic::kEmbeddings) + " frame " + std::to_string(m.frame()) + ": ";
+  if (m.stream().empty()) throw std::invalid_argument(prefix + "stream is empty");
+  const std::uint32_t dimension = m.dimension();
+  if (dimension > dds::kMaxEmbeddingDimension)
+    throw std::invalid_argument(prefix + "dimension " + std::to_string(dimension) + " is above the limit of " +
+                                std::to_string(dds::kMaxEmbeddingDimension));
+  const auto& values = m.values();
+  if (dimension == 0) {
+    if (!values.empty()) throw std::invalid_argument(prefix + "dimension is 0 but values is not empty");
+    return;
+  }
+  if (values.size() % dimension != 0)
+    throw std::invalid_argument(prefix + "values has " + std::to_string(values.size()) +
+                                " elements, not a multiple of dimension " + std::to_string(dimension));
+  if (values.size() / dimension > dds::kMaxDetections)
+    throw std::invalid_argument(prefix + "more than " + std::to_string(dds::kMaxDetections) + " rows");
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (std::isnan(values[i])) throw std::invalid_argument(prefix + "values[" + std::to_string(i) + "] is NaN");
+    if (std::isinf(values[i])) throw std::invalid_argument(prefix + "values[" + std::to_string(i) + "] is infinite");
+  }
+}
+
+}  // namespace
+
+// --- LatencyHistogram ----------------------------------------------------------------------------
+
+void LatencyHistogram::add(double us) {
+  if (!std::isfinite(us) || us < 0.0) us = 0.0;
+  int b = 0;
+  if (us > kHistogramMinUs) b = static_cast<int>(std::ceil(std::log(us / kHistogramMinUs) / std::log(kHistogramGrowth)));
+  b = std::clamp(b, 0, kBuckets - 1);
+  ++buckets_[static_cast<std::size_t>(b)];
+  ++count_;
+  sum_ += us;
+  max_ = std::max(max_, us);
+}
+
+double LatencyHistogram::percentile(double p) const {
+  if (count_ == 0) return 0.0;
+  const auto rank = static_cast<std::uint64_t>(std::ceil(std::clamp(p, 0.0, 100.0) / 100.0 * static_cast<double>(count_)));
+  std::uint64_t seen = 0;
+  for (int b = 0; b < kBuckets; ++b) {
+    seen += buckets_[static_cast<std::size_t>(b)];
+    if (seen >= std::max<std::uint64_t>(rank, 1)) return std::min(max_, kHistogramMinUs * std::pow(kHistogramGrowth, b));
+  }
+  return max_;
+}
+
+// --- TrackerNode ---------------------------------------------------------------------------------
+
+TrackerNode::TrackerNode(TrackerNodeOptions options)
+    : options_(std::move(options)),
+      log_(options_.log != nullptr ? *options_.log : std::cerr),
+      participant_("cort-tracker", options_.domain),
+      joiner_(options_.expect_embeddings, options_.join_wait) {
+  validate(options_.config);
+  // Writers first: a subscriber that matched cort/tracks before the first detection arrives
+  // gets every frame.
+  tracks_ = std::make_unique<TracksWriter>(participant_, dds::topic::kTracks, dds::tracksQos());
+  status_ = std::make_unique<StatusWriter>(participant_, dds::topic::kSolverStatus, dds::solverStatusQos());
+  detections_ = std::make_unique<DetectionsReader>(participant_, dds::topic::kDetections,
+                                                   dds::detectionsQos(options_.reliability), kQueueCapacity);
+  if (options_.expect_embeddings) {
+    embeddings_ = std::make_unique<EmbeddingsReader>(participant_, dds::topic::kEmbeddings,
+                                                     dds::embeddingsQos(options_.reliability), kQueueCapacity);
+  }
+  announceSolvers();
+}
+
+TrackerNode::~TrackerNode() {
+  // Endpoints before the participant (they are members declared after it, but be explicit about
+  // the order: readers first so no listener pushes into a queue that is going away).
+  embeddings_.reset();
+  detections_.reset();
+  status_.reset();
+  tracks_.reset();
+}
+
+void TrackerNode::announceSolvers() {
+  // Threads mode: every group is solved in this process. solver_id "<host>:<pid>:<group>".
+  const ClassNames classes(options_.config.classes);
+  const ClassGroups groups = makeClassGroups(options_.config, classes);
+  const std::string host = hostName();
+  const std::string prefix = host + ":" + std::to_string(::getpid()) + ":";
+  for (const ClassGroup& g : groups.groups()) {
+    msg::SolverStatus status;
+    status.solver_id(prefix + g.name);
+    status.group(g.name);
+    status.host(host);
+    status.frames_solved(0);
+    status.active(true);
+    solver_ids_.push_back(status.solver_id());
+    if (!status_->write(status)) log_ << "cort-tracker: warning: cannot publish " << dds::topic::kSolverStatus << " for "
+                                       << status.solver_id() << "\n";
+  }
+}
+
+void TrackerNode::error(std::uint64_t& counter, const std::string& message) {
+  ++counter;
+  if (logged_ < options_.max_logged_errors) {
+    log_ << "cort-tracker: skipped: " << message << "\n";
+    if (++logged_ == options_.max_logged_errors) log_ << "cort-tracker: further errors are only counted\n";
+    log_.flush();
+  }
+}
+
+void TrackerNode::onDetections(const msg::Detections& message, Clock::time_point now) {
+  Frame frame;
+  try {
+    frame = dds::toFrame(message);  // validates
+  } catch (const std::invalid_argument& e) {
+    error(invalid_frames_, std::string(e.what()) + " (stream '" + message.stream() + "')");
+    return;
+  }
+  StreamState& s = streams_[message.stream()];
+  s.stamps.emplace_back(message.frame(), message.stamp_ns());
+  joiner_.addDetections(message.stream(), std::move(frame), now);
+}
+
+void TrackerNode::onEmbeddings(const msg::Embeddings& message, Clock::time_point now) {
+  try {
+    validateEmbeddings(message);
+  } catch (const std::invalid_argument& e) {
+    error(invalid_embeddings_, std::string(e.what()) + " (stream '" + message.stream() + "')");
+    return;
+  }
+  // Dimension 0 means "no embeddings for this frame": the frame is released IoU-only when its
+  // wait expires.
+  if (message.dimension() == 0) return;
+  StreamState& s = streams_[message.stream()];
+  if (s.embedding_dimension == 0) s.embedding_dimension = message.dimension();
+  if (message.dimension() != s.embedding_dimension) {
+    // Vectors of another size (another model) cannot be compared with the tracks' history.
+    error(invalid_embeddings_, std::string(dds::topic::kEmbeddings) + " frame " + std::to_string(message.frame()) +
+                                   ": dimension " + std::to_string(message.dimension()) + " differs from the stream's " +
+                                   std::to_string(s.embedding_dimension) + " (stream '" + message.stream() + "')");
+    return;
+  }
+  const auto rows = static_cast<Eigen::Index>(message.values().size() / message.dimension());
+  EmbeddingMatrix matrix = Eigen::Map<const EmbeddingMatrix>(message.values().data(), rows,
+                                                             static_cast<Eigen::Index>(message.dimension()));
+  joiner_.addEmbeddings(message.stream(), message.frame(), std::move(matrix), now);
+}
+
+bool TrackerNode::ingest(Clock::time_point until) {
+  const auto now = Clock::now();
+  const auto wait = [&](auto slice) {
+    if (until <= now) return std::chrono::nanoseconds(0);
+    return std::min<std::chrono::nanoseconds>(until - now, slice);
+  };
+  bool any = false;
+  // Block on the queue whose message we are most likely waiting for, then drain both.
+  const bool joining = embeddings_ && joiner_.nextDeadline() != Clock::time_point::max();
+  if (joining) {
+    if (auto m = embeddings_->take(wait(kJoinSlice))) {
+      onEmbeddings(*m, Clock::now());
+      any = true;
+    }
+  } else if (auto m = detections_->take(wait(kPollSlice))) {
+    onDetections(*m, Clock::now());
+    any = true;
+  }
+  for (int i = 0; i < kDrainBatch; ++i) {
+    auto m = detections_->take(std::chrono::nanoseconds(0));
+    if (!m) break;
+    onDetections(*m, Clock::now());
+    any = true;
+  }
+  for (int i = 0; embeddings_ && i < kDrainBatch; ++i) {
+    auto m = embeddings_->take(std::chrono::nanoseconds(0));
+    if (!m) break;
+    onEmbeddings(*m, Clock::now());
+    any = true;
+  }
+  return any;
+}
+
+const FrameResult* TrackerNode::solve(StreamState& stream, const JoinedFrame& joined) {
+  try {
+    if (!stream.tracker) stream.tracker = std::make_unique<Tracker>(options_.config);
+    return &stream.tracker->step(joined.frame);
+  } catch (const std::invalid_argument& e) {
+    // Tracker::step validates before it changes any state, so the stream continues unharmed.
+    error(invalid_frames_, std::string(dds::topic::kDetections) + " stream '" + joined.stream + "': " + e.what());
+    return nullptr;
+  }
+}
+
+void TrackerNode::publish(StreamState& stream, const std::string& name, const FrameResult& result,
+                          std::int64_t stamp_ns, bool iou_only) {
+  for (const TrackReport& t : result.tracks) {
+    if (!isReported(t, options_.config.output)) continue;
+    if (stream.reported.size() <= t.id) stream.reported.resize(static_cast<std::size_t>(t.id) + 1, 0);
+    if (!stream.reported[t.id]) {
+      stream.reported[t.id] = 1;
+      ++stream.tracks;
+    }
+  }
+  if (!tracks_->write(dds::toTracksMessage(result, name, stamp_ns, iou_only))) ++publish_failures_;
+}
+
+void TrackerNode::track(JoinedFrame& joined) {
+  StreamState& s = streams_[joined.stream];
+  std::int64_t stamp_ns = 0;
+  if (!s.stamps.empty()) {
+    // The joiner releases a stream's frames in arrival order, so the front is this frame.
+    stamp_ns = s.stamps.front().second;
+    s.stamps.pop_front();
+  }
+  const FrameResult* result = solve(s, joined);
+  if (result == nullptr) return;
+  step_us_.add(result->total_us);
+  publish(s, joined.stream, *result, stamp_ns, joined.iou_only);
+  ++frames_;
+}
+
+void TrackerNode::run(std::chrono::milliseconds ack_timeout) {
+  auto last_input = Clock::now();
+  bool had_input = false;
+  const auto idle = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.idle_timeout_s));
+  while (!dds::shutdownRequested() && !finished()) {
+    auto until = joiner_.nextDeadline();
+    if (until == Clock::time_point::max()) until = Clock::now() + kPollSlice;
+    if (ingest(until)) {
+      had_input = true;
+      last_input = Clock::now();
+    }
+    for (JoinedFrame& joined : joiner_.release(Clock::now())) {
+      if (finished()) break;
+      track(joined);
+    }
+    if (options_.idle_timeout_s > 0 && had_input && Clock::now() - last_input > idle) break;
+  }
+  if (tracks_->matchedReaders() > 0 && !tracks_->waitForAcknowledgments(ack_timeout))
+    log_ << "cort-tracker: warning: not every " << dds::topic::kTracks << " reader acknowledged within "
+         << ack_timeout.count() << " ms\n";
+}
+
+TrackerNodeSummary TrackerNode::summary() const {
+  TrackerNodeSummary s;
+  s.frames = frames_;
+  for (const auto& [name, stream] : streams_) {
+    if (stream.tracker) ++s.streams;
+    s.tracks += stream.tracks;
+  }
+  const JoinStats& j = joiner_.stats();
+  s.iou_only_late = j.late;
+  s.iou_only_overflow = j.overflow;
+  s.stale_embeddings = j.stale_embeddings;
+  s.mismatched_embeddings = j.mismatched_embeddings;
+  s.invalid_frames = invalid_frames_;
+  s.invalid_embeddings = invalid_embeddings_;
+  s.dropped = detections_->dropped() + (embeddings_ ? embeddings_->dropped() : 0);
+  s.publish_failures = publish_failures_;
+  s.step_mean_us = step_us_.mean();
+  s.step_p99_us = step_us_.percentile(99.0);
+  s.step_max_us = step_us_.max();
+  return s;
+}
+
+}  // namespace cort::service

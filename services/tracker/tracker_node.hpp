@@ -1,0 +1,158 @@
+#pragma once
+// TrackerNode: the thin glue of the cort-tracker service between the DDS topics and the CORT core.
+//
+//   cort/detections ─┐  (listener threads only queue)
+//                    ├─> ingest ─> StreamJoiner ─> solve (one cort::Tracker per stream) ─> publish ─> cort/tracks
+//   cort/embeddings ─┘
+//
+// Everything after the readers' queues runs on the thread that calls run(): it pops the queues
+// (blocking at most until the joiner's next deadline), validates each message, joins detections
+// with their embeddings per stream and frame, runs exactly the core that cort-track runs
+// (Tracker::step) and publishes one Tracks message per frame with the Detections message's
+// stamp_ns, so a subscriber can measure end-to-end latency.
+//
+// The three steps are separate on purpose: solve() is the only place that produces a FrameResult
+// from a frame. A later remote-solver mode replaces the per-group work inside it (send a
+// GroupFrame per group, merge the GroupTracks that come back) without touching ingest or publish.
+//
+// Invalid input never stops the service: a message that fails cort::dds::validate or that
+// Tracker::step rejects (std::invalid_argument, e.g. an unknown class id) is reported on the log
+// stream with its topic, stream, frame and field, counted, and skipped.
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <iosfwd>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cort/dds/participant.hpp"
+#include "cort/dds/qos.hpp"
+#include "cort/dds/topic_io.hpp"
+#include "cort/tracker.hpp"
+#include "cort/tracker_config.hpp"
+#include "cortPubSubTypes.h"
+#include "tracker/stream_joiner.hpp"
+
+namespace cort::service {
+
+struct TrackerNodeOptions {
+  TrackerConfig config;                 // validated by the caller or by the first Tracker
+  int domain = -1;                      // < 0: CORT_DOMAIN_ID, else 0
+  bool expect_embeddings = false;       // subscribe cort/embeddings and join them
+  std::chrono::microseconds join_wait{20000};
+  dds::Reliability reliability = dds::Reliability::Reliable;  // cort/detections and cort/embeddings
+  std::uint64_t max_frames = 0;         // stop after this many tracked frames; 0 = never
+  double idle_timeout_s = 0.0;          // stop this long after the last input (once some came); 0 = never
+  std::size_t max_logged_errors = 100;  // per kind; later ones are only counted
+  std::ostream* log = nullptr;          // errors and warnings; nullptr = std::cerr
+};
+
+// Log-spaced histogram (1 % wide buckets from 0.1 µs to ~10 s): bounded memory for a service
+// that runs for days, percentiles within 1 %.
+class LatencyHistogram {
+ public:
+  void add(double us);
+  std::uint64_t count() const { return count_; }
+  double mean() const { return count_ ? sum_ / static_cast<double>(count_) : 0.0; }
+  double max() const { return max_; }
+  double percentile(double p) const;  // p in [0, 100]; the bucket's upper edge (capped at max)
+
+ private:
+  static constexpr int kBuckets = 1900;
+  std::array<std::uint64_t, kBuckets> buckets_{};
+  std::uint64_t count_ = 0;
+  double sum_ = 0.0;
+  double max_ = 0.0;
+};
+
+struct TrackerNodeSummary {
+  std::uint64_t frames = 0;             // tracked and published
+  std::size_t streams = 0;
+  std::uint64_t tracks = 0;             // distinct reported track ids, summed over streams
+  std::uint64_t iou_only_late = 0;      // embeddings expected, not there within --join-wait-ms
+  std::uint64_t iou_only_overflow = 0;  // released early because too many frames waited
+  std::uint64_t invalid_frames = 0;     // detections rejected by validation or Tracker::step
+  std::uint64_t invalid_embeddings = 0;
+  std::uint64_t stale_embeddings = 0;   // arrived after their frame was tracked
+  std::uint64_t mismatched_embeddings = 0;
+  std::uint64_t dropped = 0;            // reader queue overflows (the service fell behind)
+  std::uint64_t publish_failures = 0;
+  double step_mean_us = 0.0;            // Tracker::step (FrameResult::total_us)
+  double step_p99_us = 0.0;
+  double step_max_us = 0.0;
+};
+
+class TrackerNode {
+ public:
+  using Clock = std::chrono::steady_clock;
+  using DetectionsReader = dds::Reader<msg::Detections, msg::DetectionsPubSubType>;
+  using EmbeddingsReader = dds::Reader<msg::Embeddings, msg::EmbeddingsPubSubType>;
+  using TracksWriter = dds::Writer<msg::Tracks, msg::TracksPubSubType>;
+  using StatusWriter = dds::Writer<msg::SolverStatus, msg::SolverStatusPubSubType>;
+
+  // Creates the participant and endpoints and announces one SolverStatus per class group.
+  // Throws std::invalid_argument for a bad configuration or domain, std::runtime_error when DDS
+  // entities cannot be created.
+  explicit TrackerNode(TrackerNodeOptions options);
+  ~TrackerNode();
+  TrackerNode(const TrackerNode&) = delete;
+  TrackerNode& operator=(const TrackerNode&) = delete;
+
+  // Runs until cort::dds::shutdownRequested(), max_frames or the idle timeout, then waits (up to
+  // `ack_timeout`) for every tracks reader to acknowledge what was published.
+  void run(std::chrono::milliseconds ack_timeout = std::chrono::milliseconds(5000));
+
+  TrackerNodeSummary summary() const;
+  int domainId() const { return participant_.domainId(); }
+  const std::vector<std::string>& solverIds() const { return solver_ids_; }
+
+ private:
+  // One camera: its tracker (created on its first frame), the stamps of its frames waiting in the
+  // joiner (same order: the joiner releases each stream in arrival order) and its counters.
+  struct StreamState {
+    std::unique_ptr<Tracker> tracker;
+    std::deque<std::pair<std::int64_t, std::int64_t>> stamps;  // (frame, stamp_ns) waiting in the joiner
+    std::uint32_t embedding_dimension = 0;                     // fixed by the first embeddings message
+    std::vector<char> reported;                                // by track id: ever reported
+    std::uint64_t tracks = 0;
+  };
+
+  void announceSolvers();
+  // Pops what the readers queued, blocking at most until `until`. Returns true if anything came.
+  bool ingest(Clock::time_point until);
+  void onDetections(const msg::Detections& message, Clock::time_point now);
+  void onEmbeddings(const msg::Embeddings& message, Clock::time_point now);
+  void track(JoinedFrame& joined);
+  // The tracking itself: local Tracker::step for every group (threads mode). Null when the frame
+  // is rejected (logged and counted).
+  const FrameResult* solve(StreamState& stream, const JoinedFrame& joined);
+  void publish(StreamState& stream, const std::string& name, const FrameResult& result, std::int64_t stamp_ns,
+               bool iou_only);
+  void error(std::uint64_t& counter, const std::string& message);
+  bool finished() const { return options_.max_frames > 0 && frames_ >= options_.max_frames; }
+
+  TrackerNodeOptions options_;
+  std::ostream& log_;
+  dds::Participant participant_;
+  std::unique_ptr<DetectionsReader> detections_;
+  std::unique_ptr<EmbeddingsReader> embeddings_;
+  std::unique_ptr<TracksWriter> tracks_;
+  std::unique_ptr<StatusWriter> status_;
+  StreamJoiner joiner_;
+  std::map<std::string, StreamState> streams_;
+  std::vector<std::string> solver_ids_;
+
+  std::uint64_t frames_ = 0;
+  std::uint64_t invalid_frames_ = 0;
+  std::uint64_t invalid_embeddings_ = 0;
+  std::uint64_t publish_failures_ = 0;
+  std::uint64_t logged_ = 0;
+  LatencyHistogram step_us_;
+};
+
+}  // namespace cort::service

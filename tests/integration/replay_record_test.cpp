@@ -1,0 +1,289 @@
+// cort-replay and cort-record as separate processes, each checked against this test process as
+// the other end of the DDS link (there is no tracker process in between yet):
+//  - cort-replay --max-speed delivers every frame of a synthetic scene, in order, complete (no
+//    loss on RELIABLE), with its embeddings;
+//  - cort-record writes, from Tracks published here by an in-process cort::Tracker, the result
+//    file cort-track writes for the same scene (up to the float boxes on the wire).
+//
+// Each test has its own DDS domain (111, 112, ...). Every process started is stopped and reaped
+// by the Child destructor, also when an assertion fails.
+
+#include <signal.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cort/config/presets.hpp"
+#include "cort/config/tracker_config_yaml.hpp"
+#include "cort/dds/convert.hpp"
+#include "cort/dds/participant.hpp"
+#include "cort/dds/qos.hpp"
+#include "cort/dds/topic_io.hpp"
+#include "cort/io/formats.hpp"
+#include "cort/tracker.hpp"
+#include "cortPubSubTypes.h"
+#include "integration/run_command.hpp"
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using cort::testing::readFile;
+using cort::testing::runCommand;
+
+namespace {
+
+// A command run in the background through /bin/sh (exec'd, so the pid is the command's own),
+// stdout and stderr going to `log`.
+class Child {
+ public:
+  Child(const std::string& command, const fs::path& log) : log_(log) {
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::execl("/bin/sh", "sh", "-c", ("exec " + command + " >" + log.string() + " 2>&1").c_str(),
+              static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+  }
+  ~Child() { stop(); }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  // The exit code, or -1 if it did not exit within `timeout` (it is then stopped).
+  int wait(std::chrono::milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (pid_ > 0) {
+      int status = 0;
+      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      }
+      if (std::chrono::steady_clock::now() > deadline) break;
+      std::this_thread::sleep_for(20ms);
+    }
+    stop();
+    return -1;
+  }
+  void signal(int sig) const {
+    if (pid_ > 0) ::kill(pid_, sig);
+  }
+  std::string log() const { return readFile(log_); }
+
+ private:
+  // SIGTERM first (the tools shut down cleanly and leave nothing in /dev/shm), SIGKILL after 3 s.
+  void stop() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGTERM);
+    for (int i = 0; i < 150; ++i) {
+      if (::waitpid(pid_, nullptr, WNOHANG) == pid_) {
+        pid_ = -1;
+        return;
+      }
+      std::this_thread::sleep_for(20ms);
+    }
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+  }
+
+  pid_t pid_ = -1;
+  fs::path log_;
+};
+
+const cort::ClassNames& syntheticClasses() {
+  static const cort::ClassNames classes({"Car", "Pedestrian", "Cyclist"});
+  return classes;
+}
+
+// A synthetic KITTI-layout scene with embeddings: dir/detections.txt, dir/embeddings.csv.
+cort::io::DetectionSequence makeScene(const fs::path& dir, int frames, int seed) {
+  const auto r = runCommand(std::string(CORT_SYNTH_BIN) + " --frames " + std::to_string(frames) + " --seed " +
+                            std::to_string(seed) + " --output " + dir.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  auto seq = cort::io::readKittiDetections((dir / "detections.txt").string(), syntheticClasses());
+  cort::io::readEmbeddings((dir / "embeddings.csv").string(), seq);
+  return seq;
+}
+
+std::string domainArg(int domain) { return " --domain " + std::to_string(domain); }
+
+TEST(ReplayRecordCli, HelpAndExitCodes) {
+  const auto replay = runCommand(std::string(CORT_REPLAY_BIN) + " --help");
+  EXPECT_EQ(replay.exit_code, 0);
+  for (const char* word : {"--rate", "--speed", "--max-speed", "--reliability", "--domain", "--wait-subscribers",
+                           "--wait-timeout", "--stream", "--image-size", "--embeddings", "--config", "pointrcnn"})
+    EXPECT_NE(replay.output.find(word), std::string::npos) << word;
+  const auto record = runCommand(std::string(CORT_RECORD_BIN) + " --help");
+  EXPECT_EQ(record.exit_code, 0);
+  for (const char* word : {"--output", "--format", "--echo", "--count", "--idle-timeout", "--expect-frames",
+                           "--latency", "--stats", "--domain"})
+    EXPECT_NE(record.output.find(word), std::string::npos) << word;
+
+  EXPECT_EQ(runCommand(std::string(CORT_REPLAY_BIN)).exit_code, 2);
+  EXPECT_EQ(runCommand(std::string(CORT_REPLAY_BIN) + " x --speed 0").exit_code, 2);
+  EXPECT_EQ(runCommand(std::string(CORT_REPLAY_BIN) + " x --reliability sometimes").exit_code, 2);
+  EXPECT_EQ(runCommand(std::string(CORT_REPLAY_BIN) + " x --image-size 12").exit_code, 2);
+  EXPECT_EQ(runCommand(std::string(CORT_REPLAY_BIN) + " x --domain 300").exit_code, 2);
+  const auto missing = runCommand(std::string(CORT_REPLAY_BIN) + " /nonexistent/dets.txt --wait-subscribers 0");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.output.find("/nonexistent/dets.txt"), std::string::npos) << missing.output;
+  EXPECT_EQ(runCommand(std::string(CORT_RECORD_BIN)).exit_code, 2);  // -o is required
+  EXPECT_EQ(runCommand(std::string(CORT_RECORD_BIN) + " -o /tmp/x --format csv").exit_code, 2);
+  EXPECT_EQ(runCommand(std::string(CORT_RECORD_BIN) + " -o /tmp/x -c no-such-preset").exit_code, 1);
+}
+
+TEST(ReplayRecord, ReplayMaxSpeedDeliversEveryFrameInOrder) {
+  constexpr int kDomain = 111;
+  const fs::path dir = cort::testing::scratchDir("replay");
+  const auto seq = makeScene(dir / "scene", 600, 7);
+  ASSERT_EQ(seq.frames.size(), 600u);
+
+  cort::dds::Participant participant("replay_record_test", kDomain);
+  // Deep queues: this test must see every sample DDS delivers, however late it takes them.
+  cort::dds::Reader<cort::msg::Detections, cort::msg::DetectionsPubSubType> detections(
+      participant, cort::dds::topic::kDetections, cort::dds::detectionsQos(), 100000);
+  cort::dds::Reader<cort::msg::Embeddings, cort::msg::EmbeddingsPubSubType> embeddings(
+      participant, cort::dds::topic::kEmbeddings, cort::dds::embeddingsQos(), 100000);
+
+  Child replay(std::string(CORT_REPLAY_BIN) + " " + (dir / "scene" / "detections.txt").string() + " -e " +
+                   (dir / "scene" / "embeddings.csv").string() +
+                   " -c synthetic --max-speed --stream cam0 --image-size 640x480" + domainArg(kDomain),
+               dir / "replay.log");
+  for (std::size_t i = 0; i < seq.frames.size(); ++i) {
+    const auto d = detections.take(20s);
+    ASSERT_TRUE(d) << "frame " << i << " never arrived\n" << replay.log();
+    const auto e = embeddings.take(5s);
+    ASSERT_TRUE(e) << "embeddings of frame " << i << " never arrived";
+    const cort::Frame& frame = seq.frames[i];
+    ASSERT_EQ(d->frame(), frame.number);
+    ASSERT_EQ(d->stream(), "cam0");
+    EXPECT_EQ(d->width(), 640u);
+    EXPECT_EQ(d->height(), 480u);
+    EXPECT_GT(d->stamp_ns(), 0);
+    ASSERT_EQ(d->detections().size(), frame.detections.size()) << "frame " << frame.number;
+    ASSERT_EQ(e->frame(), frame.number);
+    const cort::Frame back = cort::dds::toFrame(*d, &*e);
+    ASSERT_EQ(back.embeddings.rows(), frame.embeddings.rows());
+    ASSERT_EQ(back.embeddings.cols(), frame.embeddings.cols());
+    for (std::size_t k = 0; k < frame.detections.size(); ++k) {
+      EXPECT_EQ(back.detections[k].class_id, frame.detections[k].class_id);
+      EXPECT_NEAR(back.detections[k].box.x1, frame.detections[k].box.x1, 1e-3);
+    }
+  }
+  EXPECT_FALSE(detections.take(200ms)) << "more frames than the scene has";
+  EXPECT_EQ(detections.dropped(), 0u);
+  ASSERT_EQ(replay.wait(30s), 0) << replay.log();
+  EXPECT_NE(replay.log().find("published 600 frames"), std::string::npos) << replay.log();
+}
+
+TEST(ReplayRecord, RecordWritesWhatCortTrackWrites) {
+  constexpr int kDomain = 112;
+  const fs::path dir = cort::testing::scratchDir("record");
+  const auto seq = makeScene(dir / "scene", 200, 11);
+  const std::string scene_args = (dir / "scene" / "detections.txt").string() + " -e " +
+                                 (dir / "scene" / "embeddings.csv").string() + " -c synthetic -q";
+  const auto track = runCommand(std::string(CORT_TRACK_BIN) + " " + scene_args + " -o " + (dir / "track.txt").string());
+  ASSERT_EQ(track.exit_code, 0) << track.output;
+
+  Child record(std::string(CORT_RECORD_BIN) + " -o " + (dir / "out").string() + " -c synthetic --expect-frames " +
+                   std::to_string(seq.frames.size()) + " --latency --stats " + (dir / "stats.json").string() +
+                   domainArg(kDomain),
+               dir / "record.log");
+
+  auto config = cort::config::parseConfig(*cort::config::presetYaml("synthetic"), "preset synthetic");
+  cort::applyMode(config.tracker, config.mode);
+  cort::Tracker tracker(config.tracker);
+  // What the in-process tracker writes directly, and after the trip through msg::Tracks.
+  std::ostringstream direct, wire;
+  {
+    cort::dds::Participant participant("replay_record_test", kDomain);
+    cort::dds::Writer<cort::msg::Tracks, cort::msg::TracksPubSubType> writer(participant, cort::dds::topic::kTracks,
+                                                                            cort::dds::tracksQos());
+    ASSERT_TRUE(writer.waitForReaders(1, 20s)) << "cort-record never matched\n" << record.log();
+    for (const cort::Frame& frame : seq.frames) {
+      const cort::FrameResult& result = tracker.step(frame);
+      const auto stamp = std::chrono::steady_clock::now().time_since_epoch();
+      const auto message = cort::dds::toTracksMessage(
+          result, "scene", std::chrono::duration_cast<std::chrono::nanoseconds>(stamp).count(), false);
+      ASSERT_TRUE(writer.write(message));
+      std::vector<cort::TrackReport> rows, wire_rows;
+      for (const auto& t : result.tracks)
+        if (cort::isReported(t, config.tracker.output)) rows.push_back(t);
+      for (const auto& t : cort::dds::toFrameResult(message).tracks)
+        if (cort::isReported(t, config.tracker.output)) wire_rows.push_back(t);
+      cort::io::writeKittiResults(direct, frame.number, rows, syntheticClasses());
+      cort::io::writeKittiResults(wire, frame.number, wire_rows, syntheticClasses());
+    }
+    EXPECT_TRUE(writer.waitForAcknowledgments(20s));
+    ASSERT_EQ(record.wait(30s), 0) << record.log();
+  }
+  // The in-process tracker is cort-track, byte for byte (synthetic: no offline refinement)...
+  EXPECT_EQ(direct.str(), readFile(dir / "track.txt"));
+  // ... cort-record writes exactly what crossed the wire ...
+  const fs::path recorded = dir / "out" / "scene.txt";
+  ASSERT_TRUE(fs::exists(recorded)) << record.log();
+  EXPECT_EQ(readFile(recorded), wire.str());
+  // ... which is cort-track's file, byte for byte (msg::Box carries doubles).
+  EXPECT_EQ(readFile(recorded), readFile(dir / "track.txt"));
+
+  const std::string log = record.log();
+  EXPECT_NE(log.find("recorded 200 messages"), std::string::npos) << log;
+  EXPECT_NE(log.find("latency us: p50"), std::string::npos) << log;
+  const auto stats = nlohmann::json::parse(readFile(dir / "stats.json"));
+  EXPECT_EQ(stats["messages"], 200);
+  EXPECT_GT(stats["latency_us"]["max"].get<double>(), 0.0);
+}
+
+TEST(ReplayRecord, RecordExitsCleanlyOnSigint) {
+  constexpr int kDomain = 113;
+  const fs::path dir = cort::testing::scratchDir("record-sigint");
+  Child record(std::string(CORT_RECORD_BIN) + " -o " + (dir / "out").string() + domainArg(kDomain),
+               dir / "record.log");
+  std::this_thread::sleep_for(1s);
+  record.signal(SIGINT);
+  EXPECT_EQ(record.wait(10s), 0) << record.log();
+  EXPECT_NE(record.log().find("recorded 0 messages"), std::string::npos) << record.log();
+}
+
+}  // namespace
+
+// The whole pipeline, as separate processes: cort-replay -> cort-tracker -> cort-record gives
+// cort-track's file byte for byte, with the groups solved on one thread or on two.
+TEST(Pipeline, ReplayTrackerRecordEqualsCortTrack) {
+  const fs::path dir = cort::testing::scratchDir("pipeline");
+  const auto seq = makeScene(dir / "scene", 150, 17);
+  const std::string scene = (dir / "scene" / "detections.txt").string() + " -e " +
+                            (dir / "scene" / "embeddings.csv").string() + " -c synthetic";
+  const auto track = runCommand(std::string(CORT_TRACK_BIN) + " " + scene + " -q -o " + (dir / "track.txt").string());
+  ASSERT_EQ(track.exit_code, 0) << track.output;
+  const std::string frames = std::to_string(seq.frames.size());
+
+  for (int threads : {1, 2}) {
+    SCOPED_TRACE("threads " + std::to_string(threads));
+    const int domain = 113 + threads;  // 114, 115
+    const fs::path out = dir / ("out" + std::to_string(threads));
+    Child record(std::string(CORT_RECORD_BIN) + " -q -o " + out.string() + " -c synthetic --expect-frames " + frames +
+                     domainArg(domain),
+                 dir / ("record" + std::to_string(threads) + ".log"));
+    Child tracker(std::string(CORT_TRACKER_BIN) + " -q -c synthetic --embeddings --join-wait-ms 2000 --threads " +
+                      std::to_string(threads) + " --set parallel_min_pairs=0 --frames " + frames + domainArg(domain),
+                  dir / ("tracker" + std::to_string(threads) + ".log"));
+    // Tracks are VOLATILE: give the tracker and the recorder time to discover each other before
+    // the first frame (replay itself waits for the tracker's readers).
+    std::this_thread::sleep_for(2s);
+    const auto replay = runCommand(std::string(CORT_REPLAY_BIN) + " " + scene + " -q --max-speed" + domainArg(domain));
+    ASSERT_EQ(replay.exit_code, 0) << replay.output;
+    EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
+    EXPECT_EQ(record.wait(60s), 0) << record.log();
+    EXPECT_EQ(readFile(out / "scene.txt"), readFile(dir / "track.txt")) << record.log() << tracker.log();
+  }
+}

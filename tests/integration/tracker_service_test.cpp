@@ -1,0 +1,372 @@
+// cort-tracker end to end: the service runs as a child process, this test publishes the frames
+// of a synthetic scene on cort/detections (+ cort/embeddings) and subscribes cort/tracks. Every
+// frame must come back exactly once, in order, and equal a local cort::Tracker run with the same
+// configuration on the same frames (boxes travel as doubles, so "equal" is exact).
+//
+// Each test has its own DDS domain (121, 122, 123): tests sharing a domain and a topic see each
+// other's samples.
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cort/config/presets.hpp"
+#include "cort/config/tracker_config_yaml.hpp"
+#include "cort/dds/convert.hpp"
+#include "cort/dds/participant.hpp"
+#include "cort/dds/qos.hpp"
+#include "cort/dds/topic_io.hpp"
+#include "cort/synth/synthetic_scene.hpp"
+#include "cort/tracker.hpp"
+#include "cortPubSubTypes.h"
+#include "integration/run_command.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using DetectionsWriter = cort::dds::Writer<cort::msg::Detections, cort::msg::DetectionsPubSubType>;
+using EmbeddingsWriter = cort::dds::Writer<cort::msg::Embeddings, cort::msg::EmbeddingsPubSubType>;
+using TracksReader = cort::dds::Reader<cort::msg::Tracks, cort::msg::TracksPubSubType>;
+
+// A child process that is always reaped: the destructor stops it (SIGTERM, then SIGKILL) if the
+// test did not wait for it.
+class ChildProcess {
+ public:
+  ChildProcess(const std::vector<std::string>& args, const std::string& log_path) {
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      // Only async-signal-safe calls between fork and exec.
+      const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd >= 0) {
+        ::dup2(fd, 1);
+        ::dup2(fd, 2);
+        ::close(fd);
+      }
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+  }
+  ~ChildProcess() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGTERM);
+    if (!wait(5s)) {
+      ::kill(pid_, SIGKILL);
+      int status = 0;
+      ::waitpid(pid_, &status, 0);
+    }
+  }
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  bool started() const { return pid_ > 0; }
+
+  // The exit code (-1 when killed by a signal), or nothing if it is still running after `timeout`.
+  std::optional<int> wait(std::chrono::milliseconds timeout) {
+    if (pid_ <= 0) return exit_code_;
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (true) {
+      int status = 0;
+      const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+      if (r == pid_) {
+        pid_ = -1;
+        exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+        return exit_code_;
+      }
+      if (r < 0 || std::chrono::steady_clock::now() >= end) return r < 0 ? std::optional<int>(-1) : std::nullopt;
+      std::this_thread::sleep_for(10ms);
+    }
+  }
+
+ private:
+  pid_t pid_ = -1;
+  std::optional<int> exit_code_;
+};
+
+cort::config::CortConfig syntheticConfig() {
+  const auto yaml = cort::config::presetYaml("synthetic");
+  if (!yaml) throw std::runtime_error("no synthetic preset");
+  cort::config::CortConfig c = cort::config::parseConfig(*yaml, "preset synthetic");
+  cort::applyMode(c.tracker, c.mode);
+  return c;
+}
+
+cort::synth::Scene makeScene(int frames, std::uint32_t seed) {
+  cort::synth::SceneSpec spec;
+  spec.objects_per_class = {5, 4, 2};
+  spec.frames = frames;
+  spec.embedding_dim = 16;
+  spec.seed = seed;
+  return cort::synth::generateScene(spec, cort::ClassNames({"Car", "Pedestrian", "Cyclist"}));
+}
+
+// One frame to publish, and whether the service must accept it.
+struct Outgoing {
+  cort::msg::Detections detections;
+  std::optional<cort::msg::Embeddings> embeddings;
+  bool valid = true;  // false: the service must skip it
+};
+
+std::vector<Outgoing> toOutgoing(const cort::synth::Scene& scene, const std::string& stream, bool embeddings) {
+  std::vector<Outgoing> out;
+  for (const cort::Frame& f : scene.detections.frames) {
+    Outgoing o;
+    o.detections = cort::dds::toDetectionsMessage(f, {stream, 0, 1242, 375});
+    if (embeddings) o.embeddings = cort::dds::toEmbeddingsMessage(f, stream, "synthetic");
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
+struct Received {
+  cort::msg::Tracks tracks;
+  std::int64_t received_ns = 0;  // system clock, when take() returned it
+};
+
+struct ServiceRun {
+  std::vector<Received> received;
+  std::optional<int> exit_code;
+  std::string log;
+};
+
+std::int64_t nowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// Starts cort-tracker with `args` in `domain`, publishes `frames` (stamp_ns = publish time) every
+// `period`, and collects `expected` Tracks messages.
+ServiceRun runService(const std::string& name, int domain, std::vector<std::string> args,
+                      const std::vector<Outgoing>& frames, std::size_t expected,
+                      std::chrono::microseconds period = 5000us) {
+  const auto dir = cort::testing::scratchDir(name);
+  const std::string log_path = (dir / "cort-tracker.log").string();
+  args.insert(args.begin(), {CORT_TRACKER_BIN, "--domain", std::to_string(domain), "--idle-timeout", "30"});
+  ServiceRun run;
+  {
+    ChildProcess service(args, log_path);
+    EXPECT_TRUE(service.started());
+    {
+      cort::dds::Participant participant(name, domain);
+      TracksReader tracks(participant, cort::dds::topic::kTracks, cort::dds::tracksQos(), 4096);
+      DetectionsWriter detections(participant, cort::dds::topic::kDetections, cort::dds::detectionsQos());
+      const bool with_embeddings = !frames.empty() && frames.front().embeddings.has_value();
+      std::optional<EmbeddingsWriter> embeddings;
+      if (with_embeddings) embeddings.emplace(participant, cort::dds::topic::kEmbeddings, cort::dds::embeddingsQos());
+
+      const bool matched = detections.waitForReaders(1, 30s) && tracks.waitForWriters(1, 30s) &&
+                           (!embeddings || embeddings->waitForReaders(1, 30s));
+      EXPECT_TRUE(matched) << "cort-tracker never matched; its log:\n" << cort::testing::readFile(log_path);
+      if (matched) {
+        // Matching is seen by each side separately; give the service's tracks writer time to see
+        // our reader too (VOLATILE: it would not send to a reader it does not know yet).
+        std::this_thread::sleep_for(300ms);
+        std::atomic<bool> stop{false};
+        std::thread receiver([&] {
+          const auto end = std::chrono::steady_clock::now() + 60s;
+          while (run.received.size() < expected && !stop && std::chrono::steady_clock::now() < end) {
+            if (auto m = tracks.take(50ms)) run.received.push_back({std::move(*m), nowNs()});
+          }
+        });
+        auto next = std::chrono::steady_clock::now();
+        for (const Outgoing& o : frames) {
+          std::this_thread::sleep_until(next);
+          next += period;
+          cort::msg::Detections d = o.detections;
+          d.stamp_ns(nowNs());
+          EXPECT_TRUE(detections.write(d));
+          if (o.embeddings && embeddings) {
+            EXPECT_TRUE(embeddings->write(*o.embeddings));
+          }
+        }
+        EXPECT_TRUE(detections.waitForAcknowledgments(10s));
+        if (embeddings) {
+          EXPECT_TRUE(embeddings->waitForAcknowledgments(10s));
+        }
+        run.exit_code = service.wait(30s);
+        // The service has exited (and waited for our acknowledgments): nothing more will come.
+        stop = true;
+        receiver.join();
+        // Anything beyond `expected` (there must be none).
+        while (auto m = tracks.take(100ms)) run.received.push_back({std::move(*m), nowNs()});
+      }
+    }
+  }
+  run.log = cort::testing::readFile(log_path);
+  return run;
+}
+
+// The service's answer for one frame equals the local tracker's exactly (boxes are doubles).
+void expectSameTracks(const cort::FrameResult& local, const cort::msg::Tracks& got) {
+  ASSERT_EQ(got.frame(), local.frame);
+  ASSERT_EQ(got.tracks().size(), local.tracks.size()) << "frame " << local.frame;
+  for (std::size_t i = 0; i < local.tracks.size(); ++i) {
+    const cort::TrackReport& l = local.tracks[i];
+    const cort::msg::Track& g = got.tracks()[i];
+    SCOPED_TRACE("frame " + std::to_string(local.frame) + " track " + std::to_string(i));
+    EXPECT_EQ(g.id(), l.id);
+    EXPECT_EQ(g.class_id(), l.class_id);
+    EXPECT_EQ(g.state(), static_cast<std::uint8_t>(l.state));
+    EXPECT_EQ(g.box().x1(), l.box.x1);
+    EXPECT_EQ(g.box().y1(), l.box.y1);
+    EXPECT_EQ(g.box().x2(), l.box.x2);
+    EXPECT_EQ(g.box().y2(), l.box.y2);
+    EXPECT_EQ(g.hits(), l.hits);
+    EXPECT_EQ(g.misses(), l.misses);
+    EXPECT_EQ(g.detection_index(), l.detection_index);
+    EXPECT_EQ(g.stage(), static_cast<std::uint8_t>(l.stage));
+  }
+}
+
+// Tracks `frames` (valid ones only) locally and compares with the service's messages for `stream`.
+void expectMatchesLocalRun(const std::vector<Outgoing>& frames, const std::vector<const Received*>& got,
+                           const std::string& stream) {
+  const cort::config::CortConfig config = syntheticConfig();
+  cort::Tracker tracker(config.tracker);
+  std::size_t g = 0;
+  for (const Outgoing& o : frames) {
+    if (!o.valid) continue;
+    ASSERT_LT(g, got.size()) << stream << ": frame " << o.detections.frame() << " never arrived";
+    const cort::msg::Tracks& message = got[g++]->tracks;
+    ASSERT_EQ(message.stream(), stream);
+    ASSERT_EQ(message.frame(), o.detections.frame()) << stream << ": frames out of order, missing or repeated";
+    // A frame the service tracked IoU-only (its embeddings were late) is tracked IoU-only here too.
+    const cort::msg::Embeddings* embeddings = o.embeddings && !message.iou_only() ? &*o.embeddings : nullptr;
+    cort::Frame frame = cort::dds::toFrame(o.detections, embeddings);
+    expectSameTracks(tracker.step(frame), message);
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+  EXPECT_EQ(g, got.size()) << stream << ": more messages than tracked frames";
+}
+
+std::vector<const Received*> ofStream(const ServiceRun& run, const std::string& stream) {
+  std::vector<const Received*> out;
+  for (const Received& r : run.received)
+    if (r.tracks.stream() == stream) out.push_back(&r);
+  return out;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(v.size())));
+  return v[std::min(v.size() - 1, rank == 0 ? 0 : rank - 1)];
+}
+
+// End-to-end latency: stamp_ns (set when the detections were published) to when this process
+// took the Tracks message. Informational; printed and recorded as test properties.
+void reportLatency(const ServiceRun& run, const std::string& what) {
+  std::vector<double> latency_us;
+  for (const Received& r : run.received)
+    latency_us.push_back(static_cast<double>(r.received_ns - r.tracks.stamp_ns()) / 1000.0);
+  if (latency_us.empty()) return;
+  double sum = 0.0;
+  for (double l : latency_us) sum += l;
+  const double mean = sum / static_cast<double>(latency_us.size());
+  const double p99 = percentile(latency_us, 99.0);
+  std::cout << "end-to-end latency (detections publish -> tracks received), " << what << ", "
+            << latency_us.size() << " frames: mean " << mean << " us, p99 " << p99 << " us, max "
+            << *std::max_element(latency_us.begin(), latency_us.end()) << " us\n";
+  ::testing::Test::RecordProperty("latency_mean_us", std::to_string(mean));
+  ::testing::Test::RecordProperty("latency_p99_us", std::to_string(p99));
+}
+
+TEST(TrackerService, TracksEqualLocalRunWithEmbeddings) {
+  constexpr int kFrames = 200;
+  const auto frames = toOutgoing(makeScene(kFrames, 7), "cam0", true);
+  // A generous join wait: the embeddings follow their detections within microseconds, but ctest
+  // runs tests in parallel on 2 cores.
+  const ServiceRun run = runService("tracker_service_embeddings", 121,
+                                    {"-c", "synthetic", "--embeddings", "--join-wait-ms", "1000", "--frames",
+                                     std::to_string(kFrames)},
+                                    frames, kFrames);
+  ASSERT_EQ(run.exit_code, std::optional<int>(0)) << run.log;
+  ASSERT_EQ(run.received.size(), static_cast<std::size_t>(kFrames)) << run.log;
+  expectMatchesLocalRun(frames, ofStream(run, "cam0"), "cam0");
+  std::size_t iou_only = 0;
+  for (const Received& r : run.received) {
+    iou_only += r.tracks.iou_only() ? 1 : 0;
+    EXPECT_GT(r.tracks.timings().total_us(), 0.0f);
+  }
+  EXPECT_EQ(iou_only, 0u) << "embeddings were late although the join wait is 1 s";
+  EXPECT_NE(run.log.find("frames 200\n"), std::string::npos) << run.log;
+  EXPECT_NE(run.log.find("invalid_frames 0\n"), std::string::npos) << run.log;
+  reportLatency(run, "200 Hz, with embeddings");
+}
+
+TEST(TrackerService, StreamsAreTrackedIndependently) {
+  constexpr int kFrames = 100;
+  const auto cam0 = toOutgoing(makeScene(kFrames, 3), "cam0", false);
+  const auto cam1 = toOutgoing(makeScene(kFrames, 4), "cam1", false);
+  std::vector<Outgoing> interleaved;
+  for (int f = 0; f < kFrames; ++f) {
+    interleaved.push_back(cam0[static_cast<std::size_t>(f)]);
+    interleaved.push_back(cam1[static_cast<std::size_t>(f)]);
+  }
+  const ServiceRun run = runService("tracker_service_streams", 122,
+                                    {"-c", "synthetic", "--frames", std::to_string(2 * kFrames), "--quiet"},
+                                    interleaved, 2 * kFrames, 2500us);
+  ASSERT_EQ(run.exit_code, std::optional<int>(0)) << run.log;
+  ASSERT_EQ(run.received.size(), static_cast<std::size_t>(2 * kFrames)) << run.log;
+  for (const Received& r : run.received) EXPECT_FALSE(r.tracks.iou_only()) << "no embeddings were expected";
+  {
+    SCOPED_TRACE("cam0");
+    expectMatchesLocalRun(cam0, ofStream(run, "cam0"), "cam0");
+  }
+  {
+    SCOPED_TRACE("cam1");
+    expectMatchesLocalRun(cam1, ofStream(run, "cam1"), "cam1");
+  }
+  reportLatency(run, "2 streams interleaved at 400 Hz, IoU-only");
+}
+
+TEST(TrackerService, MalformedFramesAreSkippedAndCounted) {
+  constexpr int kFrames = 40;
+  auto frames = toOutgoing(makeScene(kFrames, 5), "cam0", false);
+  // A NaN box (rejected by cort::dds::validate) and an unknown class id (rejected by
+  // Tracker::step), each in the first frame with detections from 10 and from 25 on.
+  std::vector<int> bad;
+  for (int from : {10, 25}) {
+    int f = from;
+    while (frames[static_cast<std::size_t>(f)].detections.detections().empty()) ++f;
+    bad.push_back(f);
+  }
+  auto& nan_frame = frames[static_cast<std::size_t>(bad[0])];
+  nan_frame.detections.detections()[0].box().x1(std::numeric_limits<double>::quiet_NaN());
+  nan_frame.valid = false;
+  auto& class_frame = frames[static_cast<std::size_t>(bad[1])];
+  class_frame.detections.detections()[0].class_id(99);
+  class_frame.valid = false;
+  const std::size_t expected = kFrames - 2;
+  const ServiceRun run = runService("tracker_service_malformed", 123,
+                                    {"-c", "synthetic", "--frames", std::to_string(expected)}, frames, expected);
+  ASSERT_EQ(run.exit_code, std::optional<int>(0)) << run.log;
+  ASSERT_EQ(run.received.size(), expected) << run.log;
+  EXPECT_NE(run.log.find("invalid_frames 2\n"), std::string::npos) << run.log;
+  EXPECT_NE(run.log.find("cort/detections frame " + std::to_string(bad[0]) + ": detections[0].box.x1 is NaN"),
+            std::string::npos)
+      << run.log;
+  EXPECT_NE(run.log.find("frame " + std::to_string(bad[1]) + ", detection 0: class id 99"), std::string::npos)
+      << run.log;
+  // The frames after each bad one are tracked, and exactly as a local run that never saw them.
+  expectMatchesLocalRun(frames, ofStream(run, "cam0"), "cam0");
+}
+
+}  // namespace
