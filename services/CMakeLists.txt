@@ -45,3 +45,4 @@ add_subdirectory(examples/track_subscriber)
 
 # The tracker service (needs cort_dds).
 add_subdirectory(tracker)
+add_subdirectory(solver)

@@ -3,6 +3,7 @@
 add_executable(cort-tracker
   main.cpp
   tracker_node.cpp
+  remote_group_solver.cpp
 )
 target_include_directories(cort-tracker PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cort-tracker PRIVATE cort_dds cort_service cort_config CLI11::CLI11)

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -47,7 +48,17 @@ backfilling, interpolation, min_track_hits) needs whole sequences and does NOT a
 real-time service; it is ignored here.
 
 At start one cort/solver_status message per class group announces its solver (solver_id
-"<host>:<pid>:<group>", active): every group is solved by worker threads in this process.
+"<host>:<pid>:<group>", active): every group is solved by worker threads in this process,
+except the groups of --remote-groups, which cort-solver processes solve and announce.
+
+Remote groups (--remote-groups all|NAME,NAME): each frame's detections of such a group go to its
+cort-solver (cort/group/<NAME>/frames) and the tracks come back on cort/group/<NAME>/tracks;
+the result is identical to solving locally. At start the tracker waits up to --wait-solvers
+seconds for each remote group's solver. Failover: when a solver does not answer within
+--solver-timeout-ms or loses liveliness, the frame (and the following ones) are solved by a
+fresh local solver, so no frame is missing; that group's tracks restart empty (new ids). A
+solver that comes back gets the group back from the next frame, again starting empty. Each
+failover prints a line on stderr (services/solver/README.md).
 
 Stops on SIGINT/SIGTERM, after --frames frames or --idle-timeout seconds without input, waits
 for the tracks subscribers to acknowledge what was published, and prints: frames, streams,
@@ -77,6 +88,9 @@ int main(int argc, char** argv) {
   std::uint64_t max_frames = 0;
   double idle_timeout = 0.0;
   bool expect_embeddings = false, quiet = false, print_config = false;
+  std::string remote_groups;
+  int solver_timeout_ms = 500;
+  double wait_solvers = 10.0;
 
   app.add_option("-c,--config", config_name, "YAML file or preset name (default: kitti)");
   app.add_option("--set", overrides, "Override a configuration key, e.g. --set track.out_patience=20 (repeatable)")
@@ -94,6 +108,12 @@ int main(int argc, char** argv) {
   app.add_option("--frames", max_frames, "Exit after N frames tracked (tests, benchmarks); 0 = run until stopped")
       ->capture_default_str();
   app.add_option("--idle-timeout", idle_timeout, "Exit S seconds after the last input, once some came; 0 = never")
+      ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--remote-groups", remote_groups,
+                 "Class groups solved by cort-solver processes: all or NAME,NAME (default: none, all local)");
+  app.add_option("--solver-timeout-ms", solver_timeout_ms, "Longest wait for a remote solver's answer before failover")
+      ->capture_default_str()->check(CLI::Range(1, 600000));
+  app.add_option("--wait-solvers", wait_solvers, "Start-up wait for every remote group's solver, seconds")
       ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_flag("--print-config", print_config, "Print the effective configuration and exit");
   app.add_flag("-q,--quiet", quiet, "No start-up line and no summary (errors still go to stderr)");
@@ -137,6 +157,13 @@ int main(int argc, char** argv) {
     options.reliability = reliability == "best-effort" ? cort::dds::Reliability::BestEffort : cort::dds::Reliability::Reliable;
     options.max_frames = max_frames;
     options.idle_timeout_s = idle_timeout;
+    if (!remote_groups.empty()) {
+      std::stringstream list(remote_groups);
+      for (std::string name; std::getline(list, name, ',');)
+        if (!name.empty()) options.remote_groups.push_back(name);
+    }
+    options.solver_timeout = std::chrono::milliseconds(solver_timeout_ms);
+    options.wait_solvers = std::chrono::milliseconds(static_cast<long long>(wait_solvers * 1000.0));
 
     cort::dds::installShutdownHandlers();
     service::TrackerNode node(options);
@@ -147,6 +174,11 @@ int main(int argc, char** argv) {
                 << " per stream, " << (expect_embeddings ? "embeddings (join wait " + std::to_string(join_wait_ms) + " ms)"
                                                          : std::string("IoU-only (no --embeddings)"))
                 << ", " << reliability << "\n";
+      if (!node.remoteGroups().empty()) {
+        std::string names;
+        for (const auto& n : node.remoteGroups()) names += (names.empty() ? "" : ",") + n;
+        std::cerr << "cort-tracker: remote groups " << names << " (solver timeout " << solver_timeout_ms << " ms)\n";
+      }
       if (config.offline.enabled())
         std::cerr << "cort-tracker: note: offline.* refinement does not apply to the real-time service; ignored\n";
       if (expect_embeddings && !config.stage2.enabled)
@@ -165,6 +197,10 @@ int main(int argc, char** argv) {
                   static_cast<unsigned long long>(s.stale_embeddings + s.mismatched_embeddings),
                   static_cast<unsigned long long>(s.dropped + s.publish_failures));
       std::printf("step_mean_us %.2f\nstep_p99_us %.2f\n", s.step_mean_us, s.step_p99_us);
+      if (!options.remote_groups.empty())
+        std::printf("remote_frames %llu\nfailovers %llu\nhandbacks %llu\n",
+                    static_cast<unsigned long long>(s.remote_frames), static_cast<unsigned long long>(s.failovers),
+                    static_cast<unsigned long long>(s.handbacks));
       std::fflush(stdout);
     }
     return 0;

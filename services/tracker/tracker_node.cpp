@@ -102,7 +102,35 @@ TrackerNode::TrackerNode(TrackerNodeOptions options)
     embeddings_ = std::make_unique<EmbeddingsReader>(participant_, dds::topic::kEmbeddings,
                                                      dds::embeddingsQos(options_.reliability), kQueueCapacity);
   }
+  if (!options_.remote_groups.empty()) {
+    const ClassNames classes(options_.config.classes);
+    const ClassGroups groups = makeClassGroups(options_.config, classes);
+    std::string names;
+    for (const ClassGroup& g : groups.groups()) names += (names.empty() ? "" : ", ") + g.name;
+    remote_stats_ = std::make_unique<RemoteStats>();
+    remote_stats_->log = &log_;
+    monitor_ = std::make_unique<SolverMonitor>(participant_);
+    const bool all = options_.remote_groups.size() == 1 && options_.remote_groups[0] == "all";
+    for (std::size_t g = 0; g < groups.size(); ++g)
+      if (all) links_[g] = nullptr;
+    if (!all) {
+      for (const std::string& name : options_.remote_groups) {
+        std::size_t g = 0;
+        while (g < groups.size() && groups.groups()[g].name != name) ++g;
+        if (g == groups.size())
+          throw std::invalid_argument("--remote-groups: no class group '" + name + "' (groups: " + names + ")");
+        links_[g] = nullptr;
+      }
+    }
+    for (auto& [g, link] : links_) link = std::make_unique<GroupLink>(participant_, groups.groups()[g].name, *monitor_);
+  }
   announceSolvers();
+}
+
+std::vector<std::string> TrackerNode::remoteGroups() const {
+  std::vector<std::string> names;
+  for (const auto& [g, link] : links_) names.push_back(link->group());
+  return names;
 }
 
 TrackerNode::~TrackerNode() {
@@ -110,6 +138,8 @@ TrackerNode::~TrackerNode() {
   // the order: readers first so no listener pushes into a queue that is going away).
   embeddings_.reset();
   detections_.reset();
+  links_.clear();
+  monitor_.reset();
   status_.reset();
   tracks_.reset();
 }
@@ -120,7 +150,9 @@ void TrackerNode::announceSolvers() {
   const ClassGroups groups = makeClassGroups(options_.config, classes);
   const std::string host = hostName();
   const std::string prefix = host + ":" + std::to_string(::getpid()) + ":";
-  for (const ClassGroup& g : groups.groups()) {
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    const ClassGroup& g = groups.groups()[i];
+    if (links_.count(i) != 0) continue;  // announced by its cort-solver
     msg::SolverStatus status;
     status.solver_id(prefix + g.name);
     status.group(g.name);
@@ -215,7 +247,16 @@ bool TrackerNode::ingest(Clock::time_point until) {
 
 const FrameResult* TrackerNode::solve(StreamState& stream, const JoinedFrame& joined) {
   try {
-    if (!stream.tracker) stream.tracker = std::make_unique<Tracker>(options_.config);
+    if (!stream.tracker) {
+      stream.tracker = std::make_unique<Tracker>(options_.config);
+      Tracker* tracker = stream.tracker.get();
+      for (auto& [g, link] : links_) {
+        const std::size_t group = g;
+        tracker->replaceGroupSolver(
+            g, std::make_unique<RemoteGroupSolver>(*link, joined.stream, [tracker, group] { return tracker->makeLocalSolver(group); },
+                                                   options_.solver_timeout, *remote_stats_));
+      }
+    }
     return &stream.tracker->step(joined.frame);
   } catch (const std::invalid_argument& e) {
     // Tracker::step validates before it changes any state, so the stream continues unharmed.
@@ -253,6 +294,15 @@ void TrackerNode::track(JoinedFrame& joined) {
 }
 
 void TrackerNode::run(std::chrono::milliseconds ack_timeout) {
+  // Remote groups: wait (bounded) for each group's solver before tracking; frames that arrive
+  // meanwhile wait in the reader queues. A group whose solver never came fails over on its first frame.
+  const auto solvers_deadline = Clock::now() + options_.wait_solvers;
+  for (auto& [g, link] : links_) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(solvers_deadline - Clock::now());
+    if (!link->waitForSolver(std::max(left, std::chrono::milliseconds(0))))
+      log_ << "cort-tracker: warning: no cort-solver for group " << link->group() << " within "
+           << options_.wait_solvers.count() << " ms; its frames are solved locally until one appears\n";
+  }
   auto last_input = Clock::now();
   bool had_input = false;
   const auto idle = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.idle_timeout_s));
@@ -293,6 +343,11 @@ TrackerNodeSummary TrackerNode::summary() const {
   s.step_mean_us = step_us_.mean();
   s.step_p99_us = step_us_.percentile(99.0);
   s.step_max_us = step_us_.max();
+  if (remote_stats_) {
+    s.failovers = remote_stats_->failovers.load();
+    s.handbacks = remote_stats_->handbacks.load();
+    s.remote_frames = remote_stats_->remote_frames.load();
+  }
   return s;
 }
 

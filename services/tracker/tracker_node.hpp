@@ -12,8 +12,9 @@
 // stamp_ns, so a subscriber can measure end-to-end latency.
 //
 // The three steps are separate on purpose: solve() is the only place that produces a FrameResult
-// from a frame. A later remote-solver mode replaces the per-group work inside it (send a
-// GroupFrame per group, merge the GroupTracks that come back) without touching ingest or publish.
+// from a frame. With --remote-groups, each new stream's Tracker gets a RemoteGroupSolver for every
+// remote group (remote_group_solver.hpp: send a GroupFrame, wait for the GroupTracks, fail over to a
+// local solver), so ingest and publish are untouched and the merge stays in the Tracker.
 //
 // Invalid input never stops the service: a message that fails cort::dds::validate or that
 // Tracker::step rejects (std::invalid_argument, e.g. an unknown class id) is reported on the log
@@ -36,6 +37,7 @@
 #include "cort/tracker.hpp"
 #include "cort/tracker_config.hpp"
 #include "cortPubSubTypes.h"
+#include "tracker/remote_group_solver.hpp"
 #include "tracker/stream_joiner.hpp"
 
 namespace cort::service {
@@ -50,6 +52,10 @@ struct TrackerNodeOptions {
   double idle_timeout_s = 0.0;          // stop this long after the last input (once some came); 0 = never
   std::size_t max_logged_errors = 100;  // per kind; later ones are only counted
   std::ostream* log = nullptr;          // errors and warnings; nullptr = std::cerr
+  // Class groups solved by cort-solver processes ({"all"} = every group); empty = all local.
+  std::vector<std::string> remote_groups;
+  std::chrono::milliseconds solver_timeout{500};  // longest wait for a remote answer, then failover
+  std::chrono::milliseconds wait_solvers{10000};  // start-up wait for every remote group's solver
 };
 
 // Log-spaced histogram (1 % wide buckets from 0.1 µs to ~10 s): bounded memory for a service
@@ -85,6 +91,9 @@ struct TrackerNodeSummary {
   double step_mean_us = 0.0;            // Tracker::step (FrameResult::total_us)
   double step_p99_us = 0.0;
   double step_max_us = 0.0;
+  std::uint64_t failovers = 0;          // remote group frames solved locally instead (see remote_group_solver.hpp)
+  std::uint64_t handbacks = 0;
+  std::uint64_t remote_frames = 0;      // group frames answered by a remote solver
 };
 
 class TrackerNode {
@@ -110,6 +119,8 @@ class TrackerNode {
   TrackerNodeSummary summary() const;
   int domainId() const { return participant_.domainId(); }
   const std::vector<std::string>& solverIds() const { return solver_ids_; }
+  // Names of the groups solved remotely.
+  std::vector<std::string> remoteGroups() const;
 
  private:
   // One camera: its tracker (created on its first frame), the stamps of its frames waiting in the
@@ -128,7 +139,7 @@ class TrackerNode {
   void onDetections(const msg::Detections& message, Clock::time_point now);
   void onEmbeddings(const msg::Embeddings& message, Clock::time_point now);
   void track(JoinedFrame& joined);
-  // The tracking itself: local Tracker::step for every group (threads mode). Null when the frame
+  // The tracking itself: Tracker::step (remote groups through their RemoteGroupSolver). Null when the frame
   // is rejected (logged and counted).
   const FrameResult* solve(StreamState& stream, const JoinedFrame& joined);
   void publish(StreamState& stream, const std::string& name, const FrameResult& result, std::int64_t stamp_ns,
@@ -146,6 +157,10 @@ class TrackerNode {
   StreamJoiner joiner_;
   std::map<std::string, StreamState> streams_;
   std::vector<std::string> solver_ids_;
+  // Remote groups: group index -> its link (with the status monitor they share).
+  std::unique_ptr<SolverMonitor> monitor_;
+  std::map<std::size_t, std::unique_ptr<GroupLink>> links_;
+  std::unique_ptr<RemoteStats> remote_stats_;
 
   std::uint64_t frames_ = 0;
   std::uint64_t invalid_frames_ = 0;

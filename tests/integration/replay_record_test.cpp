@@ -13,10 +13,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <set>
 #include <sstream>
+#include <cstdlib>
 #include <string>
 #include <thread>
 #include <vector>
@@ -286,4 +290,104 @@ TEST(Pipeline, ReplayTrackerRecordEqualsCortTrack) {
     EXPECT_EQ(record.wait(60s), 0) << record.log();
     EXPECT_EQ(readFile(out / "scene.txt"), readFile(dir / "track.txt")) << record.log() << tracker.log();
   }
+}
+
+// The same pipeline with the Car and Pedestrian groups solved by cort-solver processes (Cyclist
+// stays local): the result is still cort-track's file byte for byte.
+TEST(Pipeline, RemoteSolversGiveTheSameTracks) {
+  constexpr int kDomain = 116;
+  const auto help = runCommand(std::string(CORT_SOLVER_BIN) + " --help");
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* word : {"--group", "--config", "--set", "--domain", "--quiet"})
+    EXPECT_NE(help.output.find(word), std::string::npos) << word;
+  EXPECT_EQ(runCommand(std::string(CORT_SOLVER_BIN)).exit_code, 2);  // --group is required
+  const auto unknown = runCommand(std::string(CORT_SOLVER_BIN) + " --group Truck -c synthetic" + domainArg(kDomain));
+  EXPECT_EQ(unknown.exit_code, 1);
+  EXPECT_NE(unknown.output.find("Car, Pedestrian, Cyclist"), std::string::npos) << unknown.output;
+  const fs::path dir = cort::testing::scratchDir("pipeline-remote");
+  const auto seq = makeScene(dir / "scene", 150, 17);
+  const std::string scene = (dir / "scene" / "detections.txt").string() + " -e " +
+                            (dir / "scene" / "embeddings.csv").string() + " -c synthetic";
+  const auto track = runCommand(std::string(CORT_TRACK_BIN) + " " + scene + " -q -o " + (dir / "track.txt").string());
+  ASSERT_EQ(track.exit_code, 0) << track.output;
+  const std::string frames = std::to_string(seq.frames.size());
+
+  Child car(std::string(CORT_SOLVER_BIN) + " --group Car -c synthetic" + domainArg(kDomain), dir / "car.log");
+  Child pedestrian(std::string(CORT_SOLVER_BIN) + " --group Pedestrian -c synthetic" + domainArg(kDomain),
+                   dir / "pedestrian.log");
+  Child record(std::string(CORT_RECORD_BIN) + " -q -o " + (dir / "out").string() + " -c synthetic --expect-frames " +
+                   frames + domainArg(kDomain),
+               dir / "record.log");
+  Child tracker(std::string(CORT_TRACKER_BIN) + " -c synthetic --embeddings --join-wait-ms 2000 --remote-groups Car,Pedestrian"
+                    " --solver-timeout-ms 5000 --wait-solvers 20 --frames " + frames + domainArg(kDomain),
+                dir / "tracker.log");
+  std::this_thread::sleep_for(2s);
+  const auto replay = runCommand(std::string(CORT_REPLAY_BIN) + " " + scene + " -q --max-speed" + domainArg(kDomain));
+  ASSERT_EQ(replay.exit_code, 0) << replay.output;
+  EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
+  EXPECT_EQ(record.wait(60s), 0) << record.log();
+  EXPECT_EQ(readFile(dir / "out" / "scene.txt"), readFile(dir / "track.txt")) << tracker.log();
+  const std::string log = tracker.log();
+  EXPECT_NE(log.find("remote groups Car,Pedestrian"), std::string::npos) << log;
+  EXPECT_NE(log.find("failovers 0"), std::string::npos) << log;
+  EXPECT_EQ(log.find("remote_frames 0\n"), std::string::npos) << log;
+  car.signal(SIGINT);
+  pedestrian.signal(SIGINT);
+  EXPECT_EQ(car.wait(10s), 0) << car.log();
+  EXPECT_EQ(pedestrian.wait(10s), 0) << pedestrian.log();
+  EXPECT_NE(car.log().find("solved " + frames + " frames"), std::string::npos) << car.log();
+}
+
+// SIGKILL the Car solver mid-run: the tracker fails over to a local solver and still outputs every
+// frame, with valid rows and unique ids per frame.
+// A SIGKILLed process cannot remove its shared-memory segments; `fastdds shm clean` removes the
+// ones no live process uses, so later runs start from a clean /dev/shm.
+struct ShmCleanup {
+  ~ShmCleanup() { (void)std::system("fastdds shm clean >/dev/null 2>&1"); }
+};
+
+TEST(Pipeline, KillingARemoteSolverLosesNoFrame) {
+  const ShmCleanup cleanup;
+  constexpr int kDomain = 117;
+  const fs::path dir = cort::testing::scratchDir("pipeline-failover");
+  const auto seq = makeScene(dir / "scene", 300, 23);
+  ASSERT_EQ(seq.frames.size(), 300u);
+  const std::string scene = (dir / "scene" / "detections.txt").string() + " -e " +
+                            (dir / "scene" / "embeddings.csv").string() + " -c synthetic";
+  const std::string frames = std::to_string(seq.frames.size());
+
+  Child car(std::string(CORT_SOLVER_BIN) + " --group Car -c synthetic" + domainArg(kDomain), dir / "car.log");
+  Child pedestrian(std::string(CORT_SOLVER_BIN) + " --group Pedestrian -c synthetic" + domainArg(kDomain),
+                   dir / "pedestrian.log");
+  Child record(std::string(CORT_RECORD_BIN) + " -q -o " + (dir / "out").string() + " -c synthetic --expect-frames " +
+                   frames + domainArg(kDomain),
+               dir / "record.log");
+  Child tracker(std::string(CORT_TRACKER_BIN) + " -c synthetic --embeddings --join-wait-ms 2000 --remote-groups Car,Pedestrian"
+                    " --solver-timeout-ms 500 --wait-solvers 20 --frames " + frames + domainArg(kDomain),
+                dir / "tracker.log");
+  std::this_thread::sleep_for(2s);
+  Child replay(std::string(CORT_REPLAY_BIN) + " " + scene + " -q --rate 100" + domainArg(kDomain), dir / "replay.log");
+  std::this_thread::sleep_for(1s);
+  car.signal(SIGKILL);
+  ASSERT_EQ(replay.wait(60s), 0) << replay.log();
+  EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
+  EXPECT_EQ(record.wait(60s), 0) << record.log() << tracker.log();
+
+  const std::string log = tracker.log();
+  EXPECT_NE(log.find("failover #1: group Car"), std::string::npos) << log;
+  EXPECT_NE(log.find("frames " + frames), std::string::npos) << log;
+  const fs::path recorded = dir / "out" / "scene.txt";
+  ASSERT_TRUE(fs::exists(recorded)) << record.log();
+  const auto tracks = cort::io::readKittiTracks(recorded.string());
+  // Rows right up to the end: the last frames with detections have tracks.
+  std::int64_t last = -1;
+  std::map<std::int64_t, std::set<std::int64_t>> ids;
+  for (const auto& row : tracks) {
+    last = std::max<std::int64_t>(last, row.frame);
+    EXPECT_TRUE(ids[row.frame].insert(row.id).second) << "id " << row.id << " twice in frame " << row.frame;
+  }
+  EXPECT_GE(last, seq.frames.back().number - 5) << log;
+  EXPECT_GT(ids.size(), 200u);
+  pedestrian.signal(SIGINT);
+  EXPECT_EQ(pedestrian.wait(10s), 0) << pedestrian.log();
 }

@@ -34,7 +34,8 @@ Tracker::Tracker(const TrackerConfig& config)
       classes_(config_.classes),
       groups_(makeClassGroups(config_, classes_)),
       pool_(std::min<int>(resolveThreadCount(config_.threads), static_cast<int>(groups_.size()))) {
-  for (const ClassGroup& g : groups_.groups()) solvers_.push_back(std::make_unique<ClassSolver>(g, config_));
+  for (const ClassGroup& g : groups_.groups()) solvers_.push_back(std::make_unique<LocalGroupSolver>(g, config_));
+  reports_.resize(groups_.size(), nullptr);
   ids_.resize(groups_.size());
   group_detections_.resize(groups_.size());
 }
@@ -43,6 +44,23 @@ std::size_t Tracker::trackCount() const {
   std::size_t n = 0;
   for (const auto& s : solvers_) n += s->trackCount();
   return n;
+}
+
+const ClassGroup& Tracker::group(std::size_t group) const {
+  if (group >= groups_.size()) throw std::out_of_range("class group " + std::to_string(group) + " does not exist");
+  return groups_.groups()[group];
+}
+
+std::unique_ptr<GroupSolver> Tracker::makeLocalSolver(std::size_t g) const {
+  return std::make_unique<LocalGroupSolver>(group(g), config_);
+}
+
+void Tracker::replaceGroupSolver(std::size_t g, std::unique_ptr<GroupSolver> solver) {
+  group(g);  // range check
+  if (!solver) throw std::invalid_argument("replaceGroupSolver: null solver");
+  solvers_[g] = std::move(solver);
+  reports_[g] = nullptr;
+  ids_[g].clear();  // the old solver's tracks are gone; the new one's local ids get new global ids
 }
 
 void Tracker::validateFrame(const Frame& frame) const {
@@ -104,7 +122,7 @@ const FrameResult& Tracker::step(const Frame& frame) {
   }
   const auto solve = [&](int task) {
     const auto g = static_cast<std::size_t>(active_[static_cast<std::size_t>(task)]);
-    solvers_[g]->step(frame, group_detections_[g]);
+    reports_[g] = &solvers_[g]->step(frame, group_detections_[g]);
   };
   const auto match_start = Clock::now();
   if (pairs >= static_cast<std::size_t>(config_.parallel_min_pairs)) {
@@ -121,7 +139,7 @@ const FrameResult& Tracker::step(const Frame& frame) {
     result_.timings += solvers_[g]->timings();
     auto& ids = ids_[g];
     ids_scratch_.clear();
-    for (TrackReport r : solvers_[g]->reports()) {
+    for (TrackReport r : *reports_[g]) {
       const auto it = std::lower_bound(ids.begin(), ids.end(), std::make_pair(r.id, std::uint64_t{0}));
       const std::uint64_t global = (it != ids.end() && it->first == r.id) ? it->second : next_id_++;
       if (r.state != TrackState::Deleted) ids_scratch_.emplace_back(r.id, global);

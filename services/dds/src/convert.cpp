@@ -225,4 +225,148 @@ FrameResult toFrameResult(const msg::Tracks& message) {
   return result;
 }
 
+// --- class groups -----------------------------------------------------------------------------
+
+msg::GroupFrame toGroupFrameMessage(const Frame& frame, const std::vector<int>& detections, const std::string& stream,
+                                    const std::string& group) {
+  msg::GroupFrame m;
+  m.stream(stream);
+  m.group(group);
+  m.frame(frame.number);
+  m.detections().reserve(detections.size());
+  m.detection_index().reserve(detections.size());
+  const bool embeddings = frame.hasEmbeddings();
+  const auto dim = embeddings ? static_cast<std::size_t>(frame.embeddings.cols()) : 0;
+  m.dimension(static_cast<std::uint32_t>(dim));
+  if (embeddings) m.embeddings().reserve(detections.size() * dim);
+  for (int i : detections) {
+    const Detection& d = frame.detections[static_cast<std::size_t>(i)];
+    msg::Detection md;
+    md.class_id(d.class_id);
+    md.score(d.score);
+    md.box(toBoxMessage(d.box));
+    m.detections().push_back(std::move(md));
+    m.detection_index().push_back(i);
+    if (embeddings) {
+      const float* row = frame.embeddings.row(i).data();
+      m.embeddings().insert(m.embeddings().end(), row, row + dim);
+    }
+  }
+  return m;
+}
+
+void validate(const msg::GroupFrame& message) {
+  const std::string topic_name = topic::groupFrames(message.group());
+  const std::string prefix = where(topic_name.c_str(), message.frame());
+  if (message.stream().empty()) throw std::invalid_argument(prefix + "stream is empty");
+  if (message.group().empty()) throw std::invalid_argument(prefix + "group is empty");
+  const auto& dets = message.detections();
+  if (dets.size() > kMaxDetections)
+    throw std::invalid_argument(prefix + "detections has " + std::to_string(dets.size()) +
+                                " elements, more than the limit of " + std::to_string(kMaxDetections));
+  const auto& index = message.detection_index();
+  if (index.size() != dets.size())
+    throw std::invalid_argument(prefix + "detection_index has " + std::to_string(index.size()) + " elements, expected " +
+                                std::to_string(dets.size()));
+  for (std::size_t i = 0; i < index.size(); ++i) {
+    if (index[i] < 0 || (i > 0 && index[i] <= index[i - 1]))
+      throw std::invalid_argument(prefix + "detection_index[" + std::to_string(i) + "] " + std::to_string(index[i]) +
+                                  " is negative or not ascending");
+  }
+  for (std::size_t i = 0; i < dets.size(); ++i) {
+    const std::string field = "detections[" + std::to_string(i) + "]";
+    if (const char* problem = nonFinite(dets[i].score())) throw std::invalid_argument(prefix + field + ".score" + problem);
+    checkBox(dets[i].box(), prefix, field + ".box");
+  }
+  const std::uint32_t dim = message.dimension();
+  if (dim > kMaxEmbeddingDimension)
+    throw std::invalid_argument(prefix + "dimension " + std::to_string(dim) + " is above the limit of " +
+                                std::to_string(kMaxEmbeddingDimension));
+  const auto& values = message.embeddings();
+  const std::size_t expected = static_cast<std::size_t>(dim) * dets.size();
+  if (values.size() != expected)
+    throw std::invalid_argument(prefix + "embeddings has " + std::to_string(values.size()) + " elements, expected " +
+                                std::to_string(dets.size()) + " detections x " + std::to_string(dim) + " = " +
+                                std::to_string(expected));
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (const char* problem = nonFinite(values[i]))
+      throw std::invalid_argument(prefix + "embeddings[" + std::to_string(i) + "]" + problem);
+}
+
+Frame toGroupFrame(const msg::GroupFrame& message, std::vector<int>* detection_index) {
+  validate(message);
+  Frame frame;
+  frame.number = message.frame();
+  frame.detections.reserve(message.detections().size());
+  for (const msg::Detection& d : message.detections()) {
+    Detection det;
+    det.class_id = d.class_id();
+    det.score = d.score();
+    det.box = toBox(d.box());
+    frame.detections.push_back(det);
+  }
+  if (message.dimension() > 0 && !message.detections().empty()) {
+    frame.embeddings = Eigen::Map<const EmbeddingMatrix>(message.embeddings().data(),
+                                                         static_cast<Eigen::Index>(message.detections().size()),
+                                                         static_cast<Eigen::Index>(message.dimension()));
+  }
+  if (detection_index != nullptr) detection_index->assign(message.detection_index().begin(), message.detection_index().end());
+  return frame;
+}
+
+msg::GroupTracks toGroupTracksMessage(const std::vector<TrackReport>& reports, const StageTimings& timings,
+                                      const std::string& stream, const std::string& group, std::int64_t frame) {
+  msg::GroupTracks m;
+  m.stream(stream);
+  m.group(group);
+  m.frame(frame);
+  msg::StageTimings& t = m.timings();
+  t.predict_us(static_cast<float>(timings.predict_us));
+  t.stage1_us(static_cast<float>(timings.stage1_us));
+  t.stage2_us(static_cast<float>(timings.stage2_us));
+  t.lifecycle_us(static_cast<float>(timings.lifecycle_us));
+  t.match_wall_us(static_cast<float>(timings.total_us()));
+  t.total_us(static_cast<float>(timings.total_us()));
+  m.tracks().reserve(reports.size());
+  for (const TrackReport& r : reports) m.tracks().push_back(toTrackMessage(r));
+  return m;
+}
+
+void validate(const msg::GroupTracks& message) {
+  const std::string topic_name = topic::groupTracks(message.group());
+  const std::string prefix = where(topic_name.c_str(), message.frame());
+  if (message.stream().empty()) throw std::invalid_argument(prefix + "stream is empty");
+  if (message.group().empty()) throw std::invalid_argument(prefix + "group is empty");
+  const auto& tracks = message.tracks();
+  if (tracks.size() > kMaxTracks)
+    throw std::invalid_argument(prefix + "tracks has " + std::to_string(tracks.size()) +
+                                " elements, more than the limit of " + std::to_string(kMaxTracks));
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    const std::string field = "tracks[" + std::to_string(i) + "]";
+    checkBox(tracks[i].box(), prefix, field + ".box");
+    if (tracks[i].state() > static_cast<std::uint8_t>(TrackState::Deleted))
+      throw std::invalid_argument(prefix + field + ".state " + std::to_string(tracks[i].state()) + " is not a TrackState");
+    if (tracks[i].stage() > static_cast<std::uint8_t>(MatchStage::Appearance))
+      throw std::invalid_argument(prefix + field + ".stage " + std::to_string(tracks[i].stage()) + " is not a MatchStage");
+    if (tracks[i].detection_index() < -1)
+      throw std::invalid_argument(prefix + field + ".detection_index " + std::to_string(tracks[i].detection_index()) +
+                                  " is below -1");
+  }
+}
+
+std::vector<TrackReport> toGroupReports(const msg::GroupTracks& message, StageTimings* timings) {
+  validate(message);
+  if (timings != nullptr) {
+    *timings = StageTimings{};
+    timings->predict_us = message.timings().predict_us();
+    timings->stage1_us = message.timings().stage1_us();
+    timings->stage2_us = message.timings().stage2_us();
+    timings->lifecycle_us = message.timings().lifecycle_us();
+  }
+  std::vector<TrackReport> reports;
+  reports.reserve(message.tracks().size());
+  for (const msg::Track& t : message.tracks()) reports.push_back(toTrackReport(t));
+  return reports;
+}
+
 }  // namespace cort::dds

@@ -30,6 +30,32 @@ struct FrameResult {
   int ignored_detections = 0;    // scored below detection.min_score (and recovery.min_score)
 };
 
+// Solves one class group's frames; the local one wraps a ClassSolver, a remote one lives in services/.
+// step() has ClassSolver::step's contract: `detections` are ascending indices into frame.detections,
+// and the result is every track alive after the frame plus those deleted in it, ascending local id.
+class GroupSolver {
+ public:
+  virtual ~GroupSolver() = default;
+  virtual const std::vector<TrackReport>& step(const Frame& frame, const std::vector<int>& detections) = 0;
+  virtual std::size_t trackCount() const = 0;
+  virtual const StageTimings& timings() const = 0;
+};
+
+// The in-process GroupSolver: a ClassSolver.
+class LocalGroupSolver final : public GroupSolver {
+ public:
+  LocalGroupSolver(ClassGroup group, const TrackerConfig& config) : solver_(std::move(group), config) {}
+  const std::vector<TrackReport>& step(const Frame& frame, const std::vector<int>& detections) override {
+    return solver_.step(frame, detections);
+  }
+  std::size_t trackCount() const override { return solver_.trackCount(); }
+  const StageTimings& timings() const override { return solver_.timings(); }
+  const ClassSolver& solver() const { return solver_; }
+
+ private:
+  ClassSolver solver_;
+};
+
 // Whether a track belongs in the output for this frame under `output` (the tentative and
 // dead-reckoned switches). Deleted tracks never do.
 bool isReported(const TrackReport& track, const OutputParams& output);
@@ -50,13 +76,22 @@ class Tracker {
   int threads() const { return pool_.threads(); }
   std::size_t trackCount() const;
 
+  // Replaces group `group`'s solver (index into groups()), e.g. by a remote one. The group's
+  // tracks are NOT carried over: the new solver's local ids get fresh global ids (global ids stay
+  // unique). Throws std::out_of_range for a bad index, std::invalid_argument for a null solver.
+  void replaceGroupSolver(std::size_t group, std::unique_ptr<GroupSolver> solver);
+  // A fresh, empty local solver for group `group` (throws std::out_of_range for a bad index).
+  std::unique_ptr<GroupSolver> makeLocalSolver(std::size_t group) const;
+  const ClassGroup& group(std::size_t group) const;
+
  private:
   void validateFrame(const Frame& frame) const;
 
   TrackerConfig config_;
   ClassNames classes_;
   ClassGroups groups_;
-  std::vector<std::unique_ptr<ClassSolver>> solvers_;
+  std::vector<std::unique_ptr<GroupSolver>> solvers_;
+  std::vector<const std::vector<TrackReport>*> reports_;  // per group: of its last step
   WorkerPool pool_;
   std::uint64_t next_id_ = 1;
   // Per group: (local id, global id) of its live tracks, ascending local id. Bounded by the

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "cort/detection.hpp"
 #include "cort/tracker.hpp"
@@ -57,5 +58,28 @@ msg::Tracks toTracksMessage(const FrameResult& result, const std::string& stream
 // state/stage values. The per-stage counters of StageTimings are not on the wire and come back 0.
 void validate(const msg::Tracks& message);
 FrameResult toFrameResult(const msg::Tracks& message);
+
+// --- one class group's traffic: msg::GroupFrame / msg::GroupTracks ---------------------------
+// The GroupFrame of `group` for `frame`: the detections at the (ascending) frame-level indices
+// `detections`, those indices, and their embedding rows (none when the frame has none).
+msg::GroupFrame toGroupFrameMessage(const Frame& frame, const std::vector<int>& detections, const std::string& stream,
+                                    const std::string& group);
+// Throws std::invalid_argument naming topic cort/group/<group>/frames, the frame and the field:
+// empty stream or group, more than kMaxDetections detections, detection_index not the same size
+// as detections or not ascending and >= 0, embeddings not count x dimension finite values,
+// non-finite or negative-size boxes, non-finite scores.
+void validate(const msg::GroupFrame& message);
+// Validates, then converts to a Frame holding just the group's detections (indices 0..n-1, the
+// embeddings bit for bit); `detection_index` (optional) receives the frame-level indices.
+Frame toGroupFrame(const msg::GroupFrame& message, std::vector<int>* detection_index = nullptr);
+
+// The solver's answer: `reports` (local ids; detection_index already frame-level) and timings.
+msg::GroupTracks toGroupTracksMessage(const std::vector<TrackReport>& reports, const StageTimings& timings,
+                                      const std::string& stream, const std::string& group, std::int64_t frame);
+// Throws std::invalid_argument naming topic cort/group/<group>/tracks, the frame and the field:
+// empty stream, more than kMaxTracks tracks, non-finite boxes, bad state/stage, detection_index < -1.
+void validate(const msg::GroupTracks& message);
+// Validates, then converts. `timings` (optional) receives the stage times (counters come back 0).
+std::vector<TrackReport> toGroupReports(const msg::GroupTracks& message, StageTimings* timings = nullptr);
 
 }  // namespace cort::dds
