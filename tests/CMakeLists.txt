@@ -55,8 +55,9 @@ if(TARGET cort_dds)
     CORT_REPLAY_BIN="$<TARGET_FILE:cort-replay>"
     CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"
     CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
-    CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>")
-  add_dependencies(replay_record_test cort-replay cort-record cort-tracker cort-solver cort-track cort-synth)
+    CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>"
+    CORT_SUBSCRIBER_BIN="$<TARGET_FILE:cort-track-subscriber>")
+  add_dependencies(replay_record_test cort-track-subscriber cort-replay cort-record cort-tracker cort-solver cort-track cort-synth)
   # cort-tracker as a child process against this test process (domains 121-123).
   cort_add_test(tracker_service_test integration/tracker_service_test.cpp)
   target_link_libraries(tracker_service_test PRIVATE cort_dds)

@@ -391,3 +391,29 @@ TEST(Pipeline, KillingARemoteSolverLosesNoFrame) {
   pedestrian.signal(SIGINT);
   EXPECT_EQ(pedestrian.wait(10s), 0) << pedestrian.log();
 }
+
+// Another DDS application: the example subscriber, built on the IDL types and plain Fast DDS
+// only, receives the tracks a tracker publishes.
+TEST(ExampleSubscriber, ReceivesTracks) {
+  constexpr int kDomain = 118;
+  const fs::path dir = cort::testing::scratchDir("example-subscriber");
+  Child subscriber(std::string(CORT_SUBSCRIBER_BIN) + " --count 5" + domainArg(kDomain), dir / "subscriber.log");
+  cort::dds::Participant participant("example_subscriber_test", kDomain);
+  cort::dds::Writer<cort::msg::Tracks, cort::msg::TracksPubSubType> writer(participant, cort::dds::topic::kTracks,
+                                                                          cort::dds::tracksQos());
+  ASSERT_TRUE(writer.waitForReaders(1, 20s)) << subscriber.log();
+  cort::TrackerConfig config;
+  config.classes = {"Car"};
+  config.lifecycle.in_patience = 0;
+  cort::Tracker tracker(config);
+  for (int f = 0; f < 5; ++f) {
+    cort::Frame frame;
+    frame.number = f;
+    frame.detections = {{0, 0.9f, cort::Box::fromXywh(100 + f, 50, 40, 30)}};
+    ASSERT_TRUE(writer.write(cort::dds::toTracksMessage(tracker.step(frame), "cam0", 0, false)));
+  }
+  EXPECT_TRUE(writer.waitForAcknowledgments(10s));
+  ASSERT_EQ(subscriber.wait(20s), 0) << subscriber.log();
+  const std::string log = subscriber.log();
+  for (int f = 0; f < 5; ++f) EXPECT_NE(log.find("cam0 " + std::to_string(f) + " 1"), std::string::npos) << log;
+}
