@@ -13,7 +13,6 @@
 
 #include <CLI/CLI.hpp>
 
-#include "cort/config/presets.hpp"
 #include "cort/config/tracker_config_yaml.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/shutdown_signal.hpp"
@@ -68,11 +67,7 @@ Exit status: 0 on success, 1 on bad configuration or DDS failure, 2 on bad comma
 
 config::CortConfig loadConfiguration(const std::string& name_or_path, const std::vector<std::string>& overrides) {
   const std::string chosen = name_or_path.empty() ? "kitti" : name_or_path;
-  if (fs::is_regular_file(chosen)) return config::loadConfig(chosen, overrides);
-  if (const auto yaml = config::presetYaml(chosen)) return config::parseConfig(*yaml, "preset " + chosen, overrides);
-  std::string known;
-  for (const auto& n : config::presetNames()) known += (known.empty() ? "" : ", ") + n;
-  throw config::ConfigError(chosen + ": no such configuration file or preset (presets: " + known + ")");
+  return config::loadConfigOrPreset(chosen, overrides);
 }
 
 }  // namespace

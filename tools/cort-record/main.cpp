@@ -18,7 +18,6 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "cort/config/presets.hpp"
 #include "cort/config/tracker_config_yaml.hpp"
 #include "cort/dds/convert.hpp"
 #include "cort/dds/participant.hpp"
@@ -60,11 +59,7 @@ command-line options.)";
 
 cort::config::CortConfig loadConfiguration(const std::string& name_or_path) {
   const std::string chosen = name_or_path.empty() ? "kitti" : name_or_path;
-  if (fs::is_regular_file(chosen)) return cort::config::loadConfig(chosen);
-  if (const auto yaml = cort::config::presetYaml(chosen)) return cort::config::parseConfig(*yaml, "preset " + chosen);
-  std::string known;
-  for (const auto& n : cort::config::presetNames()) known += (known.empty() ? "" : ", ") + n;
-  throw cort::config::ConfigError(chosen + ": no such configuration file or preset (presets: " + known + ")");
+  return cort::config::loadConfigOrPreset(chosen);
 }
 
 std::string safeFileName(const std::string& stream) {

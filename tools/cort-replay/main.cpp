@@ -17,7 +17,6 @@
 
 #include <CLI/CLI.hpp>
 
-#include "cort/config/presets.hpp"
 #include "cort/config/tracker_config_yaml.hpp"
 #include "cort/dds/convert.hpp"
 #include "cort/dds/participant.hpp"
@@ -76,11 +75,7 @@ struct OptionError : std::invalid_argument {
 cort::config::CortConfig loadConfiguration(const std::string& name_or_path, InputFormat format) {
   std::string chosen = name_or_path;
   if (chosen.empty()) chosen = format == InputFormat::Mot ? "mot" : "kitti";
-  if (fs::is_regular_file(chosen)) return cort::config::loadConfig(chosen);
-  if (const auto yaml = cort::config::presetYaml(chosen)) return cort::config::parseConfig(*yaml, "preset " + chosen);
-  std::string known;
-  for (const auto& n : cort::config::presetNames()) known += (known.empty() ? "" : ", ") + n;
-  throw cort::config::ConfigError(chosen + ": no such configuration file or preset (presets: " + known + ")");
+  return cort::config::loadConfigOrPreset(chosen);
 }
 
 std::vector<std::string> splitList(const std::string& s) {

@@ -14,7 +14,6 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "cort/config/presets.hpp"
 #include "cort/config/tracker_config_yaml.hpp"
 #include "cort/io/formats.hpp"
 #include "cort/offline_track_buffer.hpp"
@@ -78,11 +77,7 @@ config::CortConfig loadConfiguration(const std::string& name_or_path, InputForma
                                      const std::vector<std::string>& overrides) {
   std::string chosen = name_or_path;
   if (chosen.empty()) chosen = format == InputFormat::Mot ? "mot" : "kitti";
-  if (fs::is_regular_file(chosen)) return config::loadConfig(chosen, overrides);
-  if (const auto yaml = config::presetYaml(chosen)) return config::parseConfig(*yaml, "preset " + chosen, overrides);
-  std::string known;
-  for (const auto& n : config::presetNames()) known += (known.empty() ? "" : ", ") + n;
-  throw config::ConfigError(chosen + ": no such configuration file or preset (presets: " + known + ")");
+  return config::loadConfigOrPreset(chosen, overrides);
 }
 
 std::vector<std::string> splitList(const std::string& s) {

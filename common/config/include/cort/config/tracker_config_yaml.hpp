@@ -31,6 +31,10 @@ CortConfig loadConfig(const std::string& path, const std::vector<std::string>& o
 CortConfig parseConfig(const std::string& yaml, const std::string& source = "<config>",
                        const std::vector<std::string>& overrides = {});
 
+// `name_or_path` is a YAML file or, failing that, the name of a compiled-in preset
+// (deploy/config/<name>.yaml); an error lists the presets. What every CLI's --config takes.
+CortConfig loadConfigOrPreset(const std::string& name_or_path, const std::vector<std::string>& overrides = {});
+
 // The configuration as YAML, every key present: what `--print-config` shows.
 std::string toYaml(const CortConfig& config);
 
