@@ -21,13 +21,44 @@ const char* nonFinite(double value) {
   return nullptr;
 }
 
-void checkBox(const msg::Box& box, const std::string& prefix, const std::string& field) {
+// The field name of array element i ("detections[3]"), built only when there is an error to
+// report: validation runs on every incoming frame.
+std::string element(const char* array, std::size_t i) { return std::string(array) + "[" + std::to_string(i) + "]"; }
+
+void checkBox(const msg::Box& box, const std::string& prefix, const char* array, std::size_t i) {
   const double corners[] = {box.x1(), box.y1(), box.x2(), box.y2()};
   const char* names[] = {"x1", "y1", "x2", "y2"};
   for (int c = 0; c < 4; ++c)
-    if (const char* problem = nonFinite(corners[c])) throw std::invalid_argument(prefix + field + "." + names[c] + problem);
-  if (box.x2() < box.x1()) throw std::invalid_argument(prefix + field + " has negative width");
-  if (box.y2() < box.y1()) throw std::invalid_argument(prefix + field + " has negative height");
+    if (const char* problem = nonFinite(corners[c]))
+      throw std::invalid_argument(prefix + element(array, i) + ".box." + names[c] + problem);
+  if (box.x2() < box.x1()) throw std::invalid_argument(prefix + element(array, i) + ".box has negative width");
+  if (box.y2() < box.y1()) throw std::invalid_argument(prefix + element(array, i) + ".box has negative height");
+}
+
+void checkSize(const std::string& prefix, const char* array, std::size_t size, std::size_t limit) {
+  if (size > limit)
+    throw std::invalid_argument(prefix + array + " has " + std::to_string(size) + " elements, more than the limit of " +
+                                std::to_string(limit));
+}
+
+void checkDetectionElements(const std::string& prefix, const std::vector<msg::Detection>& detections) {
+  for (std::size_t i = 0; i < detections.size(); ++i) {
+    if (const char* problem = nonFinite(detections[i].score()))
+      throw std::invalid_argument(prefix + element("detections", i) + ".score" + problem);
+    checkBox(detections[i].box(), prefix, "detections", i);
+  }
+}
+
+void checkTrackElements(const std::string& prefix, const std::vector<msg::Track>& tracks) {
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    checkBox(tracks[i].box(), prefix, "tracks", i);
+    if (tracks[i].state() > static_cast<std::uint8_t>(TrackState::Deleted))
+      throw std::invalid_argument(prefix + element("tracks", i) + ".state " + std::to_string(tracks[i].state()) +
+                                  " is not a TrackState");
+    if (tracks[i].stage() > static_cast<std::uint8_t>(MatchStage::Appearance))
+      throw std::invalid_argument(prefix + element("tracks", i) + ".stage " + std::to_string(tracks[i].stage()) +
+                                  " is not a MatchStage");
+  }
 }
 
 msg::Box toBoxMessage(const Box& box) {
@@ -77,15 +108,8 @@ msg::Embeddings toEmbeddingsMessage(const Frame& frame, const std::string& strea
 void validate(const msg::Detections& message) {
   const std::string prefix = where(topic::kDetections, message.frame());
   if (message.stream().empty()) throw std::invalid_argument(prefix + "stream is empty");
-  const auto& detections = message.detections();
-  if (detections.size() > kMaxDetections)
-    throw std::invalid_argument(prefix + "detections has " + std::to_string(detections.size()) +
-                                " elements, more than the limit of " + std::to_string(kMaxDetections));
-  for (std::size_t i = 0; i < detections.size(); ++i) {
-    const std::string field = "detections[" + std::to_string(i) + "]";
-    if (const char* problem = nonFinite(detections[i].score())) throw std::invalid_argument(prefix + field + ".score" + problem);
-    checkBox(detections[i].box(), prefix, field + ".box");
-  }
+  checkSize(prefix, "detections", message.detections().size(), kMaxDetections);
+  checkDetectionElements(prefix, message.detections());
 }
 
 void validate(const msg::Embeddings& embeddings, const msg::Detections& detections) {
@@ -195,18 +219,8 @@ msg::Tracks toTracksMessage(const FrameResult& result, const std::string& stream
 void validate(const msg::Tracks& message) {
   const std::string prefix = where(topic::kTracks, message.frame());
   if (message.stream().empty()) throw std::invalid_argument(prefix + "stream is empty");
-  const auto& tracks = message.tracks();
-  if (tracks.size() > kMaxTracks)
-    throw std::invalid_argument(prefix + "tracks has " + std::to_string(tracks.size()) +
-                                " elements, more than the limit of " + std::to_string(kMaxTracks));
-  for (std::size_t i = 0; i < tracks.size(); ++i) {
-    const std::string field = "tracks[" + std::to_string(i) + "]";
-    checkBox(tracks[i].box(), prefix, field + ".box");
-    if (tracks[i].state() > static_cast<std::uint8_t>(TrackState::Deleted))
-      throw std::invalid_argument(prefix + field + ".state " + std::to_string(tracks[i].state()) + " is not a TrackState");
-    if (tracks[i].stage() > static_cast<std::uint8_t>(MatchStage::Appearance))
-      throw std::invalid_argument(prefix + field + ".stage " + std::to_string(tracks[i].stage()) + " is not a MatchStage");
-  }
+  checkSize(prefix, "tracks", message.tracks().size(), kMaxTracks);
+  checkTrackElements(prefix, message.tracks());
 }
 
 FrameResult toFrameResult(const msg::Tracks& message) {
@@ -261,9 +275,7 @@ void validate(const msg::GroupFrame& message) {
   if (message.stream().empty()) throw std::invalid_argument(prefix + "stream is empty");
   if (message.group().empty()) throw std::invalid_argument(prefix + "group is empty");
   const auto& dets = message.detections();
-  if (dets.size() > kMaxDetections)
-    throw std::invalid_argument(prefix + "detections has " + std::to_string(dets.size()) +
-                                " elements, more than the limit of " + std::to_string(kMaxDetections));
+  checkSize(prefix, "detections", dets.size(), kMaxDetections);
   const auto& index = message.detection_index();
   if (index.size() != dets.size())
     throw std::invalid_argument(prefix + "detection_index has " + std::to_string(index.size()) + " elements, expected " +
@@ -273,11 +285,7 @@ void validate(const msg::GroupFrame& message) {
       throw std::invalid_argument(prefix + "detection_index[" + std::to_string(i) + "] " + std::to_string(index[i]) +
                                   " is negative or not ascending");
   }
-  for (std::size_t i = 0; i < dets.size(); ++i) {
-    const std::string field = "detections[" + std::to_string(i) + "]";
-    if (const char* problem = nonFinite(dets[i].score())) throw std::invalid_argument(prefix + field + ".score" + problem);
-    checkBox(dets[i].box(), prefix, field + ".box");
-  }
+  checkDetectionElements(prefix, dets);
   const std::uint32_t dim = message.dimension();
   if (dim > kMaxEmbeddingDimension)
     throw std::invalid_argument(prefix + "dimension " + std::to_string(dim) + " is above the limit of " +
@@ -338,19 +346,12 @@ void validate(const msg::GroupTracks& message) {
   if (message.stream().empty()) throw std::invalid_argument(prefix + "stream is empty");
   if (message.group().empty()) throw std::invalid_argument(prefix + "group is empty");
   const auto& tracks = message.tracks();
-  if (tracks.size() > kMaxTracks)
-    throw std::invalid_argument(prefix + "tracks has " + std::to_string(tracks.size()) +
-                                " elements, more than the limit of " + std::to_string(kMaxTracks));
+  checkSize(prefix, "tracks", tracks.size(), kMaxTracks);
+  checkTrackElements(prefix, tracks);
   for (std::size_t i = 0; i < tracks.size(); ++i) {
-    const std::string field = "tracks[" + std::to_string(i) + "]";
-    checkBox(tracks[i].box(), prefix, field + ".box");
-    if (tracks[i].state() > static_cast<std::uint8_t>(TrackState::Deleted))
-      throw std::invalid_argument(prefix + field + ".state " + std::to_string(tracks[i].state()) + " is not a TrackState");
-    if (tracks[i].stage() > static_cast<std::uint8_t>(MatchStage::Appearance))
-      throw std::invalid_argument(prefix + field + ".stage " + std::to_string(tracks[i].stage()) + " is not a MatchStage");
     if (tracks[i].detection_index() < -1)
-      throw std::invalid_argument(prefix + field + ".detection_index " + std::to_string(tracks[i].detection_index()) +
-                                  " is below -1");
+      throw std::invalid_argument(prefix + element("tracks", i) + ".detection_index " +
+                                  std::to_string(tracks[i].detection_index()) + " is below -1");
   }
 }
 
