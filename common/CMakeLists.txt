@@ -16,6 +16,8 @@ add_library(cort_core
   core/src/worker_pool.cpp
   core/src/tracker.cpp
   core/src/offline_track_buffer.cpp
+  core/src/latency_histogram.cpp
+  core/src/reported_track_count.cpp
 )
 target_include_directories(cort_core PUBLIC core/include)
 target_link_libraries(cort_core PUBLIC Eigen3::Eigen Threads::Threads)

@@ -59,6 +59,10 @@ fresh local solver, so no frame is missing; that group's tracks restart empty (n
 solver that comes back gets the group back from the next frame, again starting empty. Each
 failover prints a line on stderr (services/solver/README.md).
 
+Start-up order: remote solvers (--wait-solvers), then --wait-subscribers cort/tracks readers
+(e.g. the recorder), and only then the input readers. A cort-replay that waits for its
+subscribers therefore starts once the whole chain listens, and no frame's tracks are lost.
+
 Stops on SIGINT/SIGTERM, after --frames frames or --idle-timeout seconds without input, waits
 for the tracks subscribers to acknowledge what was published, and prints: frames, streams,
 tracks, IoU-only (late) frames, invalid frames and the mean and p99 Tracker::step time.
@@ -86,6 +90,8 @@ int main(int argc, char** argv) {
   std::string remote_groups;
   int solver_timeout_ms = 500;
   double wait_solvers = 10.0;
+  int wait_subscribers = 0;
+  double wait_subscribers_timeout = 10.0;
 
   app.add_option("-c,--config", config_name, "YAML file or preset name (default: kitti)");
   app.add_option("--set", overrides, "Override a configuration key, e.g. --set track.out_patience=20 (repeatable)")
@@ -109,6 +115,11 @@ int main(int argc, char** argv) {
   app.add_option("--solver-timeout-ms", solver_timeout_ms, "Longest wait for a remote solver's answer before failover")
       ->capture_default_str()->check(CLI::Range(1, 600000));
   app.add_option("--wait-solvers", wait_solvers, "Start-up wait for every remote group's solver, seconds")
+      ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--wait-subscribers", wait_subscribers,
+                 "Subscribe to the input only once N cort/tracks readers are matched (0 = at once)")
+      ->capture_default_str()->check(CLI::Range(0, 1000));
+  app.add_option("--wait-timeout", wait_subscribers_timeout, "Longest --wait-subscribers wait, seconds; then start anyway")
       ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_flag("--print-config", print_config, "Print the effective configuration and exit");
   app.add_flag("-q,--quiet", quiet, "No start-up line and no summary (errors still go to stderr)");
@@ -159,6 +170,9 @@ int main(int argc, char** argv) {
     }
     options.solver_timeout = std::chrono::milliseconds(solver_timeout_ms);
     options.wait_solvers = std::chrono::milliseconds(static_cast<long long>(wait_solvers * 1000.0));
+    options.wait_subscribers = wait_subscribers;
+    options.wait_subscribers_timeout =
+        std::chrono::milliseconds(static_cast<long long>(wait_subscribers_timeout * 1000.0));
 
     cort::dds::installShutdownHandlers();
     service::TrackerNode node(options);

@@ -16,8 +16,6 @@ namespace cort::service {
 
 namespace {
 
-constexpr double kHistogramMinUs = 0.1;
-constexpr double kHistogramGrowth = 1.01;
 // Longest single wait on a queue: bounds how late a shutdown request or the idle timeout is seen.
 constexpr auto kPollSlice = std::chrono::milliseconds(100);
 // While frames wait for embeddings we block on the embeddings queue, and look at the detections
@@ -60,30 +58,6 @@ void validateEmbeddings(const msg::Embeddings& m) {
 
 }  // namespace
 
-// --- LatencyHistogram ----------------------------------------------------------------------------
-
-void LatencyHistogram::add(double us) {
-  if (!std::isfinite(us) || us < 0.0) us = 0.0;
-  int b = 0;
-  if (us > kHistogramMinUs) b = static_cast<int>(std::ceil(std::log(us / kHistogramMinUs) / std::log(kHistogramGrowth)));
-  b = std::clamp(b, 0, kBuckets - 1);
-  ++buckets_[static_cast<std::size_t>(b)];
-  ++count_;
-  sum_ += us;
-  max_ = std::max(max_, us);
-}
-
-double LatencyHistogram::percentile(double p) const {
-  if (count_ == 0) return 0.0;
-  const auto rank = static_cast<std::uint64_t>(std::ceil(std::clamp(p, 0.0, 100.0) / 100.0 * static_cast<double>(count_)));
-  std::uint64_t seen = 0;
-  for (int b = 0; b < kBuckets; ++b) {
-    seen += buckets_[static_cast<std::size_t>(b)];
-    if (seen >= std::max<std::uint64_t>(rank, 1)) return std::min(max_, kHistogramMinUs * std::pow(kHistogramGrowth, b));
-  }
-  return max_;
-}
-
 // --- TrackerNode ---------------------------------------------------------------------------------
 
 TrackerNode::TrackerNode(TrackerNodeOptions options)
@@ -96,12 +70,6 @@ TrackerNode::TrackerNode(TrackerNodeOptions options)
   // gets every frame.
   tracks_ = std::make_unique<TracksWriter>(participant_, dds::topic::kTracks, dds::tracksQos());
   status_ = std::make_unique<StatusWriter>(participant_, dds::topic::kSolverStatus, dds::solverStatusQos());
-  detections_ = std::make_unique<DetectionsReader>(participant_, dds::topic::kDetections,
-                                                   dds::detectionsQos(options_.reliability), kQueueCapacity);
-  if (options_.expect_embeddings) {
-    embeddings_ = std::make_unique<EmbeddingsReader>(participant_, dds::topic::kEmbeddings,
-                                                     dds::embeddingsQos(options_.reliability), kQueueCapacity);
-  }
   if (!options_.remote_groups.empty()) {
     const ClassNames classes(options_.config.classes);
     const ClassGroups groups = makeClassGroups(options_.config, classes);
@@ -267,14 +235,7 @@ const FrameResult* TrackerNode::solve(StreamState& stream, const JoinedFrame& jo
 
 void TrackerNode::publish(StreamState& stream, const std::string& name, const FrameResult& result,
                           std::int64_t stamp_ns, bool iou_only) {
-  for (const TrackReport& t : result.tracks) {
-    if (!isReported(t, options_.config.output)) continue;
-    if (stream.reported.size() <= t.id) stream.reported.resize(static_cast<std::size_t>(t.id) + 1, 0);
-    if (!stream.reported[t.id]) {
-      stream.reported[t.id] = 1;
-      ++stream.tracks;
-    }
-  }
+  stream.reported.add(result.tracks, options_.config.output);
   if (!tracks_->write(dds::toTracksMessage(result, name, stamp_ns, iou_only))) ++publish_failures_;
 }
 
@@ -293,9 +254,9 @@ void TrackerNode::track(JoinedFrame& joined) {
   ++frames_;
 }
 
-void TrackerNode::run(std::chrono::milliseconds ack_timeout) {
-  // Remote groups: wait (bounded) for each group's solver before tracking; frames that arrive
-  // meanwhile wait in the reader queues. A group whose solver never came fails over on its first frame.
+void TrackerNode::startUp() {
+  // Remote groups: wait (bounded) for each group's solver before subscribing. A group whose
+  // solver never came fails over on its first frame.
   const auto solvers_deadline = Clock::now() + options_.wait_solvers;
   for (auto& [g, link] : links_) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(solvers_deadline - Clock::now());
@@ -303,6 +264,26 @@ void TrackerNode::run(std::chrono::milliseconds ack_timeout) {
       log_ << "cort-tracker: warning: no cort-solver for group " << link->group() << " within "
            << options_.wait_solvers.count() << " ms; its frames are solved locally until one appears\n";
   }
+  if (options_.wait_subscribers > 0) {
+    const auto deadline = Clock::now() + options_.wait_subscribers_timeout;
+    while (!dds::shutdownRequested() && !tracks_->waitForReaders(options_.wait_subscribers, std::chrono::milliseconds(50)))
+      if (Clock::now() >= deadline) {
+        log_ << "cort-tracker: warning: fewer than " << options_.wait_subscribers << " " << dds::topic::kTracks
+             << " subscriber(s) after " << options_.wait_subscribers_timeout.count() << " ms; starting anyway\n";
+        break;
+      }
+  }
+  // The input last: a replay waiting for its subscribers starts only once everything above is up.
+  detections_ = std::make_unique<DetectionsReader>(participant_, dds::topic::kDetections,
+                                                   dds::detectionsQos(options_.reliability), kQueueCapacity);
+  if (options_.expect_embeddings) {
+    embeddings_ = std::make_unique<EmbeddingsReader>(participant_, dds::topic::kEmbeddings,
+                                                     dds::embeddingsQos(options_.reliability), kQueueCapacity);
+  }
+}
+
+void TrackerNode::run(std::chrono::milliseconds ack_timeout) {
+  startUp();
   auto last_input = Clock::now();
   bool had_input = false;
   const auto idle = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.idle_timeout_s));
@@ -329,7 +310,7 @@ TrackerNodeSummary TrackerNode::summary() const {
   s.frames = frames_;
   for (const auto& [name, stream] : streams_) {
     if (stream.tracker) ++s.streams;
-    s.tracks += stream.tracks;
+    s.tracks += stream.reported.count();
   }
   const JoinStats& j = joiner_.stats();
   s.iou_only_late = j.late;
@@ -338,7 +319,7 @@ TrackerNodeSummary TrackerNode::summary() const {
   s.mismatched_embeddings = j.mismatched_embeddings;
   s.invalid_frames = invalid_frames_;
   s.invalid_embeddings = invalid_embeddings_;
-  s.dropped = detections_->dropped() + (embeddings_ ? embeddings_->dropped() : 0);
+  s.dropped = (detections_ ? detections_->dropped() : 0) + (embeddings_ ? embeddings_->dropped() : 0);
   s.publish_failures = publish_failures_;
   s.step_mean_us = step_us_.mean();
   s.step_p99_us = step_us_.percentile(99.0);

@@ -20,7 +20,6 @@
 // Tracker::step rejects (std::invalid_argument, e.g. an unknown class id) is reported on the log
 // stream with its topic, stream, frame and field, counted, and skipped.
 
-#include <array>
 #include <chrono>
 #include <cstdint>
 #include <deque>
@@ -34,6 +33,8 @@
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/topic_io.hpp"
+#include "cort/latency_histogram.hpp"
+#include "cort/reported_track_count.hpp"
 #include "cort/tracker.hpp"
 #include "cort/tracker_config.hpp"
 #include "cortPubSubTypes.h"
@@ -56,24 +57,11 @@ struct TrackerNodeOptions {
   std::vector<std::string> remote_groups;
   std::chrono::milliseconds solver_timeout{500};  // longest wait for a remote answer, then failover
   std::chrono::milliseconds wait_solvers{10000};  // start-up wait for every remote group's solver
-};
-
-// Log-spaced histogram (1 % wide buckets from 0.1 µs to ~10 s): bounded memory for a service
-// that runs for days, percentiles within 1 %.
-class LatencyHistogram {
- public:
-  void add(double us);
-  std::uint64_t count() const { return count_; }
-  double mean() const { return count_ ? sum_ / static_cast<double>(count_) : 0.0; }
-  double max() const { return max_; }
-  double percentile(double p) const;  // p in [0, 100]; the bucket's upper edge (capped at max)
-
- private:
-  static constexpr int kBuckets = 1900;
-  std::array<std::uint64_t, kBuckets> buckets_{};
-  std::uint64_t count_ = 0;
-  double sum_ = 0.0;
-  double max_ = 0.0;
+  // Start-up: subscribe to the input only once this many cort/tracks readers are matched (up to
+  // wait_subscribers_timeout), so no tracks are published before the recorder listens and a
+  // replay that waits for its own subscribers starts only when the whole chain is up.
+  int wait_subscribers = 0;
+  std::chrono::milliseconds wait_subscribers_timeout{10000};
 };
 
 struct TrackerNodeSummary {
@@ -112,7 +100,8 @@ class TrackerNode {
   TrackerNode(const TrackerNode&) = delete;
   TrackerNode& operator=(const TrackerNode&) = delete;
 
-  // Runs until cort::dds::shutdownRequested(), max_frames or the idle timeout, then waits (up to
+  // Start-up (remote solvers, then wait_subscribers tracks readers, then the input readers), then
+  // runs until cort::dds::shutdownRequested(), max_frames or the idle timeout, then waits (up to
   // `ack_timeout`) for every tracks reader to acknowledge what was published.
   void run(std::chrono::milliseconds ack_timeout = std::chrono::milliseconds(5000));
 
@@ -129,11 +118,12 @@ class TrackerNode {
     std::unique_ptr<Tracker> tracker;
     std::deque<std::pair<std::int64_t, std::int64_t>> stamps;  // (frame, stamp_ns) waiting in the joiner
     std::uint32_t embedding_dimension = 0;                     // fixed by the first embeddings message
-    std::vector<char> reported;                                // by track id: ever reported
-    std::uint64_t tracks = 0;
+    ReportedTrackCount reported;                               // distinct ids published
   };
 
   void announceSolvers();
+  // The start-up waits, then the input readers (cort/detections, cort/embeddings).
+  void startUp();
   // Pops what the readers queued, blocking at most until `until`. Returns true if anything came.
   bool ingest(Clock::time_point until);
   void onDetections(const msg::Detections& message, Clock::time_point now);

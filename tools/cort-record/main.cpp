@@ -25,6 +25,8 @@
 #include "cort/dds/shutdown_signal.hpp"
 #include "cort/dds/topic_io.hpp"
 #include "cort/io/formats.hpp"
+#include "cort/latency_histogram.hpp"
+#include "cort/reported_track_count.hpp"
 #include "cort/tracker.hpp"
 #include "cortPubSubTypes.h"
 
@@ -72,13 +74,6 @@ std::string safeFileName(const std::string& stream) {
   return out;
 }
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto rank = static_cast<std::size_t>(p / 100.0 * static_cast<double>(v.size() - 1) + 0.5);
-  return v[std::min(rank, v.size() - 1)];
-}
-
 // One stream's result file, written in frame order.
 struct StreamFile {
   std::string path;
@@ -87,7 +82,7 @@ struct StreamFile {
   std::int64_t next = 0;                                       // the frame to write next
   std::map<std::int64_t, std::vector<cort::TrackReport>> held;  // frames that arrived early
   std::size_t frames = 0, rows = 0;
-  std::set<std::uint64_t> ids;
+  cort::ReportedTrackCount ids;  // bounded by the live tracks, not by every id ever seen
 };
 
 // More frames than this held for one stream: a frame is missing for good, write on.
@@ -145,7 +140,8 @@ int main(int argc, char** argv) {
     if (!quiet) std::cerr << "cort-record: domain " << domain << ", recording cort/tracks to " << output << "/\n";
 
     std::map<std::string, StreamFile> streams;
-    std::vector<double> latencies;
+    cort::LatencyHistogram latencies;  // fixed memory however long the recording runs
+    Clock::time_point first_arrival, last_arrival;
     std::size_t messages = 0, distinct = 0, invalid = 0;
     const auto writeFrame = [&](StreamFile& f, std::int64_t frame, const std::vector<cort::TrackReport>& rows) {
       if (mot) {
@@ -155,7 +151,6 @@ int main(int argc, char** argv) {
       }
       ++f.frames;
       f.rows += rows.size();
-      for (const auto& r : rows) f.ids.insert(r.id);
       f.next = frame + 1;
     };
     const auto drain = [&](StreamFile& f, bool all) {
@@ -177,10 +172,11 @@ int main(int argc, char** argv) {
         continue;
       }
       last = now;
-      ++messages;
+      if (messages++ == 0) first_arrival = now;
+      last_arrival = now;
       if (latency) {
         const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(now.time_since_epoch()).count();
-        latencies.push_back(static_cast<double>(now_ns - message->stamp_ns()) / 1000.0);
+        latencies.add(static_cast<double>(now_ns - message->stamp_ns()) / 1000.0);
       }
       if (echo) {
         std::printf("%s %lld %zu %.1f\n", message->stream().c_str(), static_cast<long long>(message->frame()),
@@ -211,6 +207,7 @@ int main(int argc, char** argv) {
         continue;
       }
       ++distinct;
+      f.ids.add(result.tracks, output_params);
       std::vector<cort::TrackReport> rows;
       for (const auto& t : result.tracks)
         if (cort::isReported(t, output_params)) rows.push_back(t);
@@ -229,19 +226,25 @@ int main(int argc, char** argv) {
       drain(f, true);
       f.out.close();
       if (!f.out) throw std::runtime_error(f.path + ": write failed");
-      tracks += f.ids.size();
-      stats["streams"][name] = {{"frames", f.frames}, {"rows", f.rows}, {"tracks", f.ids.size()}, {"output", f.path}};
+      const auto ids = static_cast<std::size_t>(f.ids.count());
+      tracks += ids;
+      stats["streams"][name] = {{"frames", f.frames}, {"rows", f.rows}, {"tracks", ids}, {"output", f.path}};
       if (!quiet)
-        std::printf("%s: %zu frames, %zu rows, %zu tracks -> %s\n", name.c_str(), f.frames, f.rows, f.ids.size(),
-                    f.path.c_str());
+        std::printf("%s: %zu frames, %zu rows, %zu tracks -> %s\n", name.c_str(), f.frames, f.rows, ids, f.path.c_str());
     }
     std::printf("recorded %zu messages, %zu streams, %zu tracks%s\n", messages, streams.size(), tracks,
                 invalid ? (", " + std::to_string(invalid) + " invalid skipped").c_str() : "");
+    // Arrival rate from the first to the last message: the throughput the pipeline sustained.
+    const double span_s = std::chrono::duration<double>(last_arrival - first_arrival).count();
+    const double arrival_fps = messages > 1 && span_s > 0 ? static_cast<double>(messages - 1) / span_s : 0.0;
+    stats["arrival_span_s"] = span_s;
+    stats["arrival_fps"] = arrival_fps;
+    stats["dropped"] = reader.dropped();
     if (latency) {
-      const double p50 = percentile(latencies, 50), p99 = percentile(latencies, 99);
-      const double mx = latencies.empty() ? 0.0 : *std::max_element(latencies.begin(), latencies.end());
-      std::printf("latency us: p50 %.1f p99 %.1f max %.1f (%zu messages)\n", p50, p99, mx, latencies.size());
-      stats["latency_us"] = {{"p50", p50}, {"p99", p99}, {"max", mx}, {"count", latencies.size()}};
+      const double p50 = latencies.percentile(50), p99 = latencies.percentile(99), mx = latencies.max();
+      std::printf("latency us: p50 %.1f p99 %.1f max %.1f (%llu messages, %.0f messages/s)\n", p50, p99, mx,
+                  static_cast<unsigned long long>(latencies.count()), arrival_fps);
+      stats["latency_us"] = {{"p50", p50}, {"p99", p99}, {"max", mx}, {"mean", latencies.mean()}, {"count", latencies.count()}};
     }
     if (reader.dropped() > 0) std::cerr << "cort-record: warning: " << reader.dropped() << " messages dropped\n";
     std::fflush(stdout);

@@ -179,19 +179,12 @@ int main(int argc, char** argv) {
     const cort::ClassNames classes(config.tracker.classes);
     for (const auto& n : notes) std::cerr << "cort-replay: " << n << "\n";
 
-    // Heartbeats every 5 ms instead of Fast DDS's 3 s: waitForAcknowledgments (the flow control
-    // below) returns only after the readers answered a heartbeat. Writer-side timing only, so
-    // matching with the shared QoS is unaffected.
-    const auto fastHeartbeat = [](cort::dds::EndpointQos qos) {
-      qos.writer.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 5000000);
-      return qos;
-    };
     cort::dds::Participant participant("cort-replay", domain);
-    DetectionsWriter detections(participant, cort::dds::topic::kDetections, fastHeartbeat(cort::dds::detectionsQos(rel)));
+    DetectionsWriter detections(participant, cort::dds::topic::kDetections, cort::dds::detectionsQos(rel));
     std::unique_ptr<EmbeddingsWriter> embeddings_writer;
     if (!embeddings.empty())
       embeddings_writer = std::make_unique<EmbeddingsWriter>(participant, cort::dds::topic::kEmbeddings,
-                                                             fastHeartbeat(cort::dds::embeddingsQos(rel)));
+                                                             cort::dds::embeddingsQos(rel));
     if (wait_subscribers > 0) {
       if (!quiet)
         std::cerr << "cort-replay: domain " << domain << ", waiting for " << wait_subscribers << " subscriber(s)\n";

@@ -36,17 +36,21 @@ EndpointQos make(Reliability reliability, fdds::DurabilityQosPolicyKind durabili
   return qos;
 }
 
+// The per-frame topics: `make` plus the short heartbeat (see kHeartbeatPeriodMs).
+EndpointQos makeStreaming(Reliability reliability, std::int32_t depth) {
+  EndpointQos qos = make(reliability, fdds::VOLATILE_DURABILITY_QOS, depth);
+  qos.writer.reliable_writer_qos().times.heartbeatPeriod =
+      eprosima::fastrtps::Duration_t(0, static_cast<std::uint32_t>(kHeartbeatPeriodMs) * 1000000u);
+  return qos;
+}
+
 }  // namespace
 
-EndpointQos detectionsQos(Reliability reliability) {
-  return make(reliability, fdds::VOLATILE_DURABILITY_QOS, kDetectionsDepth);
-}
+EndpointQos detectionsQos(Reliability reliability) { return makeStreaming(reliability, kDetectionsDepth); }
 
-EndpointQos embeddingsQos(Reliability reliability) {
-  return make(reliability, fdds::VOLATILE_DURABILITY_QOS, kDetectionsDepth);
-}
+EndpointQos embeddingsQos(Reliability reliability) { return makeStreaming(reliability, kDetectionsDepth); }
 
-EndpointQos tracksQos() { return make(Reliability::Reliable, fdds::VOLATILE_DURABILITY_QOS, kTracksDepth); }
+EndpointQos tracksQos() { return makeStreaming(Reliability::Reliable, kTracksDepth); }
 
 EndpointQos imagesQos(Reliability reliability) {
   return make(reliability, fdds::VOLATILE_DURABILITY_QOS, kImagesDepth);
@@ -66,6 +70,6 @@ EndpointQos solverStatusQos() {
   return qos;
 }
 
-EndpointQos groupQos() { return make(Reliability::Reliable, fdds::VOLATILE_DURABILITY_QOS, kGroupDepth); }
+EndpointQos groupQos() { return makeStreaming(Reliability::Reliable, kGroupDepth); }
 
 }  // namespace cort::dds

@@ -40,6 +40,11 @@ inline constexpr std::int32_t kGroupDepth = 256;
 inline constexpr std::int32_t kSolverStatusDepth = 1;
 // Streams (instances) a reader or writer keeps at once.
 inline constexpr std::int32_t kMaxStreams = 64;
+// RELIABLE writers of the per-frame topics (detections, embeddings, tracks, group frames and
+// tracks) send a heartbeat this often instead of Fast DDS's 3 s: waitForAcknowledgments (the
+// replay's flow control, a clean exit) returns only after the readers answered one, and a sample
+// lost on UDP is repaired at the next one. Writer-side timing: it does not affect matching.
+inline constexpr std::int32_t kHeartbeatPeriodMs = 5;
 // Remote solvers are declared not alive this long after they stop asserting liveliness.
 inline constexpr double kSolverLeaseSeconds = 0.5;
 
