@@ -63,6 +63,11 @@ Start-up order: remote solvers (--wait-solvers), then --wait-subscribers cort/tr
 (e.g. the recorder), and only then the input readers. A cort-replay that waits for its
 subscribers therefore starts once the whole chain listens, and no frame's tracks are lost.
 
+Slow track readers: by default a reader that falls 1024 frames behind loses the oldest (the
+tracker never waits for a subscriber). With --lossless publishing waits for the slowest RELIABLE
+reader; with cort-replay --max-speed the whole chain then runs at the pace of its slowest part
+and loses nothing (what recording a dataset through the service needs).
+
 Stops on SIGINT/SIGTERM, after --frames frames or --idle-timeout seconds without input, waits
 for the tracks subscribers to acknowledge what was published, and prints: frames, streams,
 tracks, IoU-only (late) frames, invalid frames and the mean and p99 Tracker::step time.
@@ -91,6 +96,7 @@ int main(int argc, char** argv) {
   int solver_timeout_ms = 500;
   double wait_solvers = 10.0;
   int wait_subscribers = 0;
+  bool lossless = false;
   double wait_subscribers_timeout = 10.0;
 
   app.add_option("-c,--config", config_name, "YAML file or preset name (default: kitti)");
@@ -121,6 +127,8 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::Range(0, 1000));
   app.add_option("--wait-timeout", wait_subscribers_timeout, "Longest --wait-subscribers wait, seconds; then start anyway")
       ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_flag("--lossless", lossless,
+               "cort/tracks waits for the slowest reader instead of letting it lose frames (recording a replay)");
   app.add_flag("--print-config", print_config, "Print the effective configuration and exit");
   app.add_flag("-q,--quiet", quiet, "No start-up line and no summary (errors still go to stderr)");
 
@@ -171,6 +179,7 @@ int main(int argc, char** argv) {
     options.solver_timeout = std::chrono::milliseconds(solver_timeout_ms);
     options.wait_solvers = std::chrono::milliseconds(static_cast<long long>(wait_solvers * 1000.0));
     options.wait_subscribers = wait_subscribers;
+    options.lossless = lossless;
     options.wait_subscribers_timeout =
         std::chrono::milliseconds(static_cast<long long>(wait_subscribers_timeout * 1000.0));
 

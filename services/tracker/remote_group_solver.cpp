@@ -162,55 +162,65 @@ void RemoteGroupSolver::failover(const Frame& frame, const std::string& reason) 
                "; solving it locally from this frame (the group's tracks restart empty)");
 }
 
-const std::vector<TrackReport>& RemoteGroupSolver::step(const Frame& frame, const std::vector<int>& detections) {
+void RemoteGroupSolver::submit(const Frame& frame, const std::vector<int>& detections) {
+  submitted_frame_ = frame.number;
+  send_problem_.clear();
   if (local_) {
     const auto now = std::chrono::steady_clock::now();
     const bool back = link_.generation() > generation_at_failover_ &&
                       link_.writerGeneration() > writer_generation_at_failover_ && link_.alive();
     if (!back) back_since_.reset();
     else if (!back_since_) back_since_ = now;
-    if (back && now - *back_since_ >= kHandBackDelay) {
-      // A solver (re)appeared: hand the group back to it, starting empty again.
-      switchBackend();
-      local_.reset();
-      const auto n = ++stats_.handbacks;
-      stats_.print("cort-tracker: hand-back #" + std::to_string(n) + ": group " + link_.group() + ", stream '" +
-                   stream_ + "', frame " + std::to_string(frame.number) +
-                   ": a remote solver is back; it solves the group from this frame (tracks restart empty)");
-    } else {
-      emit(local_->step(frame, detections));
-      timings_ = local_->timings();
-      return out_;
-    }
+    if (!back || now - *back_since_ < kHandBackDelay) return;  // step() solves it locally
+    // A solver (re)appeared: hand the group back to it, starting empty again.
+    switchBackend();
+    local_.reset();
+    const auto n = ++stats_.handbacks;
+    stats_.print("cort-tracker: hand-back #" + std::to_string(n) + ": group " + link_.group() + ", stream '" +
+                 stream_ + "', frame " + std::to_string(frame.number) +
+                 ": a remote solver is back; it solves the group from this frame (tracks restart empty)");
   }
-  std::string problem;
   if (!link_.alive()) {
-    problem = "the remote solver is gone (liveliness lost or unmatched)";
+    send_problem_ = "the remote solver is gone (liveliness lost or unmatched)";
   } else if (!link_.send(dds::toGroupFrameMessage(frame, detections, stream_, link_.group()))) {
-    problem = "cannot publish " + dds::topic::groupFrames(link_.group());
-  } else if (auto answer = link_.await(stream_, frame.number, std::chrono::steady_clock::now() + timeout_)) {
-    try {
-      std::vector<TrackReport> reports = dds::toGroupReports(*answer, &timings_);
-      for (const TrackReport& r : reports) {
-        if (r.detection_index >= 0 &&
-            !std::binary_search(detections.begin(), detections.end(), static_cast<int>(r.detection_index)))
-          throw std::invalid_argument(dds::topic::groupTracks(link_.group()) + " frame " +
-                                      std::to_string(frame.number) + ": detection_index " +
-                                      std::to_string(r.detection_index) + " is not one of the group's detections");
-      }
-      emit(reports);
-      ++stats_.remote_frames;
-      return out_;
-    } catch (const std::invalid_argument& e) {
-      problem = std::string("invalid answer: ") + e.what();
-    }
-  } else {
-    problem = "no answer within " + std::to_string(timeout_.count()) + " ms";
+    send_problem_ = "cannot publish " + dds::topic::groupFrames(link_.group());
   }
-  failover(frame, problem);
+}
+
+const std::vector<TrackReport>& RemoteGroupSolver::solveLocally(const Frame& frame, const std::vector<int>& detections) {
   emit(local_->step(frame, detections));
   timings_ = local_->timings();
   return out_;
+}
+
+const std::vector<TrackReport>& RemoteGroupSolver::step(const Frame& frame, const std::vector<int>& detections) {
+  if (submitted_frame_ != frame.number) submit(frame, detections);
+  submitted_frame_.reset();
+  if (local_) return solveLocally(frame, detections);
+  std::string problem = send_problem_;
+  if (problem.empty()) {
+    if (auto answer = link_.await(stream_, frame.number, std::chrono::steady_clock::now() + timeout_)) {
+      try {
+        std::vector<TrackReport> reports = dds::toGroupReports(*answer, &timings_);
+        for (const TrackReport& r : reports) {
+          if (r.detection_index >= 0 &&
+              !std::binary_search(detections.begin(), detections.end(), static_cast<int>(r.detection_index)))
+            throw std::invalid_argument(dds::topic::groupTracks(link_.group()) + " frame " +
+                                        std::to_string(frame.number) + ": detection_index " +
+                                        std::to_string(r.detection_index) + " is not one of the group's detections");
+        }
+        emit(reports);
+        ++stats_.remote_frames;
+        return out_;
+      } catch (const std::invalid_argument& e) {
+        problem = std::string("invalid answer: ") + e.what();
+      }
+    } else {
+      problem = "no answer within " + std::to_string(timeout_.count()) + " ms";
+    }
+  }
+  failover(frame, problem);
+  return solveLocally(frame, detections);
 }
 
 }  // namespace cort::service

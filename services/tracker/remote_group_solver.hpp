@@ -3,6 +3,9 @@
 // group's detections to a cort-solver process (cort/group/<group>/frames) and waits, bounded, for
 // its answer (cort/group/<group>/tracks).
 //
+// submit() sends the frame (the Tracker submits every group before stepping any, so the groups'
+// round trips overlap); step() waits for the answer.
+//
 // Failover: when the answer does not come within the timeout, or the solver is known to be gone
 // (its cort/solver_status writer lost liveliness, or no group-frames reader is matched), the frame
 // is solved by a fresh local ClassSolver (from the factory), so no frame is ever missing. The
@@ -106,6 +109,7 @@ class RemoteGroupSolver final : public GroupSolver {
   RemoteGroupSolver(GroupLink& link, std::string stream, LocalFactory make_local, std::chrono::milliseconds timeout,
                     RemoteStats& stats);
 
+  void submit(const Frame& frame, const std::vector<int>& detections) override;
   const std::vector<TrackReport>& step(const Frame& frame, const std::vector<int>& detections) override;
   std::size_t trackCount() const override;
   const StageTimings& timings() const override { return timings_; }
@@ -113,6 +117,7 @@ class RemoteGroupSolver final : public GroupSolver {
 
  private:
   void failover(const Frame& frame, const std::string& reason);
+  const std::vector<TrackReport>& solveLocally(const Frame& frame, const std::vector<int>& detections);
   // Report the current backend's live tracks as Deleted and move the id offset past every id used.
   void switchBackend();
   void emit(const std::vector<TrackReport>& reports);
@@ -130,6 +135,10 @@ class RemoteGroupSolver final : public GroupSolver {
   std::uint64_t max_id_ = 0;
   std::size_t live_ = 0;
   std::vector<TrackReport> out_, retired_;
+  // Set by submit() for the step() that follows: the frame it was for, and why it could not be
+  // sent (empty: sent, or solved locally).
+  std::optional<std::int64_t> submitted_frame_;
+  std::string send_problem_;
   StageTimings timings_;
 };
 

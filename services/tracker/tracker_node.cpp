@@ -68,7 +68,9 @@ TrackerNode::TrackerNode(TrackerNodeOptions options)
   validate(options_.config);
   // Writers first: a subscriber that matched cort/tracks before the first detection arrives
   // gets every frame.
-  tracks_ = std::make_unique<TracksWriter>(participant_, dds::topic::kTracks, dds::tracksQos());
+  tracks_ = std::make_unique<TracksWriter>(
+      participant_, dds::topic::kTracks,
+      dds::tracksQos(options_.lossless ? dds::SlowReader::BlocksWriter : dds::SlowReader::LosesOldest));
   status_ = std::make_unique<StatusWriter>(participant_, dds::topic::kSolverStatus, dds::solverStatusQos());
   if (!options_.remote_groups.empty()) {
     const ClassNames classes(options_.config.classes);
@@ -236,7 +238,13 @@ const FrameResult* TrackerNode::solve(StreamState& stream, const JoinedFrame& jo
 void TrackerNode::publish(StreamState& stream, const std::string& name, const FrameResult& result,
                           std::int64_t stamp_ns, bool iou_only) {
   stream.reported.add(result.tracks, options_.config.output);
-  if (!tracks_->write(dds::toTracksMessage(result, name, stamp_ns, iou_only))) ++publish_failures_;
+  const msg::Tracks message = dds::toTracksMessage(result, name, stamp_ns, iou_only);
+  // A KEEP_ALL writer's write() gives up after the reliability max_blocking_time (100 ms) while a
+  // reader is a whole history behind; --lossless means waiting as long as it takes.
+  bool written = tracks_->write(message);
+  while (!written && options_.lossless && !dds::shutdownRequested() && tracks_->matchedReaders() > 0)
+    written = tracks_->write(message);
+  if (!written) ++publish_failures_;
 }
 
 void TrackerNode::track(JoinedFrame& joined) {

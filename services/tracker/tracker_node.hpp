@@ -61,6 +61,8 @@ struct TrackerNodeOptions {
   // wait_subscribers_timeout), so no tracks are published before the recorder listens and a
   // replay that waits for its own subscribers starts only when the whole chain is up.
   int wait_subscribers = 0;
+  // cort/tracks waits for the slowest reader instead of letting it lose frames (SlowReader in qos.hpp).
+  bool lossless = false;
   std::chrono::milliseconds wait_subscribers_timeout{10000};
 };
 

@@ -125,6 +125,7 @@ const FrameResult& Tracker::step(const Frame& frame) {
     reports_[g] = &solvers_[g]->step(frame, group_detections_[g]);
   };
   const auto match_start = Clock::now();
+  for (int g : active_) solvers_[static_cast<std::size_t>(g)]->submit(frame, group_detections_[static_cast<std::size_t>(g)]);
   if (pairs >= static_cast<std::size_t>(config_.parallel_min_pairs)) {
     pool_.run(static_cast<int>(active_.size()), solve);
   } else {

@@ -46,11 +46,26 @@ EndpointQos makeStreaming(Reliability reliability, std::int32_t depth) {
 
 }  // namespace
 
-EndpointQos detectionsQos(Reliability reliability) { return makeStreaming(reliability, kDetectionsDepth); }
+// Sensor input. RELIABLE readers keep all (up to the depth per stream) instead of replacing the
+// oldest: a full reader history then withholds acknowledgments, which is the back-pressure that
+// lets a replay run as fast as the tracker keeps up without losing a frame (topic_io.hpp Reader).
+// The history kind is not a matched (RxO) policy, so any writer still matches.
+EndpointQos sensorQos(Reliability reliability) {
+  EndpointQos qos = makeStreaming(reliability, kDetectionsDepth);
+  if (reliability == Reliability::Reliable) qos.reader.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  return qos;
+}
 
-EndpointQos embeddingsQos(Reliability reliability) { return makeStreaming(reliability, kDetectionsDepth); }
+EndpointQos detectionsQos(Reliability reliability) { return sensorQos(reliability); }
 
-EndpointQos tracksQos() { return makeStreaming(Reliability::Reliable, kTracksDepth); }
+EndpointQos embeddingsQos(Reliability reliability) { return sensorQos(reliability); }
+
+EndpointQos tracksQos(SlowReader slow_reader) {
+  EndpointQos qos = makeStreaming(Reliability::Reliable, kTracksDepth);
+  qos.reader.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  if (slow_reader == SlowReader::BlocksWriter) qos.writer.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  return qos;
+}
 
 EndpointQos imagesQos(Reliability reliability) {
   return make(reliability, fdds::VOLATILE_DURABILITY_QOS, kImagesDepth);

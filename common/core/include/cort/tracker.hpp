@@ -36,6 +36,11 @@ struct FrameResult {
 class GroupSolver {
  public:
   virtual ~GroupSolver() = default;
+  // Called for every active group of a frame before any group's step(), with the same arguments:
+  // a solver that waits on something outside the process (a remote one sends the frame here and
+  // waits for the answer in step()) starts it now, so the groups' waits overlap instead of adding
+  // up. In-process solvers do nothing. step() must also work without a preceding submit().
+  virtual void submit(const Frame& /*frame*/, const std::vector<int>& /*detections*/) {}
   virtual const std::vector<TrackReport>& step(const Frame& frame, const std::vector<int>& detections) = 0;
   virtual std::size_t trackCount() const = 0;
   virtual const StageTimings& timings() const = 0;

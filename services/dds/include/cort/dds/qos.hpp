@@ -48,12 +48,21 @@ inline constexpr std::int32_t kHeartbeatPeriodMs = 5;
 // Remote solvers are declared not alive this long after they stop asserting liveliness.
 inline constexpr double kSolverLeaseSeconds = 0.5;
 
-// cort/detections and cort/embeddings: KEEP_LAST 256, VOLATILE.
+// cort/detections and cort/embeddings: VOLATILE; the writer KEEP_LAST 256 per stream; a RELIABLE
+// reader KEEP_ALL up to 256 (back-pressure: a replay at full speed waits for the tracker).
 EndpointQos detectionsQos(Reliability reliability = Reliability::Reliable);
 EndpointQos embeddingsQos(Reliability reliability = Reliability::Reliable);
-// cort/tracks: RELIABLE, KEEP_LAST 1024, VOLATILE (a late joiner must not get a flood of old
-// frames).
-EndpointQos tracksQos();
+// What a cort/tracks writer does when a RELIABLE reader falls a whole history (1024 frames per
+// stream) behind. LosesOldest (the real-time default): that reader misses the oldest frames and
+// the tracker never waits for anyone. BlocksWriter (cort-tracker --lossless, for recording a
+// replay at full speed): write() waits for the slowest reader, so back-pressure runs from the
+// recorder through the tracker to cort-replay and no frame is lost anywhere.
+enum class SlowReader { LosesOldest, BlocksWriter };
+// cort/tracks: RELIABLE, VOLATILE (a late joiner must not get a flood of old frames); the writer
+// keeps the last 1024 frames per stream (or all, up to that, with BlocksWriter); the reader
+// KEEP_ALL up to 1024, so a reader that falls behind withholds acknowledgments instead of
+// discarding what it has (topic_io.hpp Reader: back-pressure).
+EndpointQos tracksQos(SlowReader slow_reader = SlowReader::LosesOldest);
 // cort/images: KEEP_LAST 4, VOLATILE, BEST_EFFORT by default.
 EndpointQos imagesQos(Reliability reliability = Reliability::BestEffort);
 // cort/solver_status: RELIABLE + TRANSIENT_LOCAL (TRANSIENT_LOCAL needs RELIABLE: a late

@@ -6,6 +6,7 @@
 // Each endpoint owns its own Publisher/Subscriber and DataWriter/DataReader; the topic belongs to
 // the Participant (see participant.hpp). Destroy endpoints before their Participant.
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
@@ -139,12 +140,20 @@ class Writer {
 template <class T, class PubSubType>
 class Reader {
  public:
-  // `capacity`: samples buffered between the listener and take(); beyond it the oldest are
-  // dropped and counted (dropped()).
+  // `capacity`: samples buffered between DDS and take().
+  //
+  // Back-pressure: with a RELIABLE, KEEP_ALL reader QoS (cort/detections and cort/embeddings,
+  // see qos.hpp) a full queue is never overrun. Samples stay in the DDS reader history, which then
+  // fills and stops acknowledging, so a writer that waits for acknowledgments (cort-replay
+  // --max-speed) slows down to the consumer's pace and nothing is lost. take() moves them into
+  // the queue as it empties. With any other QoS the oldest queued sample is dropped and counted
+  // (dropped()): a real-time consumer that fell behind should see the newest frames.
   Reader(Participant& participant, const std::string& topic_name, const EndpointQos& qos,
          std::size_t capacity = 256)
-      : participant_(participant), topic_name_(topic_name), listener_(capacity) {
+      : participant_(participant), topic_name_(topic_name), listener_(*this, capacity) {
     namespace fdds = eprosima::fastdds::dds;
+    back_pressure_ = qos.reader.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS &&
+                     qos.reader.history().kind == fdds::KEEP_ALL_HISTORY_QOS;
     fdds::Topic& topic = participant_.topic<PubSubType>(topic_name_);
     subscriber_ = participant_.get().create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
     if (subscriber_ == nullptr) throw std::runtime_error("cannot create subscriber for " + topic_name_);
@@ -167,7 +176,13 @@ class Reader {
   // The oldest received sample, or nothing after `timeout`.
   template <class Rep, class Period>
   std::optional<T> take(std::chrono::duration<Rep, Period> timeout) {
-    return listener_.queue.pop(timeout);
+    if (!back_pressure_) return listener_.queue.pop(timeout);
+    // Refill from the DDS history first: samples left there while the queue was full raise no
+    // new on_data_available.
+    if (listener_.queue.size() == 0) pull(*reader_);
+    std::optional<T> sample = listener_.queue.pop(timeout);
+    if (sample && listener_.queue.size() < listener_.queue.capacity() / 2) pull(*reader_);
+    return sample;
   }
 
   template <class Rep, class Period>
@@ -177,33 +192,51 @@ class Reader {
 
   int matchedWriters() const { return listener_.matches.matched(); }
   std::uint64_t dropped() const { return listener_.queue.dropped(); }
+  bool backPressure() const { return back_pressure_; }
   BlockingQueue<T>& queue() { return listener_.queue; }
   const std::string& topicName() const { return topic_name_; }
   eprosima::fastdds::dds::DataReader& get() const { return *reader_; }
 
  private:
+  // Moves samples from the DDS history into the queue: all of them, or with back-pressure only
+  // while the queue has room. Called by the listener (a Fast DDS thread) and by take(). One
+  // caller drains at a time, so samples enter the queue in the order DDS delivers them; the
+  // other never blocks on it (a Fast DDS thread must not wait for us while we wait inside
+  // take_next_sample for a DDS lock): it raises `pending_` and the one draining goes round again.
+  void pull(eprosima::fastdds::dds::DataReader& reader) {
+    pending_.store(true);
+    while (pending_.load() && pull_mutex_.try_lock()) {
+      pending_.store(false);
+      eprosima::fastdds::dds::SampleInfo info;
+      T sample;
+      while (!(back_pressure_ && listener_.queue.size() >= listener_.queue.capacity()) &&
+             reader.take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        if (info.valid_data) listener_.queue.push(std::move(sample));  // valid_data false: dispose/unregister
+        sample = T();
+      }
+      pull_mutex_.unlock();
+    }
+  }
+
   // Runs on a Fast DDS thread: it only moves samples into the queue, so a slow consumer never
   // delays reception (and never holds DDS locks while tracking).
   struct Listener : eprosima::fastdds::dds::DataReaderListener {
-    explicit Listener(std::size_t capacity) : queue(capacity) {}
-    void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
-      eprosima::fastdds::dds::SampleInfo info;
-      T sample;
-      while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-        if (info.valid_data) queue.push(std::move(sample));  // valid_data false: dispose/unregister
-        sample = T();
-      }
-    }
+    Listener(Reader& owner, std::size_t capacity) : owner(owner), queue(capacity) {}
+    void on_data_available(eprosima::fastdds::dds::DataReader* reader) override { owner.pull(*reader); }
     void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
                                  const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
       matches.update(status.current_count);
     }
+    Reader& owner;
     BlockingQueue<T> queue;
     detail::MatchCounter matches;
   };
 
   Participant& participant_;
   std::string topic_name_;
+  bool back_pressure_ = false;
+  std::mutex pull_mutex_;
+  std::atomic<bool> pending_{false};
   Listener listener_;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;

@@ -1,0 +1,211 @@
+#!/usr/bin/env bash
+# The pipeline benchmark mode: end-to-end latency and throughput of the DDS tracking service on
+# this host, measured side by side in one run. See --help.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${CORT_BUILD_DIR:-$root/build}"
+
+usage() {
+  cat <<'EOF'
+tools/bench-pipeline.sh: end-to-end latency and throughput of the CORT DDS pipeline.
+
+  cort-replay --(detections published)--> cort-tracker [--> cort-solver x3] --(tracks)--> cort-record
+
+For each pace (10 Hz, and as fast as RELIABLE flow control allows) it runs, one after another:
+  ping     cort-ping: one bare DDS hop with the same message type and QoS, no tracking (the floor;
+           the pipeline has two such hops)
+  threads  the pipeline, every class group solved by threads in cort-tracker
+  remote   the pipeline, each class group solved by its own cort-solver process
+At full speed, cort-replay --max-speed and cort-tracker --lossless give back-pressure end to end
+(recorder -> tracker -> replay), so the run goes at the pace of its slowest part and the
+throughput is the most frames per second the chain sustains without loss.
+Latency is cort-record's now - stamp_ns (stamped by cort-replay just before publishing), i.e.
+detections published -> tracks received, on the steady clock. Throughput is the recorder's
+arrival rate over the run at full speed; "lost" counts frames published but not recorded
+(RELIABLE flow control: 0 is expected, and is checked). Every recorded result file is compared
+with cort-track's on the same input: they must be identical.
+
+Input: a synthetic 3-class scene written by cort-synth (6 cars, 4 pedestrians, 2 cyclists,
+about 10 detections per frame), deterministic.
+
+Options:
+  --frames-10hz N   frames per 10 Hz run (default 600: one minute each)
+  --frames-max N    frames per full-speed run (default 20000)
+  --embeddings      also publish 16-d embeddings; the tracker joins them (stage 2 on)
+  --only LIST       comma list of scenarios to run: ping,threads,remote (default: all)
+  --domain N        DDS domain id (default 77); every process of the run uses it
+  --out DIR         work and result folder (default out/bench-pipeline)
+  -h, --help        this text
+
+Writes DIR/bench.json and DIR/bench.md (the table it prints). Build first (tools/build.sh); this
+script does not install or build. Figures are only meaningful from a Release (-O3) build on an
+otherwise idle machine.
+EOF
+}
+
+frames_10hz=600
+frames_max=20000
+embeddings=0
+only="ping,threads,remote"
+domain=77
+out="$root/out/bench-pipeline"
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --frames-10hz) frames_10hz="$2"; shift 2 ;;
+    --frames-max) frames_max="$2"; shift 2 ;;
+    --embeddings) embeddings=1; shift ;;
+    --only) only="$2"; shift 2 ;;
+    --domain) domain="$2"; shift 2 ;;
+    --out) out="$2"; shift 2 ;;
+    -h|--help) usage; exit 0 ;;
+    *) echo "bench-pipeline: unknown option '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+for n in "$frames_10hz" "$frames_max" "$domain"; do
+  [[ "$n" =~ ^[0-9]+$ ]] || { echo "bench-pipeline: '$n' is not a non-negative integer" >&2; exit 2; }
+done
+(( frames_10hz > 0 && frames_max > 0 )) || { echo "bench-pipeline: frame counts must be positive" >&2; exit 2; }
+
+synth="$build/tools/synth/cort-synth"
+track="$build/tools/cort-track"
+replay="$build/tools/cort-replay/cort-replay"
+record="$build/tools/cort-record/cort-record"
+ping="$build/tools/cort-ping/cort-ping"
+tracker="$build/services/tracker/cort-tracker"
+solver="$build/services/solver/cort-solver"
+for b in "$synth" "$track" "$replay" "$record" "$ping" "$tracker" "$solver"; do
+  [[ -x "$b" ]] || { echo "bench-pipeline: $b is missing: build first (tools/build.sh)" >&2; exit 1; }
+done
+if grep -q 'CMAKE_BUILD_TYPE:STRING=Release' "$build/CMakeCache.txt" 2>/dev/null; then build_type=Release; else
+  build_type=$(sed -n 's/^CMAKE_BUILD_TYPE:STRING=//p' "$build/CMakeCache.txt" 2>/dev/null || true)
+  echo "bench-pipeline: warning: the build is '${build_type:-unknown}', not Release: figures are not representative" >&2
+fi
+
+mkdir -p "$out"
+config=synthetic
+groups=(Car Pedestrian Cyclist)
+pids=()
+cleanup() {
+  for p in "${pids[@]:-}"; do [[ -n "$p" ]] && kill "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+# A number from a JSON file written by our tools (one "key": value per line), first match.
+json_num() { sed -n "s/^ *\"$2\": \([-0-9.eE+]*\),\{0,1\}$/\1/p" "$1" | head -n 1; }
+# "key value" lines printed by cort-tracker.
+kv_num() { sed -n "s/^$2 \([-0-9.eE+]*\)$/\1/p" "$1" | head -n 1; }
+
+scene() {  # scene DIR FRAMES
+  local dir="$1" n="$2"
+  [[ -f "$dir/scene.txt" ]] && grep -q "^frames: $n " "$dir/scene.txt" && return 0
+  "$synth" --classes Car,Pedestrian,Cyclist --objects 6,4,2 --frames "$n" --embedding-dim 16 --seed 11 \
+    --output "$dir" >/dev/null
+}
+
+rows=()
+json_rows=()
+fmt() { [[ -n "$1" ]] && printf '%.0f' "$1" || printf '?'; }
+add_row() {  # scenario pace frames received p50 p99 max fps extra
+  rows+=("| $1 | $2 | $3 | $4 | $(fmt "$5") | $(fmt "$6") | $(fmt "$7") | $(fmt "$8") | $9 |")
+  local j=() v
+  for v in "$3" "$4" "$5" "$6" "$7" "$8"; do j+=("${v:-null}"); done
+  json_rows+=("{\"scenario\":\"$1\",\"pace\":\"$2\",\"frames\":${j[0]},\"received\":${j[1]},\"p50_us\":${j[2]},\"p99_us\":${j[3]},\"max_us\":${j[4]},\"fps\":${j[5]},\"notes\":\"$9\"}")
+}
+
+run_ping() {  # pace_name rate frames
+  local name="$1" rate="$2" n="$3" j="$out/ping-$1.json"
+  echo "bench-pipeline: ping $name ($n messages)..." >&2
+  "$ping" --rate "$rate" --count "$n" --detections 10 --domain "$domain" --json "$j" >"$out/ping-$name.log" 2>&1 ||
+    { echo "bench-pipeline: cort-ping failed:" >&2; cat "$out/ping-$name.log" >&2; exit 1; }
+  add_row ping "$name" "$n" "$(json_num "$j" received)" "$(json_num "$j" p50)" "$(json_num "$j" p99)" \
+    "$(json_num "$j" max)" "$(json_num "$j" arrival_fps)" "one hop, no tracking"
+}
+
+run_pipeline() {  # mode(threads|remote) pace_name replay_pace_args frames
+  local mode="$1" name="$2" pace="$3" n="$4"
+  local dir="$out/$mode-$name" input="$out/scene-$n"
+  echo "bench-pipeline: $mode $name ($n frames)..." >&2
+  rm -rf "$dir" && mkdir -p "$dir"
+  local emb_replay=() emb_tracker=() remote=()
+  if (( embeddings )); then emb_replay=(-e "$input/embeddings.csv"); emb_tracker=(--embeddings --join-wait-ms 50); fi
+  pids=()
+  "$record" -o "$dir/live" -c "$config" --latency --expect-frames "$n" --domain "$domain" --idle-timeout 30 \
+    --stats "$dir/record.json" -q >"$dir/record.log" 2>&1 &
+  local rec=$!
+  pids+=("$rec")
+  if [[ "$mode" == remote ]]; then
+    for g in "${groups[@]}"; do
+      "$solver" --group "$g" -c "$config" --domain "$domain" >"$dir/solver-$g.log" 2>&1 &
+      pids+=($!)
+    done
+    remote=(--remote-groups all --wait-solvers 30 --solver-timeout-ms 2000)
+  fi
+  # Start-up chain: the tracker subscribes to detections only once the recorder (and the solvers)
+  # are matched, and cort-replay waits for the tracker's readers, so no frame is published early.
+  "$tracker" -c "$config" --frames "$n" --domain "$domain" --wait-subscribers 1 --wait-timeout 30 --idle-timeout 20 --lossless \
+    "${emb_tracker[@]}" "${remote[@]}" >"$dir/tracker.log" 2>&1 &
+  local trk=$!
+  pids+=("$trk")
+  # shellcheck disable=SC2086
+  "$replay" "$input/detections.txt" "${emb_replay[@]}" -c "$config" --domain "$domain" --wait-timeout 60 -q \
+    --stream bench $pace >"$dir/replay.log" 2>&1 ||
+    { echo "bench-pipeline: cort-replay failed:" >&2; cat "$dir/replay.log" >&2; exit 1; }
+  wait "$trk" || { echo "bench-pipeline: cort-tracker failed:" >&2; cat "$dir/tracker.log" >&2; exit 1; }
+  wait "$rec" || { echo "bench-pipeline: cort-record failed:" >&2; cat "$dir/record.log" >&2; exit 1; }
+  local p
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done  # the solvers
+  wait 2>/dev/null || true
+  pids=()
+
+  # Correctness: identical to cort-track on the same input.
+  local emb_track=()
+  (( embeddings )) && emb_track=(-e "$input/embeddings.csv")
+  "$track" "$input/detections.txt" "${emb_track[@]}" -c "$config" -q -o "$dir/cort-track.txt"
+  local same=identical
+  cmp -s "$dir/live/bench.txt" "$dir/cort-track.txt" || same=DIFFERENT
+  local j="$dir/record.json" received dropped failovers remote_frames
+  received=$(json_num "$j" frames)
+  dropped=$(kv_num "$dir/tracker.log" dropped)
+  failovers=$(kv_num "$dir/tracker.log" failovers)
+  remote_frames=$(kv_num "$dir/tracker.log" remote_frames)
+  local extra="tracks $same to cort-track; step mean $(kv_num "$dir/tracker.log" step_mean_us) us; dropped ${dropped:-?}"
+  [[ "$mode" == remote ]] && extra+="; remote group frames ${remote_frames:-?}, failovers ${failovers:-?}"
+  add_row "$mode" "$name" "$n" "$received" "$(json_num "$j" p50)" "$(json_num "$j" p99)" "$(json_num "$j" max)" \
+    "$(json_num "$j" arrival_fps)" "$extra"
+  if [[ "$same" != identical || "$received" != "$n" || "${dropped:-1}" != 0 || ( "$mode" == remote && "${failovers:-1}" != 0 ) ]]; then
+    failed+=("$mode $name")
+  fi
+}
+
+failed=()
+want() { [[ ",$only," == *",$1,"* ]]; }
+scene "$out/scene-$frames_10hz" "$frames_10hz"
+scene "$out/scene-$frames_max" "$frames_max"
+want ping && run_ping 10hz 10 "$frames_10hz"
+want threads && run_pipeline threads 10hz "--rate 10" "$frames_10hz"
+want remote && run_pipeline remote 10hz "--rate 10" "$frames_10hz"
+want ping && run_ping max 0 "$frames_max"
+want threads && run_pipeline threads max "--max-speed" "$frames_max"
+want remote && run_pipeline remote max "--max-speed" "$frames_max"
+
+{
+  echo "CORT pipeline benchmark, $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, build $build_type,"
+  echo "synthetic scene ~10 detections/frame, $( (( embeddings )) && echo "with 16-d embeddings" || echo "no embeddings (IoU-only)")."
+  echo "Latency = detections published -> tracks received (ping: one bare DDS hop), microseconds."
+  echo
+  echo "| scenario | pace | frames | received | p50 us | p99 us | max us | frames/s | notes |"
+  echo "|---|---|---|---|---|---|---|---|---|"
+  printf '%s\n' "${rows[@]}"
+} | tee "$out/bench.md"
+{
+  echo "{\"date\":\"$(date -u +%Y-%m-%dT%H:%M:%SZ)\",\"cores\":$(nproc),\"build\":\"$build_type\",\"embeddings\":$embeddings,\"runs\":["
+  (IFS=,; echo "${json_rows[*]}")
+  echo "]}"
+} >"$out/bench.json"
+echo "bench-pipeline: wrote $out/bench.md and $out/bench.json" >&2
+if (( ${#failed[@]} )); then
+  echo "bench-pipeline: FAILED checks (lost frames, drops, failovers or tracks differing from cort-track): ${failed[*]}" >&2
+  exit 1
+fi
