@@ -143,6 +143,7 @@ int main(int argc, char** argv) {
           status.active(true);
           if (!status_writer.write(status))
             std::cerr << "cort-solver: warning: cannot publish " << cort::dds::topic::kSolverStatus << "\n";
+          if (!quiet) std::cerr << "cort-solver: a tracker is matched both ways; active\n";
         }
         auto message = frames.take(std::chrono::milliseconds(active ? 100 : 10));
         if (!message) continue;

@@ -20,7 +20,9 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -340,15 +342,33 @@ TEST(Pipeline, RemoteSolversGiveTheSameTracks) {
 
 // SIGKILL the Car solver mid-run: the tracker fails over to a local solver and still outputs every
 // frame, with valid rows and unique ids per frame.
-// A SIGKILLed process cannot remove its shared-memory segments; `fastdds shm clean` removes the
-// ones no live process uses, so later runs start from a clean /dev/shm.
+// A SIGKILLed process cannot remove its shared-memory files. `fastdds shm clean` removes the
+// data segments no live process uses, but not the port files (fastrtps_port<N> and their
+// semaphores). Ports are numbered by domain (7400 + 250 x domain + offsets, RTPS's rule), and a
+// test's domain is its own, so once every process of the test has exited (the Child
+// destructors run first: this object is declared before them) the domain's port files are
+// leftovers, and go.
 struct ShmCleanup {
-  ~ShmCleanup() { (void)std::system("fastdds shm clean >/dev/null 2>&1"); }
+  explicit ShmCleanup(int domain) : domain(domain) {}
+  ~ShmCleanup() {
+    (void)std::system("fastdds shm clean >/dev/null 2>&1");
+    const int first = 7400 + 250 * domain;
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator("/dev/shm", ec)) {
+      const std::string name = entry.path().filename().string();
+      int port = 0;
+      if (std::sscanf(name.c_str(), "fastrtps_port%d", &port) != 1 &&
+          std::sscanf(name.c_str(), "sem.fastrtps_port%d", &port) != 1)
+        continue;
+      if (port >= first && port < first + 250) fs::remove(entry.path(), ec);
+    }
+  }
+  int domain;
 };
 
 TEST(Pipeline, KillingARemoteSolverLosesNoFrame) {
-  const ShmCleanup cleanup;
   constexpr int kDomain = 117;
+  const ShmCleanup cleanup(kDomain);
   const fs::path dir = cort::testing::scratchDir("pipeline-failover");
   const auto seq = makeScene(dir / "scene", 300, 23);
   ASSERT_EQ(seq.frames.size(), 300u);
@@ -390,6 +410,108 @@ TEST(Pipeline, KillingARemoteSolverLosesNoFrame) {
   EXPECT_GT(ids.size(), 200u);
   pedestrian.signal(SIGINT);
   EXPECT_EQ(pedestrian.wait(10s), 0) << pedestrian.log();
+}
+
+// Kill the Car solver, then start a new one: the tracker fails over to a local solver, hands the
+// group back to the new solver once it is matched both ways, and still outputs every frame with
+// unique ids (the group's tracks restart with new ids at each switch, never reusing one).
+TEST(Pipeline, ASolverThatComesBackGetsItsGroupBack) {
+  constexpr int kDomain = 119;
+  const ShmCleanup cleanup(kDomain);
+  const fs::path dir = cort::testing::scratchDir("pipeline-handback");
+  const auto seq = makeScene(dir / "scene", 500, 29);
+  ASSERT_EQ(seq.frames.size(), 500u);
+  const std::string scene = (dir / "scene" / "detections.txt").string() + " -e " +
+                            (dir / "scene" / "embeddings.csv").string() + " -c synthetic";
+  const std::string frames = std::to_string(seq.frames.size());
+  const std::string solver = std::string(CORT_SOLVER_BIN) + " --group Car -c synthetic" + domainArg(kDomain);
+
+  auto car = std::make_unique<Child>(solver, dir / "car1.log");
+  Child record(std::string(CORT_RECORD_BIN) + " -q -o " + (dir / "out").string() + " -c synthetic --expect-frames " +
+                   frames + domainArg(kDomain),
+               dir / "record.log");
+  Child tracker(std::string(CORT_TRACKER_BIN) + " -c synthetic --embeddings --join-wait-ms 2000 --remote-groups Car"
+                    " --solver-timeout-ms 500 --wait-solvers 20 --wait-subscribers 1 --wait-timeout 20 --frames " +
+                    frames + domainArg(kDomain),
+                dir / "tracker.log");
+  // 500 frames at 50 Hz: 10 s. Kill at about 1.5 s, a new solver at about 3 s; the hand-back
+  // comes about 1.5 s (kHandBackDelay) after the new solver matched.
+  Child replay(std::string(CORT_REPLAY_BIN) + " " + scene + " -q --rate 50 --wait-timeout 30" + domainArg(kDomain),
+               dir / "replay.log");
+  const auto started = std::chrono::steady_clock::now();
+  // Wait until frames flow (the replay waits for the whole chain first), then kill.
+  while (readFile(dir / "car1.log").find("; active") == std::string::npos &&
+         std::chrono::steady_clock::now() - started < 30s)
+    std::this_thread::sleep_for(50ms);
+  std::this_thread::sleep_for(1500ms);
+  car->signal(SIGKILL);
+  std::this_thread::sleep_for(1500ms);
+  Child car2(solver, dir / "car2.log");
+  ASSERT_EQ(replay.wait(60s), 0) << replay.log();
+  EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
+  EXPECT_EQ(record.wait(60s), 0) << record.log() << tracker.log();
+  car.reset();
+
+  const std::string log = tracker.log();
+  EXPECT_NE(log.find("failover #1: group Car"), std::string::npos) << log;
+  EXPECT_NE(log.find("hand-back #1: group Car"), std::string::npos) << log;
+  EXPECT_NE(log.find("frames " + frames), std::string::npos) << log;
+  EXPECT_EQ(log.find("handbacks 0\n"), std::string::npos) << log;
+  const auto tracks = cort::io::readKittiTracks((dir / "out" / "scene.txt").string());
+  std::map<std::int64_t, std::set<std::int64_t>> ids;
+  std::map<std::int64_t, std::int64_t> first_frame_of;
+  std::int64_t last = -1;
+  for (const auto& row : tracks) {
+    last = std::max<std::int64_t>(last, row.frame);
+    EXPECT_TRUE(ids[row.frame].insert(row.id).second) << "id " << row.id << " twice in frame " << row.frame;
+    first_frame_of.try_emplace(row.id, row.frame);
+  }
+  EXPECT_GE(last, seq.frames.back().number - 5) << log;
+  EXPECT_GT(ids.size(), 400u);
+  // The new solver really solved frames after the hand-back.
+  car2.signal(SIGINT);
+  EXPECT_EQ(car2.wait(10s), 0) << car2.log();
+  const std::string car2_log = car2.log();
+  EXPECT_EQ(car2_log.find("solved 0 frames"), std::string::npos) << car2_log;
+  EXPECT_NE(car2_log.find("solved "), std::string::npos) << car2_log;
+}
+
+// cort-tracker --lossless with a subscriber slower than the tracker: cort/tracks waits for it,
+// the tracker waits, cort-replay --max-speed waits, and every frame arrives, in order.
+TEST(Pipeline, LosslessTracksWaitForASlowSubscriber) {
+  constexpr int kDomain = 120;
+  const fs::path dir = cort::testing::scratchDir("pipeline-lossless");
+  const auto seq = makeScene(dir / "scene", 3000, 31);
+  const std::string frames = std::to_string(seq.frames.size());
+  cort::dds::Participant participant("lossless_test", kDomain);
+  // A small queue: back-pressure reaches the tracker after 16 + 1024 (reader history) frames.
+  cort::dds::Reader<cort::msg::Tracks, cort::msg::TracksPubSubType> reader(participant, cort::dds::topic::kTracks,
+                                                                          cort::dds::tracksQos(), 16);
+  Child tracker(std::string(CORT_TRACKER_BIN) + " -c synthetic --lossless --wait-subscribers 1 --frames " + frames +
+                    domainArg(kDomain),
+                dir / "tracker.log");
+  Child replay(std::string(CORT_REPLAY_BIN) + " " + (dir / "scene" / "detections.txt").string() +
+                   " -c synthetic -q --max-speed --wait-timeout 30" + domainArg(kDomain),
+               dir / "replay.log");
+  std::vector<std::int64_t> received;
+  const auto deadline = std::chrono::steady_clock::now() + 120s;
+  auto last_arrival = std::chrono::steady_clock::now();
+  while (received.size() < seq.frames.size() && std::chrono::steady_clock::now() < deadline) {
+    auto m = reader.take(100ms);
+    if (!m) {
+      if (!received.empty() && std::chrono::steady_clock::now() - last_arrival > 5s) break;  // the rest is lost
+      continue;
+    }
+    last_arrival = std::chrono::steady_clock::now();
+    received.push_back(m->frame());
+    std::this_thread::sleep_for(500us);  // the slow subscriber: about 2000 frames/s at best
+  }
+  EXPECT_EQ(replay.wait(60s), 0) << replay.log();
+  EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
+  ASSERT_EQ(received.size(), seq.frames.size()) << tracker.log();
+  for (std::size_t i = 0; i < received.size(); ++i) ASSERT_EQ(received[i], seq.frames[i].number) << "at " << i;
+  EXPECT_EQ(reader.dropped(), 0u);
+  EXPECT_NE(tracker.log().find("dropped 0"), std::string::npos) << tracker.log();
 }
 
 // Another DDS application: the example subscriber, built on the IDL types and plain Fast DDS
