@@ -20,14 +20,15 @@ rm -rf "$out" && mkdir -p "$out"
 "$build/tools/cort-record/cort-record" -o "$out/live" -c synthetic --latency --expect-frames "$frames" \
   --domain "$domain" --stats "$out/latency.json" >"$out/record.log" 2>&1 &
 record=$!
+# The start-up chain: the tracker subscribes to detections only once the recorder listens to its
+# tracks (tracks are VOLATILE), and cort-replay waits for the tracker's readers.
 "$build/services/tracker/cort-tracker" -c synthetic --embeddings --frames "$frames" --domain "$domain" \
-  >"$out/tracker.log" 2>&1 &
+  --wait-subscribers 1 --wait-timeout 30 >"$out/tracker.log" 2>&1 &
 tracker=$!
 trap 'kill $record $tracker 2>/dev/null || true' EXIT
-sleep 2  # let the tracker and the recorder discover each other (tracks are VOLATILE)
 # 5x the recorded 10 frames/s, so the demo takes a few seconds.
 "$build/tools/cort-replay/cort-replay" "$sample/detections.txt" -e "$sample/embeddings.csv" -c synthetic \
-  --speed 5 --domain "$domain"
+  --speed 5 --domain "$domain" --wait-timeout 30
 wait $tracker
 wait $record
 trap - EXIT
