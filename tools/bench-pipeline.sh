@@ -32,6 +32,8 @@ Options:
   --frames-10hz N   frames per 10 Hz run (default 600: one minute each)
   --frames-max N    frames per full-speed run (default 20000)
   --embeddings      also publish 16-d embeddings; the tracker joins them (stage 2 on)
+  --busy-poll       tracker, solvers, recorder and the ping subscriber poll instead of sleeping
+                    (--busy-poll on each: no wake-up latency, cores kept busy)
   --only LIST       comma list of scenarios to run: ping,threads,remote (default: all)
   --domain N        DDS domain id (default 77); every process of the run uses it
   --out DIR         work and result folder (default out/bench-pipeline)
@@ -46,6 +48,7 @@ EOF
 frames_10hz=600
 frames_max=20000
 embeddings=0
+busy=()
 only="ping,threads,remote"
 domain=77
 out="$root/out/bench-pipeline"
@@ -54,6 +57,7 @@ while [[ $# -gt 0 ]]; do
     --frames-10hz) frames_10hz="$2"; shift 2 ;;
     --frames-max) frames_max="$2"; shift 2 ;;
     --embeddings) embeddings=1; shift ;;
+    --busy-poll) busy=(--busy-poll); shift ;;
     --only) only="$2"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
@@ -117,7 +121,7 @@ add_row() {  # scenario pace frames received p50 p99 max fps extra
 run_ping() {  # pace_name rate frames
   local name="$1" rate="$2" n="$3" j="$out/ping-$1.json"
   echo "bench-pipeline: ping $name ($n messages)..." >&2
-  "$ping" --rate "$rate" --count "$n" --detections 10 --domain "$domain" --json "$j" >"$out/ping-$name.log" 2>&1 ||
+  "$ping" --rate "$rate" --count "$n" --detections 10 --domain "$domain" --json "$j" "${busy[@]}" >"$out/ping-$name.log" 2>&1 ||
     { echo "bench-pipeline: cort-ping failed:" >&2; cat "$out/ping-$name.log" >&2; exit 1; }
   add_row ping "$name" "$n" "$(json_num "$j" received)" "$(json_num "$j" p50)" "$(json_num "$j" p99)" \
     "$(json_num "$j" max)" "$(json_num "$j" arrival_fps)" "one hop, no tracking"
@@ -132,12 +136,12 @@ run_pipeline() {  # mode(threads|remote) pace_name replay_pace_args frames
   if (( embeddings )); then emb_replay=(-e "$input/embeddings.csv"); emb_tracker=(--embeddings --join-wait-ms 50); fi
   pids=()
   "$record" -o "$dir/live" -c "$config" --latency --expect-frames "$n" --domain "$domain" --idle-timeout 30 \
-    --stats "$dir/record.json" -q >"$dir/record.log" 2>&1 &
+    --stats "$dir/record.json" -q "${busy[@]}" >"$dir/record.log" 2>&1 &
   local rec=$!
   pids+=("$rec")
   if [[ "$mode" == remote ]]; then
     for g in "${groups[@]}"; do
-      "$solver" --group "$g" -c "$config" --domain "$domain" >"$dir/solver-$g.log" 2>&1 &
+      "$solver" --group "$g" -c "$config" --domain "$domain" "${busy[@]}" >"$dir/solver-$g.log" 2>&1 &
       pids+=($!)
     done
     remote=(--remote-groups all --wait-solvers 30 --solver-timeout-ms 2000)
@@ -145,7 +149,7 @@ run_pipeline() {  # mode(threads|remote) pace_name replay_pace_args frames
   # Start-up chain: the tracker subscribes to detections only once the recorder (and the solvers)
   # are matched, and cort-replay waits for the tracker's readers, so no frame is published early.
   "$tracker" -c "$config" --frames "$n" --domain "$domain" --wait-subscribers 1 --wait-timeout 30 --idle-timeout 20 --lossless \
-    "${emb_tracker[@]}" "${remote[@]}" >"$dir/tracker.log" 2>&1 &
+    "${emb_tracker[@]}" "${remote[@]}" "${busy[@]}" >"$dir/tracker.log" 2>&1 &
   local trk=$!
   pids+=("$trk")
   # shellcheck disable=SC2086
@@ -192,7 +196,7 @@ want remote && run_pipeline remote max "--max-speed" "$frames_max"
 
 {
   echo "CORT pipeline benchmark, $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, build $build_type,"
-  echo "synthetic scene ~10 detections/frame, $( (( embeddings )) && echo "with 16-d embeddings" || echo "no embeddings (IoU-only)")."
+  echo "synthetic scene ~10 detections/frame, $( (( embeddings )) && echo "with 16-d embeddings" || echo "no embeddings (IoU-only)"), $( (( ${#busy[@]} )) && echo "busy polling" || echo "blocking waits")."
   echo "Latency = detections published -> tracks received (ping: one bare DDS hop), microseconds."
   echo
   echo "| scenario | pace | frames | received | p50 us | p99 us | max us | frames/s | notes |"
@@ -200,7 +204,7 @@ want remote && run_pipeline remote max "--max-speed" "$frames_max"
   printf '%s\n' "${rows[@]}"
 } | tee "$out/bench.md"
 {
-  echo "{\"date\":\"$(date -u +%Y-%m-%dT%H:%M:%SZ)\",\"cores\":$(nproc),\"build\":\"$build_type\",\"embeddings\":$embeddings,\"runs\":["
+  echo "{\"date\":\"$(date -u +%Y-%m-%dT%H:%M:%SZ)\",\"cores\":$(nproc),\"build\":\"$build_type\",\"embeddings\":$embeddings,\"busy_poll\":$( (( ${#busy[@]} )) && echo true || echo false),\"runs\":["
   (IFS=,; echo "${json_rows[*]}")
   echo "]}"
 } >"$out/bench.json"

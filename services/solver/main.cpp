@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
   std::string group_name, config_name, groups, mode_name;
   std::vector<std::string> overrides;
   int domain = -1;
-  bool quiet = false;
+  bool quiet = false, busy_poll = false;
   app.add_option("--group", group_name, "The class group to solve (a name from the configuration's groups)")->required();
   app.add_option("-c,--config", config_name, "YAML file or preset name (default: kitti); must match cort-tracker's");
   app.add_option("--set", overrides, "Override a configuration key, e.g. --set track.out_patience=20 (repeatable)")
@@ -76,6 +76,7 @@ int main(int argc, char** argv) {
   app.add_option("-m,--mode", mode_name, "cort, monolithic or iou-only (default: the configuration's `mode`)");
   app.add_option("--domain", domain, "DDS domain id, 0..232 (default: $CORT_DOMAIN_ID, else 0)")
       ->check(CLI::Range(0, 232));
+  app.add_flag("--busy-poll", busy_poll, "Poll for frames instead of sleeping: lower latency, one core kept busy");
   app.add_flag("-q,--quiet", quiet, "No start-up line and no summary (errors still go to stderr)");
   try {
     app.parse(argc, argv);
@@ -118,6 +119,7 @@ int main(int argc, char** argv) {
       TracksWriter tracks(participant, cort::dds::topic::groupTracks(group->name), cort::dds::groupQos());
       StatusWriter status_writer(participant, cort::dds::topic::kSolverStatus, cort::dds::solverStatusQos());
       FramesReader frames(participant, cort::dds::topic::groupFrames(group->name), cort::dds::groupQos(), 1024);
+      if (busy_poll) frames.setWaitMode(cort::dds::WaitMode::Spin);
 
       msg::SolverStatus status;
       const std::string host = hostName();

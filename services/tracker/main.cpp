@@ -68,6 +68,10 @@ tracker never waits for a subscriber). With --lossless publishing waits for the 
 reader; with cort-replay --max-speed the whole chain then runs at the pace of its slowest part
 and loses nothing (what recording a dataset through the service needs).
 
+--busy-poll: the main thread polls its input (yielding the core between polls) instead of
+sleeping until a message arrives. It saves a thread wake-up per frame (about 0.3 ms at p50 at
+10 Hz on an idle 2-core VM) and keeps a core busy; for a dedicated core and low rates.
+
 Stops on SIGINT/SIGTERM, after --frames frames or --idle-timeout seconds without input, waits
 for the tracks subscribers to acknowledge what was published, and prints: frames, streams,
 tracks, IoU-only (late) frames, invalid frames and the mean and p99 Tracker::step time.
@@ -96,7 +100,7 @@ int main(int argc, char** argv) {
   int solver_timeout_ms = 500;
   double wait_solvers = 10.0;
   int wait_subscribers = 0;
-  bool lossless = false;
+  bool lossless = false, busy_poll = false;
   double wait_subscribers_timeout = 10.0;
 
   app.add_option("-c,--config", config_name, "YAML file or preset name (default: kitti)");
@@ -129,6 +133,8 @@ int main(int argc, char** argv) {
       ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_flag("--lossless", lossless,
                "cort/tracks waits for the slowest reader instead of letting it lose frames (recording a replay)");
+  app.add_flag("--busy-poll", busy_poll,
+               "Wait for input by polling, not sleeping: lower latency at low rates, one core kept busy");
   app.add_flag("--print-config", print_config, "Print the effective configuration and exit");
   app.add_flag("-q,--quiet", quiet, "No start-up line and no summary (errors still go to stderr)");
 
@@ -180,6 +186,7 @@ int main(int argc, char** argv) {
     options.wait_solvers = std::chrono::milliseconds(static_cast<long long>(wait_solvers * 1000.0));
     options.wait_subscribers = wait_subscribers;
     options.lossless = lossless;
+    options.wait_mode = busy_poll ? cort::dds::WaitMode::Spin : cort::dds::WaitMode::Block;
     options.wait_subscribers_timeout =
         std::chrono::milliseconds(static_cast<long long>(wait_subscribers_timeout * 1000.0));
 

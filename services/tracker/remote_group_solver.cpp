@@ -79,11 +79,14 @@ void RemoteStats::print(const std::string& line) {
 
 // --- GroupLink -----------------------------------------------------------------------------------
 
-GroupLink::GroupLink(dds::Participant& participant, const std::string& group, const SolverMonitor& monitor)
+GroupLink::GroupLink(dds::Participant& participant, const std::string& group, const SolverMonitor& monitor,
+                     dds::WaitMode wait_mode)
     : group_(group),
       monitor_(monitor),
       frames_(participant, dds::topic::groupFrames(group), dds::groupQos()),
-      tracks_(participant, dds::topic::groupTracks(group), dds::groupQos(), 1024) {}
+      tracks_(participant, dds::topic::groupTracks(group), dds::groupQos(), 1024) {
+  tracks_.setWaitMode(wait_mode);
+}
 
 bool GroupLink::waitForSolver(std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;

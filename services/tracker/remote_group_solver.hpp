@@ -81,7 +81,8 @@ struct RemoteStats {
 // tracked one at a time, so at most one request per group is outstanding).
 class GroupLink {
  public:
-  GroupLink(dds::Participant& participant, const std::string& group, const SolverMonitor& monitor);
+  GroupLink(dds::Participant& participant, const std::string& group, const SolverMonitor& monitor,
+            dds::WaitMode wait_mode = dds::WaitMode::Block);
   const std::string& group() const { return group_; }
   // True once a solver is matched both ways (its frames reader and its tracks writer).
   bool waitForSolver(std::chrono::milliseconds timeout);

@@ -92,7 +92,7 @@ TrackerNode::TrackerNode(TrackerNodeOptions options)
         links_[g] = nullptr;
       }
     }
-    for (auto& [g, link] : links_) link = std::make_unique<GroupLink>(participant_, groups.groups()[g].name, *monitor_);
+    for (auto& [g, link] : links_) link = std::make_unique<GroupLink>(participant_, groups.groups()[g].name, *monitor_, options_.wait_mode);
   }
   announceSolvers();
 }
@@ -284,9 +284,11 @@ void TrackerNode::startUp() {
   // The input last: a replay waiting for its subscribers starts only once everything above is up.
   detections_ = std::make_unique<DetectionsReader>(participant_, dds::topic::kDetections,
                                                    dds::detectionsQos(options_.reliability), kQueueCapacity);
+  detections_->setWaitMode(options_.wait_mode);
   if (options_.expect_embeddings) {
     embeddings_ = std::make_unique<EmbeddingsReader>(participant_, dds::topic::kEmbeddings,
                                                      dds::embeddingsQos(options_.reliability), kQueueCapacity);
+    embeddings_->setWaitMode(options_.wait_mode);
   }
 }
 

@@ -63,6 +63,8 @@ struct TrackerNodeOptions {
   int wait_subscribers = 0;
   // cort/tracks waits for the slowest reader instead of letting it lose frames (SlowReader in qos.hpp).
   bool lossless = false;
+  // How the input and remote-answer readers wait: Block, or Spin (no wake-up latency, a busy core).
+  dds::WaitMode wait_mode = dds::WaitMode::Block;
   std::chrono::milliseconds wait_subscribers_timeout{10000};
 };
 

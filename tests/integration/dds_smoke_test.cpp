@@ -11,10 +11,13 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <gtest/gtest.h>
 
+#include "cort/dds/blocking_queue.hpp"
 #include "cort/dds/convert.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
@@ -87,6 +90,79 @@ TEST(DdsSmoke, ReliableDetectionsArriveCompleteAndIdentical) {
   }
   EXPECT_FALSE(reader.take(100ms).has_value()) << "more messages than were written";
   EXPECT_EQ(reader.dropped(), 0u);
+}
+
+// Back-pressure (topic_io.hpp): a RELIABLE KEEP_ALL reader with a 4-sample queue and a slow
+// consumer, and a writer that waits for acknowledgments every half history as cort-replay
+// --max-speed does: nothing is dropped, everything arrives in order. Domain 102: this test
+// writes cort/detections too, and ctest runs the tests of this file in parallel.
+//
+// Writer and reader are in different participants with Fast DDS's intraprocess delivery off, so
+// samples go through the shared-memory transport as between the CORT processes. Measured with
+// Fast DDS 2.9: through intraprocess delivery a sample the full KEEP_ALL history rejected is
+// never re-sent (the reader stalls), and with writer and reader in one participant rejected
+// samples are lost; services/dds/README.md lists this limit.
+TEST(DdsSmoke, BackPressureLosesNothingToASlowConsumer) {
+  constexpr int kBackPressureDomain = 102;
+  eprosima::fastrtps::LibrarySettingsAttributes library;
+  library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);  // this test process only
+  cort::dds::Participant participant("dds_backpressure_reader", kBackPressureDomain);
+  cort::dds::Participant wparticipant("dds_backpressure_writer", kBackPressureDomain);
+  const auto qos = cort::dds::detectionsQos(cort::dds::Reliability::Reliable);
+  DetectionsReader reader(participant, cort::dds::topic::kDetections, qos, 4);
+  EXPECT_TRUE(reader.backPressure());
+  DetectionsWriter writer(wparticipant, cort::dds::topic::kDetections, qos);
+  ASSERT_TRUE(writer.waitForReaders(1, 10s));
+  ASSERT_TRUE(reader.waitForWriters(1, 10s));
+  constexpr int kMessages = 1500;  // several times the 256-sample reader history
+  std::thread producer([&] {
+    const cort::dds::StreamInfo info{"cam0", 0, 1242, 375};
+    for (int n = 0; n < kMessages; ++n) {
+      if (n > 0 && n % (cort::dds::kDetectionsDepth / 2) == 0) EXPECT_TRUE(writer.waitForAcknowledgments(30s));
+      EXPECT_TRUE(writer.write(cort::dds::toDetectionsMessage(makeFrame(n), info)));
+    }
+  });
+  for (int n = 0; n < kMessages; ++n) {
+    auto message = reader.take(10s);
+    ASSERT_TRUE(message.has_value()) << "message " << n << " never arrived";
+    ASSERT_EQ(message->frame(), n);
+    if (n % 4 == 0) std::this_thread::sleep_for(200us);  // slower than the writer
+  }
+  producer.join();
+  EXPECT_EQ(reader.dropped(), 0u);
+  // Without back-pressure (BEST_EFFORT) a full queue drops its oldest sample instead.
+  DetectionsReader best_effort(participant, "cort/test/best_effort",
+                               cort::dds::detectionsQos(cort::dds::Reliability::BestEffort), 4);
+  EXPECT_FALSE(best_effort.backPressure());
+}
+
+TEST(BlockingQueue, BothWaitModesDeliverInOrderAndTimeOut) {
+  for (auto mode : {cort::dds::WaitMode::Block, cort::dds::WaitMode::Spin}) {
+    cort::dds::BlockingQueue<int> queue(8);
+    queue.setWaitMode(mode);
+    EXPECT_FALSE(queue.pop(5ms).has_value());  // empty: times out
+    std::thread producer([&] {
+      for (int i = 0; i < 100; ++i) {
+        while (queue.size() >= 8) std::this_thread::yield();
+        queue.push(i);
+      }
+    });
+    for (int i = 0; i < 100; ++i) {
+      auto v = queue.pop(5s);
+      ASSERT_TRUE(v.has_value());
+      EXPECT_EQ(*v, i);
+    }
+    producer.join();
+    EXPECT_EQ(queue.dropped(), 0u);
+    // Full: the oldest goes, and is counted.
+    for (int i = 0; i < 9; ++i) queue.push(i);
+    EXPECT_EQ(queue.dropped(), 1u);
+    EXPECT_EQ(*queue.pop(1ms), 1);
+    queue.close();
+    for (int i = 0; i < 7; ++i) EXPECT_TRUE(queue.pop(1ms).has_value());
+    EXPECT_FALSE(queue.pop(1s).has_value());  // closed and empty: returns at once
+  }
 }
 
 TEST(DdsSmoke, EmbeddingsRoundTrip) {

@@ -57,10 +57,11 @@ struct HopResult {
 };
 
 // The subscriber (child process): takes `count` messages, or stops after `idle` without one.
-HopResult subscribe(int domain, cort::dds::Reliability reliability, std::uint64_t count, std::chrono::seconds idle,
-                    int ready_fd) {
+HopResult subscribe(int domain, cort::dds::Reliability reliability, cort::dds::WaitMode wait_mode, std::uint64_t count,
+                    std::chrono::seconds idle, int ready_fd) {
   cort::dds::Participant participant("cort-ping-sub", domain);
   DetectionsReader reader(participant, "cort/ping", cort::dds::detectionsQos(reliability), 1u << 16);
+  reader.setWaitMode(wait_mode);
   const char ok = 1;
   if (::write(ready_fd, &ok, 1) != 1) return {};
   ::close(ready_fd);
@@ -98,6 +99,7 @@ int main(int argc, char** argv) {
   std::uint64_t count = 300;
   int detections = 10, domain = -1;
   std::string reliability = "reliable", json_path;
+  bool busy_poll = false;
   app.add_option("--rate", rate, "Messages per second; 0 = as fast as flow control allows")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--count", count, "Messages to send")->capture_default_str()->check(CLI::Range(1, 10000000));
@@ -106,6 +108,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::IsMember({"reliable", "best-effort"}));
   app.add_option("--domain", domain, "DDS domain id 0..232 (default: $CORT_DOMAIN_ID, else 0)");
   app.add_option("--json", json_path, "Write the figures to this JSON file");
+  app.add_flag("--busy-poll", busy_poll, "The subscriber polls instead of sleeping (as cort-tracker --busy-poll)");
   try {
     app.parse(argc, argv);
     domain = cort::dds::resolveDomainId(domain);
@@ -134,7 +137,8 @@ int main(int argc, char** argv) {
     ::close(result[0]);
     int code = 0;
     try {
-      const HopResult r = subscribe(domain, rel, count, 10s, ready[1]);
+      const HopResult r = subscribe(domain, rel, busy_poll ? cort::dds::WaitMode::Spin : cort::dds::WaitMode::Block,
+                                    count, 10s, ready[1]);
       if (::write(result[1], &r, sizeof r) != static_cast<ssize_t>(sizeof r)) code = 1;
     } catch (const std::exception& e) {
       std::cerr << "cort-ping (subscriber): error: " << e.what() << "\n";
@@ -206,7 +210,7 @@ int main(int argc, char** argv) {
               r.p50, r.p99, r.max, r.arrival_fps);
   if (!json_path.empty()) {
     const nlohmann::json j{{"sent", count},         {"received", r.received}, {"rate_hz", rate},
-                           {"detections", detections}, {"reliability", reliability},
+                           {"detections", detections}, {"reliability", reliability}, {"busy_poll", busy_poll},
                            {"latency_us", {{"p50", r.p50}, {"p99", r.p99}, {"max", r.max}, {"mean", r.mean}}},
                            {"arrival_fps", r.arrival_fps}, {"send_s", send_s}};
     std::ofstream out(json_path);

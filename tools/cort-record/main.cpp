@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
   int domain = -1;
   long long count = 0, expect_frames = 0;
   double idle_timeout = 0.0;
-  bool echo = false, latency = false, quiet = false;
+  bool echo = false, latency = false, quiet = false, busy_poll = false;
 
   app.add_option("-o,--output", output, "Output folder (OUT/<stream>.txt)")->required();
   app.add_option("--format", format, "Result format: kitti or mot")->capture_default_str();
@@ -109,6 +109,7 @@ int main(int argc, char** argv) {
   app.add_option("--idle-timeout", idle_timeout, "Exit after S seconds without messages, once one arrived (0 = never)");
   app.add_flag("--latency", latency, "Measure now - stamp_ns per message; print p50/p99/max (us) at exit");
   app.add_option("--stats", stats_path, "Write the counts and latency figures to this JSON file");
+  app.add_flag("--busy-poll", busy_poll, "Poll for tracks instead of sleeping: lower latency, one core kept busy");
   app.add_flag("-q,--quiet", quiet, "Only the summary line");
 
   try {
@@ -137,6 +138,7 @@ int main(int argc, char** argv) {
     cort::dds::Participant participant("cort-record", domain);
     // A deep queue: the listener never blocks, and a recorder must not drop what DDS delivered.
     TracksReader reader(participant, cort::dds::topic::kTracks, cort::dds::tracksQos(), 1u << 16);
+    if (busy_poll) reader.setWaitMode(cort::dds::WaitMode::Spin);
     if (!quiet) std::cerr << "cort-record: domain " << domain << ", recording cort/tracks to " << output << "/\n";
 
     std::map<std::string, StreamFile> streams;

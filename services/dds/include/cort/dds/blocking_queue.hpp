@@ -4,6 +4,11 @@
 // When full, the OLDEST element is dropped and counted: a real-time consumer that fell behind
 // should see the newest frames, and the listener thread must never block (a blocked listener
 // stalls Fast DDS's reception for every reader sharing it).
+//
+// How pop() waits (WaitMode): Block sleeps on a condition variable, costing one thread wake-up
+// per sample: on the 2-core VMs we measure on, ~0.3 ms at p50 once a core has gone idle at
+// 10 Hz. Spin polls, yielding the core between polls: no wake-up, at the price of a core kept
+// busy while waiting. For a dedicated core and low rates only (docs/results.md has both).
 
 #include <chrono>
 #include <condition_variable>
@@ -13,8 +18,11 @@
 #include <mutex>
 #include <optional>
 #include <stdexcept>
+#include <thread>
 
 namespace cort::dds {
+
+enum class WaitMode { Block, Spin };
 
 template <class T>
 class BlockingQueue {
@@ -43,6 +51,7 @@ class BlockingQueue {
   // empty.
   template <class Rep, class Period>
   std::optional<T> pop(std::chrono::duration<Rep, Period> timeout) {
+    if (wait_mode_ == WaitMode::Spin) return spinPop(std::chrono::steady_clock::now() + timeout);
     std::unique_lock<std::mutex> lock(mutex_);
     if (!ready_.wait_for(lock, timeout, [&] { return !items_.empty() || closed_; })) return std::nullopt;
     if (items_.empty()) return std::nullopt;
@@ -65,13 +74,32 @@ class BlockingQueue {
     return items_.size();
   }
   std::size_t capacity() const { return capacity_; }
+  // Set before the consumer starts popping.
+  void setWaitMode(WaitMode mode) { wait_mode_ = mode; }
   std::uint64_t dropped() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return dropped_;
   }
 
  private:
+  std::optional<T> spinPop(std::chrono::steady_clock::time_point deadline) {
+    for (;;) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!items_.empty()) {
+          T value = std::move(items_.front());
+          items_.pop_front();
+          return value;
+        }
+        if (closed_) return std::nullopt;
+      }
+      if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
+      std::this_thread::yield();  // let the DDS threads (and anyone else) run on this core
+    }
+  }
+
   const std::size_t capacity_;
+  WaitMode wait_mode_ = WaitMode::Block;
   mutable std::mutex mutex_;
   std::condition_variable ready_;
   std::deque<T> items_;

@@ -193,6 +193,8 @@ class Reader {
   int matchedWriters() const { return listener_.matches.matched(); }
   std::uint64_t dropped() const { return listener_.queue.dropped(); }
   bool backPressure() const { return back_pressure_; }
+  // How take() waits (blocking_queue.hpp): Block (default) or Spin. Set before taking.
+  void setWaitMode(WaitMode mode) { listener_.queue.setWaitMode(mode); }
   BlockingQueue<T>& queue() { return listener_.queue; }
   const std::string& topicName() const { return topic_name_; }
   eprosima::fastdds::dds::DataReader& get() const { return *reader_; }
