@@ -49,8 +49,9 @@ add_dependencies(accuracy_test cort-track cort-eval)
 if(TARGET cort_dds)
   cort_add_test(dds_smoke_test integration/dds_smoke_test.cpp)
   target_link_libraries(dds_smoke_test PRIVATE cort_dds)
-  # cort-replay and cort-record against this test process (domains 111-113), and the whole
-  # replay -> tracker -> record pipeline (114, 115).
+  # cort-replay and cort-record against this test process (domains 111-113), the whole
+  # replay -> tracker -> record pipeline (114-117, 119, 120), the example subscriber (118) and
+  # cort-ping (125). dds_smoke_test uses 101 and 102.
   cort_add_test(replay_record_test integration/replay_record_test.cpp)
   target_link_libraries(replay_record_test PRIVATE cort_dds)
   target_compile_definitions(replay_record_test PRIVATE
@@ -58,8 +59,9 @@ if(TARGET cort_dds)
     CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"
     CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
     CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>"
-    CORT_SUBSCRIBER_BIN="$<TARGET_FILE:cort-track-subscriber>")
-  add_dependencies(replay_record_test cort-track-subscriber cort-replay cort-record cort-tracker cort-solver cort-track cort-synth)
+    CORT_SUBSCRIBER_BIN="$<TARGET_FILE:cort-track-subscriber>"
+    CORT_PING_BIN="$<TARGET_FILE:cort-ping>")
+  add_dependencies(replay_record_test cort-ping cort-track-subscriber cort-replay cort-record cort-tracker cort-solver cort-track cort-synth)
   # cort-tracker as a child process against this test process (domains 121-123).
   cort_add_test(tracker_service_test integration/tracker_service_test.cpp)
   target_link_libraries(tracker_service_test PRIVATE cort_dds)

@@ -131,8 +131,13 @@ TEST(ReplayRecordCli, HelpAndExitCodes) {
   const auto record = runCommand(std::string(CORT_RECORD_BIN) + " --help");
   EXPECT_EQ(record.exit_code, 0);
   for (const char* word : {"--output", "--format", "--echo", "--count", "--idle-timeout", "--expect-frames",
-                           "--latency", "--stats", "--domain"})
+                           "--latency", "--stats", "--domain", "--busy-poll"})
     EXPECT_NE(record.output.find(word), std::string::npos) << word;
+  const auto tracker = runCommand(std::string(CORT_TRACKER_BIN) + " --help");
+  EXPECT_EQ(tracker.exit_code, 0);
+  for (const char* word : {"--wait-subscribers", "--lossless", "--busy-poll", "--remote-groups", "--embeddings"})
+    EXPECT_NE(tracker.output.find(word), std::string::npos) << word;
+  EXPECT_EQ(runCommand(std::string(CORT_TRACKER_BIN) + " --wait-subscribers -1").exit_code, 2);
 
   EXPECT_EQ(runCommand(std::string(CORT_REPLAY_BIN)).exit_code, 2);
   EXPECT_EQ(runCommand(std::string(CORT_REPLAY_BIN) + " x --speed 0").exit_code, 2);
@@ -247,6 +252,29 @@ TEST(ReplayRecord, RecordWritesWhatCortTrackWrites) {
   const auto stats = nlohmann::json::parse(readFile(dir / "stats.json"));
   EXPECT_EQ(stats["messages"], 200);
   EXPECT_GT(stats["latency_us"]["max"].get<double>(), 0.0);
+}
+
+// cort-ping: its options, and one real hop (publisher and forked subscriber processes).
+TEST(CortPing, MeasuresOneHopAndRejectsBadOptions) {
+  constexpr int kDomain = 125;
+  const auto help = runCommand(std::string(CORT_PING_BIN) + " --help");
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* word : {"--rate", "--count", "--detections", "--reliability", "--domain", "--json", "--busy-poll"})
+    EXPECT_NE(help.output.find(word), std::string::npos) << word;
+  EXPECT_EQ(runCommand(std::string(CORT_PING_BIN) + " --rate -1").exit_code, 2);
+  EXPECT_EQ(runCommand(std::string(CORT_PING_BIN) + " --count 0").exit_code, 2);
+  EXPECT_EQ(runCommand(std::string(CORT_PING_BIN) + " --reliability sometimes").exit_code, 2);
+  const fs::path dir = cort::testing::scratchDir("cort-ping");
+  const fs::path json = dir / "ping.json";
+  const auto run = runCommand(std::string(CORT_PING_BIN) + " --rate 500 --count 200 --json " + json.string() +
+                              domainArg(kDomain));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("200/200 messages"), std::string::npos) << run.output;
+  const auto stats = nlohmann::json::parse(readFile(json));
+  EXPECT_EQ(stats["received"].get<int>(), 200);
+  EXPECT_GT(stats["latency_us"]["p50"].get<double>(), 0.0);
+  EXPECT_GE(stats["latency_us"]["p99"].get<double>(), stats["latency_us"]["p50"].get<double>());
+  EXPECT_GE(stats["latency_us"]["max"].get<double>(), stats["latency_us"]["p99"].get<double>());
 }
 
 TEST(ReplayRecord, RecordExitsCleanlyOnSigint) {
