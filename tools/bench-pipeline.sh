@@ -174,11 +174,13 @@ run_pipeline() {  # mode(threads|remote) pace_name replay_pace_args frames
   dropped=$(kv_num "$dir/tracker.log" dropped)
   failovers=$(kv_num "$dir/tracker.log" failovers)
   remote_frames=$(kv_num "$dir/tracker.log" remote_frames)
-  local extra="tracks $same to cort-track; step mean $(kv_num "$dir/tracker.log" step_mean_us) us; dropped ${dropped:-?}"
+  local lost
+  lost=$(kv_num "$dir/tracker.log" lost)
+  local extra="tracks $same to cort-track; step mean $(kv_num "$dir/tracker.log" step_mean_us) us; dropped ${dropped:-?}, lost ${lost:-?}"
   [[ "$mode" == remote ]] && extra+="; remote group frames ${remote_frames:-?}, failovers ${failovers:-?}"
   add_row "$mode" "$name" "$n" "$received" "$(json_num "$j" p50)" "$(json_num "$j" p99)" "$(json_num "$j" max)" \
     "$(json_num "$j" arrival_fps)" "$extra"
-  if [[ "$same" != identical || "$received" != "$n" || "${dropped:-1}" != 0 || ( "$mode" == remote && "${failovers:-1}" != 0 ) ]]; then
+  if [[ "$same" != identical || "$received" != "$n" || "${dropped:-1}" != 0 || "${lost:-1}" != 0 || ( "$mode" == remote && "${failovers:-1}" != 0 ) ]]; then
     failed+=("$mode $name")
   fi
 }

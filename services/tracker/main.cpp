@@ -74,7 +74,8 @@ sleeping until a message arrives. It saves a thread wake-up per frame (about 0.3
 
 Stops on SIGINT/SIGTERM, after --frames frames or --idle-timeout seconds without input, waits
 for the tracks subscribers to acknowledge what was published, and prints: frames, streams,
-tracks, IoU-only (late) frames, invalid frames and the mean and p99 Tracker::step time.
+tracks, IoU-only (late) frames, invalid frames, dropped and lost input, and the mean and p99
+Tracker::step time.
 
 Exit status: 0 on success, 1 on bad configuration or DDS failure, 2 on bad command-line options.)";
 
@@ -217,10 +218,11 @@ int main(int argc, char** argv) {
                   static_cast<unsigned long long>(s.frames), s.streams, static_cast<unsigned long long>(s.tracks),
                   static_cast<unsigned long long>(s.iou_only_late), static_cast<unsigned long long>(s.iou_only_overflow),
                   static_cast<unsigned long long>(s.invalid_frames));
-      std::printf("invalid_embeddings %llu\nstale_embeddings %llu\ndropped %llu\n",
+      std::printf("invalid_embeddings %llu\nstale_embeddings %llu\ndropped %llu\nlost %llu\n",
                   static_cast<unsigned long long>(s.invalid_embeddings),
                   static_cast<unsigned long long>(s.stale_embeddings + s.mismatched_embeddings),
-                  static_cast<unsigned long long>(s.dropped + s.publish_failures));
+                  static_cast<unsigned long long>(s.dropped + s.publish_failures),
+                  static_cast<unsigned long long>(s.lost));
       std::printf("step_mean_us %.2f\nstep_p99_us %.2f\n", s.step_mean_us, s.step_p99_us);
       if (!options.remote_groups.empty())
         std::printf("remote_frames %llu\nfailovers %llu\nhandbacks %llu\n",

@@ -330,6 +330,7 @@ TrackerNodeSummary TrackerNode::summary() const {
   s.invalid_frames = invalid_frames_;
   s.invalid_embeddings = invalid_embeddings_;
   s.dropped = (detections_ ? detections_->dropped() : 0) + (embeddings_ ? embeddings_->dropped() : 0);
+  s.lost = (detections_ ? detections_->lost() : 0) + (embeddings_ ? embeddings_->lost() : 0);
   s.publish_failures = publish_failures_;
   s.step_mean_us = step_us_.mean();
   s.step_p99_us = step_us_.percentile(99.0);

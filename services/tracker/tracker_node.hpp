@@ -79,6 +79,7 @@ struct TrackerNodeSummary {
   std::uint64_t stale_embeddings = 0;   // arrived after their frame was tracked
   std::uint64_t mismatched_embeddings = 0;
   std::uint64_t dropped = 0;            // reader queue overflows (the service fell behind)
+  std::uint64_t lost = 0;               // input samples DDS reported lost before they reached us
   std::uint64_t publish_failures = 0;
   double step_mean_us = 0.0;            // Tracker::step (FrameResult::total_us)
   double step_p99_us = 0.0;

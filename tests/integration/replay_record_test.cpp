@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -539,7 +540,42 @@ TEST(Pipeline, LosslessTracksWaitForASlowSubscriber) {
   ASSERT_EQ(received.size(), seq.frames.size()) << tracker.log();
   for (std::size_t i = 0; i < received.size(); ++i) ASSERT_EQ(received[i], seq.frames[i].number) << "at " << i;
   EXPECT_EQ(reader.dropped(), 0u);
+  EXPECT_EQ(reader.lost(), 0u);
   EXPECT_NE(tracker.log().find("dropped 0"), std::string::npos) << tracker.log();
+}
+
+// The real-time default: the tracker never waits for a subscriber, so a slow one loses frames;
+// but never silently. Every frame is either received or counted lost.
+TEST(Pipeline, ASlowSubscriberWithoutLosslessCountsWhatItLoses) {
+  constexpr int kDomain = 126;
+  const fs::path dir = cort::testing::scratchDir("pipeline-lossy");
+  const auto seq = makeScene(dir / "scene", 3000, 31);
+  const std::string frames = std::to_string(seq.frames.size());
+  cort::dds::Participant participant("lossy_test", kDomain);
+  cort::dds::Reader<cort::msg::Tracks, cort::msg::TracksPubSubType> reader(participant, cort::dds::topic::kTracks,
+                                                                          cort::dds::tracksQos(), 16);
+  Child tracker(std::string(CORT_TRACKER_BIN) + " -c synthetic --wait-subscribers 1 --frames " + frames +
+                    domainArg(kDomain),
+                dir / "tracker.log");
+  Child replay(std::string(CORT_REPLAY_BIN) + " " + (dir / "scene" / "detections.txt").string() +
+                   " -c synthetic -q --max-speed --wait-timeout 30" + domainArg(kDomain),
+               dir / "replay.log");
+  std::uint64_t received = 0;
+  std::int64_t previous = -1;
+  auto last_arrival = std::chrono::steady_clock::now();
+  while (received + reader.lost() < seq.frames.size() && std::chrono::steady_clock::now() - last_arrival < 10s) {
+    auto m = reader.take(100ms);
+    if (!m) continue;
+    last_arrival = std::chrono::steady_clock::now();
+    EXPECT_GT(m->frame(), previous);  // in order, whatever is missing
+    previous = m->frame();
+    ++received;
+    std::this_thread::sleep_for(500us);
+  }
+  EXPECT_EQ(replay.wait(60s), 0) << replay.log();
+  EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
+  EXPECT_EQ(received + reader.lost(), seq.frames.size()) << "received " << received << ", lost " << reader.lost();
+  std::cout << "slow subscriber: received " << received << ", counted lost " << reader.lost() << "\n";
 }
 
 // Another DDS application: the example subscriber, built on the IDL types and plain Fast DDS

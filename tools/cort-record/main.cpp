@@ -242,6 +242,7 @@ int main(int argc, char** argv) {
     stats["arrival_span_s"] = span_s;
     stats["arrival_fps"] = arrival_fps;
     stats["dropped"] = reader.dropped();
+    stats["lost"] = reader.lost();
     if (latency) {
       const double p50 = latencies.percentile(50), p99 = latencies.percentile(99), mx = latencies.max();
       std::printf("latency us: p50 %.1f p99 %.1f max %.1f (%llu messages, %.0f messages/s)\n", p50, p99, mx,
@@ -249,6 +250,10 @@ int main(int argc, char** argv) {
       stats["latency_us"] = {{"p50", p50}, {"p99", p99}, {"max", mx}, {"mean", latencies.mean()}, {"count", latencies.count()}};
     }
     if (reader.dropped() > 0) std::cerr << "cort-record: warning: " << reader.dropped() << " messages dropped\n";
+    if (reader.lost() > 0)
+      std::cerr << "cort-record: warning: " << reader.lost()
+                << " messages lost before they reached the recorder (it fell a whole history behind the tracker;"
+                   " run cort-tracker --lossless to make the tracker wait)\n";
     std::fflush(stdout);
     if (!stats_path.empty()) {
       std::ofstream j(stats_path);

@@ -192,6 +192,9 @@ class Reader {
 
   int matchedWriters() const { return listener_.matches.matched(); }
   std::uint64_t dropped() const { return listener_.queue.dropped(); }
+  // Samples DDS reported lost before this reader got them (Fast DDS's on_sample_lost): a KEEP_LAST
+  // writer that replaced samples this reader had not acknowledged, or gaps on BEST_EFFORT.
+  std::uint64_t lost() const { return listener_.lost.load(); }
   bool backPressure() const { return back_pressure_; }
   // How take() waits (blocking_queue.hpp): Block (default) or Spin. Set before taking.
   void setWaitMode(WaitMode mode) { listener_.queue.setWaitMode(mode); }
@@ -229,7 +232,12 @@ class Reader {
                                  const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
       matches.update(status.current_count);
     }
+    void on_sample_lost(eprosima::fastdds::dds::DataReader*,
+                        const eprosima::fastdds::dds::SampleLostStatus& status) override {
+      if (status.total_count_change > 0) lost += static_cast<std::uint64_t>(status.total_count_change);
+    }
     Reader& owner;
+    std::atomic<std::uint64_t> lost{0};
     BlockingQueue<T> queue;
     detail::MatchCounter matches;
   };
