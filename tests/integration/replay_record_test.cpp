@@ -578,6 +578,46 @@ TEST(Pipeline, ASlowSubscriberWithoutLosslessCountsWhatItLoses) {
   std::cout << "slow subscriber: received " << received << ", counted lost " << reader.lost() << "\n";
 }
 
+// Real data, many streams: the ten KITTI dev sequences (PointRCNN detections) replayed at full
+// speed, one DDS stream each, tracked by cort-tracker (--lossless) and recorded, give cort-track's
+// files byte for byte. cort-track runs online only here: the offline refinement of the kitti
+// preset needs whole sequences and does not apply to the service. Skips without the data.
+TEST(Pipeline, KittiDevSplitOverDdsEqualsCortTrack) {
+  constexpr int kDomain = 127;
+  const char* data = std::getenv("CORT_SHARED_DATA");
+  const fs::path detections = fs::path(data ? data : "") / "kitti" / "detections" / "pointrcnn";
+  if (data == nullptr || !fs::is_directory(detections / "Car"))
+    GTEST_SKIP() << "KITTI PointRCNN detections not found (CORT_SHARED_DATA=" << (data ? data : "unset")
+                 << "); this test needs ../shared/data";
+  const fs::path dir = cort::testing::scratchDir("pipeline-kitti");
+  const auto track = runCommand(std::string(CORT_TRACK_BIN) + " " + detections.string() + " -c kitti -q -o " +
+                                (dir / "track").string() +
+                                " --set offline.backfill_tentative=false --set offline.max_interpolation_gap=0"
+                                " --set offline.min_track_hits=0");
+  ASSERT_EQ(track.exit_code, 0) << track.output;
+  Child record(std::string(CORT_RECORD_BIN) + " -q -o " + (dir / "live").string() + " -c kitti --expect-frames 4100" +
+                   domainArg(kDomain),
+               dir / "record.log");
+  Child tracker(std::string(CORT_TRACKER_BIN) + " -c kitti --lossless --wait-subscribers 1 --frames 4100" +
+                    domainArg(kDomain),
+                dir / "tracker.log");
+  const auto replay = runCommand(std::string(CORT_REPLAY_BIN) + " " + detections.string() +
+                                 " -c kitti -q --max-speed --wait-timeout 30" + domainArg(kDomain));
+  ASSERT_EQ(replay.exit_code, 0) << replay.output;
+  EXPECT_NE(replay.output.find("published 4100 frames"), std::string::npos) << replay.output;
+  EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
+  EXPECT_EQ(record.wait(60s), 0) << record.log();
+  EXPECT_NE(tracker.log().find("streams 10\n"), std::string::npos) << tracker.log();
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir / "track")) {
+    const fs::path live = dir / "live" / entry.path().filename();
+    ASSERT_TRUE(fs::exists(live)) << live << "\n" << record.log();
+    EXPECT_EQ(readFile(live), readFile(entry.path())) << entry.path().filename();
+    ++files;
+  }
+  EXPECT_EQ(files, 10);
+}
+
 // Another DDS application: the example subscriber, built on the IDL types and plain Fast DDS
 // only, receives the tracks a tracker publishes.
 TEST(ExampleSubscriber, ReceivesTracks) {
