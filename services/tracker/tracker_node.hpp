@@ -97,7 +97,9 @@ class TrackerNode {
   using TracksWriter = dds::Writer<msg::Tracks, msg::TracksPubSubType>;
   using StatusWriter = dds::Writer<msg::SolverStatus, msg::SolverStatusPubSubType>;
 
-  // Creates the participant and endpoints and announces one SolverStatus per class group.
+  // Creates the participant, the writers and the remote groups' links, and announces one
+  // SolverStatus per local class group. The input readers come later, in run(), after the
+  // start-up waits.
   // Throws std::invalid_argument for a bad configuration or domain, std::runtime_error when DDS
   // entities cannot be created.
   explicit TrackerNode(TrackerNodeOptions options);
