@@ -123,6 +123,12 @@ cort::io::DetectionSequence makeScene(const fs::path& dir, int frames, int seed)
 
 std::string domainArg(int domain) { return " --domain " + std::to_string(domain); }
 
+// The input arguments of cort-replay and cort-track for a makeScene folder: detections,
+// embeddings and the synthetic preset.
+std::string sceneArgs(const fs::path& scene) {
+  return (scene / "detections.txt").string() + " -e " + (scene / "embeddings.csv").string() + " -c synthetic";
+}
+
 TEST(ReplayRecordCli, HelpAndExitCodes) {
   const auto replay = runCommand(std::string(CORT_REPLAY_BIN) + " --help");
   EXPECT_EQ(replay.exit_code, 0);
@@ -296,8 +302,7 @@ TEST(ReplayRecord, RecordExitsCleanlyOnSigint) {
 TEST(Pipeline, ReplayTrackerRecordEqualsCortTrack) {
   const fs::path dir = cort::testing::scratchDir("pipeline");
   const auto seq = makeScene(dir / "scene", 150, 17);
-  const std::string scene = (dir / "scene" / "detections.txt").string() + " -e " +
-                            (dir / "scene" / "embeddings.csv").string() + " -c synthetic";
+  const std::string scene = sceneArgs(dir / "scene");
   const auto track = runCommand(std::string(CORT_TRACK_BIN) + " " + scene + " -q -o " + (dir / "track.txt").string());
   ASSERT_EQ(track.exit_code, 0) << track.output;
   const std::string frames = std::to_string(seq.frames.size());
@@ -337,8 +342,7 @@ TEST(Pipeline, RemoteSolversGiveTheSameTracks) {
   EXPECT_NE(unknown.output.find("Car, Pedestrian, Cyclist"), std::string::npos) << unknown.output;
   const fs::path dir = cort::testing::scratchDir("pipeline-remote");
   const auto seq = makeScene(dir / "scene", 150, 17);
-  const std::string scene = (dir / "scene" / "detections.txt").string() + " -e " +
-                            (dir / "scene" / "embeddings.csv").string() + " -c synthetic";
+  const std::string scene = sceneArgs(dir / "scene");
   const auto track = runCommand(std::string(CORT_TRACK_BIN) + " " + scene + " -q -o " + (dir / "track.txt").string());
   ASSERT_EQ(track.exit_code, 0) << track.output;
   const std::string frames = std::to_string(seq.frames.size());
@@ -401,8 +405,7 @@ TEST(Pipeline, KillingARemoteSolverLosesNoFrame) {
   const fs::path dir = cort::testing::scratchDir("pipeline-failover");
   const auto seq = makeScene(dir / "scene", 300, 23);
   ASSERT_EQ(seq.frames.size(), 300u);
-  const std::string scene = (dir / "scene" / "detections.txt").string() + " -e " +
-                            (dir / "scene" / "embeddings.csv").string() + " -c synthetic";
+  const std::string scene = sceneArgs(dir / "scene");
   const std::string frames = std::to_string(seq.frames.size());
 
   Child car(std::string(CORT_SOLVER_BIN) + " --group Car -c synthetic" + domainArg(kDomain), dir / "car.log");
@@ -450,8 +453,7 @@ TEST(Pipeline, ASolverThatComesBackGetsItsGroupBack) {
   const fs::path dir = cort::testing::scratchDir("pipeline-handback");
   const auto seq = makeScene(dir / "scene", 500, 29);
   ASSERT_EQ(seq.frames.size(), 500u);
-  const std::string scene = (dir / "scene" / "detections.txt").string() + " -e " +
-                            (dir / "scene" / "embeddings.csv").string() + " -c synthetic";
+  const std::string scene = sceneArgs(dir / "scene");
   const std::string frames = std::to_string(seq.frames.size());
   const std::string solver = std::string(CORT_SOLVER_BIN) + " --group Car -c synthetic" + domainArg(kDomain);
 
@@ -505,77 +507,75 @@ TEST(Pipeline, ASolverThatComesBackGetsItsGroupBack) {
   EXPECT_NE(car2_log.find("solved "), std::string::npos) << car2_log;
 }
 
-// cort-tracker --lossless with a subscriber slower than the tracker: cort/tracks waits for it,
-// the tracker waits, cort-replay --max-speed waits, and every frame arrives, in order.
-TEST(Pipeline, LosslessTracksWaitForASlowSubscriber) {
-  constexpr int kDomain = 120;
-  const fs::path dir = cort::testing::scratchDir("pipeline-lossless");
+// A 3000-frame scene replayed at full speed into cort-tracker (plus `tracker_args`), whose tracks
+// a slow subscriber in this process reads through a 16-sample queue, 0.5 ms per frame (about
+// 2000 frames/s at best, a fifth of the tracker's pace). Back-pressure, if any, reaches the
+// tracker after 16 + 1024 (reader history) frames.
+struct SlowSubscriberRun {
+  std::size_t published = 0;
+  std::vector<std::int64_t> received;  // frame numbers, in arrival order
+  std::uint64_t lost = 0, dropped = 0;
+  int replay_exit = -1, tracker_exit = -1;
+  std::string tracker_log;
+};
+
+SlowSubscriberRun runSlowSubscriber(int domain, const std::string& name, const std::string& tracker_args) {
+  const fs::path dir = cort::testing::scratchDir(name);
   const auto seq = makeScene(dir / "scene", 3000, 31);
-  const std::string frames = std::to_string(seq.frames.size());
-  cort::dds::Participant participant("lossless_test", kDomain);
-  // A small queue: back-pressure reaches the tracker after 16 + 1024 (reader history) frames.
+  SlowSubscriberRun run;
+  run.published = seq.frames.size();
+  cort::dds::Participant participant(name, domain);
   cort::dds::Reader<cort::msg::Tracks, cort::msg::TracksPubSubType> reader(participant, cort::dds::topic::kTracks,
                                                                           cort::dds::tracksQos(), 16);
-  Child tracker(std::string(CORT_TRACKER_BIN) + " -c synthetic --lossless --wait-subscribers 1 --frames " + frames +
-                    domainArg(kDomain),
+  Child tracker(std::string(CORT_TRACKER_BIN) + " -c synthetic --wait-subscribers 1 --frames " +
+                    std::to_string(seq.frames.size()) + " " + tracker_args + domainArg(domain),
                 dir / "tracker.log");
   Child replay(std::string(CORT_REPLAY_BIN) + " " + (dir / "scene" / "detections.txt").string() +
-                   " -c synthetic -q --max-speed --wait-timeout 30" + domainArg(kDomain),
+                   " -c synthetic -q --max-speed --wait-timeout 30" + domainArg(domain),
                dir / "replay.log");
-  std::vector<std::int64_t> received;
   const auto deadline = std::chrono::steady_clock::now() + 120s;
   auto last_arrival = std::chrono::steady_clock::now();
-  while (received.size() < seq.frames.size() && std::chrono::steady_clock::now() < deadline) {
+  while (run.received.size() + reader.lost() < seq.frames.size() && std::chrono::steady_clock::now() < deadline) {
     auto m = reader.take(100ms);
     if (!m) {
-      if (!received.empty() && std::chrono::steady_clock::now() - last_arrival > 5s) break;  // the rest is lost
+      if (!run.received.empty() && std::chrono::steady_clock::now() - last_arrival > 5s) break;  // nothing more comes
       continue;
     }
     last_arrival = std::chrono::steady_clock::now();
-    received.push_back(m->frame());
-    std::this_thread::sleep_for(500us);  // the slow subscriber: about 2000 frames/s at best
-  }
-  EXPECT_EQ(replay.wait(60s), 0) << replay.log();
-  EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
-  ASSERT_EQ(received.size(), seq.frames.size()) << tracker.log();
-  for (std::size_t i = 0; i < received.size(); ++i) ASSERT_EQ(received[i], seq.frames[i].number) << "at " << i;
-  EXPECT_EQ(reader.dropped(), 0u);
-  EXPECT_EQ(reader.lost(), 0u);
-  EXPECT_NE(tracker.log().find("dropped 0"), std::string::npos) << tracker.log();
-}
-
-// The real-time default: the tracker never waits for a subscriber, so a slow one loses frames;
-// but never silently. Every frame is either received or counted lost.
-TEST(Pipeline, ASlowSubscriberWithoutLosslessCountsWhatItLoses) {
-  constexpr int kDomain = 126;
-  const fs::path dir = cort::testing::scratchDir("pipeline-lossy");
-  const auto seq = makeScene(dir / "scene", 3000, 31);
-  const std::string frames = std::to_string(seq.frames.size());
-  cort::dds::Participant participant("lossy_test", kDomain);
-  cort::dds::Reader<cort::msg::Tracks, cort::msg::TracksPubSubType> reader(participant, cort::dds::topic::kTracks,
-                                                                          cort::dds::tracksQos(), 16);
-  Child tracker(std::string(CORT_TRACKER_BIN) + " -c synthetic --wait-subscribers 1 --frames " + frames +
-                    domainArg(kDomain),
-                dir / "tracker.log");
-  Child replay(std::string(CORT_REPLAY_BIN) + " " + (dir / "scene" / "detections.txt").string() +
-                   " -c synthetic -q --max-speed --wait-timeout 30" + domainArg(kDomain),
-               dir / "replay.log");
-  std::uint64_t received = 0;
-  std::int64_t previous = -1;
-  auto last_arrival = std::chrono::steady_clock::now();
-  while (received + reader.lost() < seq.frames.size() && std::chrono::steady_clock::now() - last_arrival < 10s) {
-    auto m = reader.take(100ms);
-    if (!m) continue;
-    last_arrival = std::chrono::steady_clock::now();
-    EXPECT_GT(m->frame(), previous);  // in order, whatever is missing
-    previous = m->frame();
-    ++received;
+    run.received.push_back(m->frame());
     std::this_thread::sleep_for(500us);
   }
-  EXPECT_EQ(replay.wait(60s), 0) << replay.log();
-  EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
-  EXPECT_EQ(received + reader.lost(), seq.frames.size()) << "received " << received << ", lost " << reader.lost();
-  std::cout << "slow subscriber: received " << received << ", counted lost " << reader.lost() << "\n";
+  run.replay_exit = replay.wait(60s);
+  run.tracker_exit = tracker.wait(60s);
+  run.tracker_log = tracker.log();
+  run.lost = reader.lost();
+  run.dropped = reader.dropped();
+  return run;
+}
+
+// cort-tracker --lossless with a subscriber slower than the tracker: cort/tracks waits for it,
+// the tracker waits, cort-replay --max-speed waits, and every frame arrives, in order.
+TEST(Pipeline, LosslessTracksWaitForASlowSubscriber) {
+  const SlowSubscriberRun run = runSlowSubscriber(120, "pipeline-lossless", "--lossless");
+  EXPECT_EQ(run.replay_exit, 0);
+  EXPECT_EQ(run.tracker_exit, 0) << run.tracker_log;
+  ASSERT_EQ(run.received.size(), run.published) << run.tracker_log;
+  for (std::size_t i = 0; i < run.received.size(); ++i) ASSERT_EQ(run.received[i], static_cast<std::int64_t>(i));
+  EXPECT_EQ(run.dropped, 0u);
+  EXPECT_EQ(run.lost, 0u);
+  EXPECT_NE(run.tracker_log.find("dropped 0"), std::string::npos) << run.tracker_log;
+}
+
+// The real-time default: the tracker never waits for a subscriber, so a slow one loses frames,
+// but never silently: every frame is either received or counted lost, and what arrives is in order.
+TEST(Pipeline, ASlowSubscriberWithoutLosslessCountsWhatItLoses) {
+  const SlowSubscriberRun run = runSlowSubscriber(126, "pipeline-lossy", "");
+  EXPECT_EQ(run.replay_exit, 0);
+  EXPECT_EQ(run.tracker_exit, 0) << run.tracker_log;
+  EXPECT_TRUE(std::is_sorted(run.received.begin(), run.received.end()));
+  EXPECT_EQ(std::adjacent_find(run.received.begin(), run.received.end()), run.received.end());  // no repeats
+  EXPECT_EQ(run.received.size() + run.lost, run.published) << "received " << run.received.size() << ", lost " << run.lost;
+  std::cout << "slow subscriber: received " << run.received.size() << ", counted lost " << run.lost << "\n";
 }
 
 // Real data, many streams: the ten KITTI dev sequences (PointRCNN detections) replayed at full
