@@ -119,7 +119,9 @@ TEST(DdsSmoke, BackPressureLosesNothingToASlowConsumer) {
   std::thread producer([&] {
     const cort::dds::StreamInfo info{"cam0", 0, 1242, 375};
     for (int n = 0; n < kMessages; ++n) {
-      if (n > 0 && n % (cort::dds::kDetectionsDepth / 2) == 0) EXPECT_TRUE(writer.waitForAcknowledgments(30s));
+      if (n > 0 && n % (cort::dds::kDetectionsDepth / 2) == 0) {
+        EXPECT_TRUE(writer.waitForAcknowledgments(30s));
+      }
       EXPECT_TRUE(writer.write(cort::dds::toDetectionsMessage(makeFrame(n), info)));
     }
   });

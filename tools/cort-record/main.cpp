@@ -10,7 +10,6 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -80,7 +79,7 @@ struct StreamFile {
   std::ofstream out;
   bool started = false;
   std::int64_t next = 0;                                       // the frame to write next
-  std::map<std::int64_t, std::vector<cort::TrackReport>> held;  // frames that arrived early
+  std::map<std::int64_t, std::vector<cort::TrackReport>> held;  // frames that arrived early (all their tracks)
   std::size_t frames = 0, rows = 0;
   cort::ReportedTrackCount ids;  // bounded by the live tracks, not by every id ever seen
 };
@@ -145,7 +144,14 @@ int main(int argc, char** argv) {
     cort::LatencyHistogram latencies;  // fixed memory however long the recording runs
     Clock::time_point first_arrival, last_arrival;
     std::size_t messages = 0, distinct = 0, invalid = 0;
-    const auto writeFrame = [&](StreamFile& f, std::int64_t frame, const std::vector<cort::TrackReport>& rows) {
+    // Frames are written, and their tracks counted, in frame order: a track's Deleted report
+    // then always follows its last reported frame, which keeps ReportedTrackCount bounded.
+    std::vector<cort::TrackReport> rows;  // reused for every frame
+    const auto writeFrame = [&](StreamFile& f, std::int64_t frame, const std::vector<cort::TrackReport>& tracks) {
+      f.ids.add(tracks, output_params);
+      rows.clear();
+      for (const auto& t : tracks)
+        if (cort::isReported(t, output_params)) rows.push_back(t);
       if (mot) {
         cort::io::writeMotResults(f.out, frame, rows);
       } else {
@@ -209,15 +215,11 @@ int main(int argc, char** argv) {
         continue;
       }
       ++distinct;
-      f.ids.add(result.tracks, output_params);
-      std::vector<cort::TrackReport> rows;
-      for (const auto& t : result.tracks)
-        if (cort::isReported(t, output_params)) rows.push_back(t);
       if (!f.started || frame == f.next) {
         f.started = true;
-        writeFrame(f, frame, rows);
+        writeFrame(f, frame, result.tracks);
       } else {
-        f.held.emplace(frame, std::move(rows));
+        f.held.emplace(frame, std::move(result.tracks));
       }
       drain(f, false);
     }

@@ -44,8 +44,6 @@ EndpointQos makeStreaming(Reliability reliability, std::int32_t depth) {
   return qos;
 }
 
-}  // namespace
-
 // Sensor input. RELIABLE readers keep all (up to the depth per stream) instead of replacing the
 // oldest: a full reader history then withholds acknowledgments, which is the back-pressure that
 // lets a replay run as fast as the tracker keeps up without losing a frame (topic_io.hpp Reader).
@@ -55,6 +53,8 @@ EndpointQos sensorQos(Reliability reliability) {
   if (reliability == Reliability::Reliable) qos.reader.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
   return qos;
 }
+
+}  // namespace
 
 EndpointQos detectionsQos(Reliability reliability) { return sensorQos(reliability); }
 

@@ -176,13 +176,10 @@ class Reader {
   // The oldest received sample, or nothing after `timeout`.
   template <class Rep, class Period>
   std::optional<T> take(std::chrono::duration<Rep, Period> timeout) {
-    if (!back_pressure_) return listener_.queue.pop(timeout);
-    // Refill from the DDS history first: samples left there while the queue was full raise no
-    // new on_data_available.
-    if (listener_.queue.size() == 0) pull(*reader_);
-    std::optional<T> sample = listener_.queue.pop(timeout);
-    if (sample && listener_.queue.size() < listener_.queue.capacity() / 2) pull(*reader_);
-    return sample;
+    // Samples left in the DDS history while the queue was full raise no new on_data_available:
+    // refill once the queue is half empty. Only then: an empty poll costs no DDS call.
+    if (backlog_.load() && listener_.queue.size() < listener_.queue.capacity() / 2) pull(*reader_);
+    return listener_.queue.pop(timeout);
   }
 
   template <class Rep, class Period>
@@ -204,7 +201,7 @@ class Reader {
 
  private:
   // Moves samples from the DDS history into the queue: all of them, or with back-pressure only
-  // while the queue has room. Called by the listener (a Fast DDS thread) and by take(). One
+  // while the queue has room (then `backlog_` says some may be left). Called by the listener (a Fast DDS thread) and by take(). One
   // caller drains at a time, so samples enter the queue in the order DDS delivers them; the
   // other never blocks on it (a Fast DDS thread must not wait for us while we wait inside
   // take_next_sample for a DDS lock): it raises `pending_` and the one draining goes round again.
@@ -214,11 +211,13 @@ class Reader {
       pending_.store(false);
       eprosima::fastdds::dds::SampleInfo info;
       T sample;
-      while (!(back_pressure_ && listener_.queue.size() >= listener_.queue.capacity()) &&
+      bool full = false;
+      while (!(full = back_pressure_ && listener_.queue.size() >= listener_.queue.capacity()) &&
              reader.take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
         if (info.valid_data) listener_.queue.push(std::move(sample));  // valid_data false: dispose/unregister
         sample = T();
       }
+      backlog_.store(full);  // stopped for room, not for lack of samples: take() comes back
       pull_mutex_.unlock();
     }
   }
@@ -247,6 +246,7 @@ class Reader {
   bool back_pressure_ = false;
   std::mutex pull_mutex_;
   std::atomic<bool> pending_{false};
+  std::atomic<bool> backlog_{false};  // back-pressure held samples in the DDS history
   Listener listener_;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
