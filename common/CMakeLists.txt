@@ -1,23 +1,21 @@
 # cort_core: the tracker itself. Eigen and the C++ standard library only, no middleware.
 add_library(cort_core
-  core/src/class_names.cpp
-  core/src/geometry.cpp
-  core/src/kalman_filter.cpp
-  core/src/cost_matrix.cpp
-  core/src/linear_assignment.cpp
-  core/src/hungarian.cpp
-  core/src/assignment.cpp
-  core/src/track_report.cpp
-  core/src/tracker_config.cpp
-  core/src/embedding_history.cpp
-  core/src/track_lifecycle.cpp
-  core/src/class_groups.cpp
-  core/src/class_solver.cpp
-  core/src/worker_pool.cpp
-  core/src/tracker.cpp
-  core/src/offline_track_buffer.cpp
-  core/src/latency_histogram.cpp
-  core/src/reported_track_count.cpp
+  core/src/geometry/box_similarity.cpp
+  core/src/assignment/cost_matrix.cpp
+  core/src/assignment/assignment_algorithm.cpp
+  core/src/assignment/jonker_volgenant.cpp
+  core/src/assignment/hungarian.cpp
+  core/src/track/track_state.cpp
+  core/src/track/kalman_filter.cpp
+  core/src/track/embedding_history.cpp
+  core/src/track/track_lifecycle.cpp
+  core/src/tracker/class_names.cpp
+  core/src/tracker/class_groups.cpp
+  core/src/tracker/tracker_config.cpp
+  core/src/tracker/class_solver.cpp
+  core/src/tracker/worker_pool.cpp
+  core/src/tracker/tracker.cpp
+  core/src/offline/offline_track_buffer.cpp
 )
 target_include_directories(cort_core PUBLIC core/include)
 target_link_libraries(cort_core PUBLIC Eigen3::Eigen Threads::Threads)
@@ -55,3 +53,14 @@ endforeach()
 configure_file(config/src/presets.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/presets.cpp" @ONLY)
 target_sources(cort_config PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/presets.cpp")
 add_subdirectory(metrics)
+
+# cort_app: what every command-line tool and process shares, above the core and below the
+# middleware (no DDS here): input discovery, the progress bar, latency and track counters.
+add_library(cort_app
+  app/src/sequence_source.cpp
+  app/src/progress_bar.cpp
+  app/src/latency_histogram.cpp
+  app/src/reported_track_count.cpp
+)
+target_include_directories(cort_app PUBLIC app/include)
+target_link_libraries(cort_app PUBLIC cort_core cort_io cort_config)

@@ -28,7 +28,7 @@ set(CORT_IDL_OUTPUTS
 add_custom_command(
   OUTPUT ${CORT_IDL_OUTPUTS}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${CORT_IDL_DIR}
-  COMMAND ${FASTDDSGEN} -replace -cs -d ${CORT_IDL_DIR} ${CORT_IDL_FILE}
+  COMMAND ${FASTDDSGEN} -replace -d ${CORT_IDL_DIR} ${CORT_IDL_FILE}
   DEPENDS ${CORT_IDL_FILE}
   COMMENT "fastddsgen idl/cort.idl"
   VERBATIM)

@@ -6,7 +6,7 @@ set(CORT_TEST_ENV "CORT_SHARED_DATA=${CORT_SHARED_DATA}")
 
 function(cort_add_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE cort_core cort_io cort_config cort_synth GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_link_libraries(${name} PRIVATE cort_app cort_synth GTest::gtest_main nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     CORT_TRACK_BIN="$<TARGET_FILE:cort-track>"

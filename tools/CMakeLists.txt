@@ -1,13 +1,8 @@
 add_subdirectory(synth)
 
 
-add_executable(cort-track
-  cort-track/main.cpp
-  cort-track/sequence_source.cpp
-  cort-track/progress_bar.cpp
-)
-target_include_directories(cort-track PRIVATE cort-track)
-target_link_libraries(cort-track PRIVATE cort_core cort_io cort_config CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(cort-track cort-track/main.cpp)
+target_link_libraries(cort-track PRIVATE cort_app CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(CORT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -35,7 +35,7 @@ motion:
   std_velocity: 0.025
   std_measurement: 0.025
 assignment:
-  solver: jonker-volgenant
+  algorithm: jonker-volgenant
   dummy_margin: 1.0
 output:
   box: filtered

@@ -30,7 +30,7 @@ motion:
   std_velocity: 0.0125
   std_measurement: 0.05
 assignment:
-  solver: jonker-volgenant
+  algorithm: jonker-volgenant
   dummy_margin: 1.0
 output:
   box: filtered

@@ -16,14 +16,14 @@
 
 #include <CLI/CLI.hpp>
 
-#include "cort/class_solver.hpp"
+#include "cort/tracker/class_solver.hpp"
 #include "cort/config/tracker_config_yaml.hpp"
 #include "cort/dds/convert.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/shutdown_signal.hpp"
 #include "cort/dds/topic_io.hpp"
-#include "cort/tracker.hpp"
+#include "cort/tracker/tracker.hpp"
 #include "cortPubSubTypes.h"
 
 namespace fs = std::filesystem;

@@ -6,4 +6,4 @@ add_executable(cort-tracker
   remote_group_solver.cpp
 )
 target_include_directories(cort-tracker PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cort-tracker PRIVATE cort_dds cort_service cort_config CLI11::CLI11)
+target_link_libraries(cort-tracker PRIVATE cort_dds cort_service cort_app CLI11::CLI11)

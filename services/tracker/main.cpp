@@ -16,7 +16,7 @@
 #include "cort/config/tracker_config_yaml.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/shutdown_signal.hpp"
-#include "cort/tracker.hpp"
+#include "cort/tracker/tracker.hpp"
 #include "tracker_node.hpp"
 
 namespace fs = std::filesystem;
@@ -34,7 +34,7 @@ message, so subscribers can measure end-to-end latency. The tracking is exactly 
 
 Embeddings: with --embeddings a frame waits at most --join-wait-ms for its Embeddings message
 (same stream and frame); a frame whose embeddings are late or missing is tracked IoU-only
-(stage 2 skipped, Tracks.iou_only true) and counted. Without --embeddings every frame is
+(stage 2 skipped, TrackFrame.iou_only true) and counted. Without --embeddings every frame is
 tracked IoU-only as soon as it arrives.
 
 Invalid input (a NaN or negative-size box, a non-finite score, an unknown class id, embeddings

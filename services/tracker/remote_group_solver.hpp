@@ -35,7 +35,7 @@
 
 #include "cort/dds/participant.hpp"
 #include "cort/dds/topic_io.hpp"
-#include "cort/tracker.hpp"
+#include "cort/tracker/tracker.hpp"
 #include "cortPubSubTypes.h"
 
 namespace cort::service {

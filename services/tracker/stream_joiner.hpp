@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "cort/detection.hpp"
+#include "cort/tracker/detection.hpp"
 
 namespace cort::service {
 

@@ -33,7 +33,7 @@ std::string hostName() {
 
 // The checks cort::dds::validate(Embeddings, Detections) makes that need no detections: the
 // joiner checks the row count against the frame when both are there.
-void validateEmbeddings(const msg::Embeddings& m) {
+void validateEmbeddings(const msg::EmbeddingFrame& m) {
   const std::string prefix = std::string(dds::topic::kEmbeddings) + " frame " + std::to_string(m.frame()) + ": ";
   if (m.stream().empty()) throw std::invalid_argument(prefix + "stream is empty");
   const std::uint32_t dimension = m.dimension();
@@ -144,7 +144,7 @@ void TrackerNode::error(std::uint64_t& counter, const std::string& message) {
   }
 }
 
-void TrackerNode::onDetections(const msg::Detections& message, Clock::time_point now) {
+void TrackerNode::onDetections(const msg::DetectionFrame& message, Clock::time_point now) {
   Frame frame;
   try {
     frame = dds::toFrame(message);  // validates
@@ -157,7 +157,7 @@ void TrackerNode::onDetections(const msg::Detections& message, Clock::time_point
   joiner_.addDetections(message.stream(), std::move(frame), now);
 }
 
-void TrackerNode::onEmbeddings(const msg::Embeddings& message, Clock::time_point now) {
+void TrackerNode::onEmbeddings(const msg::EmbeddingFrame& message, Clock::time_point now) {
   try {
     validateEmbeddings(message);
   } catch (const std::invalid_argument& e) {
@@ -238,7 +238,7 @@ const FrameResult* TrackerNode::solve(StreamState& stream, const JoinedFrame& jo
 void TrackerNode::publish(StreamState& stream, const std::string& name, const FrameResult& result,
                           std::int64_t stamp_ns, bool iou_only) {
   stream.reported.add(result.tracks, options_.config.output);
-  const msg::Tracks message = dds::toTracksMessage(result, name, stamp_ns, iou_only);
+  const msg::TrackFrame message = dds::toTracksMessage(result, name, stamp_ns, iou_only, options_.config.output);
   // A KEEP_ALL writer's write() gives up after the reliability max_blocking_time (100 ms) while a
   // reader is a whole history behind; --lossless means waiting as long as it takes.
   bool written = tracks_->write(message);

@@ -33,10 +33,10 @@
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/topic_io.hpp"
-#include "cort/latency_histogram.hpp"
-#include "cort/reported_track_count.hpp"
-#include "cort/tracker.hpp"
-#include "cort/tracker_config.hpp"
+#include "cort/app/latency_histogram.hpp"
+#include "cort/app/reported_track_count.hpp"
+#include "cort/tracker/tracker.hpp"
+#include "cort/tracker/tracker_config.hpp"
 #include "cortPubSubTypes.h"
 #include "tracker/remote_group_solver.hpp"
 #include "tracker/stream_joiner.hpp"
@@ -92,9 +92,9 @@ struct TrackerNodeSummary {
 class TrackerNode {
  public:
   using Clock = std::chrono::steady_clock;
-  using DetectionsReader = dds::Reader<msg::Detections, msg::DetectionsPubSubType>;
-  using EmbeddingsReader = dds::Reader<msg::Embeddings, msg::EmbeddingsPubSubType>;
-  using TracksWriter = dds::Writer<msg::Tracks, msg::TracksPubSubType>;
+  using DetectionsReader = dds::Reader<msg::DetectionFrame, msg::DetectionFramePubSubType>;
+  using EmbeddingsReader = dds::Reader<msg::EmbeddingFrame, msg::EmbeddingFramePubSubType>;
+  using TracksWriter = dds::Writer<msg::TrackFrame, msg::TrackFramePubSubType>;
   using StatusWriter = dds::Writer<msg::SolverStatus, msg::SolverStatusPubSubType>;
 
   // Creates the participant, the writers and the remote groups' links, and announces one
@@ -125,7 +125,7 @@ class TrackerNode {
     std::unique_ptr<Tracker> tracker;
     std::deque<std::pair<std::int64_t, std::int64_t>> stamps;  // (frame, stamp_ns) waiting in the joiner
     std::uint32_t embedding_dimension = 0;                     // fixed by the first embeddings message
-    ReportedTrackCount reported;                               // distinct ids published
+    app::ReportedTrackCount reported;                               // distinct ids published
   };
 
   void announceSolvers();
@@ -133,8 +133,8 @@ class TrackerNode {
   void startUp();
   // Pops what the readers queued, blocking at most until `until`. Returns true if anything came.
   bool ingest(Clock::time_point until);
-  void onDetections(const msg::Detections& message, Clock::time_point now);
-  void onEmbeddings(const msg::Embeddings& message, Clock::time_point now);
+  void onDetections(const msg::DetectionFrame& message, Clock::time_point now);
+  void onEmbeddings(const msg::EmbeddingFrame& message, Clock::time_point now);
   void track(JoinedFrame& joined);
   // The tracking itself: Tracker::step (remote groups through their RemoteGroupSolver). Null when the frame
   // is rejected (logged and counted).
@@ -164,7 +164,7 @@ class TrackerNode {
   std::uint64_t invalid_embeddings_ = 0;
   std::uint64_t publish_failures_ = 0;
   std::uint64_t logged_ = 0;
-  LatencyHistogram step_us_;
+  app::LatencyHistogram step_us_;
 };
 
 }  // namespace cort::service

@@ -31,8 +31,8 @@ using cort::dds::Reader;
 using cort::dds::Writer;
 
 constexpr int kDomain = 101;
-using DetectionsWriter = Writer<cort::msg::Detections, cort::msg::DetectionsPubSubType>;
-using DetectionsReader = Reader<cort::msg::Detections, cort::msg::DetectionsPubSubType>;
+using DetectionsWriter = Writer<cort::msg::DetectionFrame, cort::msg::DetectionFramePubSubType>;
+using DetectionsReader = Reader<cort::msg::DetectionFrame, cort::msg::DetectionFramePubSubType>;
 
 // Values exactly representable as float, so the double -> float -> double round trip is exact.
 cort::Frame makeFrame(int number) {
@@ -197,7 +197,7 @@ TEST(DdsSmoke, ValidationErrorsNameTopicAndField) {
             std::string::npos);
 
   detections = cort::dds::toDetectionsMessage(makeFrame(12), {"cam0", 0, 0, 0});
-  cort::msg::Embeddings embeddings;
+  cort::msg::EmbeddingFrame embeddings;
   embeddings.stream("cam0");
   embeddings.frame(12);
   embeddings.dimension(4);
@@ -227,7 +227,7 @@ TEST(DdsSmoke, TracksRoundTrip) {
   report.stage = cort::MatchStage::Appearance;
   report.score = 0.75f;
   result.tracks.push_back(report);
-  const auto message = cort::dds::toTracksMessage(result, "cam0", 99, false);
+  const auto message = cort::dds::toTracksMessage(result, "cam0", 99, false, cort::OutputParams{});
   const cort::FrameResult back = cort::dds::toFrameResult(message);
   ASSERT_EQ(back.tracks.size(), 1u);
   EXPECT_EQ(back.frame, 7);
@@ -242,7 +242,7 @@ TEST(DdsSmoke, TracksRoundTrip) {
   EXPECT_EQ(r.vx, 0.5);
 
   auto bad = message;
-  bad.tracks()[0].state(9);
+  bad.tracks()[0].state(static_cast<cort::msg::TrackState>(9));
   EXPECT_EQ(errorOf([&] { cort::dds::validate(bad); }), "cort/tracks frame 7: tracks[0].state 9 is not a TrackState");
 }
 

@@ -38,8 +38,9 @@
 #include "cort/dds/qos.hpp"
 #include "cort/dds/topic_io.hpp"
 #include "cort/io/formats.hpp"
-#include "cort/tracker.hpp"
+#include "cort/tracker/tracker.hpp"
 #include "cortPubSubTypes.h"
+#include "integration/child_process.hpp"
 #include "integration/run_command.hpp"
 
 namespace fs = std::filesystem;
@@ -49,62 +50,7 @@ using cort::testing::runCommand;
 
 namespace {
 
-// A command run in the background through /bin/sh (exec'd, so the pid is the command's own),
-// stdout and stderr going to `log`.
-class Child {
- public:
-  Child(const std::string& command, const fs::path& log) : log_(log) {
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::execl("/bin/sh", "sh", "-c", ("exec " + command + " >" + log.string() + " 2>&1").c_str(),
-              static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
-  }
-  ~Child() { stop(); }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-
-  // The exit code, or -1 if it did not exit within `timeout` (it is then stopped).
-  int wait(std::chrono::milliseconds timeout) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (pid_ > 0) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-      }
-      if (std::chrono::steady_clock::now() > deadline) break;
-      std::this_thread::sleep_for(20ms);
-    }
-    stop();
-    return -1;
-  }
-  void signal(int sig) const {
-    if (pid_ > 0) ::kill(pid_, sig);
-  }
-  std::string log() const { return readFile(log_); }
-
- private:
-  // SIGTERM first (the tools shut down cleanly and leave nothing in /dev/shm), SIGKILL after 3 s.
-  void stop() {
-    if (pid_ <= 0) return;
-    ::kill(pid_, SIGTERM);
-    for (int i = 0; i < 150; ++i) {
-      if (::waitpid(pid_, nullptr, WNOHANG) == pid_) {
-        pid_ = -1;
-        return;
-      }
-      std::this_thread::sleep_for(20ms);
-    }
-    ::kill(pid_, SIGKILL);
-    ::waitpid(pid_, nullptr, 0);
-    pid_ = -1;
-  }
-
-  pid_t pid_ = -1;
-  fs::path log_;
-};
+using Child = cort::testing::ChildProcess;
 
 const cort::ClassNames& syntheticClasses() {
   static const cort::ClassNames classes({"Car", "Pedestrian", "Cyclist"});
@@ -167,9 +113,9 @@ TEST(ReplayRecord, ReplayMaxSpeedDeliversEveryFrameInOrder) {
 
   cort::dds::Participant participant("replay_record_test", kDomain);
   // Deep queues: this test must see every sample DDS delivers, however late it takes them.
-  cort::dds::Reader<cort::msg::Detections, cort::msg::DetectionsPubSubType> detections(
+  cort::dds::Reader<cort::msg::DetectionFrame, cort::msg::DetectionFramePubSubType> detections(
       participant, cort::dds::topic::kDetections, cort::dds::detectionsQos(), 100000);
-  cort::dds::Reader<cort::msg::Embeddings, cort::msg::EmbeddingsPubSubType> embeddings(
+  cort::dds::Reader<cort::msg::EmbeddingFrame, cort::msg::EmbeddingFramePubSubType> embeddings(
       participant, cort::dds::topic::kEmbeddings, cort::dds::embeddingsQos(), 100000);
 
   Child replay(std::string(CORT_REPLAY_BIN) + " " + (dir / "scene" / "detections.txt").string() + " -e " +
@@ -220,18 +166,18 @@ TEST(ReplayRecord, RecordWritesWhatCortTrackWrites) {
   auto config = cort::config::parseConfig(*cort::config::presetYaml("synthetic"), "preset synthetic");
   cort::applyMode(config.tracker, config.mode);
   cort::Tracker tracker(config.tracker);
-  // What the in-process tracker writes directly, and after the trip through msg::Tracks.
+  // What the in-process tracker writes directly, and after the trip through msg::TrackFrame.
   std::ostringstream direct, wire;
   {
     cort::dds::Participant participant("replay_record_test", kDomain);
-    cort::dds::Writer<cort::msg::Tracks, cort::msg::TracksPubSubType> writer(participant, cort::dds::topic::kTracks,
+    cort::dds::Writer<cort::msg::TrackFrame, cort::msg::TrackFramePubSubType> writer(participant, cort::dds::topic::kTracks,
                                                                             cort::dds::tracksQos());
     ASSERT_TRUE(writer.waitForReaders(1, 20s)) << "cort-record never matched\n" << record.log();
     for (const cort::Frame& frame : seq.frames) {
       const cort::FrameResult& result = tracker.step(frame);
       const auto stamp = std::chrono::steady_clock::now().time_since_epoch();
       const auto message = cort::dds::toTracksMessage(
-          result, "scene", std::chrono::duration_cast<std::chrono::nanoseconds>(stamp).count(), false);
+          result, "scene", std::chrono::duration_cast<std::chrono::nanoseconds>(stamp).count(), false, config.tracker.output);
       ASSERT_TRUE(writer.write(message));
       std::vector<cort::TrackReport> rows, wire_rows;
       for (const auto& t : result.tracks)
@@ -250,7 +196,7 @@ TEST(ReplayRecord, RecordWritesWhatCortTrackWrites) {
   const fs::path recorded = dir / "out" / "scene.txt";
   ASSERT_TRUE(fs::exists(recorded)) << record.log();
   EXPECT_EQ(readFile(recorded), wire.str());
-  // ... which is cort-track's file, byte for byte (msg::Box carries doubles).
+  // ... which is cort-track's file, byte for byte (msg::BoundingBox carries doubles).
   EXPECT_EQ(readFile(recorded), readFile(dir / "track.txt"));
 
   const std::string log = record.log();
@@ -525,7 +471,7 @@ SlowSubscriberRun runSlowSubscriber(int domain, const std::string& name, const s
   SlowSubscriberRun run;
   run.published = seq.frames.size();
   cort::dds::Participant participant(name, domain);
-  cort::dds::Reader<cort::msg::Tracks, cort::msg::TracksPubSubType> reader(participant, cort::dds::topic::kTracks,
+  cort::dds::Reader<cort::msg::TrackFrame, cort::msg::TrackFramePubSubType> reader(participant, cort::dds::topic::kTracks,
                                                                           cort::dds::tracksQos(), 16);
   Child tracker(std::string(CORT_TRACKER_BIN) + " -c synthetic --wait-subscribers 1 --frames " +
                     std::to_string(seq.frames.size()) + " " + tracker_args + domainArg(domain),
@@ -625,7 +571,7 @@ TEST(ExampleSubscriber, ReceivesTracks) {
   const fs::path dir = cort::testing::scratchDir("example-subscriber");
   Child subscriber(std::string(CORT_SUBSCRIBER_BIN) + " --count 5" + domainArg(kDomain), dir / "subscriber.log");
   cort::dds::Participant participant("example_subscriber_test", kDomain);
-  cort::dds::Writer<cort::msg::Tracks, cort::msg::TracksPubSubType> writer(participant, cort::dds::topic::kTracks,
+  cort::dds::Writer<cort::msg::TrackFrame, cort::msg::TrackFramePubSubType> writer(participant, cort::dds::topic::kTracks,
                                                                           cort::dds::tracksQos());
   ASSERT_TRUE(writer.waitForReaders(1, 20s)) << subscriber.log();
   cort::TrackerConfig config;
@@ -636,7 +582,7 @@ TEST(ExampleSubscriber, ReceivesTracks) {
     cort::Frame frame;
     frame.number = f;
     frame.detections = {{0, 0.9f, cort::Box::fromXywh(100 + f, 50, 40, 30)}};
-    ASSERT_TRUE(writer.write(cort::dds::toTracksMessage(tracker.step(frame), "cam0", 0, false)));
+    ASSERT_TRUE(writer.write(cort::dds::toTracksMessage(tracker.step(frame), "cam0", 0, false, config.output)));
   }
   EXPECT_TRUE(writer.waitForAcknowledgments(10s));
   ASSERT_EQ(subscriber.wait(20s), 0) << subscriber.log();

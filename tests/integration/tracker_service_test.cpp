@@ -33,73 +33,19 @@
 #include "cort/dds/qos.hpp"
 #include "cort/dds/topic_io.hpp"
 #include "cort/synth/synthetic_scene.hpp"
-#include "cort/tracker.hpp"
+#include "cort/tracker/tracker.hpp"
 #include "cortPubSubTypes.h"
+#include "integration/child_process.hpp"
 #include "integration/run_command.hpp"
 
 namespace {
 
 using namespace std::chrono_literals;
-using DetectionsWriter = cort::dds::Writer<cort::msg::Detections, cort::msg::DetectionsPubSubType>;
-using EmbeddingsWriter = cort::dds::Writer<cort::msg::Embeddings, cort::msg::EmbeddingsPubSubType>;
-using TracksReader = cort::dds::Reader<cort::msg::Tracks, cort::msg::TracksPubSubType>;
+using DetectionsWriter = cort::dds::Writer<cort::msg::DetectionFrame, cort::msg::DetectionFramePubSubType>;
+using EmbeddingsWriter = cort::dds::Writer<cort::msg::EmbeddingFrame, cort::msg::EmbeddingFramePubSubType>;
+using TracksReader = cort::dds::Reader<cort::msg::TrackFrame, cort::msg::TrackFramePubSubType>;
 
-// A child process that is always reaped: the destructor stops it (SIGTERM, then SIGKILL) if the
-// test did not wait for it.
-class ChildProcess {
- public:
-  ChildProcess(const std::vector<std::string>& args, const std::string& log_path) {
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      // Only async-signal-safe calls between fork and exec.
-      const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (fd >= 0) {
-        ::dup2(fd, 1);
-        ::dup2(fd, 2);
-        ::close(fd);
-      }
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-  }
-  ~ChildProcess() {
-    if (pid_ <= 0) return;
-    ::kill(pid_, SIGTERM);
-    if (!wait(5s)) {
-      ::kill(pid_, SIGKILL);
-      int status = 0;
-      ::waitpid(pid_, &status, 0);
-    }
-  }
-  ChildProcess(const ChildProcess&) = delete;
-  ChildProcess& operator=(const ChildProcess&) = delete;
-
-  bool started() const { return pid_ > 0; }
-
-  // The exit code (-1 when killed by a signal), or nothing if it is still running after `timeout`.
-  std::optional<int> wait(std::chrono::milliseconds timeout) {
-    if (pid_ <= 0) return exit_code_;
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (true) {
-      int status = 0;
-      const pid_t r = ::waitpid(pid_, &status, WNOHANG);
-      if (r == pid_) {
-        pid_ = -1;
-        exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-        return exit_code_;
-      }
-      if (r < 0 || std::chrono::steady_clock::now() >= end) return r < 0 ? std::optional<int>(-1) : std::nullopt;
-      std::this_thread::sleep_for(10ms);
-    }
-  }
-
- private:
-  pid_t pid_ = -1;
-  std::optional<int> exit_code_;
-};
+using cort::testing::ChildProcess;
 
 cort::config::CortConfig syntheticConfig() {
   const auto yaml = cort::config::presetYaml("synthetic");
@@ -120,8 +66,8 @@ cort::synth::Scene makeScene(int frames, std::uint32_t seed) {
 
 // One frame to publish, and whether the service must accept it.
 struct Outgoing {
-  cort::msg::Detections detections;
-  std::optional<cort::msg::Embeddings> embeddings;
+  cort::msg::DetectionFrame detections;
+  std::optional<cort::msg::EmbeddingFrame> embeddings;
   bool valid = true;  // false: the service must skip it
 };
 
@@ -137,13 +83,13 @@ std::vector<Outgoing> toOutgoing(const cort::synth::Scene& scene, const std::str
 }
 
 struct Received {
-  cort::msg::Tracks tracks;
+  cort::msg::TrackFrame tracks;
   std::int64_t received_ns = 0;  // system clock, when take() returned it
 };
 
 struct ServiceRun {
   std::vector<Received> received;
-  std::optional<int> exit_code;
+  int exit_code = -1;
   std::string log;
 };
 
@@ -189,7 +135,7 @@ ServiceRun runService(const std::string& name, int domain, std::vector<std::stri
         for (const Outgoing& o : frames) {
           std::this_thread::sleep_until(next);
           next += period;
-          cort::msg::Detections d = o.detections;
+          cort::msg::DetectionFrame d = o.detections;
           d.stamp_ns(nowNs());
           EXPECT_TRUE(detections.write(d));
           if (o.embeddings && embeddings) {
@@ -214,7 +160,7 @@ ServiceRun runService(const std::string& name, int domain, std::vector<std::stri
 }
 
 // The service's answer for one frame equals the local tracker's exactly (boxes are doubles).
-void expectSameTracks(const cort::FrameResult& local, const cort::msg::Tracks& got) {
+void expectSameTracks(const cort::FrameResult& local, const cort::msg::TrackFrame& got) {
   ASSERT_EQ(got.frame(), local.frame);
   ASSERT_EQ(got.tracks().size(), local.tracks.size()) << "frame " << local.frame;
   for (std::size_t i = 0; i < local.tracks.size(); ++i) {
@@ -223,7 +169,7 @@ void expectSameTracks(const cort::FrameResult& local, const cort::msg::Tracks& g
     SCOPED_TRACE("frame " + std::to_string(local.frame) + " track " + std::to_string(i));
     EXPECT_EQ(g.id(), l.id);
     EXPECT_EQ(g.class_id(), l.class_id);
-    EXPECT_EQ(g.state(), static_cast<std::uint8_t>(l.state));
+    EXPECT_EQ(static_cast<int>(g.state()), static_cast<int>(l.state));
     EXPECT_EQ(g.box().x1(), l.box.x1);
     EXPECT_EQ(g.box().y1(), l.box.y1);
     EXPECT_EQ(g.box().x2(), l.box.x2);
@@ -231,7 +177,7 @@ void expectSameTracks(const cort::FrameResult& local, const cort::msg::Tracks& g
     EXPECT_EQ(g.hits(), l.hits);
     EXPECT_EQ(g.misses(), l.misses);
     EXPECT_EQ(g.detection_index(), l.detection_index);
-    EXPECT_EQ(g.stage(), static_cast<std::uint8_t>(l.stage));
+    EXPECT_EQ(static_cast<int>(g.stage()), static_cast<int>(l.stage));
   }
 }
 
@@ -244,11 +190,11 @@ void expectMatchesLocalRun(const std::vector<Outgoing>& frames, const std::vecto
   for (const Outgoing& o : frames) {
     if (!o.valid) continue;
     ASSERT_LT(g, got.size()) << stream << ": frame " << o.detections.frame() << " never arrived";
-    const cort::msg::Tracks& message = got[g++]->tracks;
+    const cort::msg::TrackFrame& message = got[g++]->tracks;
     ASSERT_EQ(message.stream(), stream);
     ASSERT_EQ(message.frame(), o.detections.frame()) << stream << ": frames out of order, missing or repeated";
     // A frame the service tracked IoU-only (its embeddings were late) is tracked IoU-only here too.
-    const cort::msg::Embeddings* embeddings = o.embeddings && !message.iou_only() ? &*o.embeddings : nullptr;
+    const cort::msg::EmbeddingFrame* embeddings = o.embeddings && !message.iou_only() ? &*o.embeddings : nullptr;
     cort::Frame frame = cort::dds::toFrame(o.detections, embeddings);
     expectSameTracks(tracker.step(frame), message);
     if (::testing::Test::HasFatalFailure()) return;
@@ -297,7 +243,7 @@ TEST(TrackerService, TracksEqualLocalRunWithEmbeddings) {
                                     {"-c", "synthetic", "--embeddings", "--join-wait-ms", "1000", "--frames",
                                      std::to_string(kFrames)},
                                     frames, kFrames);
-  ASSERT_EQ(run.exit_code, std::optional<int>(0)) << run.log;
+  ASSERT_EQ(run.exit_code, 0) << run.log;
   ASSERT_EQ(run.received.size(), static_cast<std::size_t>(kFrames)) << run.log;
   expectMatchesLocalRun(frames, ofStream(run, "cam0"), "cam0");
   std::size_t iou_only = 0;
@@ -323,7 +269,7 @@ TEST(TrackerService, StreamsAreTrackedIndependently) {
   const ServiceRun run = runService("tracker_service_streams", 122,
                                     {"-c", "synthetic", "--frames", std::to_string(2 * kFrames), "--quiet"},
                                     interleaved, 2 * kFrames, 2500us);
-  ASSERT_EQ(run.exit_code, std::optional<int>(0)) << run.log;
+  ASSERT_EQ(run.exit_code, 0) << run.log;
   ASSERT_EQ(run.received.size(), static_cast<std::size_t>(2 * kFrames)) << run.log;
   for (const Received& r : run.received) EXPECT_FALSE(r.tracks.iou_only()) << "no embeddings were expected";
   {
@@ -357,7 +303,7 @@ TEST(TrackerService, MalformedFramesAreSkippedAndCounted) {
   const std::size_t expected = kFrames - 2;
   const ServiceRun run = runService("tracker_service_malformed", 123,
                                     {"-c", "synthetic", "--frames", std::to_string(expected)}, frames, expected);
-  ASSERT_EQ(run.exit_code, std::optional<int>(0)) << run.log;
+  ASSERT_EQ(run.exit_code, 0) << run.log;
   ASSERT_EQ(run.received.size(), expected) << run.log;
   EXPECT_NE(run.log.find("invalid_frames 2\n"), std::string::npos) << run.log;
   EXPECT_NE(run.log.find("cort/detections frame " + std::to_string(bad[0]) + ": detections[0].box.x1 is NaN"),

@@ -1,4 +1,4 @@
-#include "cort/assignment.hpp"
+#include "cort/assignment/assignment_algorithm.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "cort/cost_matrix.hpp"
-#include "cort/hungarian.hpp"
-#include "cort/linear_assignment.hpp"
+#include "cort/assignment/cost_matrix.hpp"
+#include "cort/assignment/hungarian.hpp"
+#include "cort/assignment/jonker_volgenant.hpp"
 
 namespace cort {
 namespace {
@@ -203,7 +203,7 @@ constexpr int kRandomTrials = 3000;
 // Both solvers, ungated: the optimal complete assignment of the smaller side.
 template <typename Solver>
 class UngatedOptimality : public ::testing::Test {};
-using BothSolvers = ::testing::Types<JonkerVolgenantSolver, HungarianSolver>;
+using BothSolvers = ::testing::Types<JonkerVolgenantAssignment, HungarianAssignment>;
 TYPED_TEST_SUITE(UngatedOptimality, BothSolvers);
 
 TYPED_TEST(UngatedOptimality, MatchesBruteForceOnRandomMatrices) {
@@ -222,7 +222,7 @@ TYPED_TEST(UngatedOptimality, MatchesBruteForceOnRandomMatrices) {
 
 TEST(JonkerVolgenantTest, GatedMatchesExhaustiveOptimumOnRandomMatrices) {
   std::mt19937 rng(777);
-  JonkerVolgenantSolver solver;
+  JonkerVolgenantAssignment solver;
   for (int trial = 0; trial < kRandomTrials; ++trial) {
     const RandomProblem problem = randomProblem(rng);
     const double gate = randomGate(rng, problem.kind);
@@ -238,8 +238,8 @@ TEST(JonkerVolgenantTest, GatedMatchesExhaustiveOptimumOnRandomMatrices) {
 // which the (independently implemented) Hungarian solver can compute.
 TEST(JonkerVolgenantTest, AgreesWithHungarianOnLargerMatrices) {
   std::mt19937 rng(4242);
-  JonkerVolgenantSolver jv;
-  HungarianSolver hungarian;
+  JonkerVolgenantAssignment jv;
+  HungarianAssignment hungarian;
   std::uniform_int_distribution<int> size(1, 60);
   for (int trial = 0; trial < 60; ++trial) {
     const CostMatrix cost = randomCosts(
@@ -261,7 +261,7 @@ TEST(JonkerVolgenantTest, AgreesWithHungarianOnLargerMatrices) {
 TEST(JonkerVolgenantTest, IsDeterministic) {
   std::mt19937 rng(99);
   const CostMatrix cost = randomCosts(rng, 12, 9, CostKind::SmallIntegers);
-  JonkerVolgenantSolver first, second;
+  JonkerVolgenantAssignment first, second;
   const Assignment a = first.solve(cost, 2.0);
   const Assignment b = second.solve(cost, 2.0);
   EXPECT_EQ(a.matches, b.matches);
@@ -277,7 +277,7 @@ TEST(JonkerVolgenantTest, GatePrefersMoreAdmissibleMatches) {
   cost << 0.1, 0.5,
           0.5, 9.0;
   // clang-format on
-  const Assignment a = JonkerVolgenantSolver().solve(cost, 1.0);
+  const Assignment a = JonkerVolgenantAssignment().solve(cost, 1.0);
   const std::vector<std::pair<int, int>> expected = {{0, 1}, {1, 0}};
   EXPECT_EQ(a.matches, expected);
   EXPECT_NEAR(a.total_cost, 1.0, kTol);
@@ -289,7 +289,7 @@ TEST(JonkerVolgenantTest, GatePrefersMoreAdmissibleMatches) {
 
 TEST(HungarianTest, GatedIsUngatedOptimumFilteredByGate) {
   std::mt19937 rng(2718);
-  HungarianSolver solver;
+  HungarianAssignment solver;
   for (int trial = 0; trial < kRandomTrials; ++trial) {
     const RandomProblem problem = randomProblem(rng);
     const double gate = randomGate(rng, problem.kind);
@@ -317,12 +317,12 @@ TEST(HungarianTest, GatesAfterAssigning) {
           0.5, 9.0;
   // clang-format on
   // Ungated optimum is {(0,1),(1,0)} at 1.0 vs 9.1; gating at 0.4 drops both.
-  const Assignment a = HungarianSolver().solve(cost, 0.4);
+  const Assignment a = HungarianAssignment().solve(cost, 0.4);
   EXPECT_TRUE(a.matches.empty());
   EXPECT_EQ(a.unmatched_rows, (std::vector<int>{0, 1}));
   EXPECT_EQ(a.unmatched_cols, (std::vector<int>{0, 1}));
   // JV's gated optimum still finds the one admissible pair.
-  const Assignment jv = JonkerVolgenantSolver().solve(cost, 0.4);
+  const Assignment jv = JonkerVolgenantAssignment().solve(cost, 0.4);
   EXPECT_EQ(jv.matches, (std::vector<std::pair<int, int>>{{0, 0}}));
 }
 
@@ -332,14 +332,14 @@ TEST(HungarianTest, PaddingLeavesExactlyTheSurplusUnmatched) {
   wide << 5.0, 1.0, 7.0,
           2.0, 6.0, 4.0;
   // clang-format on
-  const Assignment a = HungarianSolver(1.0).solve(wide, kInf);
+  const Assignment a = HungarianAssignment(1.0).solve(wide, kInf);
   EXPECT_EQ(a.matches, (std::vector<std::pair<int, int>>{{0, 1}, {1, 0}}));
   EXPECT_TRUE(a.unmatched_rows.empty());
   EXPECT_EQ(a.unmatched_cols, (std::vector<int>{2}));
   EXPECT_NEAR(a.total_cost, 3.0, kTol);
 
   const CostMatrix tall = wide.transpose();
-  const Assignment b = HungarianSolver(1.0).solve(tall, kInf);
+  const Assignment b = HungarianAssignment(1.0).solve(tall, kInf);
   EXPECT_EQ(b.matches, (std::vector<std::pair<int, int>>{{0, 1}, {1, 0}}));
   EXPECT_EQ(b.unmatched_rows, (std::vector<int>{2}));
   EXPECT_TRUE(b.unmatched_cols.empty());
@@ -349,28 +349,28 @@ TEST(HungarianTest, PaddingLeavesExactlyTheSurplusUnmatched) {
 TEST(HungarianTest, ResultDoesNotDependOnDummyMargin) {
   std::mt19937 rng(5);
   const CostMatrix cost = randomCosts(rng, 5, 9, CostKind::Uniform);
-  const Assignment a = HungarianSolver(1e-6).solve(cost, kInf);
-  const Assignment b = HungarianSolver(1000.0).solve(cost, kInf);
+  const Assignment a = HungarianAssignment(1e-6).solve(cost, kInf);
+  const Assignment b = HungarianAssignment(1000.0).solve(cost, kInf);
   EXPECT_NEAR(a.total_cost, b.total_cost, kTol);
   EXPECT_EQ(a.unmatched_cols.size(), 4U);
   EXPECT_EQ(b.unmatched_cols.size(), 4U);
 }
 
 TEST(HungarianTest, RejectsNonPositiveOrNonFiniteMargin) {
-  EXPECT_THROW(HungarianSolver{0.0}, std::invalid_argument);
-  EXPECT_THROW(HungarianSolver{-1.0}, std::invalid_argument);
-  EXPECT_THROW(HungarianSolver{kInf}, std::invalid_argument);
-  EXPECT_THROW(HungarianSolver{std::nan("")}, std::invalid_argument);
-  EXPECT_NO_THROW(HungarianSolver{0.5});
-  EXPECT_THROW(makeAssignmentSolver(SolverKind::Hungarian, 0.0), std::invalid_argument);
+  EXPECT_THROW(HungarianAssignment{0.0}, std::invalid_argument);
+  EXPECT_THROW(HungarianAssignment{-1.0}, std::invalid_argument);
+  EXPECT_THROW(HungarianAssignment{kInf}, std::invalid_argument);
+  EXPECT_THROW(HungarianAssignment{std::nan("")}, std::invalid_argument);
+  EXPECT_NO_THROW(HungarianAssignment{0.5});
+  EXPECT_THROW(makeAssignmentAlgorithm(AssignmentKind::Hungarian, 0.0), std::invalid_argument);
 }
 
 // ---------------------------------------------------------------------------------------------
 // Behaviour both solvers share.
 
-class BothSolversTest : public ::testing::TestWithParam<SolverKind> {
+class BothSolversTest : public ::testing::TestWithParam<AssignmentKind> {
  protected:
-  std::unique_ptr<AssignmentSolver> solver_ = makeAssignmentSolver(GetParam());
+  std::unique_ptr<AssignmentAlgorithm> solver_ = makeAssignmentAlgorithm(GetParam());
 };
 
 TEST_P(BothSolversTest, EmptyMatrices) {
@@ -513,7 +513,7 @@ TEST_P(BothSolversTest, ScratchReuseDoesNotLeakBetweenCalls) {
     EXPECT_EQ(tall_first.matches, tall_again.matches);
 
     // A fresh solver on the small problem agrees with the warmed-up one.
-    const Assignment fresh = makeAssignmentSolver(GetParam())->solve(small, gate);
+    const Assignment fresh = makeAssignmentAlgorithm(GetParam())->solve(small, gate);
     EXPECT_EQ(small_result.matches, fresh.matches);
     EXPECT_EQ(small_result.unmatched_cols, fresh.unmatched_cols);
     EXPECT_EQ(small_result.total_cost, fresh.total_cost);
@@ -521,15 +521,15 @@ TEST_P(BothSolversTest, ScratchReuseDoesNotLeakBetweenCalls) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Solvers, BothSolversTest,
-                         ::testing::Values(SolverKind::JonkerVolgenant, SolverKind::Hungarian),
-                         [](const ::testing::TestParamInfo<SolverKind>& info) {
-                           return info.param == SolverKind::JonkerVolgenant ? "JonkerVolgenant"
+                         ::testing::Values(AssignmentKind::JonkerVolgenant, AssignmentKind::Hungarian),
+                         [](const ::testing::TestParamInfo<AssignmentKind>& info) {
+                           return info.param == AssignmentKind::JonkerVolgenant ? "JonkerVolgenant"
                                                                             : "Hungarian";
                          });
 
 TEST(MakeAssignmentSolverTest, BuildsTheRequestedSolver) {
-  EXPECT_EQ(makeAssignmentSolver(SolverKind::JonkerVolgenant)->name(), "jonker-volgenant");
-  EXPECT_EQ(makeAssignmentSolver(SolverKind::Hungarian, 2.0)->name(), "hungarian");
+  EXPECT_EQ(makeAssignmentAlgorithm(AssignmentKind::JonkerVolgenant)->name(), "jonker-volgenant");
+  EXPECT_EQ(makeAssignmentAlgorithm(AssignmentKind::Hungarian, 2.0)->name(), "hungarian");
 }
 
 TEST(RequireFiniteCostsTest, NamesTheFirstBadEntry) {

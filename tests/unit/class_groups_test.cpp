@@ -1,4 +1,4 @@
-#include "cort/class_groups.hpp"
+#include "cort/tracker/class_groups.hpp"
 
 #include <stdexcept>
 

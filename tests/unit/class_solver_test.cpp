@@ -2,7 +2,7 @@
 // bridged by dead reckoning, re-identification in stage 2 after a reappearance with no overlap,
 // and deletion.
 
-#include "cort/class_solver.hpp"
+#include "cort/tracker/class_solver.hpp"
 
 #include <vector>
 

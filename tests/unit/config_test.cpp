@@ -42,7 +42,7 @@ track: {in_patience: 4, out_patience: 12, init_score: 0.6}
 stage1: {metric: giou, max_cost: 0.8}
 stage2: {enabled: false, history: 7, max_cost: 0.2}
 motion: {std_position: 0.1, std_velocity: 0.01, std_measurement: 0.2}
-assignment: {solver: hungarian, dummy_margin: 2.5}
+assignment: {algorithm: hungarian, dummy_margin: 2.5}
 output: {box: detection, tentative: true, dead_reckoned: true}
 )");
   const TrackerConfig& t = c.tracker;
@@ -61,7 +61,7 @@ output: {box: detection, tentative: true, dead_reckoned: true}
   EXPECT_FALSE(t.stage2.enabled);
   EXPECT_EQ(t.stage2.history, 7);
   EXPECT_DOUBLE_EQ(t.motion.std_measurement, 0.2);
-  EXPECT_EQ(t.assignment.solver, SolverKind::Hungarian);
+  EXPECT_EQ(t.assignment.algorithm, AssignmentKind::Hungarian);
   EXPECT_DOUBLE_EQ(t.assignment.dummy_margin, 2.5);
   EXPECT_EQ(t.output.box, ReportedBox::Detection);
   EXPECT_TRUE(t.output.tentative);

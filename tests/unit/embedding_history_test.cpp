@@ -1,4 +1,4 @@
-#include "cort/embedding_history.hpp"
+#include "cort/track/embedding_history.hpp"
 
 #include <vector>
 

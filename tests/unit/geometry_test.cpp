@@ -1,4 +1,4 @@
-#include "cort/geometry.hpp"
+#include "cort/geometry/box_similarity.hpp"
 
 #include <cmath>
 #include <random>

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "cort/class_names.hpp"
+#include "cort/tracker/class_names.hpp"
 #include "cort/io/formats.hpp"
 #include "cort/io/sequence.hpp"
 

@@ -1,4 +1,4 @@
-#include "cort/kalman_filter.hpp"
+#include "cort/track/kalman_filter.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "cort/latency_histogram.hpp"
+#include "cort/app/latency_histogram.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 
 namespace {
 
-using cort::LatencyHistogram;
+using cort::app::LatencyHistogram;
 
 TEST(LatencyHistogram, EmptyReportsZero) {
   LatencyHistogram h;

@@ -15,7 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "cort/io/sequence.hpp"
-#include "cort/linear_assignment.hpp"
+#include "cort/assignment/jonker_volgenant.hpp"
 #include "cort/metrics/box_similarity.hpp"
 #include "cort/metrics/clear.hpp"
 #include "cort/metrics/eval_sequence.hpp"
@@ -456,7 +456,7 @@ IdentityResult identityWithOneBigMatrix(const EvalSequence& seq) {
   }
   fn.block(0, 0, G, T) -= potential;
   fp.block(0, 0, G, T) -= potential;
-  JonkerVolgenantSolver solver;
+  JonkerVolgenantAssignment solver;
   const CostMatrix cost = fn + fp;
   for (const auto& [r, c] : solver.solve(cost, std::numeric_limits<double>::infinity()).matches) {
     res.idfn += fn(r, c);

@@ -1,4 +1,4 @@
-#include "cort/offline_track_buffer.hpp"
+#include "cort/offline/offline_track_buffer.hpp"
 
 #include <gtest/gtest.h>
 

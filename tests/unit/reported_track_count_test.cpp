@@ -1,16 +1,16 @@
-#include "cort/reported_track_count.hpp"
+#include "cort/app/reported_track_count.hpp"
 
 #include <gtest/gtest.h>
 
 #include <vector>
 
 #include "cort/synth/synthetic_scene.hpp"
-#include "cort/tracker.hpp"
+#include "cort/tracker/tracker.hpp"
 
 namespace {
 
 using cort::OutputParams;
-using cort::ReportedTrackCount;
+using cort::app::ReportedTrackCount;
 using cort::TrackReport;
 using cort::TrackState;
 

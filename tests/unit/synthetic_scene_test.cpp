@@ -12,7 +12,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cort/class_names.hpp"
+#include "cort/tracker/class_names.hpp"
 #include "cort/io/formats.hpp"
 #include "cort/synth/synthetic_scene.hpp"
 

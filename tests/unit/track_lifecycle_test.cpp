@@ -1,4 +1,4 @@
-#include "cort/track_lifecycle.hpp"
+#include "cort/track/track_lifecycle.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "cort/tracker.hpp"
+#include "cort/tracker/tracker.hpp"
 
 #include <set>
 #include <stdexcept>

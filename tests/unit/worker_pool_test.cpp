@@ -1,4 +1,4 @@
-#include "cort/worker_pool.hpp"
+#include "cort/tracker/worker_pool.hpp"
 
 #include <atomic>
 #include <stdexcept>

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "cort/cost_matrix.hpp"
-#include "cort/hungarian.hpp"
-#include "cort/linear_assignment.hpp"
+#include "cort/assignment/cost_matrix.hpp"
+#include "cort/assignment/hungarian.hpp"
+#include "cort/assignment/jonker_volgenant.hpp"
 
 namespace cort {
 namespace {
@@ -62,10 +62,10 @@ void sizes(benchmark::internal::Benchmark* b) {
   for (int n : {4, 8, 16, 32, 64, 128}) b->Arg(n);
 }
 
-BENCHMARK_TEMPLATE(BM_Square, JonkerVolgenantSolver)->Apply(sizes);
-BENCHMARK_TEMPLATE(BM_Square, HungarianSolver)->Apply(sizes);
-BENCHMARK_TEMPLATE(BM_Wide, JonkerVolgenantSolver)->Apply(sizes);
-BENCHMARK_TEMPLATE(BM_Wide, HungarianSolver)->Apply(sizes);
+BENCHMARK_TEMPLATE(BM_Square, JonkerVolgenantAssignment)->Apply(sizes);
+BENCHMARK_TEMPLATE(BM_Square, HungarianAssignment)->Apply(sizes);
+BENCHMARK_TEMPLATE(BM_Wide, JonkerVolgenantAssignment)->Apply(sizes);
+BENCHMARK_TEMPLATE(BM_Wide, HungarianAssignment)->Apply(sizes);
 
 }  // namespace
 }  // namespace cort

@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cort/synth/synthetic_scene.hpp"
-#include "cort/tracker.hpp"
+#include "cort/tracker/tracker.hpp"
 
 namespace cort {
 namespace {

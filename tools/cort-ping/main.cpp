@@ -22,19 +22,19 @@
 #include "cort/dds/qos.hpp"
 #include "cort/dds/shutdown_signal.hpp"
 #include "cort/dds/topic_io.hpp"
-#include "cort/latency_histogram.hpp"
+#include "cort/app/latency_histogram.hpp"
 #include "cortPubSubTypes.h"
 
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
-using DetectionsWriter = cort::dds::Writer<cort::msg::Detections, cort::msg::DetectionsPubSubType>;
-using DetectionsReader = cort::dds::Reader<cort::msg::Detections, cort::msg::DetectionsPubSubType>;
+using DetectionsWriter = cort::dds::Writer<cort::msg::DetectionFrame, cort::msg::DetectionFramePubSubType>;
+using DetectionsReader = cort::dds::Reader<cort::msg::DetectionFrame, cort::msg::DetectionFramePubSubType>;
 
 namespace {
 
 constexpr const char* kDescription = R"(cort-ping: one bare DDS hop, publisher process -> subscriber process.
 
-Forks a subscriber process, then publishes --count cort::msg::Detections messages (--detections
+Forks a subscriber process, then publishes --count cort::msg::DetectionFrame messages (--detections
 boxes each, about 50 bytes per box) on the topic cort/ping with the QoS of cort/detections, at
 --rate Hz, or with --rate 0 as fast as RELIABLE flow control allows (an acknowledgment wait every
 half history, as cort-replay --max-speed does). The subscriber takes them through the same
@@ -65,7 +65,7 @@ HopResult subscribe(int domain, cort::dds::Reliability reliability, cort::dds::W
   const char ok = 1;
   if (::write(ready_fd, &ok, 1) != 1) return {};
   ::close(ready_fd);
-  cort::LatencyHistogram latency;
+  cort::app::LatencyHistogram latency;
   Clock::time_point first, last;
   HopResult r;
   auto waited_since = Clock::now();
@@ -160,7 +160,7 @@ int main(int argc, char** argv) {
     DetectionsWriter writer(participant, "cort/ping", cort::dds::detectionsQos(rel));
     if (!writer.waitForReaders(1, 20s)) throw std::runtime_error("the subscriber never matched cort/ping");
     std::this_thread::sleep_for(300ms);  // matching is seen by each side separately
-    cort::msg::Detections m;
+    cort::msg::DetectionFrame m;
     m.stream("ping");
     m.width(1242);
     m.height(375);

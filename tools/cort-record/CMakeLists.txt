@@ -1,4 +1,3 @@
 # cort-record: writes the tracks published on cort/tracks to MOT or KITTI result files.
 add_executable(cort-record main.cpp)
-target_include_directories(cort-record PRIVATE ../cort-track)
-target_link_libraries(cort-record PRIVATE cort_dds cort_io cort_config CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(cort-record PRIVATE cort_dds cort_app CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -24,21 +24,21 @@
 #include "cort/dds/shutdown_signal.hpp"
 #include "cort/dds/topic_io.hpp"
 #include "cort/io/formats.hpp"
-#include "cort/latency_histogram.hpp"
-#include "cort/reported_track_count.hpp"
-#include "cort/tracker.hpp"
+#include "cort/app/latency_histogram.hpp"
+#include "cort/app/reported_track_count.hpp"
+#include "cort/tracker/tracker.hpp"
 #include "cortPubSubTypes.h"
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
-using TracksReader = cort::dds::Reader<cort::msg::Tracks, cort::msg::TracksPubSubType>;
+using TracksReader = cort::dds::Reader<cort::msg::TrackFrame, cort::msg::TrackFramePubSubType>;
 
 namespace {
 
 constexpr const char* kDescription = R"(cort-record: write the tracks published on DDS to result files.
 
-Subscribes to cort/tracks (cort::msg::Tracks, RELIABLE) and writes OUT/<stream>.txt per stream
+Subscribes to cort/tracks (cort::msg::TrackFrame, RELIABLE) and writes OUT/<stream>.txt per stream
 ('/' and other unsafe characters in stream names become '_'), in KITTI tracking (default) or
 MOTChallenge results format. The rows are the tracks cort-track would write: chosen with the
 configuration's `output` section (default: effective and matched tracks only).
@@ -81,7 +81,7 @@ struct StreamFile {
   std::int64_t next = 0;                                       // the frame to write next
   std::map<std::int64_t, std::vector<cort::TrackReport>> held;  // frames that arrived early (all their tracks)
   std::size_t frames = 0, rows = 0;
-  cort::ReportedTrackCount ids;  // bounded by the live tracks, not by every id ever seen
+  cort::app::ReportedTrackCount ids;  // bounded by the live tracks, not by every id ever seen
 };
 
 // More frames than this held for one stream: a frame is missing for good, write on.
@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
     if (!quiet) std::cerr << "cort-record: domain " << domain << ", recording cort/tracks to " << output << "/\n";
 
     std::map<std::string, StreamFile> streams;
-    cort::LatencyHistogram latencies;  // fixed memory however long the recording runs
+    cort::app::LatencyHistogram latencies;  // fixed memory however long the recording runs
     Clock::time_point first_arrival, last_arrival;
     std::size_t messages = 0, distinct = 0, invalid = 0;
     // Frames are written, and their tracks counted, in frame order: a track's Deleted report

@@ -25,25 +25,25 @@
 #include "cort/dds/topic_io.hpp"
 #include "cort/io/formats.hpp"
 #include "cortPubSubTypes.h"
-#include "progress_bar.hpp"
-#include "sequence_source.hpp"
+#include "cort/app/progress_bar.hpp"
+#include "cort/app/sequence_source.hpp"
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
-using cort::tools::InputFormat;
+using cort::app::InputFormat;
 using Clock = std::chrono::steady_clock;
-using DetectionsWriter = cort::dds::Writer<cort::msg::Detections, cort::msg::DetectionsPubSubType>;
-using EmbeddingsWriter = cort::dds::Writer<cort::msg::Embeddings, cort::msg::EmbeddingsPubSubType>;
+using DetectionsWriter = cort::dds::Writer<cort::msg::DetectionFrame, cort::msg::DetectionFramePubSubType>;
+using EmbeddingsWriter = cort::dds::Writer<cort::msg::EmbeddingFrame, cort::msg::EmbeddingFramePubSubType>;
 
 namespace {
 
 constexpr const char* kDescription = R"(cort-replay: publish recorded detections on DDS.
 
 Reads the detection sequences of INPUT (the layouts cort-track accepts) and publishes every frame
-as a cort::msg::Detections on cort/detections, and, with --embeddings, a cort::msg::Embeddings on
+as a cort::msg::DetectionFrame on cort/detections, and, with --embeddings, a cort::msg::EmbeddingFrame on
 cort/embeddings (every frame; dimension 0 when a frame has none). One DDS stream (the `stream`
 key) per sequence, named after the sequence (--stream renames a single one). Sequences are
-published one after another. Detections.stamp_ns is the steady clock at publication, so a
+published one after another. DetectionFrame.stamp_ns is the steady clock at publication, so a
 subscriber on the same host can measure latency.
 
 INPUT layouts (--format auto tells them apart):
@@ -161,7 +161,7 @@ int main(int argc, char** argv) {
     }
     if (!image_size.empty()) forced_size = parseImageSize(image_size);
     domain = cort::dds::resolveDomainId(domain);
-    format = cort::tools::parseInputFormat(format_name);
+    format = cort::app::parseInputFormat(format_name);
   } catch (const std::exception& e) {
     std::cerr << "cort-replay: error: " << e.what() << "\n";
     return 2;
@@ -170,7 +170,7 @@ int main(int argc, char** argv) {
   cort::dds::installShutdownHandlers();
   try {
     std::vector<std::string> notes;
-    const auto inputs = cort::tools::discoverSequences(input, format, splitList(sequences_arg), embeddings, notes);
+    const auto inputs = cort::app::discoverSequences(input, format, splitList(sequences_arg), embeddings, notes);
     if (!stream_name.empty() && inputs.size() != 1) {
       std::cerr << "cort-replay: error: --stream needs a single sequence (input has " << inputs.size() << ")\n";
       return 2;
@@ -210,10 +210,10 @@ int main(int argc, char** argv) {
 
     std::size_t total_frames = 0, total_dets = 0;
     const auto start = Clock::now();
-    cort::tools::ProgressBar bar(inputs.size() * 1000, !quiet);
+    cort::app::ProgressBar bar(inputs.size() * 1000, !quiet);
     for (std::size_t s = 0; s < inputs.size() && !cort::dds::shutdownRequested(); ++s) {
       const auto& in = inputs[s];
-      const cort::io::DetectionSequence seq = cort::tools::loadSequence(in, classes);
+      const cort::io::DetectionSequence seq = cort::app::loadSequence(in, classes);
       const std::string stream = stream_name.empty() ? in.name : stream_name;
       double recorded_rate = 10.0;
       cort::dds::StreamInfo info{stream, 0, 1242, 375};

@@ -16,15 +16,15 @@
 
 #include "cort/config/tracker_config_yaml.hpp"
 #include "cort/io/formats.hpp"
-#include "cort/offline_track_buffer.hpp"
-#include "cort/tracker.hpp"
-#include "progress_bar.hpp"
-#include "sequence_source.hpp"
+#include "cort/offline/offline_track_buffer.hpp"
+#include "cort/tracker/tracker.hpp"
+#include "cort/app/progress_bar.hpp"
+#include "cort/app/sequence_source.hpp"
 
 namespace fs = std::filesystem;
 using namespace cort;
-using cort::tools::InputFormat;
-using cort::tools::ProgressBar;
+using cort::app::InputFormat;
+using cort::app::ProgressBar;
 
 namespace {
 
@@ -185,9 +185,9 @@ int main(int argc, char** argv) {
   }
 
   try {
-    const InputFormat format = tools::parseInputFormat(format_name);
+    const InputFormat format = cort::app::parseInputFormat(format_name);
     std::vector<std::string> notes;
-    const auto inputs = tools::discoverSequences(input, format, splitList(sequences_arg), embeddings, notes);
+    const auto inputs = cort::app::discoverSequences(input, format, splitList(sequences_arg), embeddings, notes);
     const InputFormat detected = inputs.front().format;
 
     config::CortConfig loaded = loadConfiguration(config_name, detected, overrides);
@@ -231,7 +231,7 @@ int main(int argc, char** argv) {
     const ClassNames classes(base.classes);
     for (const auto& n : notes) std::cerr << "cort-track: " << n << "\n";
     if (!quiet) {
-      std::cerr << "cort-track: " << inputs.size() << " sequence(s), " << tools::toString(detected) << " input, modes "
+      std::cerr << "cort-track: " << inputs.size() << " sequence(s), " << cort::app::toString(detected) << " input, modes "
                 << modes_arg << ", groups " << makeClassGroups(base, classes).describe() << ", threads "
                 << resolveThreadCount(base.threads) << "\n";
     }
@@ -245,7 +245,7 @@ int main(int argc, char** argv) {
     }
     for (const auto& in : inputs) {
       bar.update(step_index * modes.size() * 1000, in.name + " (reading)");
-      const io::DetectionSequence seq = tools::loadSequence(in, classes);
+      const io::DetectionSequence seq = cort::app::loadSequence(in, classes);
       std::size_t dets = 0;
       for (const auto& f : seq.frames) dets += f.detections.size();
 

@@ -20,7 +20,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "cort/class_names.hpp"
+#include "cort/tracker/class_names.hpp"
 #include "cort/io/formats.hpp"
 #include "cort/synth/synthetic_scene.hpp"
 

@@ -110,8 +110,8 @@ class Section {
 
 const std::vector<std::pair<std::string, BoxMetric>> kMetrics = {
     {"iou", BoxMetric::Iou}, {"giou", BoxMetric::Giou}, {"diou", BoxMetric::Diou}, {"ciou", BoxMetric::Ciou}};
-const std::vector<std::pair<std::string, SolverKind>> kSolvers = {
-    {"jonker-volgenant", SolverKind::JonkerVolgenant}, {"hungarian", SolverKind::Hungarian}};
+const std::vector<std::pair<std::string, AssignmentKind>> kAlgorithms = {
+    {"jonker-volgenant", AssignmentKind::JonkerVolgenant}, {"hungarian", AssignmentKind::Hungarian}};
 const std::vector<std::pair<std::string, TrackerMode>> kModes = {
     {"cort", TrackerMode::Cort}, {"monolithic", TrackerMode::Monolithic}, {"iou-only", TrackerMode::IouOnly}};
 const std::vector<std::pair<std::string, ReportedBox>> kBoxes = {
@@ -257,7 +257,7 @@ CortConfig fromNode(const YAML::Node& root, const std::string& source) {
        }},
       {"assignment", [&](const YAML::Node& n) {
          Section s(n, "assignment", source);
-         s.visit({{"solver", [&](const YAML::Node& v) { t.assignment.solver = s.choice(v, "solver", kSolvers); }},
+         s.visit({{"algorithm", [&](const YAML::Node& v) { t.assignment.algorithm = s.choice(v, "algorithm", kAlgorithms); }},
                   {"dummy_margin", [&](const YAML::Node& v) { t.assignment.dummy_margin = s.number(v, "dummy_margin"); }}});
        }},
       {"offline", [&](const YAML::Node& n) {
@@ -336,7 +336,7 @@ std::string toYaml(const CortConfig& c) {
   out << YAML::Key << "std_velocity" << YAML::Value << t.motion.std_velocity;
   out << YAML::Key << "std_measurement" << YAML::Value << t.motion.std_measurement << YAML::EndMap;
   out << YAML::Key << "assignment" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "solver" << YAML::Value << label(kSolvers, t.assignment.solver);
+  out << YAML::Key << "algorithm" << YAML::Value << label(kAlgorithms, t.assignment.algorithm);
   out << YAML::Key << "dummy_margin" << YAML::Value << t.assignment.dummy_margin << YAML::EndMap;
   out << YAML::Key << "output" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "box" << YAML::Value << label(kBoxes, t.output.box);

@@ -25,9 +25,9 @@
 #include <utility>
 #include <vector>
 
-#include "cort/box.hpp"
-#include "cort/class_names.hpp"
-#include "cort/detection.hpp"
+#include "cort/geometry/box.hpp"
+#include "cort/tracker/class_names.hpp"
+#include "cort/tracker/detection.hpp"
 #include "cort/io/formats.hpp"
 #include "cort/io/sequence.hpp"
 

@@ -95,7 +95,7 @@ ClearResult computeClear(const EvalSequence& seq) {
   std::vector<int> prev_timestep_tracker_id(num_gt_ids, kNone);
   std::vector<int> tracked_last_timestep;  // gt ids whose prev_timestep_tracker_id is set
 
-  JonkerVolgenantSolver solver;
+  JonkerVolgenantAssignment solver;
   CostMatrix cost;
   std::vector<std::pair<int, int>> matched;  // (row, col) after the > 0 + eps filter
   for (const EvalFrame& frame : seq.frames) {

@@ -149,7 +149,7 @@ HotaResult computeHota(const EvalSequence& seq) {
 
   // Second loop: per frame, the Hungarian matching maximising global_alignment_score *
   // similarity, then per alpha the matches whose similarity >= alpha - eps.
-  JonkerVolgenantSolver solver;
+  JonkerVolgenantAssignment solver;
   CostMatrix cost;
   // (id pair, number of alphas the match passes) for every match passing at least one alpha:
   // the matches_counts[a] matrices, gathered sparsely.

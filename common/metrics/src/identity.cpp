@@ -117,7 +117,7 @@ IdentityResult computeIdentity(const EvalSequence& seq) {
   for (int g = 0; g < num_gt; ++g) components[sets.find(g)].first.push_back(g);
   for (int t = 0; t < num_tracker; ++t) components[sets.find(num_gt + t)].second.push_back(t);
 
-  JonkerVolgenantSolver solver;
+  JonkerVolgenantAssignment solver;
   CostMatrix fn_mat, fp_mat, cost;
   double idfn = 0.0, idfp = 0.0;
   for (const auto& [root, members] : components) {

@@ -187,7 +187,7 @@ EvalSequence preprocessKitti(const KittiRawSequence& raw, KittiClass cls) {
   const int cls_id = cls == KittiClass::Car ? kCar : kPedestrian;
   const int distractor_class = cls == KittiClass::Car ? kVan : kPerson;
 
-  JonkerVolgenantSolver solver;
+  JonkerVolgenantAssignment solver;
   CostMatrix matching_cost;
   std::vector<FileIdFrame> frames(raw.gt.size());
   std::vector<const KittiObject*> gt, tracker;

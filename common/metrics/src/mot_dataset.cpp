@@ -160,7 +160,7 @@ EvalSequence preprocessMot(const MotRawSequence& raw, const MotOptions& options)
            std::end(kDistractorClasses);
   };
 
-  JonkerVolgenantSolver solver;
+  JonkerVolgenantAssignment solver;
   CostMatrix matching_cost;
   std::vector<FileIdFrame> frames(raw.gt.size());
   std::vector<char> removed;

@@ -25,7 +25,7 @@ const char* nonFinite(double value) {
 // report: validation runs on every incoming frame.
 std::string element(const char* array, std::size_t i) { return std::string(array) + "[" + std::to_string(i) + "]"; }
 
-void checkBox(const msg::Box& box, const std::string& prefix, const char* array, std::size_t i) {
+void checkBox(const msg::BoundingBox& box, const std::string& prefix, const char* array, std::size_t i) {
   const double corners[] = {box.x1(), box.y1(), box.x2(), box.y2()};
   const char* names[] = {"x1", "y1", "x2", "y2"};
   for (int c = 0; c < 4; ++c)
@@ -52,17 +52,17 @@ void checkDetectionElements(const std::string& prefix, const std::vector<msg::De
 void checkTrackElements(const std::string& prefix, const std::vector<msg::Track>& tracks) {
   for (std::size_t i = 0; i < tracks.size(); ++i) {
     checkBox(tracks[i].box(), prefix, "tracks", i);
-    if (tracks[i].state() > static_cast<std::uint8_t>(TrackState::Deleted))
-      throw std::invalid_argument(prefix + element("tracks", i) + ".state " + std::to_string(tracks[i].state()) +
+    if (static_cast<std::uint32_t>(tracks[i].state()) > static_cast<std::uint32_t>(TrackState::Deleted))
+      throw std::invalid_argument(prefix + element("tracks", i) + ".state " + std::to_string(static_cast<std::uint32_t>(tracks[i].state())) +
                                   " is not a TrackState");
-    if (tracks[i].stage() > static_cast<std::uint8_t>(MatchStage::Appearance))
-      throw std::invalid_argument(prefix + element("tracks", i) + ".stage " + std::to_string(tracks[i].stage()) +
+    if (static_cast<std::uint32_t>(tracks[i].stage()) > static_cast<std::uint32_t>(MatchStage::Appearance))
+      throw std::invalid_argument(prefix + element("tracks", i) + ".stage " + std::to_string(static_cast<std::uint32_t>(tracks[i].stage())) +
                                   " is not a MatchStage");
   }
 }
 
-msg::Box toBoxMessage(const Box& box) {
-  msg::Box m;
+msg::BoundingBox toBoxMessage(const Box& box) {
+  msg::BoundingBox m;
   m.x1(box.x1);
   m.y1(box.y1);
   m.x2(box.x2);
@@ -70,12 +70,12 @@ msg::Box toBoxMessage(const Box& box) {
   return m;
 }
 
-Box toBox(const msg::Box& m) { return {m.x1(), m.y1(), m.x2(), m.y2()}; }
+Box toBox(const msg::BoundingBox& m) { return {m.x1(), m.y1(), m.x2(), m.y2()}; }
 
 }  // namespace
 
-msg::Detections toDetectionsMessage(const Frame& frame, const StreamInfo& info) {
-  msg::Detections m;
+msg::DetectionFrame toDetectionsMessage(const Frame& frame, const StreamInfo& info) {
+  msg::DetectionFrame m;
   m.stream(info.stream);
   m.frame(frame.number);
   m.stamp_ns(info.stamp_ns);
@@ -92,8 +92,8 @@ msg::Detections toDetectionsMessage(const Frame& frame, const StreamInfo& info) 
   return m;
 }
 
-msg::Embeddings toEmbeddingsMessage(const Frame& frame, const std::string& stream, const std::string& model) {
-  msg::Embeddings m;
+msg::EmbeddingFrame toEmbeddingsMessage(const Frame& frame, const std::string& stream, const std::string& model) {
+  msg::EmbeddingFrame m;
   m.stream(stream);
   m.frame(frame.number);
   m.model(model);
@@ -105,14 +105,14 @@ msg::Embeddings toEmbeddingsMessage(const Frame& frame, const std::string& strea
   return m;
 }
 
-void validate(const msg::Detections& message) {
+void validate(const msg::DetectionFrame& message) {
   const std::string prefix = where(topic::kDetections, message.frame());
   if (message.stream().empty()) throw std::invalid_argument(prefix + "stream is empty");
   checkSize(prefix, "detections", message.detections().size(), kMaxDetections);
   checkDetectionElements(prefix, message.detections());
 }
 
-void validate(const msg::Embeddings& embeddings, const msg::Detections& detections) {
+void validate(const msg::EmbeddingFrame& embeddings, const msg::DetectionFrame& detections) {
   const std::string prefix = where(topic::kEmbeddings, embeddings.frame());
   if (embeddings.stream() != detections.stream())
     throw std::invalid_argument(prefix + "stream '" + embeddings.stream() + "' differs from the detections' '" +
@@ -138,7 +138,7 @@ void validate(const msg::Embeddings& embeddings, const msg::Detections& detectio
       throw std::invalid_argument(prefix + "values[" + std::to_string(i) + "]" + problem);
 }
 
-Frame toFrame(const msg::Detections& detections, const msg::Embeddings* embeddings) {
+Frame toFrame(const msg::DetectionFrame& detections, const msg::EmbeddingFrame* embeddings) {
   validate(detections);
   Frame frame;
   frame.number = detections.frame();
@@ -157,29 +157,32 @@ Frame toFrame(const msg::Detections& detections, const msg::Embeddings* embeddin
   return frame;
 }
 
-msg::Track toTrackMessage(const TrackReport& report) {
+msg::Track toTrackMessage(const TrackReport& report, bool reported) {
   msg::Track m;
   m.id(report.id);
   m.class_id(report.class_id);
   m.box(toBoxMessage(report.box));
   m.vx(report.vx);
   m.vy(report.vy);
-  m.state(static_cast<std::uint8_t>(report.state));
+  m.state(static_cast<msg::TrackState>(report.state));
+  m.reported(reported);
   m.age(report.age);
   m.hits(report.hits);
   m.misses(report.misses);
   m.detection_index(report.detection_index);
-  m.stage(static_cast<std::uint8_t>(report.stage));
+  m.stage(static_cast<msg::MatchStage>(report.stage));
   m.score(report.score);
   return m;
 }
 
 TrackReport toTrackReport(const msg::Track& m) {
-  if (m.state() > static_cast<std::uint8_t>(TrackState::Deleted))
-    throw std::invalid_argument("track " + std::to_string(m.id()) + ": state " + std::to_string(m.state()) +
+  if (static_cast<std::uint32_t>(m.state()) > static_cast<std::uint32_t>(TrackState::Deleted))
+    throw std::invalid_argument("track " + std::to_string(m.id()) + ": state " +
+                                std::to_string(static_cast<std::uint32_t>(m.state())) +
                                 " is not a TrackState");
-  if (m.stage() > static_cast<std::uint8_t>(MatchStage::Appearance))
-    throw std::invalid_argument("track " + std::to_string(m.id()) + ": stage " + std::to_string(m.stage()) +
+  if (static_cast<std::uint32_t>(m.stage()) > static_cast<std::uint32_t>(MatchStage::Appearance))
+    throw std::invalid_argument("track " + std::to_string(m.id()) + ": stage " +
+                                std::to_string(static_cast<std::uint32_t>(m.stage())) +
                                 " is not a MatchStage");
   TrackReport r;
   r.id = m.id();
@@ -197,9 +200,9 @@ TrackReport toTrackReport(const msg::Track& m) {
   return r;
 }
 
-msg::Tracks toTracksMessage(const FrameResult& result, const std::string& stream, std::int64_t stamp_ns,
-                            bool iou_only) {
-  msg::Tracks m;
+msg::TrackFrame toTracksMessage(const FrameResult& result, const std::string& stream, std::int64_t stamp_ns,
+                                bool iou_only, const OutputParams& output) {
+  msg::TrackFrame m;
   m.stream(stream);
   m.frame(result.frame);
   m.stamp_ns(stamp_ns);
@@ -212,18 +215,18 @@ msg::Tracks toTracksMessage(const FrameResult& result, const std::string& stream
   t.match_wall_us(static_cast<float>(result.match_wall_us));
   t.total_us(static_cast<float>(result.total_us));
   m.tracks().reserve(result.tracks.size());
-  for (const TrackReport& report : result.tracks) m.tracks().push_back(toTrackMessage(report));
+  for (const TrackReport& report : result.tracks) m.tracks().push_back(toTrackMessage(report, isReported(report, output)));
   return m;
 }
 
-void validate(const msg::Tracks& message) {
+void validate(const msg::TrackFrame& message) {
   const std::string prefix = where(topic::kTracks, message.frame());
   if (message.stream().empty()) throw std::invalid_argument(prefix + "stream is empty");
   checkSize(prefix, "tracks", message.tracks().size(), kMaxTracks);
   checkTrackElements(prefix, message.tracks());
 }
 
-FrameResult toFrameResult(const msg::Tracks& message) {
+FrameResult toFrameResult(const msg::TrackFrame& message) {
   validate(message);
   FrameResult result;
   result.frame = message.frame();
@@ -336,7 +339,7 @@ msg::GroupTracks toGroupTracksMessage(const std::vector<TrackReport>& reports, c
   t.match_wall_us(static_cast<float>(timings.total_us()));
   t.total_us(static_cast<float>(timings.total_us()));
   m.tracks().reserve(reports.size());
-  for (const TrackReport& r : reports) m.tracks().push_back(toTrackMessage(r));
+  for (const TrackReport& r : reports) m.tracks().push_back(toTrackMessage(r, false));
   return m;
 }
 

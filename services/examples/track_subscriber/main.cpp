@@ -37,7 +37,7 @@ extern "C" void onSignal(int) { g_stop = true; }
 // hand the sample to.
 struct TracksPrinter : fdds::DataReaderListener {
   void on_data_available(fdds::DataReader* reader) override {
-    cort::msg::Tracks tracks;
+    cort::msg::TrackFrame tracks;
     fdds::SampleInfo info;
     while (reader->take_next_sample(&tracks, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
   int status = 0;
   TracksPrinter printer;
   printer.limit = count;
-  fdds::TypeSupport type(new cort::msg::TracksPubSubType());
+  fdds::TypeSupport type(new cort::msg::TrackFramePubSubType());
   type.register_type(participant);
   fdds::Topic* topic = participant->create_topic("cort/tracks", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   fdds::Subscriber* subscriber = topic ? participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT) : nullptr;

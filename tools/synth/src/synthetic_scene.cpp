@@ -11,8 +11,8 @@
 #include <utility>
 #include <vector>
 
-#include "cort/box.hpp"
-#include "cort/detection.hpp"
+#include "cort/geometry/box.hpp"
+#include "cort/tracker/detection.hpp"
 #include "portable_random.hpp"
 
 namespace cort::synth {

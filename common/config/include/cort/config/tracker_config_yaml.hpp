@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "cort/tracker_config.hpp"
+#include "cort/tracker/tracker_config.hpp"
 
 namespace cort::config {
 

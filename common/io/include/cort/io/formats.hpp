@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "cort/class_names.hpp"
+#include "cort/tracker/class_names.hpp"
 #include "cort/io/sequence.hpp"
-#include "cort/track_report.hpp"
+#include "cort/tracker/track_report.hpp"
 
 namespace cort::io {
 

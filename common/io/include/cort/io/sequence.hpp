@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "cort/box.hpp"
-#include "cort/detection.hpp"
+#include "cort/geometry/box.hpp"
+#include "cort/tracker/detection.hpp"
 
 namespace cort::io {
 

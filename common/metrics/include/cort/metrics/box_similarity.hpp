@@ -16,7 +16,7 @@
 
 #include <Eigen/Core>
 
-#include "cort/box.hpp"
+#include "cort/geometry/box.hpp"
 
 namespace cort::metrics {
 

@@ -27,7 +27,7 @@
 #include <string_view>
 #include <vector>
 
-#include "cort/box.hpp"
+#include "cort/geometry/box.hpp"
 #include "cort/metrics/eval_sequence.hpp"
 #include "cort/metrics/evaluation.hpp"
 

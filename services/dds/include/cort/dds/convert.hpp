@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "cort/detection.hpp"
-#include "cort/tracker.hpp"
+#include "cort/tracker/detection.hpp"
+#include "cort/tracker/tracker.hpp"
 #include "cort.h"
 
 namespace cort::dds {
@@ -30,34 +30,36 @@ struct StreamInfo {
   std::uint32_t height = 0;
 };
 
-// --- cort::Frame <-> msg::Detections (+ msg::Embeddings) --------------------------------------
-// Boxes narrow from double to float: detectors produce float boxes, so nothing real is lost.
-msg::Detections toDetectionsMessage(const Frame& frame, const StreamInfo& info);
+// --- cort::Frame <-> msg::DetectionFrame (+ msg::EmbeddingFrame) --------------------------------------
+// Boxes travel as doubles, exactly as the tracker computes them.
+msg::DetectionFrame toDetectionsMessage(const Frame& frame, const StreamInfo& info);
 // Empty values (dimension 0) when the frame has no embeddings.
-msg::Embeddings toEmbeddingsMessage(const Frame& frame, const std::string& stream, const std::string& model);
+msg::EmbeddingFrame toEmbeddingsMessage(const Frame& frame, const std::string& stream, const std::string& model);
 
 // Throws std::invalid_argument (see the header comment) for an empty stream, more than
 // kMaxDetections detections, or a non-finite or negative-size box or non-finite score.
-void validate(const msg::Detections& message);
+void validate(const msg::DetectionFrame& message);
 // Also checks that `embeddings` belongs to `detections` (stream and frame) and holds exactly
 // count x dimension finite values.
-void validate(const msg::Embeddings& embeddings, const msg::Detections& detections);
+void validate(const msg::EmbeddingFrame& embeddings, const msg::DetectionFrame& detections);
 
 // Validates, then converts. `embeddings` may be null: the frame is then tracked IoU-only.
-Frame toFrame(const msg::Detections& detections, const msg::Embeddings* embeddings = nullptr);
+Frame toFrame(const msg::DetectionFrame& detections, const msg::EmbeddingFrame* embeddings = nullptr);
 
-// --- cort::TrackReport / FrameResult <-> msg::Track / msg::Tracks ----------------------------
-msg::Track toTrackMessage(const TrackReport& report);
+// --- cort::TrackReport / FrameResult <-> msg::Track / msg::TrackFrame ----------------------------
+// `reported`: the output policy keeps the track in this frame's results (isReported).
+msg::Track toTrackMessage(const TrackReport& report, bool reported);
 // Throws std::invalid_argument for a state or stage outside the enums.
 TrackReport toTrackReport(const msg::Track& message);
 
-// Every track of `result` (alive and deleted; Track.state tells them apart).
-msg::Tracks toTracksMessage(const FrameResult& result, const std::string& stream, std::int64_t stamp_ns,
-                            bool iou_only);
+// Every track of `result` (alive and deleted; Track.state tells them apart), each marked
+// Track.reported under `output`.
+msg::TrackFrame toTracksMessage(const FrameResult& result, const std::string& stream, std::int64_t stamp_ns,
+                                bool iou_only, const OutputParams& output);
 // Throws std::invalid_argument for more than kMaxTracks tracks, non-finite boxes, or bad
 // state/stage values. The per-stage counters of StageTimings are not on the wire and come back 0.
-void validate(const msg::Tracks& message);
-FrameResult toFrameResult(const msg::Tracks& message);
+void validate(const msg::TrackFrame& message);
+FrameResult toFrameResult(const msg::TrackFrame& message);
 
 // --- one class group's traffic: msg::GroupFrame / msg::GroupTracks ---------------------------
 // The GroupFrame of `group` for `frame`: the detections at the (ascending) frame-level indices

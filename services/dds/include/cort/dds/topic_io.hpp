@@ -1,7 +1,7 @@
 #pragma once
 // Typed, RAII DDS endpoints: Writer<T, PubSubType> and Reader<T, PubSubType>, where T is a
-// generated message (cort::msg::Detections) and PubSubType its generated type support
-// (cort::msg::DetectionsPubSubType).
+// generated message (cort::msg::DetectionFrame) and PubSubType its generated type support
+// (cort::msg::DetectionFramePubSubType).
 //
 // Each endpoint owns its own Publisher/Subscriber and DataWriter/DataReader; the topic belongs to
 // the Participant (see participant.hpp). Destroy endpoints before their Participant.

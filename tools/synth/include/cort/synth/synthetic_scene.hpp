@@ -16,7 +16,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "cort/class_names.hpp"
+#include "cort/tracker/class_names.hpp"
 #include "cort/io/sequence.hpp"
 
 namespace cort::synth {

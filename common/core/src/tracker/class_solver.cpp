@@ -1,0 +1,284 @@
+// The CORT cascade for one class group, frame by frame:
+//
+//   1. predict   every track one frame ahead (Kalman dead reckoning)
+//   2. stage 1   all tracks x all detections, cost 1 - CIoU(prediction, detection), gated
+//   3. stage 2   leftover *effective* tracks x leftover detections,
+//                cost 1 - max_k cos(f_track_k, f_detection), gated; skipped when the frame has
+//                no embeddings (the paper's IoU-only mode) or stage 2 is disabled
+//   3b. recovery (optional, off by default) effective tracks still unmatched x low-score
+//                detections, on the stage-1 metric; low-score detections never start tracks
+//   4. lifecycle matched tracks update; unmatched tentative tracks are deleted (they had their
+//                one chance in stage 1); unmatched effective tracks count a miss and are deleted
+//                at out_patience; leftover detections scoring >= init_score start tentative tracks
+//
+// "Detections" in stages 1 and 2 are those scoring at least detection.min_score; the Tracker
+// only passes lower ones when recovery is on.
+//
+// Stage 2 only sees effective tracks because a tentative track has no appearance history worth
+// trusting yet: the paper deletes a tentative track that fails stage 1.
+
+#include "cort/tracker/class_solver.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "cort/geometry/box_similarity.hpp"
+
+namespace cort {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double microsecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+StageTimings& StageTimings::operator+=(const StageTimings& o) {
+  predict_us += o.predict_us;
+  stage1_us += o.stage1_us;
+  stage2_us += o.stage2_us;
+  lifecycle_us += o.lifecycle_us;
+  tracks += o.tracks;
+  detections += o.detections;
+  stage1_matches += o.stage1_matches;
+  stage2_matches += o.stage2_matches;
+  recovery_matches += o.recovery_matches;
+  return *this;
+}
+
+ClassSolver::ClassSolver(ClassGroup group, const TrackerConfig& config)
+    : group_(std::move(group)),
+      stage1_(config.stage1),
+      stage2_(config.stage2),
+      lifecycle_(config.lifecycle),
+      motion_(config.motion),
+      output_(config.output),
+      recovery_(config.recovery),
+      min_score_(config.min_score),
+      reupdate_(config.reupdate_after_misses),
+      init_score_(config.init_score),
+      assignment_(makeAssignmentAlgorithm(config.assignment.algorithm, config.assignment.dummy_margin)) {
+  ClassId max_id = 0;
+  for (ClassId id : group_.classes) max_id = std::max(max_id, id);
+  position_of_class_.assign(static_cast<std::size_t>(max_id) + 1, -1);
+  for (std::size_t i = 0; i < group_.classes.size(); ++i) {
+    position_of_class_[static_cast<std::size_t>(group_.classes[i])] = static_cast<ClassId>(i);
+  }
+}
+
+std::size_t ClassSolver::positionInGroup(ClassId id) const {
+  return static_cast<std::size_t>(position_of_class_.at(static_cast<std::size_t>(id)));
+}
+
+const std::vector<TrackReport>& ClassSolver::step(const Frame& frame,
+                                                  const std::vector<int>& detections) {
+  timings_ = StageTimings{};
+  timings_.tracks = static_cast<int>(tracks_.size());
+  timings_.detections = static_cast<int>(detections.size());
+
+  auto start = Clock::now();
+  predict();
+  high_.clear();
+  low_.clear();
+  for (int d : detections) {
+    (frame.detections[static_cast<std::size_t>(d)].score >= min_score_ ? high_ : low_).push_back(d);
+  }
+  timings_.predict_us = microsecondsSince(start);
+
+  start = Clock::now();
+  matchGeometry(frame, high_);
+  timings_.stage1_us = microsecondsSince(start);
+
+  if (stage2_.enabled && frame.hasEmbeddings() && !open_tracks_.empty() &&
+      !open_detections_.empty()) {
+    start = Clock::now();
+    matchAppearance(frame, high_);
+    timings_.stage2_us = microsecondsSince(start);
+  }
+
+  start = Clock::now();
+  if (!low_.empty()) recoverWithLowScores(frame);
+  finishFrame(frame, high_);
+  timings_.lifecycle_us = microsecondsSince(start);
+  return reports_;
+}
+
+void ClassSolver::predict() {
+  for (Track& t : tracks_) {
+    t.filter.predict();
+    t.lifecycle.beginFrame();
+    t.detection_index = -1;
+    t.stage = MatchStage::None;
+  }
+}
+
+void ClassSolver::matchGeometry(const Frame& frame, const std::vector<int>& detections) {
+  const int rows = static_cast<int>(tracks_.size());
+  const int cols = static_cast<int>(detections.size());
+  detection_taken_.assign(static_cast<std::size_t>(cols), 0);
+  open_tracks_.clear();
+  open_detections_.clear();
+
+  if (rows > 0 && cols > 0) {
+    track_boxes_.clear();
+    for (const Track& t : tracks_) track_boxes_.push_back(t.filter.box());
+    detection_boxes_.clear();
+    for (int d : detections) detection_boxes_.push_back(frame.detections[static_cast<std::size_t>(d)].box);
+    fillBoxCosts(stage1_.metric, track_boxes_, detection_boxes_, cost_);
+    const Assignment result = assignment_->solve(cost_, stage1_.max_cost);
+    for (const auto& [row, col] : result.matches) {
+      applyMatch(tracks_[static_cast<std::size_t>(row)], frame, detections[static_cast<std::size_t>(col)],
+                 MatchStage::Geometry);
+      detection_taken_[static_cast<std::size_t>(col)] = 1;
+    }
+    timings_.stage1_matches = static_cast<int>(result.matches.size());
+  }
+
+  for (int i = 0; i < rows; ++i) {
+    const Track& t = tracks_[static_cast<std::size_t>(i)];
+    if (t.stage == MatchStage::None && t.lifecycle.isEffective()) open_tracks_.push_back(i);
+  }
+  for (int j = 0; j < cols; ++j) {
+    if (!detection_taken_[static_cast<std::size_t>(j)]) open_detections_.push_back(j);
+  }
+}
+
+void ClassSolver::matchAppearance(const Frame& frame, const std::vector<int>& detections) {
+  const int dim = static_cast<int>(frame.embeddings.cols());
+  const int rows = static_cast<int>(open_tracks_.size());
+  const int cols = static_cast<int>(open_detections_.size());
+
+  normalized_.resize(cols, dim);
+  for (int j = 0; j < cols; ++j) {
+    const int det = detections[static_cast<std::size_t>(open_detections_[static_cast<std::size_t>(j)])];
+    normalizeEmbedding(frame.embeddings.row(det).data(), normalized_.row(j).data(), dim);
+  }
+
+  cost_.resize(rows, cols);
+  for (int i = 0; i < rows; ++i) {
+    const EmbeddingHistory& history = tracks_[static_cast<std::size_t>(open_tracks_[static_cast<std::size_t>(i)])].appearance;
+    for (int j = 0; j < cols; ++j) {
+      // A history from another model (other dimension) says nothing about this detection.
+      const double cosine =
+          history.dimension() == dim ? static_cast<double>(history.maxCosine(normalized_.row(j).data())) : 0.0;
+      cost_(i, j) = std::clamp(1.0 - cosine, 0.0, 2.0);
+    }
+  }
+  const Assignment result = assignment_->solve(cost_, stage2_.max_cost);
+  for (const auto& [row, col] : result.matches) {
+    const int det = detections[static_cast<std::size_t>(open_detections_[static_cast<std::size_t>(col)])];
+    applyMatch(tracks_[static_cast<std::size_t>(open_tracks_[static_cast<std::size_t>(row)])], frame, det,
+               MatchStage::Appearance);
+    detection_taken_[static_cast<std::size_t>(open_detections_[static_cast<std::size_t>(col)])] = 1;
+  }
+  timings_.stage2_matches = static_cast<int>(result.matches.size());
+}
+
+void ClassSolver::recoverWithLowScores(const Frame& frame) {
+  stage_rows_.clear();
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    const Track& t = tracks_[i];
+    if (t.stage == MatchStage::None && t.lifecycle.isEffective()) stage_rows_.push_back(static_cast<int>(i));
+  }
+  if (stage_rows_.empty()) return;
+  track_boxes_.clear();
+  for (int i : stage_rows_) track_boxes_.push_back(tracks_[static_cast<std::size_t>(i)].filter.box());
+  detection_boxes_.clear();
+  for (int d : low_) detection_boxes_.push_back(frame.detections[static_cast<std::size_t>(d)].box);
+  fillBoxCosts(stage1_.metric, track_boxes_, detection_boxes_, cost_);
+  const Assignment result = assignment_->solve(cost_, recovery_.max_cost);
+  for (const auto& [row, col] : result.matches) {
+    applyMatch(tracks_[static_cast<std::size_t>(stage_rows_[static_cast<std::size_t>(row)])], frame,
+               low_[static_cast<std::size_t>(col)], MatchStage::Geometry);
+  }
+  timings_.recovery_matches = static_cast<int>(result.matches.size());
+}
+
+void ClassSolver::applyMatch(Track& track, const Frame& frame, int detection, MatchStage stage) {
+  const Detection& det = frame.detections[static_cast<std::size_t>(detection)];
+  const std::uint32_t missed = track.lifecycle.misses();
+  if (reupdate_ && missed > 0) {
+    // Replay the gap from the last observed state on a straight line to this detection.
+    track.filter = track.last_observed;
+    for (std::uint32_t k = 1; k <= missed; ++k) {
+      const double w = static_cast<double>(k) / static_cast<double>(missed + 1);
+      const Box& a = track.last_detection;
+      const Box& b = det.box;
+      track.filter.predict();
+      track.filter.update({a.x1 + w * (b.x1 - a.x1), a.y1 + w * (b.y1 - a.y1), a.x2 + w * (b.x2 - a.x2),
+                           a.y2 + w * (b.y2 - a.y2)});
+    }
+    track.filter.predict();
+  }
+  track.filter.update(det.box);
+  if (reupdate_) track.last_observed = track.filter;
+  track.lifecycle.onMatch();
+  track.vote.add(positionInGroup(det.class_id), det.score);
+  track.last_detection = det.box;
+  track.last_score = det.score;
+  track.detection_index = detection;
+  track.stage = stage;
+  if (frame.hasEmbeddings()) {
+    const int dim = static_cast<int>(frame.embeddings.cols());
+    if (track.appearance.dimension() != dim) track.appearance = EmbeddingHistory(stage2_.history, dim);
+    track.appearance.push(frame.embeddings.row(detection).data());
+  }
+}
+
+void ClassSolver::finishFrame(const Frame& frame, const std::vector<int>& detections) {
+  reports_.clear();
+  for (Track& t : tracks_) {
+    if (t.stage == MatchStage::None) t.lifecycle.onMiss();
+    reports_.push_back(report(t));
+  }
+  tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
+                               [](const Track& t) { return t.lifecycle.isDeleted(); }),
+                tracks_.end());
+
+  for (std::size_t j = 0; j < detections.size(); ++j) {
+    if (detection_taken_[j]) continue;
+    const int index = detections[j];
+    const Detection& det = frame.detections[static_cast<std::size_t>(index)];
+    if (det.score < init_score_) continue;
+    Track t;
+    t.local_id = next_local_id_++;
+    t.filter = KalmanBoxFilter(det.box, motion_);
+    if (reupdate_) t.last_observed = t.filter;
+    t.lifecycle = TrackLifecycle(lifecycle_);
+    t.vote = ClassVote(group_.classes.size());
+    t.vote.add(positionInGroup(det.class_id), det.score);
+    t.last_detection = det.box;
+    t.last_score = det.score;
+    t.detection_index = index;
+    t.stage = MatchStage::None;
+    if (frame.hasEmbeddings()) {
+      t.appearance = EmbeddingHistory(stage2_.history, static_cast<int>(frame.embeddings.cols()));
+      t.appearance.push(frame.embeddings.row(index).data());
+    }
+    reports_.push_back(report(t));
+    tracks_.push_back(std::move(t));
+  }
+}
+
+TrackReport ClassSolver::report(const Track& t) const {
+  TrackReport r;
+  r.id = t.local_id;
+  r.class_id = group_.classes[t.vote.winner()];
+  const bool matched = t.detection_index >= 0;
+  r.box = (output_.box == ReportedBox::Detection && matched) ? t.last_detection : t.filter.box();
+  r.vx = t.filter.vx();
+  r.vy = t.filter.vy();
+  r.state = t.lifecycle.state();
+  r.age = t.lifecycle.age();
+  r.hits = t.lifecycle.hits();
+  r.misses = t.lifecycle.misses();
+  r.detection_index = t.detection_index;
+  r.stage = t.stage;
+  r.score = t.last_score;
+  return r;
+}
+
+}  // namespace cort

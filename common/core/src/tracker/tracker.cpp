@@ -1,0 +1,158 @@
+#include "cort/tracker/tracker.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace cort {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+
+double microseconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::micro>(b - a).count();
+}
+
+std::string where(const Frame& frame, std::size_t detection) {
+  return "frame " + std::to_string(frame.number) + ", detection " + std::to_string(detection);
+}
+}  // namespace
+
+bool isReported(const TrackReport& track, const OutputParams& output) {
+  switch (track.state) {
+    case TrackState::Deleted: return false;
+    case TrackState::Tentative: return output.tentative;
+    case TrackState::Effective: return track.misses == 0 || output.dead_reckoned;
+  }
+  return false;
+}
+
+Tracker::Tracker(const TrackerConfig& config)
+    : config_((validate(config), config)),
+      classes_(config_.classes),
+      groups_(makeClassGroups(config_, classes_)),
+      pool_(std::min<int>(resolveThreadCount(config_.threads), static_cast<int>(groups_.size()))) {
+  for (const ClassGroup& g : groups_.groups()) solvers_.push_back(std::make_unique<LocalGroupSolver>(g, config_));
+  reports_.resize(groups_.size(), nullptr);
+  ids_.resize(groups_.size());
+  group_detections_.resize(groups_.size());
+}
+
+std::size_t Tracker::trackCount() const {
+  std::size_t n = 0;
+  for (const auto& s : solvers_) n += s->trackCount();
+  return n;
+}
+
+const ClassGroup& Tracker::group(std::size_t group) const {
+  if (group >= groups_.size()) throw std::out_of_range("class group " + std::to_string(group) + " does not exist");
+  return groups_.groups()[group];
+}
+
+std::unique_ptr<GroupSolver> Tracker::makeLocalSolver(std::size_t g) const {
+  return std::make_unique<LocalGroupSolver>(group(g), config_);
+}
+
+void Tracker::replaceGroupSolver(std::size_t g, std::unique_ptr<GroupSolver> solver) {
+  group(g);  // range check
+  if (!solver) throw std::invalid_argument("replaceGroupSolver: null solver");
+  solvers_[g] = std::move(solver);
+  reports_[g] = nullptr;
+  ids_[g].clear();  // the old solver's tracks are gone; the new one's local ids get new global ids
+}
+
+void Tracker::validateFrame(const Frame& frame) const {
+  for (std::size_t i = 0; i < frame.detections.size(); ++i) {
+    const Detection& d = frame.detections[i];
+    if (d.class_id < 0 || static_cast<std::size_t>(d.class_id) >= classes_.size()) {
+      throw std::invalid_argument(where(frame, i) + ": class id " + std::to_string(d.class_id) +
+                                  " is not one of the " + std::to_string(classes_.size()) +
+                                  " configured classes");
+    }
+    if (!d.box.isValid()) {
+      throw std::invalid_argument(where(frame, i) + ": box is not finite or has negative size");
+    }
+    if (!std::isfinite(d.score)) throw std::invalid_argument(where(frame, i) + ": score is not finite");
+  }
+  if (frame.hasEmbeddings()) {
+    if (static_cast<std::size_t>(frame.embeddings.rows()) != frame.detections.size()) {
+      throw std::invalid_argument("frame " + std::to_string(frame.number) + ": " +
+                                  std::to_string(frame.embeddings.rows()) + " embeddings for " +
+                                  std::to_string(frame.detections.size()) + " detections");
+    }
+    if (!frame.embeddings.allFinite()) {
+      throw std::invalid_argument("frame " + std::to_string(frame.number) +
+                                  ": an embedding has a NaN or infinite value");
+    }
+  }
+}
+
+const FrameResult& Tracker::step(const Frame& frame) {
+  const auto start = Clock::now();
+  validateFrame(frame);
+
+  result_.frame = frame.number;
+  result_.tracks.clear();
+  result_.timings = StageTimings{};
+  result_.ignored_detections = 0;
+
+  for (auto& d : group_detections_) d.clear();
+  // Low scorers reach the solvers only as recovery candidates; ClassSolver splits them off.
+  const double floor = config_.recovery.enabled ? config_.recovery.min_score : config_.min_score;
+  for (std::size_t i = 0; i < frame.detections.size(); ++i) {
+    const Detection& d = frame.detections[i];
+    if (d.score < floor) {
+      ++result_.ignored_detections;
+      continue;
+    }
+    group_detections_[static_cast<std::size_t>(groups_.groupOf(d.class_id))].push_back(static_cast<int>(i));
+  }
+
+  // Only groups with tracks or detections have work; an idle group is not worth a task (and
+  // with one busy group the pool runs it inline, with no thread hand-off at all).
+  active_.clear();
+  std::size_t pairs = 0;
+  for (std::size_t g = 0; g < solvers_.size(); ++g) {
+    const std::size_t tracks = solvers_[g]->trackCount(), dets = group_detections_[g].size();
+    if (tracks == 0 && dets == 0) continue;
+    active_.push_back(static_cast<int>(g));
+    pairs += (tracks + 1) * (dets + 1);
+  }
+  const auto solve = [&](int task) {
+    const auto g = static_cast<std::size_t>(active_[static_cast<std::size_t>(task)]);
+    reports_[g] = &solvers_[g]->step(frame, group_detections_[g]);
+  };
+  const auto match_start = Clock::now();
+  for (int g : active_) solvers_[static_cast<std::size_t>(g)]->submit(frame, group_detections_[static_cast<std::size_t>(g)]);
+  if (pairs >= static_cast<std::size_t>(config_.parallel_min_pairs)) {
+    pool_.run(static_cast<int>(active_.size()), solve);
+  } else {
+    WorkerPool::runInline(static_cast<int>(active_.size()), solve);
+  }
+  const auto match_end = Clock::now();
+  result_.match_wall_us = microseconds(match_start, match_end);
+
+  // Serial merge: translate local ids to global ones, handing out new ids in group order.
+  for (int active : active_) {
+    const auto g = static_cast<std::size_t>(active);
+    result_.timings += solvers_[g]->timings();
+    auto& ids = ids_[g];
+    ids_scratch_.clear();
+    for (TrackReport r : *reports_[g]) {
+      const auto it = std::lower_bound(ids.begin(), ids.end(), std::make_pair(r.id, std::uint64_t{0}));
+      const std::uint64_t global = (it != ids.end() && it->first == r.id) ? it->second : next_id_++;
+      if (r.state != TrackState::Deleted) ids_scratch_.emplace_back(r.id, global);
+      r.id = global;
+      result_.tracks.push_back(r);
+    }
+    ids.swap(ids_scratch_);
+  }
+  std::sort(result_.tracks.begin(), result_.tracks.end(),
+            [](const TrackReport& a, const TrackReport& b) { return a.id < b.id; });
+  result_.total_us = microseconds(start, Clock::now());
+  return result_;
+}
+
+}  // namespace cort

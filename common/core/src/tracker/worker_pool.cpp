@@ -1,0 +1,124 @@
+#include "cort/tracker/worker_pool.hpp"
+
+#include <algorithm>
+#include <utility>
+
+namespace cort {
+
+namespace {
+// About 20-50 us of polling before a worker blocks: covers the gap between two frames of a
+// 10-detection scene without burning a core when the tracker is idle.
+constexpr int kSpinIterations = 20000;
+
+inline void cpuRelax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+}  // namespace
+
+int resolveThreadCount(int configured) {
+  if (configured > 0) return configured;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+WorkerPool::WorkerPool(int threads) {
+  for (int i = 1; i < threads; ++i) workers_.emplace_back([this] { workerLoop(); });
+}
+
+WorkerPool::~WorkerPool() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+    generation_.fetch_add(1, std::memory_order_release);
+  }
+  wake_.notify_all();
+  for (auto& w : workers_) w.join();
+}
+
+void WorkerPool::drain() {
+  while (true) {
+    const int i = next_.fetch_add(1, std::memory_order_relaxed);
+    if (i >= count_) return;
+    try {
+      (*task_)(i);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!error_) error_ = std::current_exception();
+    }
+    if (remaining_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_.notify_all();
+    }
+  }
+}
+
+void WorkerPool::runInline(int count, const std::function<void(int)>& task) {
+  for (int i = 0; i < count; ++i) task(i);
+}
+
+void WorkerPool::run(int count, const std::function<void(int)>& task) {
+  if (count <= 0) return;
+  if (workers_.empty() || count == 1) {
+    for (int i = 0; i < count; ++i) task(i);
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    task_ = &task;
+    count_ = count;
+    error_ = nullptr;
+    next_.store(0, std::memory_order_relaxed);
+    remaining_.store(count, std::memory_order_relaxed);
+    generation_.fetch_add(1, std::memory_order_release);
+  }
+  wake_.notify_all();
+  drain();
+  // Wait for the tasks other threads took, and for every worker to leave drain() so that the
+  // next batch cannot be confused with this one.
+  for (int spin = 0; spin < kSpinIterations; ++spin) {
+    if (remaining_.load(std::memory_order_acquire) == 0 &&
+        active_workers_.load(std::memory_order_acquire) == 0) {
+      break;
+    }
+    cpuRelax();
+  }
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait(lock, [this] {
+      return remaining_.load(std::memory_order_acquire) == 0 &&
+             active_workers_.load(std::memory_order_acquire) == 0;
+    });
+    task_ = nullptr;
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  }
+}
+
+void WorkerPool::workerLoop() {
+  std::uint64_t seen = 0;
+  while (true) {
+    std::uint64_t gen = generation_.load(std::memory_order_acquire);
+    for (int spin = 0; gen == seen && spin < kSpinIterations; ++spin) {
+      cpuRelax();
+      gen = generation_.load(std::memory_order_acquire);
+    }
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [&] { return stop_ || generation_.load(std::memory_order_acquire) != seen; });
+      if (stop_) return;
+      seen = generation_.load(std::memory_order_acquire);
+      // A worker that wakes after its batch finished must not touch the next one: run() only
+      // starts a batch after every active worker has left, and this check is under the lock.
+      if (remaining_.load(std::memory_order_acquire) == 0) continue;
+      active_workers_.fetch_add(1, std::memory_order_acq_rel);
+    }
+    drain();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      active_workers_.fetch_sub(1, std::memory_order_acq_rel);
+    }
+    done_.notify_all();
+  }
+}
+
+}  // namespace cort
