@@ -37,7 +37,9 @@ int resolveDomainId(int requested) {
 Participant::Participant(const std::string& name, int domain_id)
     : name_(name), domain_id_(resolveDomainId(domain_id)) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  // Starting from the factory default keeps XML profiles working when someone loads them.
+  // XML profiles (FASTRTPS_DEFAULT_PROFILES_FILE) reach the default QoS only once loaded: the
+  // factory loads them lazily in create_participant, after this copy would have been taken.
+  factory->load_profiles();
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name_);
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id_), qos);
