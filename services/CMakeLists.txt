@@ -42,6 +42,7 @@ set_target_properties(cort_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_subdirectory(dds)
 add_subdirectory(examples/track_subscriber)
+add_subdirectory(examples/cyclone_peer)
 
 # The tracker service (needs cort_dds).
 add_subdirectory(tracker)

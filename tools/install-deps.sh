@@ -15,6 +15,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev      # tests
   libbenchmark-dev               # cort-bench
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools   # DDS service (services/, idl/)
+  cyclonedds-dev cyclonedds-tools   # another vendor's DDS: cort-cyclone-peer and its interop test
 )
 
 missing=()
