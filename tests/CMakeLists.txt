@@ -67,4 +67,18 @@ if(TARGET cort_dds)
   target_link_libraries(tracker_service_test PRIVATE cort_dds)
   target_compile_definitions(tracker_service_test PRIVATE CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>")
   add_dependencies(tracker_service_test cort-tracker)
+  # Another vendor's DDS: cort-cyclone-peer (Eclipse Cyclone DDS) against cort-replay, cort-tracker
+  # and cort-record (domains 170-173).
+  if(TARGET cort-cyclone-peer)
+    cort_add_test(cyclone_interop_test integration/cyclone_interop_test.cpp)
+    target_compile_definitions(cyclone_interop_test PRIVATE
+      CORT_REPLAY_BIN="$<TARGET_FILE:cort-replay>"
+      CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"
+      CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
+      CORT_CYCLONE_PEER_BIN="$<TARGET_FILE:cort-cyclone-peer>"
+      CORT_VERSION="${PROJECT_VERSION}")
+    add_dependencies(cyclone_interop_test cort-cyclone-peer cort-replay cort-record cort-tracker cort-track)
+  else()
+    message(STATUS "cyclone_interop_test not built: Eclipse Cyclone DDS not found (see services/examples/cyclone_peer)")
+  endif()
 endif()
