@@ -8,9 +8,9 @@
        ports of (domain, participant index); "none" (0.10's default) uses random ports instead.
      - Peers 127.0.0.1: SPDP goes to the well-known ports of indices 0..MaxAutoParticipantIndex-1
        (9 by default) on this host; Fast DDS's initial peers reach Cyclone's index the same way.
-     - GenerateKeyhash: Fast DDS 2.9 takes an instance's identity from the key hash; without it,
-       Fast DDS ignores Cyclone's "reader deleted" and "participant left" messages, so a CORT writer
-       keeps waiting for acknowledgments from a Cyclone reader that has exited. -->
+     - GenerateKeyhash: key hashes tell Fast DDS 2.9 which reader or participant a "deleted"
+       message is about; without them it did not notice a Cyclone reader exit, and cort-tracker
+       waited 5 s at exit for that reader's acknowledgments (measured). -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain Id="any">
     <General>
