@@ -11,6 +11,8 @@ add_library(cort_core
   core/src/track/track_lifecycle.cpp
   core/src/tracker/class_names.cpp
   core/src/tracker/class_groups.cpp
+  core/src/tracker/config_value.cpp
+  core/src/tracker/config_keys.cpp
   core/src/tracker/tracker_config.cpp
   core/src/tracker/class_solver.cpp
   core/src/tracker/worker_pool.cpp

@@ -160,7 +160,7 @@ int main(int argc, char** argv) {
           continue;
         }
         auto& solver = solvers[message->stream()];
-        if (!solver) solver = std::make_unique<ClassSolver>(*group, config);
+        if (!solver) solver = std::make_unique<ClassSolver>(*group, groupConfig(config, *group));
         local.resize(frame.detections.size());
         std::iota(local.begin(), local.end(), 0);
         std::vector<TrackReport> reports = solver->step(frame, local);

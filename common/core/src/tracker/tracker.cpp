@@ -34,7 +34,12 @@ Tracker::Tracker(const TrackerConfig& config)
       classes_(config_.classes),
       groups_(makeClassGroups(config_, classes_)),
       pool_(std::min<int>(resolveThreadCount(config_.threads), static_cast<int>(groups_.size()))) {
-  for (const ClassGroup& g : groups_.groups()) solvers_.push_back(std::make_unique<LocalGroupSolver>(g, config_));
+  // Each group's solver runs with the group's own parameters (its overrides applied).
+  for (const ClassGroup& g : groups_.groups()) {
+    const TrackerConfig parameters = groupConfig(config_, g);
+    lowest_scores_.push_back(lowestSolvedScore(parameters));
+    solvers_.push_back(std::make_unique<LocalGroupSolver>(g, parameters));
+  }
   reports_.resize(groups_.size(), nullptr);
   ids_.resize(groups_.size());
   group_detections_.resize(groups_.size());
@@ -52,7 +57,7 @@ const ClassGroup& Tracker::group(std::size_t group) const {
 }
 
 std::unique_ptr<GroupSolver> Tracker::makeLocalSolver(std::size_t g) const {
-  return std::make_unique<LocalGroupSolver>(group(g), config_);
+  return std::make_unique<LocalGroupSolver>(group(g), groupConfig(config_, group(g)));
 }
 
 void Tracker::replaceGroupSolver(std::size_t g, std::unique_ptr<GroupSolver> solver) {
@@ -100,14 +105,14 @@ const FrameResult& Tracker::step(const Frame& frame) {
 
   for (auto& d : group_detections_) d.clear();
   // Low scorers reach the solvers only as recovery candidates; ClassSolver splits them off.
-  const double floor = config_.recovery.enabled ? config_.recovery.min_score : config_.min_score;
   for (std::size_t i = 0; i < frame.detections.size(); ++i) {
     const Detection& d = frame.detections[i];
-    if (d.score < floor) {
+    const auto g = static_cast<std::size_t>(groups_.groupOf(d.class_id));
+    if (d.score < lowest_scores_[g]) {
       ++result_.ignored_detections;
       continue;
     }
-    group_detections_[static_cast<std::size_t>(groups_.groupOf(d.class_id))].push_back(static_cast<int>(i));
+    group_detections_[g].push_back(static_cast<int>(i));
   }
 
   // Only groups with tracks or detections have work; an idle group is not worth a task (and

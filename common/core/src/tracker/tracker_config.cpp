@@ -1,24 +1,69 @@
 #include "cort/tracker/tracker_config.hpp"
 
-#include <cmath>
+#include <algorithm>
 #include <stdexcept>
+
+#include "cort/tracker/config_keys.hpp"
 
 namespace cort {
 
 namespace {
+
 void require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
 }
+
+// Every key's range, and the rules between keys. `prefix` names a group's keys in the messages:
+// "groups.Pedestrian.".
+void validateKeys(const TrackerConfig& c, const std::string& prefix) {
+  for (const ConfigKey& key : configKeys()) {
+    if (key.hasField() && !key.inRange(key.get(c))) {
+      throw std::invalid_argument(prefix + key.path + " must be " + key.rangeText());
+    }
+  }
+  require(!c.recovery.enabled || c.recovery.min_score <= c.min_score,
+          prefix + "recovery.min_score must not exceed " + prefix + "detection.min_score");
+}
+
+std::string groupNames(const ClassGroups& groups) {
+  std::string names;
+  for (const ClassGroup& g : groups.groups()) names += (names.empty() ? "" : ", ") + g.name;
+  return names;
+}
+
+void applyOverrides(TrackerConfig& c, const GroupOverrides& overrides) {
+  for (const ParameterOverride& p : overrides.parameters) {
+    const ConfigKey* key = findConfigKey(p.key);
+    const std::string where = "groups." + overrides.group + "." + p.key;
+    require(key != nullptr, where + ": unknown key");
+    require(key->per_group && key->hasField(), where + ": " + p.key + " cannot be set per class group");
+    try {
+      key->set(c, p.value);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("groups." + overrides.group + "." + e.what());
+    }
+  }
+}
+
 }  // namespace
 
 void applyMode(TrackerConfig& config, TrackerMode mode) {
   switch (mode) {
-    case TrackerMode::Cort: break;
+    case TrackerMode::Cort:
+      break;
     case TrackerMode::Monolithic:
       config.monolithic_groups = true;
       config.assignment.algorithm = AssignmentKind::Hungarian;
       break;
-    case TrackerMode::IouOnly: config.stage2.enabled = false; break;
+    case TrackerMode::IouOnly:
+      config.stage2.enabled = false;
+      for (GroupOverrides& g : config.group_overrides) {
+        auto& p = g.parameters;
+        p.erase(
+            std::remove_if(p.begin(), p.end(), [](const ParameterOverride& o) { return o.key == "stage2.enabled"; }),
+            p.end());
+      }
+      break;
   }
 }
 
@@ -31,49 +76,74 @@ TrackerMode parseTrackerMode(const std::string& name) {
 
 const char* toString(TrackerMode mode) {
   switch (mode) {
-    case TrackerMode::Cort: return "cort";
-    case TrackerMode::Monolithic: return "monolithic";
-    case TrackerMode::IouOnly: return "iou-only";
+    case TrackerMode::Cort:
+      return "cort";
+    case TrackerMode::Monolithic:
+      return "monolithic";
+    case TrackerMode::IouOnly:
+      return "iou-only";
   }
   return "?";
 }
 
 void validate(const TrackerConfig& c) {
   require(!c.classes.empty(), "classes must list at least one class");
-  require(c.threads >= 0, "threads must be >= 0 (0 = one per core)");
-  require(c.parallel_min_pairs >= 0, "parallel_min_pairs must be >= 0");
-  require(std::isfinite(c.min_score), "detection.min_score must be finite");
-  require(std::isfinite(c.init_score), "track.init_score must be finite");
-  require(c.lifecycle.in_patience >= 0, "track.in_patience must be >= 0");
-  require(c.lifecycle.out_patience >= 1, "track.out_patience must be >= 1");
-  require(std::isfinite(c.stage1.max_cost) && c.stage1.max_cost > 0.0 && c.stage1.max_cost <= 2.0,
-          "stage1.max_cost must be in (0, 2]");
-  require(c.stage2.history >= 1 && c.stage2.history <= 1024, "stage2.history must be in [1, 1024]");
-  require(std::isfinite(c.stage2.max_cost) && c.stage2.max_cost > 0.0 && c.stage2.max_cost <= 2.0,
-          "stage2.max_cost must be in (0, 2]");
-  require(std::isfinite(c.recovery.min_score), "recovery.min_score must be finite");
-  require(!c.recovery.enabled || c.recovery.min_score <= c.min_score,
-          "recovery.min_score must not exceed detection.min_score");
-  require(std::isfinite(c.recovery.max_cost) && c.recovery.max_cost > 0.0 && c.recovery.max_cost <= 2.0,
-          "recovery.max_cost must be in (0, 2]");
-  require(std::isfinite(c.motion.std_position) && c.motion.std_position > 0.0,
-          "motion.std_position must be > 0");
-  require(std::isfinite(c.motion.std_velocity) && c.motion.std_velocity > 0.0,
-          "motion.std_velocity must be > 0");
-  require(std::isfinite(c.motion.std_measurement) && c.motion.std_measurement > 0.0,
-          "motion.std_measurement must be > 0");
-  require(c.offline.max_interpolation_gap >= 0 && c.offline.max_interpolation_gap <= 10000,
-          "offline.max_interpolation_gap must be in [0, 10000]");
-  require(c.offline.min_track_hits >= 0, "offline.min_track_hits must be >= 0");
-  require(std::isfinite(c.assignment.dummy_margin) && c.assignment.dummy_margin > 0.0,
-          "assignment.dummy_margin must be > 0");
-  const ClassNames names(c.classes);  // throws on duplicates
-  (void)makeClassGroups(c, names);    // throws on bad groups
+  validateKeys(c, "");
+  const ClassNames names(c.classes);                     // throws on duplicates
+  const ClassGroups groups = makeClassGroups(c, names);  // throws on bad groups
+  for (std::size_t i = 0; i < c.group_overrides.size(); ++i) {
+    const GroupOverrides& o = c.group_overrides[i];
+    for (std::size_t j = 0; j < i; ++j) {
+      require(c.group_overrides[j].group != o.group, "groups." + o.group + ": the group's parameters are given twice");
+    }
+    validateKeys(groupConfig(c, findClassGroup(groups, names, o.group)), "groups." + o.group + ".");
+  }
+}
+
+const ClassGroup& findClassGroup(const ClassGroups& groups, const ClassNames& classes, const std::string& name) {
+  for (const ClassGroup& g : groups.groups()) {
+    if (g.name == name) return g;
+  }
+  std::string message = "groups." + name + ": no class group of that name (groups: " + groupNames(groups) + ")";
+  if (const auto id = classes.find(name)) {
+    message += "; class " + classes.name(*id) + " is in group " +
+               groups.group(static_cast<std::size_t>(groups.groupOf(*id))).name;
+  }
+  throw std::invalid_argument(message);
 }
 
 ClassGroups makeClassGroups(const TrackerConfig& config, const ClassNames& classes) {
   if (config.monolithic_groups) return ClassGroups::single(classes);
   return ClassGroups(classes, config.groups);
+}
+
+TrackerConfig groupConfig(const TrackerConfig& config, const ClassGroup& group) {
+  TrackerConfig c = config;
+  c.group_overrides.clear();
+  for (const GroupOverrides& o : config.group_overrides) {
+    if (o.group == group.name) applyOverrides(c, o);
+  }
+  return c;
+}
+
+void setGroupParameter(TrackerConfig& config, const std::string& group, const std::string& key, ConfigValue value) {
+  auto g = std::find_if(config.group_overrides.begin(), config.group_overrides.end(),
+                        [&](const GroupOverrides& o) { return o.group == group; });
+  if (g == config.group_overrides.end()) {
+    config.group_overrides.push_back({group, {}});
+    g = std::prev(config.group_overrides.end());
+  }
+  for (ParameterOverride& p : g->parameters) {
+    if (p.key == key) {
+      p.value = std::move(value);
+      return;
+    }
+  }
+  g->parameters.push_back({key, std::move(value)});
+}
+
+double lowestSolvedScore(const TrackerConfig& config) {
+  return config.recovery.enabled ? config.recovery.min_score : config.min_score;
 }
 
 }  // namespace cort

@@ -96,6 +96,7 @@ class Tracker {
   ClassNames classes_;
   ClassGroups groups_;
   std::vector<std::unique_ptr<GroupSolver>> solvers_;
+  std::vector<double> lowest_scores_;  // per group: lowestSolvedScore() of its parameters
   std::vector<const std::vector<TrackReport>*> reports_;  // per group: of its last step
   WorkerPool pool_;
   std::uint64_t next_id_ = 1;

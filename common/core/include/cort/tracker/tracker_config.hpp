@@ -1,12 +1,13 @@
 #pragma once
-// Every tracker parameter, as plain data. deploy/config/README.md documents each key of the YAML
-// form (read by cort_config); the defaults here are the defaults there.
+// Every tracker parameter, as plain data. The key table (config_keys.hpp) maps each YAML key to its
+// field here, with its range and documentation; the defaults here are the defaults everywhere.
 
 #include <string>
 #include <vector>
 
 #include "cort/assignment/assignment_algorithm.hpp"
 #include "cort/tracker/class_groups.hpp"
+#include "cort/tracker/config_value.hpp"
 #include "cort/geometry/box_similarity.hpp"
 #include "cort/track/kalman_filter.hpp"
 #include "cort/track/track_lifecycle.hpp"
@@ -67,11 +68,30 @@ struct OfflineParams {
   bool enabled() const { return backfill_tentative || max_interpolation_gap > 0 || min_track_hits > 0; }
 };
 
+// A parameter that one class group sets to its own value. `key` is a key of the table that may be
+// set per group (ConfigKey::per_group), e.g. "stage1.max_cost".
+struct ParameterOverride {
+  std::string key;
+  ConfigValue value;
+};
+
+// The parameters one class group sets differently from the rest, by the group's name: a
+// configured group's name, a class's name for the group of its own that a class no group names
+// gets, or "all" for the monolithic group.
+struct GroupOverrides {
+  std::string group;
+  std::vector<ParameterOverride> parameters;  // at most one per key
+};
+
 struct TrackerConfig {
   std::vector<std::string> classes = {"object"};
   // Empty: one group per class. See ClassGroups for the rules.
   std::vector<ClassGroupSpec> groups;
   bool monolithic_groups = false;  // set by TrackerMode::Monolithic: one group "all"
+  // Per-group parameters (YAML: groups.<name>.<key>), kept apart from `groups` and found by name:
+  // giving a class's own group a parameter must not make it a configured group, which would move
+  // it to the front of the group order and so change the track ids.
+  std::vector<GroupOverrides> group_overrides;
   int threads = 0;                 // worker threads; 0 = one per core
   // A frame whose groups hold fewer (tracks + 1) x (detections + 1) pairs than this, summed, is
   // solved on the calling thread: handing work to another core costs a few microseconds, more
@@ -94,15 +114,36 @@ struct TrackerConfig {
 };
 
 // Applies a mode on top of a configuration: Monolithic forces one group and the Hungarian
-// solver, IouOnly disables stage 2, Cort changes nothing.
+// algorithm, IouOnly disables stage 2 (in every group: it drops stage2.enabled overrides), Cort
+// changes nothing.
 void applyMode(TrackerConfig& config, TrackerMode mode);
 TrackerMode parseTrackerMode(const std::string& name);  // "cort" | "monolithic" | "iou-only"
 const char* toString(TrackerMode mode);
 
-// Throws std::invalid_argument naming the offending key, e.g. "track.in_patience must be >= 0".
+// Checks every key's range (config_keys.hpp), the rules between keys, the classes and groups, and
+// each group's overrides: that the group exists, that the key may be set per group, and the
+// group's effective parameters. Throws std::invalid_argument naming the offending key, e.g.
+// "track.in_patience must be >= 0" or "groups.Pedestrian.stage1.max_cost must be in (0, 2]".
 void validate(const TrackerConfig& config);
 
 // The class groups a configuration describes.
 ClassGroups makeClassGroups(const TrackerConfig& config, const ClassNames& classes);
+
+// The group of `groups` named `name`. Throws std::invalid_argument "groups.<name>: no class group
+// of that name (groups: ...)", saying which group holds the class when `name` is a class's name.
+const ClassGroup& findClassGroup(const ClassGroups& groups, const ClassNames& classes, const std::string& name);
+
+// The parameters `group`'s solver runs with: `config` with the group's overrides applied (and no
+// overrides left in it). Every ClassSolver is built from this, in the Tracker and in cort-solver.
+// Throws std::invalid_argument for an override that names an unknown or non-per-group key.
+TrackerConfig groupConfig(const TrackerConfig& config, const ClassGroup& group);
+
+// Sets group `group`'s `key` to `value`, replacing an earlier value of that key.
+void setGroupParameter(TrackerConfig& config, const std::string& group, const std::string& key, ConfigValue value);
+
+// The lowest detection score a solver with these parameters is given: recovery.min_score when
+// recovery is on (lower scorers are recovery candidates only), detection.min_score otherwise.
+// The Tracker counts lower ones as ignored.
+double lowestSolvedScore(const TrackerConfig& config);
 
 }  // namespace cort
