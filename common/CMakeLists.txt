@@ -36,10 +36,13 @@ target_link_libraries(cort_io PUBLIC cort_core)
 # cort_config: the YAML configuration, kept out of the core so the core stays framework-free.
 add_library(cort_config
   config/src/tracker_config_yaml.cpp
+  config/src/tracker_config_writer.cpp
+  config/src/config_reference.cpp
+  config/src/config_schema.cpp
   config/src/config_source.cpp
 )
 target_include_directories(cort_config PUBLIC config/include)
-target_link_libraries(cort_config PUBLIC cort_core PRIVATE yaml-cpp)
+target_link_libraries(cort_config PUBLIC cort_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 
 # The deploy/config presets are compiled in, so `--config kitti` works from any folder and the
 # binaries never depend on where the source tree is.
