@@ -14,6 +14,7 @@ if(CORT_BUILD_BENCHMARKS)
   target_compile_definitions(cort-bench PRIVATE CORT_SHARED_DATA="${CORT_SHARED_DATA}")
 endif()
 add_subdirectory(cort-eval)
+add_subdirectory(cort-config)
 
 if(TARGET cort_dds)
   add_subdirectory(cort-replay)

@@ -1,5 +1,7 @@
+# yaml-language-server: $schema=cort-config.schema.json
 # CORT default configuration: every key, with its default value. deploy/config/README.md
 # documents each one. Other presets (kitti.yaml, mot.yaml) only differ where their data does.
+# The one exception is the class list: built in it is [object]; here it is a road scene's.
 classes: [car, truck, bus, motorbike, bicycle, pedestrian]
 groups: per-class
 mode: cort

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=cort-config.schema.json
 # KITTI tracking (10 frames/s, 1242x375). The class list is KITTI's own, so label_02 files and
 # PointRCNN detections read without renaming. See README.md for every key.
 # Tuned with cort-eval on the KITTI dev split with the public PointRCNN detections: one

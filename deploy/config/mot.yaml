@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=cort-config.schema.json
 # MOTChallenge (pedestrians, 7-30 frames/s). MOT det files carry no class: every detection is
 # the one class below. See README.md for every key.
 # Tuned with cort-eval on the five MOT15 training sequences that have public detections, one

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=cort-config.schema.json
 # The demo input (deploy/samples/synthetic, made by cort-synth): three KITTI-like classes with
 # appearance embeddings, so both cascade stages run. Otherwise the defaults.
 classes: [Car, Pedestrian, Cyclist]
