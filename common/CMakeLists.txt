@@ -14,6 +14,7 @@ add_library(cort_core
   core/src/tracker/tracker_config.cpp
   core/src/tracker/class_solver.cpp
   core/src/tracker/worker_pool.cpp
+  core/src/tracker/failover_solver.cpp
   core/src/tracker/tracker.cpp
   core/src/offline/offline_track_buffer.cpp
 )

@@ -46,7 +46,8 @@ class StreamJoiner {
   void addEmbeddings(const std::string& stream, std::int64_t frame, EmbeddingMatrix embeddings,
                      Clock::time_point now);
 
-  // Frames ready at `now`, per stream in arrival order. Call after every add and on a timer.
+  // Frames ready at `now`: stream by stream (in name order), each stream's in arrival order. Call
+  // after every add and on a timer.
   std::vector<JoinedFrame> release(Clock::time_point now);
 
   // When the next waiting frame times out (Clock::time_point::max() when none waits).

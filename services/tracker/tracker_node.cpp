@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -63,6 +64,7 @@ void validateEmbeddings(const msg::EmbeddingFrame& m) {
 TrackerNode::TrackerNode(TrackerNodeOptions options)
     : options_(std::move(options)),
       log_(options_.log != nullptr ? *options_.log : std::cerr),
+      pool_(resolveThreadCount(options_.config.threads)),
       participant_("cort-tracker", options_.domain),
       joiner_(options_.expect_embeddings, options_.join_wait) {
   validate(options_.config);
@@ -215,51 +217,98 @@ bool TrackerNode::ingest(Clock::time_point until) {
   return any;
 }
 
-const FrameResult* TrackerNode::solve(StreamState& stream, const JoinedFrame& joined) {
+std::unique_ptr<Tracker> TrackerNode::makeTracker(const std::string& stream) {
+  auto tracker = std::make_unique<Tracker>(options_.config, pool_);
+  Tracker* t = tracker.get();
+  for (auto& [g, link] : links_) {
+    const std::size_t group = g;
+    tracker->replaceGroupSolver(
+        g, std::make_unique<FailoverSolver>(std::make_unique<DdsGroupSolver>(*link, stream, options_.solver_timeout),
+                                            [t, group] { return t->makeLocalSolver(group); },
+                                            std::make_unique<FailoverLog>(*remote_stats_, link->group(), stream)));
+  }
+  return tracker;
+}
+
+void TrackerNode::solve(FrameJob& job) {
+  const JoinedFrame& joined = *job.joined;
   try {
-    if (!stream.tracker) {
-      stream.tracker = std::make_unique<Tracker>(options_.config);
-      Tracker* tracker = stream.tracker.get();
-      for (auto& [g, link] : links_) {
-        const std::size_t group = g;
-        tracker->replaceGroupSolver(
-            g, std::make_unique<RemoteGroupSolver>(*link, joined.stream, [tracker, group] { return tracker->makeLocalSolver(group); },
-                                                   options_.solver_timeout, *remote_stats_));
-      }
-    }
-    return &stream.tracker->step(joined.frame);
+    const FrameResult& result = job.stream->tracker->step(joined.frame);
+    job.step_us = result.total_us;
+    // Per-stream state only: this stream's task is the only one touching it.
+    job.stream->reported.add(result.tracks, options_.config.output);
+    job.message = dds::toTracksMessage(result, joined.stream, job.stamp_ns, joined.iou_only, options_.config.output);
   } catch (const std::invalid_argument& e) {
     // Tracker::step validates before it changes any state, so the stream continues unharmed.
-    error(invalid_frames_, std::string(dds::topic::kDetections) + " stream '" + joined.stream + "': " + e.what());
-    return nullptr;
+    job.error = std::string(dds::topic::kDetections) + " stream '" + joined.stream + "': " + e.what();
   }
 }
 
-void TrackerNode::publish(StreamState& stream, const std::string& name, const FrameResult& result,
-                          std::int64_t stamp_ns, bool iou_only) {
-  stream.reported.add(result.tracks, options_.config.output);
-  const msg::TrackFrame message = dds::toTracksMessage(result, name, stamp_ns, iou_only, options_.config.output);
+void TrackerNode::publish(const FrameJob& job) {
   // A KEEP_ALL writer's write() gives up after the reliability max_blocking_time (100 ms) while a
   // reader is a whole history behind; --lossless means waiting as long as it takes.
-  bool written = tracks_->write(message);
+  bool written = tracks_->write(job.message);
   while (!written && options_.lossless && !dds::shutdownRequested() && tracks_->matchedReaders() > 0)
-    written = tracks_->write(message);
+    written = tracks_->write(job.message);
   if (!written) ++publish_failures_;
 }
 
-void TrackerNode::track(JoinedFrame& joined) {
-  StreamState& s = streams_[joined.stream];
-  std::int64_t stamp_ns = 0;
-  if (!s.stamps.empty()) {
-    // The joiner releases a stream's frames in arrival order, so the front is this frame.
-    stamp_ns = s.stamps.front().second;
-    s.stamps.pop_front();
+void TrackerNode::solveInParallel(std::size_t begin, std::size_t end) {
+  // One task per stream, its frames in release order: a stream's Tracker is never stepped by two
+  // threads, and which stream runs where changes nothing.
+  order_.resize(end - begin);
+  for (std::size_t i = begin; i < end; ++i) order_[i - begin] = i;
+  std::stable_sort(order_.begin(), order_.end(),
+                   [this](std::size_t a, std::size_t b) { return std::less<const StreamState*>()(jobs_[a].stream, jobs_[b].stream); });
+  runs_.clear();
+  for (std::size_t k = 0; k < order_.size(); ++k) {
+    if (runs_.empty() || jobs_[order_[k]].stream != jobs_[order_[runs_.back().first]].stream) runs_.emplace_back(k, k);
+    runs_.back().second = k + 1;
   }
-  const FrameResult* result = solve(s, joined);
-  if (result == nullptr) return;
-  step_us_.add(result->total_us);
-  publish(s, joined.stream, *result, stamp_ns, joined.iou_only);
-  ++frames_;
+  pool_.run(static_cast<int>(runs_.size()), [this](int task) {
+    const auto [first, last] = runs_[static_cast<std::size_t>(task)];
+    for (std::size_t k = first; k < last; ++k) solve(jobs_[order_[k]]);
+  });
+}
+
+void TrackerNode::track(std::vector<JoinedFrame>& released) {
+  // Serial: the stream states (a map), their Trackers and stamps.
+  jobs_.resize(released.size());
+  for (std::size_t i = 0; i < released.size(); ++i) {
+    FrameJob& job = jobs_[i];
+    job.joined = &released[i];
+    job.stream = &streams_[released[i].stream];
+    job.error.clear();
+  }
+  std::size_t begin = 0;
+  while (begin < jobs_.size() && !finished()) {
+    // No more than max_frames are tracked; a rejected frame does not count, so go round again.
+    std::size_t end = jobs_.size();
+    if (options_.max_frames > 0) end = std::min<std::size_t>(end, begin + (options_.max_frames - frames_));
+    for (std::size_t i = begin; i < end; ++i) {
+      FrameJob& job = jobs_[i];
+      StreamState& s = *job.stream;
+      if (!s.tracker) s.tracker = makeTracker(job.joined->stream);
+      job.stamp_ns = 0;
+      if (!s.stamps.empty()) {
+        // The joiner releases a stream's frames in arrival order, so the front is this frame.
+        job.stamp_ns = s.stamps.front().second;
+        s.stamps.pop_front();
+      }
+    }
+    solveInParallel(begin, end);
+    for (std::size_t i = begin; i < end; ++i) {
+      const FrameJob& job = jobs_[i];
+      if (!job.error.empty()) {
+        error(invalid_frames_, job.error);
+        continue;
+      }
+      step_us_.add(job.step_us);
+      publish(job);
+      ++frames_;
+    }
+    begin = end;
+  }
 }
 
 void TrackerNode::startUp() {
@@ -304,10 +353,8 @@ void TrackerNode::run(std::chrono::milliseconds ack_timeout) {
       had_input = true;
       last_input = Clock::now();
     }
-    for (JoinedFrame& joined : joiner_.release(Clock::now())) {
-      if (finished()) break;
-      track(joined);
-    }
+    std::vector<JoinedFrame> released = joiner_.release(Clock::now());
+    if (!released.empty()) track(released);
     if (options_.idle_timeout_s > 0 && had_input && Clock::now() - last_input > idle) break;
   }
   if (tracks_->matchedReaders() > 0 && !tracks_->waitForAcknowledgments(ack_timeout))

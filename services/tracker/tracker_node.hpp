@@ -3,18 +3,24 @@
 //
 //   cort/detections ─┐  (listener threads only queue)
 //                    ├─> ingest ─> StreamJoiner ─> solve (one cort::Tracker per stream) ─> publish ─> cort/tracks
-//   cort/embeddings ─┘
+//   cort/embeddings ─┘                             (streams in parallel on one WorkerPool)
 //
-// Everything after the readers' queues runs on the thread that calls run(): it pops the queues
-// (blocking at most until the joiner's next deadline), validates each message, joins detections
-// with their embeddings per stream and frame, runs exactly the core that cort-track runs
-// (Tracker::step) and publishes one Tracks message per frame with the Detections message's
-// stamp_ns, so a subscriber can measure end-to-end latency.
+// The thread that calls run() pops the queues (blocking at most until the joiner's next
+// deadline), validates each message and joins detections with their embeddings per stream and
+// frame. The frames the joiner releases in one loop iteration are then tracked in parallel, one
+// task per stream on the node's WorkerPool (config.threads threads, shared by every stream's
+// Tracker: a Tracker inside a stream task runs its groups inline, one stream alone runs them on
+// the pool); a stream's frames stay in order. Each runs exactly the core that cort-track runs
+// (Tracker::step). Then, on the run() thread and in release order (stream name, then frame), one
+// Tracks message per frame is published with the Detections message's stamp_ns, so a subscriber
+// can measure end-to-end latency. Results do not depend on the thread count.
 //
-// The three steps are separate on purpose: solve() is the only place that produces a FrameResult
-// from a frame. With --remote-groups, each new stream's Tracker gets a RemoteGroupSolver for every
-// remote group (remote_group_solver.hpp: send a GroupFrame, wait for the GroupTracks, fail over to a
-// local solver), so ingest and publish are untouched and the merge stays in the Tracker.
+// The steps are separate on purpose: solve() is the only place that produces a FrameResult from
+// a frame. With --remote-groups, each new stream's Tracker gets a cort::FailoverSolver for every
+// remote group, in front of a DdsGroupSolver (dds_group_solver.hpp: send a GroupFrame, wait for
+// the GroupTracks) with a local ClassSolver to fail over to; a FailoverLog prints and counts the
+// switches. Ingest and publish are untouched and the merge, with the global ids, stays in the
+// Tracker.
 //
 // Invalid input never stops the service: a message that fails cort::dds::validate or that
 // Tracker::step rejects (std::invalid_argument, e.g. an unknown class id) is reported on the log
@@ -37,8 +43,10 @@
 #include "cort/app/reported_track_count.hpp"
 #include "cort/tracker/tracker.hpp"
 #include "cort/tracker/tracker_config.hpp"
+#include "cort/tracker/worker_pool.hpp"
 #include "cortPubSubTypes.h"
-#include "tracker/remote_group_solver.hpp"
+#include "tracker/dds_group_solver.hpp"
+#include "tracker/failover_log.hpp"
 #include "tracker/stream_joiner.hpp"
 
 namespace cort::service {
@@ -84,7 +92,7 @@ struct TrackerNodeSummary {
   double step_mean_us = 0.0;            // Tracker::step (FrameResult::total_us)
   double step_p99_us = 0.0;
   double step_max_us = 0.0;
-  std::uint64_t failovers = 0;          // remote group frames solved locally instead (see remote_group_solver.hpp)
+  std::uint64_t failovers = 0;          // switches of a remote group to a local solver (failover_log.hpp)
   std::uint64_t handbacks = 0;
   std::uint64_t remote_frames = 0;      // group frames answered by a remote solver
 };
@@ -117,6 +125,8 @@ class TrackerNode {
   const std::vector<std::string>& solverIds() const { return solver_ids_; }
   // Names of the groups solved remotely.
   std::vector<std::string> remoteGroups() const;
+  // Threads of the pool shared by every stream's Tracker (config.threads; 0 = one per core).
+  int threads() const { return pool_.threads(); }
 
  private:
   // One camera: its tracker (created on its first frame), the stamps of its frames waiting in the
@@ -135,17 +145,32 @@ class TrackerNode {
   bool ingest(Clock::time_point until);
   void onDetections(const msg::DetectionFrame& message, Clock::time_point now);
   void onEmbeddings(const msg::EmbeddingFrame& message, Clock::time_point now);
-  void track(JoinedFrame& joined);
-  // The tracking itself: Tracker::step (remote groups through their RemoteGroupSolver). Null when the frame
-  // is rejected (logged and counted).
-  const FrameResult* solve(StreamState& stream, const JoinedFrame& joined);
-  void publish(StreamState& stream, const std::string& name, const FrameResult& result, std::int64_t stamp_ns,
-               bool iou_only);
+  // One released frame between solve and publish.
+  struct FrameJob {
+    JoinedFrame* joined = nullptr;
+    StreamState* stream = nullptr;
+    std::int64_t stamp_ns = 0;
+    msg::TrackFrame message;  // what publish() sends
+    double step_us = 0.0;
+    std::string error;        // not empty: the frame was rejected
+  };
+
+  // Tracks the frames the joiner released (grouped by stream, each stream in arrival order),
+  // stopping at max_frames, and publishes them in that order.
+  void track(std::vector<JoinedFrame>& released);
+  // jobs_[begin, end): one task per stream on the pool.
+  void solveInParallel(std::size_t begin, std::size_t end);
+  std::unique_ptr<Tracker> makeTracker(const std::string& stream);
+  // The tracking itself: Tracker::step (remote groups through their FailoverSolver), on a pool
+  // thread. Fills job.message, or job.error when the frame is rejected.
+  void solve(FrameJob& job);
+  void publish(const FrameJob& job);
   void error(std::uint64_t& counter, const std::string& message);
   bool finished() const { return options_.max_frames > 0 && frames_ >= options_.max_frames; }
 
   TrackerNodeOptions options_;
   std::ostream& log_;
+  WorkerPool pool_;  // before streams_: their Trackers run on it
   dds::Participant participant_;
   std::unique_ptr<DetectionsReader> detections_;
   std::unique_ptr<EmbeddingsReader> embeddings_;
@@ -158,6 +183,9 @@ class TrackerNode {
   std::unique_ptr<SolverMonitor> monitor_;
   std::map<std::size_t, std::unique_ptr<GroupLink>> links_;
   std::unique_ptr<RemoteStats> remote_stats_;
+  std::vector<FrameJob> jobs_;                             // this iteration's frames
+  std::vector<std::size_t> order_;                         // jobs_ indices grouped by stream
+  std::vector<std::pair<std::size_t, std::size_t>> runs_;  // per stream: a range of order_
 
   std::uint64_t frames_ = 0;
   std::uint64_t invalid_frames_ = 0;

@@ -11,6 +11,9 @@
 //                one chance in stage 1); unmatched effective tracks count a miss and are deleted
 //                at out_patience; leftover detections scoring >= init_score start tentative tracks
 //
+// Before step 1, missing frame numbers since the last frame are stepped as empty frames
+// (bridgeGap): predict and a miss for every track, which is all an empty frame does.
+//
 // "Detections" in stages 1 and 2 are those scoring at least detection.min_score; the Tracker
 // only passes lower ones when recovery is on.
 //
@@ -21,6 +24,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iterator>
+#include <utility>
 
 #include "cort/geometry/box_similarity.hpp"
 
@@ -35,19 +40,6 @@ double microsecondsSince(Clock::time_point start) {
 }
 
 }  // namespace
-
-StageTimings& StageTimings::operator+=(const StageTimings& o) {
-  predict_us += o.predict_us;
-  stage1_us += o.stage1_us;
-  stage2_us += o.stage2_us;
-  lifecycle_us += o.lifecycle_us;
-  tracks += o.tracks;
-  detections += o.detections;
-  stage1_matches += o.stage1_matches;
-  stage2_matches += o.stage2_matches;
-  recovery_matches += o.recovery_matches;
-  return *this;
-}
 
 ClassSolver::ClassSolver(ClassGroup group, const TrackerConfig& config)
     : group_(std::move(group)),
@@ -76,10 +68,11 @@ std::size_t ClassSolver::positionInGroup(ClassId id) const {
 const std::vector<TrackReport>& ClassSolver::step(const Frame& frame,
                                                   const std::vector<int>& detections) {
   timings_ = StageTimings{};
+  auto start = Clock::now();
+  bridgeGap(frame.number);
   timings_.tracks = static_cast<int>(tracks_.size());
   timings_.detections = static_cast<int>(detections.size());
 
-  auto start = Clock::now();
   predict();
   high_.clear();
   low_.clear();
@@ -102,8 +95,45 @@ const std::vector<TrackReport>& ClassSolver::step(const Frame& frame,
   start = Clock::now();
   if (!low_.empty()) recoverWithLowScores(frame);
   finishFrame(frame, high_);
+  if (!gap_deleted_.empty()) {
+    // The gap's deletions have lower ids than this frame's births, and interleave with the rest.
+    const auto middle = static_cast<std::ptrdiff_t>(reports_.size());
+    reports_.insert(reports_.end(), gap_deleted_.begin(), gap_deleted_.end());
+    std::inplace_merge(reports_.begin(), reports_.begin() + middle, reports_.end(),
+                       [](const TrackReport& a, const TrackReport& b) { return a.id < b.id; });
+  }
   timings_.lifecycle_us = microsecondsSince(start);
   return reports_;
+}
+
+void ClassSolver::bridgeGap(std::int64_t number) {
+  gap_frames_ = 0;
+  gap_deleted_.clear();
+  // (number > last_frame_ first: then last_frame_ + 1 cannot overflow.)
+  const bool gap = stepped_ && number > last_frame_ && number != last_frame_ + 1;
+  stepped_ = true;
+  const std::int64_t previous = std::exchange(last_frame_, number);
+  if (!gap || tracks_.empty()) return;
+  // number > previous, so the difference fits in 64 unsigned bits even when the subtraction of
+  // the signed values would overflow.
+  const std::uint64_t missing = static_cast<std::uint64_t>(number) - static_cast<std::uint64_t>(previous) - 1;
+  // Every empty frame gives every track a miss, so after out_patience of them none is left:
+  // stepping more would change nothing. That bounds the work of any gap.
+  const std::uint64_t steps = std::min<std::uint64_t>(missing, static_cast<std::uint64_t>(lifecycle_.out_patience));
+  for (std::uint64_t k = 0; k < steps && !tracks_.empty(); ++k) {
+    predict();
+    for (Track& t : tracks_) {
+      t.lifecycle.onMiss();
+      if (t.lifecycle.isDeleted()) gap_deleted_.push_back(report(t));
+    }
+    tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
+                                 [](const Track& t) { return t.lifecycle.isDeleted(); }),
+                  tracks_.end());
+    ++gap_frames_;
+  }
+  // Each step deletes in id order, but a later step may delete a lower id than an earlier one.
+  std::sort(gap_deleted_.begin(), gap_deleted_.end(),
+            [](const TrackReport& a, const TrackReport& b) { return a.id < b.id; });
 }
 
 void ClassSolver::predict() {

@@ -29,13 +29,22 @@ bool isReported(const TrackReport& track, const OutputParams& output) {
   return false;
 }
 
-Tracker::Tracker(const TrackerConfig& config)
-    : config_((validate(config), config)),
-      classes_(config_.classes),
-      groups_(makeClassGroups(config_, classes_)),
-      pool_(std::min<int>(resolveThreadCount(config_.threads), static_cast<int>(groups_.size()))) {
-  for (const ClassGroup& g : groups_.groups()) solvers_.push_back(std::make_unique<LocalGroupSolver>(g, config_));
+Tracker::Tracker(const TrackerConfig& config) : Tracker(config, static_cast<Executor*>(nullptr)) {}
+
+Tracker::Tracker(const TrackerConfig& config, Executor& executor) : Tracker(config, &executor) {}
+
+Tracker::Tracker(const TrackerConfig& config, Executor* executor)
+    : config_((validate(config), config)), classes_(config_.classes), groups_(makeClassGroups(config_, classes_)) {
+  if (executor == nullptr) {
+    own_pool_ = std::make_unique<WorkerPool>(
+        std::min<int>(resolveThreadCount(config_.threads), static_cast<int>(groups_.size())));
+    executor = own_pool_.get();
+  }
+  executor_ = executor;
+  for (std::size_t g = 0; g < groups_.size(); ++g) solvers_.push_back(makeLocalSolver(g));
   reports_.resize(groups_.size(), nullptr);
+  removed_.resize(groups_.size());
+  removed_pending_.resize(groups_.size(), 0);
   ids_.resize(groups_.size());
   group_detections_.resize(groups_.size());
 }
@@ -51,16 +60,35 @@ const ClassGroup& Tracker::group(std::size_t group) const {
   return groups_.groups()[group];
 }
 
-std::unique_ptr<GroupSolver> Tracker::makeLocalSolver(std::size_t g) const {
-  return std::make_unique<LocalGroupSolver>(group(g), config_);
+std::unique_ptr<ClassSolver> Tracker::makeLocalSolver(std::size_t g) const {
+  return std::make_unique<ClassSolver>(group(g), config_);
 }
 
 void Tracker::replaceGroupSolver(std::size_t g, std::unique_ptr<GroupSolver> solver) {
   group(g);  // range check
   if (!solver) throw std::invalid_argument("replaceGroupSolver: null solver");
+  // The old solver's live tracks end with it (its last reports are readable until it goes).
+  if (reports_[g] != nullptr) {
+    for (const TrackReport& r : *reports_[g])
+      if (r.state != TrackState::Deleted) removed_[g].push_back(r);
+  }
+  removed_pending_[g] = 1;
   solvers_[g] = std::move(solver);
   reports_[g] = nullptr;
-  ids_[g].clear();  // the old solver's tracks are gone; the new one's local ids get new global ids
+}
+
+void Tracker::retire(std::size_t g, const std::vector<TrackReport>& ended) {
+  const auto& ids = ids_[g];
+  for (TrackReport r : ended) {
+    const auto it = std::lower_bound(ids.begin(), ids.end(), std::make_pair(r.id, std::uint64_t{0}));
+    if (it == ids.end() || it->first != r.id) continue;  // never reported: nothing to end
+    r.id = it->second;
+    r.state = TrackState::Deleted;
+    r.detection_index = -1;
+    r.stage = MatchStage::None;
+    result_.tracks.push_back(r);
+  }
+  ids_[g].clear();  // the next backend's local ids are new tracks, whatever their values
 }
 
 void Tracker::validateFrame(const Frame& frame) const {
@@ -98,6 +126,13 @@ const FrameResult& Tracker::step(const Frame& frame) {
   result_.timings = StageTimings{};
   result_.ignored_detections = 0;
 
+  for (std::size_t g = 0; g < removed_pending_.size(); ++g) {
+    if (!removed_pending_[g]) continue;
+    retire(g, removed_[g]);
+    removed_[g].clear();
+    removed_pending_[g] = 0;
+  }
+
   for (auto& d : group_detections_) d.clear();
   // Low scorers reach the solvers only as recovery candidates; ClassSolver splits them off.
   const double floor = config_.recovery.enabled ? config_.recovery.min_score : config_.min_score;
@@ -111,7 +146,7 @@ const FrameResult& Tracker::step(const Frame& frame) {
   }
 
   // Only groups with tracks or detections have work; an idle group is not worth a task (and
-  // with one busy group the pool runs it inline, with no thread hand-off at all).
+  // with one busy group the executor runs it inline, with no thread hand-off at all).
   active_.clear();
   std::size_t pairs = 0;
   for (std::size_t g = 0; g < solvers_.size(); ++g) {
@@ -127,9 +162,9 @@ const FrameResult& Tracker::step(const Frame& frame) {
   const auto match_start = Clock::now();
   for (int g : active_) solvers_[static_cast<std::size_t>(g)]->submit(frame, group_detections_[static_cast<std::size_t>(g)]);
   if (pairs >= static_cast<std::size_t>(config_.parallel_min_pairs)) {
-    pool_.run(static_cast<int>(active_.size()), solve);
+    executor_->run(static_cast<int>(active_.size()), solve);
   } else {
-    WorkerPool::runInline(static_cast<int>(active_.size()), solve);
+    for (std::size_t task = 0; task < active_.size(); ++task) solve(static_cast<int>(task));
   }
   const auto match_end = Clock::now();
   result_.match_wall_us = microseconds(match_start, match_end);
@@ -138,6 +173,7 @@ const FrameResult& Tracker::step(const Frame& frame) {
   for (int active : active_) {
     const auto g = static_cast<std::size_t>(active);
     result_.timings += solvers_[g]->timings();
+    if (const std::vector<TrackReport>* ended = solvers_[g]->replaced()) retire(g, *ended);
     auto& ids = ids_[g];
     ids_scratch_.clear();
     for (TrackReport r : *reports_[g]) {

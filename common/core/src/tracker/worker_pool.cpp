@@ -15,6 +15,24 @@ inline void cpuRelax() {
   __builtin_ia32_pause();
 #endif
 }
+
+// Set while this thread runs a task of a distributed batch (of any pool): a batch it starts then
+// runs inline, since the threads it would wait for may be busy with its own parent batch.
+thread_local bool t_in_task = false;
+
+// The batch on the calling thread alone, with the pool's exception rule: every task runs, the
+// first exception is rethrown at the end.
+void runHere(int count, const std::function<void(int)>& task) {
+  std::exception_ptr error;
+  for (int i = 0; i < count; ++i) {
+    try {
+      task(i);
+    } catch (...) {
+      if (!error) error = std::current_exception();
+    }
+  }
+  if (error) std::rethrow_exception(error);
+}
 }  // namespace
 
 int resolveThreadCount(int configured) {
@@ -40,12 +58,14 @@ void WorkerPool::drain() {
   while (true) {
     const int i = next_.fetch_add(1, std::memory_order_relaxed);
     if (i >= count_) return;
+    const bool was_in_task = std::exchange(t_in_task, true);
     try {
       (*task_)(i);
     } catch (...) {
       std::lock_guard<std::mutex> lock(mutex_);
       if (!error_) error_ = std::current_exception();
     }
+    t_in_task = was_in_task;
     if (remaining_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
       std::lock_guard<std::mutex> lock(mutex_);
       done_.notify_all();
@@ -53,16 +73,11 @@ void WorkerPool::drain() {
   }
 }
 
-void WorkerPool::runInline(int count, const std::function<void(int)>& task) {
-  for (int i = 0; i < count; ++i) task(i);
-}
-
 void WorkerPool::run(int count, const std::function<void(int)>& task) {
   if (count <= 0) return;
-  if (workers_.empty() || count == 1) {
-    for (int i = 0; i < count; ++i) task(i);
-    return;
-  }
+  if (count == 1 || workers_.empty() || t_in_task) return runHere(count, task);
+  std::unique_lock<std::mutex> batch(batch_, std::try_to_lock);
+  if (!batch.owns_lock()) return runHere(count, task);  // another thread's batch has the workers
   {
     std::lock_guard<std::mutex> lock(mutex_);
     task_ = &task;

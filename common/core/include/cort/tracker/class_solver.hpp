@@ -4,6 +4,15 @@
 //
 // A ClassSolver shares nothing with other solvers, which is what lets the Tracker run one per
 // worker thread (or, in the DDS service, one per cort-solver process) with identical results.
+//
+// Frame gaps: frame numbers say how much time passed. When the previous frame this solver stepped
+// was p and frame n > p + 1 comes, the n - p - 1 missing frames are stepped first as frames
+// without detections (predict, a miss for every track, deletions), so a sequence with missing
+// frame numbers gives exactly the tracks of the same sequence with those frames present and
+// empty. Tracks deleted inside the gap are reported (Deleted) in frame n's reports. A gap costs at
+// most out_patience such steps: by then every track is deleted. A frame number that does not
+// increase (n <= p: a repeated frame or a restarted counter) is stepped as the next frame, with
+// no gap; a stream that restarts wants fresh tracks, which is its owner's decision (a new solver).
 
 #include <cstdint>
 #include <memory>
@@ -13,43 +22,36 @@
 #include "cort/tracker/class_groups.hpp"
 #include "cort/assignment/cost_matrix.hpp"
 #include "cort/tracker/detection.hpp"
+#include "cort/tracker/group_solver.hpp"
+#include "cort/tracker/stage_timings.hpp"
 #include "cort/track/track.hpp"
 #include "cort/tracker/track_report.hpp"
 #include "cort/tracker/tracker_config.hpp"
 
 namespace cort {
 
-// Where one solver's frame time went, in microseconds, and what it matched.
-struct StageTimings {
-  double predict_us = 0.0;
-  double stage1_us = 0.0;   // CIoU costs + assignment
-  double stage2_us = 0.0;   // appearance costs + assignment (0 when skipped)
-  double lifecycle_us = 0.0;  // updates, misses, deletions, births, reports
-  int tracks = 0;           // tracks entering the frame
-  int detections = 0;
-  int stage1_matches = 0;
-  int stage2_matches = 0;
-  int recovery_matches = 0;
-
-  double total_us() const { return predict_us + stage1_us + stage2_us + lifecycle_us; }
-  StageTimings& operator+=(const StageTimings& o);
-};
-
-class ClassSolver {
+// The in-process GroupSolver: the Tracker calls it directly (no wrapper on the hot path).
+class ClassSolver final : public GroupSolver {
  public:
   ClassSolver(ClassGroup group, const TrackerConfig& config);
 
-  // Tracks one frame. `detections` are the indices (ascending) into frame.detections that belong
-  // to this group. Returns a report for every track alive after the frame plus those deleted in
-  // it (state Deleted), in ascending local id; local ids start at 1 and are never reused.
-  const std::vector<TrackReport>& step(const Frame& frame, const std::vector<int>& detections);
+  // Tracks one frame (GroupSolver::step's contract). `detections` are the indices (ascending)
+  // into frame.detections that belong to this group. Returns a report for every track alive
+  // after the frame plus those deleted in it or in the gap before it (state Deleted), in
+  // ascending local id; local ids start at 1 and are never reused.
+  const std::vector<TrackReport>& step(const Frame& frame, const std::vector<int>& detections) override;
 
   const std::vector<TrackReport>& reports() const { return reports_; }  // of the last step
-  const StageTimings& timings() const { return timings_; }
+  const StageTimings& timings() const override { return timings_; }
   const ClassGroup& group() const { return group_; }
-  std::size_t trackCount() const { return tracks_.size(); }
+  std::size_t trackCount() const override { return tracks_.size(); }
+  // Missing frames the last step() stepped without detections before its frame (0: no gap).
+  std::int64_t gapFrames() const { return gap_frames_; }
 
  private:
+  // Steps the frames between the previous frame and `number` as frames without detections;
+  // collects the tracks they delete in gap_deleted_.
+  void bridgeGap(std::int64_t number);
   void predict();
   void matchGeometry(const Frame& frame, const std::vector<int>& detections);
   void matchAppearance(const Frame& frame, const std::vector<int>& detections);
@@ -74,6 +76,10 @@ class ClassSolver {
 
   std::vector<Track> tracks_;  // birth order = ascending local id
   std::uint64_t next_local_id_ = 1;
+  bool stepped_ = false;           // a frame was stepped: last_frame_ is set
+  std::int64_t last_frame_ = 0;    // number of the last frame stepped
+  std::int64_t gap_frames_ = 0;
+  std::vector<TrackReport> gap_deleted_;  // tracks the gap deleted, ascending local id
 
   // Per-frame scratch, kept to avoid allocating on the hot path.
   CostMatrix cost_;

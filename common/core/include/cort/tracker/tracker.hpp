@@ -1,10 +1,17 @@
 #pragma once
-// The multi-class tracker: splits each frame by class group, runs one ClassSolver per group on
-// the worker pool, and merges the groups' tracks into one deterministic, ID-ordered result.
+// The multi-class tracker: splits each frame by class group, runs one GroupSolver per group (a
+// ClassSolver, or a FailoverSolver in front of a remote one) on an Executor, and merges the
+// groups' tracks into one deterministic, ID-ordered result.
 //
 // Determinism: solvers share nothing and each writes its own slot, and global track IDs are
 // handed out after the parallel phase, group by group in configuration order and, within a group,
-// in detection order. The result is the same for any thread count.
+// in detection order. The result is the same for any thread count and any executor.
+//
+// Track ids: only the Tracker hands out global ids, from its per-group local -> global map. When
+// a group's backend is replaced (replaceGroupSolver, or a solver whose replaced() says it switched
+// backend in this step), the old backend's tracks are reported Deleted and the group's map is
+// forgotten, so the new backend's local ids, even when they restart at 1, get fresh global ids:
+// global ids stay unique and are never reused.
 
 #include <cstdint>
 #include <memory>
@@ -14,6 +21,8 @@
 #include "cort/tracker/class_groups.hpp"
 #include "cort/tracker/class_names.hpp"
 #include "cort/tracker/class_solver.hpp"
+#include "cort/tracker/executor.hpp"
+#include "cort/tracker/group_solver.hpp"
 #include "cort/tracker/tracker_config.hpp"
 #include "cort/tracker/worker_pool.hpp"
 
@@ -30,45 +39,18 @@ struct FrameResult {
   int ignored_detections = 0;    // scored below detection.min_score (and recovery.min_score)
 };
 
-// Solves one class group's frames; the local one wraps a ClassSolver, a remote one lives in services/.
-// step() has ClassSolver::step's contract: `detections` are ascending indices into frame.detections,
-// and the result is every track alive after the frame plus those deleted in it, ascending local id.
-class GroupSolver {
- public:
-  virtual ~GroupSolver() = default;
-  // Called for every active group of a frame before any group's step(), with the same arguments:
-  // a solver that waits on something outside the process (a remote one sends the frame here and
-  // waits for the answer in step()) starts it now, so the groups' waits overlap instead of adding
-  // up. In-process solvers do nothing. step() must also work without a preceding submit().
-  virtual void submit(const Frame& /*frame*/, const std::vector<int>& /*detections*/) {}
-  virtual const std::vector<TrackReport>& step(const Frame& frame, const std::vector<int>& detections) = 0;
-  virtual std::size_t trackCount() const = 0;
-  virtual const StageTimings& timings() const = 0;
-};
-
-// The in-process GroupSolver: a ClassSolver.
-class LocalGroupSolver final : public GroupSolver {
- public:
-  LocalGroupSolver(ClassGroup group, const TrackerConfig& config) : solver_(std::move(group), config) {}
-  const std::vector<TrackReport>& step(const Frame& frame, const std::vector<int>& detections) override {
-    return solver_.step(frame, detections);
-  }
-  std::size_t trackCount() const override { return solver_.trackCount(); }
-  const StageTimings& timings() const override { return solver_.timings(); }
-  const ClassSolver& solver() const { return solver_; }
-
- private:
-  ClassSolver solver_;
-};
-
 // Whether a track belongs in the output for this frame under `output` (the tentative and
 // dead-reckoned switches). Deleted tracks never do.
 bool isReported(const TrackReport& track, const OutputParams& output);
 
 class Tracker {
  public:
-  // Throws std::invalid_argument for an invalid configuration (see validate()).
+  // Throws std::invalid_argument for an invalid configuration (see validate()). Runs the groups
+  // on a pool of its own (config.threads, at most one thread per group).
   explicit Tracker(const TrackerConfig& config);
+  // The same on a shared executor (config.threads is then the executor's business), which must
+  // outlive the Tracker. Several Trackers may use one executor, also from inside its tasks.
+  Tracker(const TrackerConfig& config, Executor& executor);
 
   // Tracks one frame. Throws std::invalid_argument, naming the frame and detection, for a class
   // id outside the configured classes, a NaN or negative box, a non-finite score, or an
@@ -78,26 +60,35 @@ class Tracker {
   const TrackerConfig& config() const { return config_; }
   const ClassNames& classes() const { return classes_; }
   const ClassGroups& groups() const { return groups_; }
-  int threads() const { return pool_.threads(); }
+  int threads() const { return executor_->threads(); }
   std::size_t trackCount() const;
 
-  // Replaces group `group`'s solver (index into groups()), e.g. by a remote one. The group's
-  // tracks are NOT carried over: the new solver's local ids get fresh global ids (global ids stay
-  // unique). Throws std::out_of_range for a bad index, std::invalid_argument for a null solver.
+  // Replaces group `group`'s solver (index into groups()), e.g. by a FailoverSolver. The group's
+  // tracks are NOT carried over: they are reported Deleted in the next step, and the new
+  // solver's local ids get fresh global ids. Throws std::out_of_range for a bad index,
+  // std::invalid_argument for a null solver.
   void replaceGroupSolver(std::size_t group, std::unique_ptr<GroupSolver> solver);
   // A fresh, empty local solver for group `group` (throws std::out_of_range for a bad index).
-  std::unique_ptr<GroupSolver> makeLocalSolver(std::size_t group) const;
+  // Every ClassSolver the Tracker uses is made here.
+  std::unique_ptr<ClassSolver> makeLocalSolver(std::size_t group) const;
   const ClassGroup& group(std::size_t group) const;
 
  private:
+  Tracker(const TrackerConfig& config, Executor* executor);
   void validateFrame(const Frame& frame) const;
+  // Reports the tracks of `ended` that group g's map knows as Deleted, then forgets the map.
+  void retire(std::size_t g, const std::vector<TrackReport>& ended);
 
   TrackerConfig config_;
   ClassNames classes_;
   ClassGroups groups_;
   std::vector<std::unique_ptr<GroupSolver>> solvers_;
   std::vector<const std::vector<TrackReport>*> reports_;  // per group: of its last step
-  WorkerPool pool_;
+  // Per group: tracks of a solver replaceGroupSolver removed, reported Deleted in the next step.
+  std::vector<std::vector<TrackReport>> removed_;
+  std::vector<char> removed_pending_;
+  std::unique_ptr<WorkerPool> own_pool_;  // when no executor was given
+  Executor* executor_ = nullptr;
   std::uint64_t next_id_ = 1;
   // Per group: (local id, global id) of its live tracks, ascending local id. Bounded by the
   // number of live tracks: entries go when their track is deleted.

@@ -1,0 +1,25 @@
+#pragma once
+// Executor: runs a batch of independent tasks (a parallel for). The Tracker runs its class groups
+// on one, and the tracker service runs its streams on the same one (WorkerPool, worker_pool.hpp),
+// so 64 streams share one set of threads instead of owning 64 pools.
+
+#include <functional>
+
+namespace cort {
+
+class Executor {
+ public:
+  virtual ~Executor() = default;
+
+  // Runs task(0) .. task(count - 1), each exactly once, and returns when all are done; the first
+  // exception a task throws is rethrown after the whole batch ran. The tasks must be independent:
+  // which thread runs which task, and in what order, must not change any result. Safe to call
+  // from several threads at once and from inside a task: a batch that cannot get threads (a
+  // nested batch, a busy executor) runs on the calling thread.
+  virtual void run(int count, const std::function<void(int)>& task) = 0;
+
+  // How many threads may run one batch's tasks at once, the caller included.
+  virtual int threads() const = 0;
+};
+
+}  // namespace cort

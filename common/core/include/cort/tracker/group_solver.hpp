@@ -1,0 +1,46 @@
+#pragma once
+// GroupSolver: what the Tracker calls to solve one class group's frames. ClassSolver is the
+// in-process one; a FailoverSolver (failover_solver.hpp) puts a RemoteGroupSolver (e.g. a
+// cort-solver process reached over DDS) in front of a local ClassSolver that takes over when the
+// remote one fails.
+//
+// Track ids: a GroupSolver reports local ids, and only the Tracker hands out the global ids
+// (its local -> global map). A solver that replaces its backend (a failover, a hand-back) may
+// restart its local ids; it says so through replaced(), and the Tracker reports the old
+// backend's tracks as Deleted and maps the new backend's ids to fresh global ids.
+
+#include <cstddef>
+#include <vector>
+
+#include "cort/tracker/detection.hpp"
+#include "cort/tracker/stage_timings.hpp"
+#include "cort/tracker/track_report.hpp"
+
+namespace cort {
+
+class GroupSolver {
+ public:
+  virtual ~GroupSolver() = default;
+
+  // Called for every active group of a frame before any group's step(), with the same arguments:
+  // a solver that waits on something outside the process (a remote one sends the frame here and
+  // waits for the answer in step()) starts it now, so the groups' waits overlap instead of adding
+  // up. In-process solvers do nothing. step() must also work without a preceding submit().
+  virtual void submit(const Frame& /*frame*/, const std::vector<int>& /*detections*/) {}
+
+  // Tracks one frame. `detections` are the indices (ascending) into frame.detections that belong
+  // to this group. Returns a report for every track alive after the frame plus those deleted in
+  // it (state Deleted), in ascending local id; a backend never reuses a local id. The reference
+  // stays valid until the next submit() or step().
+  virtual const std::vector<TrackReport>& step(const Frame& frame, const std::vector<int>& detections) = 0;
+
+  virtual std::size_t trackCount() const = 0;       // live tracks (after the last step)
+  virtual const StageTimings& timings() const = 0;  // of the last step
+
+  // Null unless the last step() replaced the solver's backend before solving the frame. Then:
+  // the tracks that ended with the old backend (state Deleted, the old backend's local ids,
+  // ascending). step()'s reports are the new backend's, whose local ids may repeat old ones.
+  virtual const std::vector<TrackReport>* replaced() const { return nullptr; }
+};
+
+}  // namespace cort

@@ -1,0 +1,220 @@
+#include "dds_group_solver.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <utility>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include "cort/dds/convert.hpp"
+#include "cort/dds/qos.hpp"
+
+namespace cort::service {
+
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+// Matching is discovered separately on each side: a new solver seen matched from here may not
+// have matched us yet, and its first answers would be lost. Wait this long before handing back.
+constexpr auto kHandBackDelay = std::chrono::milliseconds(1500);
+// Answers kept per stream. One request per stream and group is outstanding at a time, so
+// anything beyond the newest answer is late; a few cover a burst of late answers.
+constexpr std::size_t kMailboxCapacity = 8;
+}  // namespace
+
+// --- SolverMonitor -------------------------------------------------------------------------------
+
+SolverMonitor::SolverMonitor(dds::Participant& participant) : participant_(participant) {
+  fdds::Topic& topic = participant_.topic<msg::SolverStatusPubSubType>(dds::topic::kSolverStatus);
+  subscriber_ = participant_.get().create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (subscriber_ == nullptr) throw std::runtime_error("cannot create subscriber for cort/solver_status");
+  reader_ = subscriber_->create_datareader(&topic, dds::solverStatusQos().reader, &listener_);
+  if (reader_ == nullptr) {
+    participant_.get().delete_subscriber(subscriber_);
+    throw std::runtime_error("cannot create reader for cort/solver_status");
+  }
+}
+
+SolverMonitor::~SolverMonitor() {
+  subscriber_->delete_datareader(reader_);
+  participant_.get().delete_subscriber(subscriber_);
+}
+
+bool SolverMonitor::lost(const std::string& group) const {
+  std::lock_guard<std::mutex> lock(listener_.mutex);
+  const auto it = listener_.alive.find(group);
+  return it != listener_.alive.end() && it->second.empty();
+}
+
+void SolverMonitor::Listener::on_data_available(fdds::DataReader* reader) {
+  fdds::SampleInfo info;
+  msg::SolverStatus sample;
+  while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    std::lock_guard<std::mutex> lock(mutex);
+    group_of[info.publication_handle] = sample.group();
+    if (sample.active()) alive[sample.group()].insert(info.publication_handle);
+  }
+}
+
+void SolverMonitor::Listener::on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) {
+  std::lock_guard<std::mutex> lock(mutex);
+  const auto it = group_of.find(status.last_publication_handle);
+  if (it == group_of.end()) return;  // not announced yet: on_data_available will add it
+  if (status.not_alive_count_change > 0 || status.alive_count_change < 0) {
+    alive[it->second].erase(status.last_publication_handle);
+  } else if (status.alive_count_change > 0) {
+    alive[it->second].insert(status.last_publication_handle);
+  }
+}
+
+// --- GroupLink -----------------------------------------------------------------------------------
+
+GroupLink::GroupLink(dds::Participant& participant, const std::string& group, const SolverMonitor& monitor,
+                     dds::WaitMode wait_mode)
+    : group_(group),
+      monitor_(monitor),
+      frames_(participant, dds::topic::groupFrames(group), dds::groupQos()),
+      tracks_(participant, dds::topic::groupTracks(group), dds::groupQos(), 1024) {
+  tracks_.setWaitMode(wait_mode);
+}
+
+bool GroupLink::waitForSolver(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  if (!frames_.waitForReaders(1, timeout)) return false;
+  return tracks_.waitForWriters(1, deadline - std::chrono::steady_clock::now());
+}
+
+bool GroupLink::alive() const { return frames_.matchedReaders() > 0 && !monitor_.lost(group_); }
+
+std::int32_t GroupLink::generation() const {
+  fdds::PublicationMatchedStatus status;
+  frames_.get().get_publication_matched_status(status);
+  return status.total_count;
+}
+
+std::int32_t GroupLink::writerGeneration() const {
+  fdds::SubscriptionMatchedStatus status;
+  tracks_.get().get_subscription_matched_status(status);
+  return status.total_count;
+}
+
+bool GroupLink::send(const msg::GroupFrame& message) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    mailboxes_.try_emplace(message.stream());  // before the answer can come
+  }
+  return frames_.write(message);
+}
+
+void GroupLink::deliver(msg::GroupTracks&& message) {
+  const auto box = mailboxes_.find(message.stream());
+  if (box == mailboxes_.end()) return;  // a stream this tracker never asked about
+  box->second.push_back(std::move(message));
+  while (box->second.size() > kMailboxCapacity) box->second.pop_front();
+}
+
+std::optional<msg::GroupTracks> GroupLink::await(const std::string& stream, std::int64_t frame,
+                                                 std::chrono::steady_clock::time_point deadline) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  std::deque<msg::GroupTracks>& box = mailboxes_[stream];
+  for (;;) {
+    while (!box.empty()) {
+      msg::GroupTracks m = std::move(box.front());
+      box.pop_front();
+      if (m.frame() == frame) return m;
+      // A late answer to a frame that was already solved locally: drop it.
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) return std::nullopt;
+    if (taking_) {
+      // Another stream's waiter takes from the reader and routes our answer here.
+      mail_.wait_until(lock, deadline);
+      continue;
+    }
+    taking_ = true;
+    lock.unlock();
+    std::optional<msg::GroupTracks> m;
+    try {
+      m = tracks_.take(deadline - now);
+    } catch (...) {
+      lock.lock();
+      taking_ = false;
+      mail_.notify_all();
+      throw;
+    }
+    lock.lock();
+    taking_ = false;
+    if (m) deliver(std::move(*m));
+    mail_.notify_all();  // mail for others, or the reader is free to take
+  }
+}
+
+// --- DdsGroupSolver ------------------------------------------------------------------------------
+
+DdsGroupSolver::DdsGroupSolver(GroupLink& link, std::string stream, std::chrono::milliseconds timeout)
+    : link_(link), stream_(std::move(stream)), timeout_(timeout) {}
+
+void DdsGroupSolver::fail(const std::string& reason) {
+  submitted_frame_.reset();
+  generation_at_failure_ = link_.generation();
+  writer_generation_at_failure_ = link_.writerGeneration();
+  back_since_.reset();
+  throw SolverUnavailable(reason);
+}
+
+bool DdsGroupSolver::ready() {
+  const bool back = link_.generation() > generation_at_failure_ &&
+                    link_.writerGeneration() > writer_generation_at_failure_ && link_.alive();
+  if (!back) {
+    back_since_.reset();
+    return false;
+  }
+  const auto now = std::chrono::steady_clock::now();
+  if (!back_since_) back_since_ = now;
+  return now - *back_since_ >= kHandBackDelay;
+}
+
+void DdsGroupSolver::submit(const Frame& frame, const std::vector<int>& detections) {
+  submitted_frame_.reset();
+  if (!link_.alive()) fail("the remote solver is gone (liveliness lost or unmatched)");
+  if (!link_.send(dds::toGroupFrameMessage(frame, detections, stream_, link_.group())))
+    fail("cannot publish " + dds::topic::groupFrames(link_.group()));
+  submitted_frame_ = frame.number;
+}
+
+const std::vector<TrackReport>& DdsGroupSolver::step(const Frame& frame, const std::vector<int>& detections) {
+  if (submitted_frame_ != frame.number) submit(frame, detections);
+  submitted_frame_.reset();
+  auto answer = link_.await(stream_, frame.number, std::chrono::steady_clock::now() + timeout_);
+  if (!answer) fail("no answer within " + std::to_string(timeout_.count()) + " ms");
+  StageTimings timings;
+  try {
+    answer_ = dds::toGroupReports(*answer, &timings);
+    const std::string where = dds::topic::groupTracks(link_.group()) + " frame " + std::to_string(frame.number) + ": ";
+    for (std::size_t i = 0; i < answer_.size(); ++i) {
+      const TrackReport& r = answer_[i];
+      // The Tracker's merge relies on ascending local ids.
+      if (i > 0 && r.id <= answer_[i - 1].id)
+        throw std::invalid_argument(where + "track ids are not ascending (" + std::to_string(answer_[i - 1].id) +
+                                    " then " + std::to_string(r.id) + ")");
+      if (r.detection_index >= 0 &&
+          !std::binary_search(detections.begin(), detections.end(), static_cast<int>(r.detection_index)))
+        throw std::invalid_argument(where + "detection_index " + std::to_string(r.detection_index) +
+                                    " is not one of the group's detections");
+    }
+  } catch (const std::invalid_argument& e) {
+    fail(std::string("invalid answer: ") + e.what());
+  }
+  // Only a valid answer replaces the last one (a failure leaves it for the FailoverSolver).
+  reports_.swap(answer_);
+  timings_ = timings;
+  live_ = 0;
+  for (const TrackReport& r : reports_)
+    if (r.state != TrackState::Deleted) ++live_;
+  return reports_;
+}
+
+}  // namespace cort::service

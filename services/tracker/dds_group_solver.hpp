@@ -1,0 +1,134 @@
+#pragma once
+// The DDS transport of remote class groups (cort-tracker --remote-groups): a cort::RemoteGroupSolver
+// whose submit() publishes the group's detections to a cort-solver process
+// (cort/group/<group>/frames) and whose step() waits, bounded, for its answer
+// (cort/group/<group>/tracks). It is transport only: it maps no ids and never solves a frame
+// itself. cort::FailoverSolver (cort/tracker/failover_solver.hpp) wraps it in the Tracker and
+// solves locally while it throws cort::SolverUnavailable.
+//
+// It throws when the answer does not come within the timeout, when the answer is invalid, and
+// when the solver is known to be gone (its cort/solver_status writer lost liveliness, or no
+// group-frames reader is matched). It is ready() to take the group back once a new solver is
+// there: a new group-frames reader and a new group-tracks writer matched since the failure, alive,
+// and seen so for kHandBackDelay (so that its answers reach us).
+//
+// Streams are tracked in parallel, so several streams' requests for one group can be
+// outstanding: GroupLink routes the answers to per-stream mailboxes.
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+
+#include "cort/dds/participant.hpp"
+#include "cort/dds/topic_io.hpp"
+#include "cort/tracker/remote_group_solver.hpp"
+#include "cortPubSubTypes.h"
+
+namespace cort::service {
+
+// Watches cort/solver_status: which groups have a live remote solver (AUTOMATIC liveliness, 0.5 s).
+class SolverMonitor {
+ public:
+  explicit SolverMonitor(dds::Participant& participant);
+  ~SolverMonitor();
+  SolverMonitor(const SolverMonitor&) = delete;
+  SolverMonitor& operator=(const SolverMonitor&) = delete;
+
+  // True once a solver of `group` announced itself and every one of them then lost liveliness.
+  bool lost(const std::string& group) const;
+
+ private:
+  struct Listener : eprosima::fastdds::dds::DataReaderListener {
+    void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
+    void on_liveliness_changed(eprosima::fastdds::dds::DataReader* reader,
+                               const eprosima::fastdds::dds::LivelinessChangedStatus& status) override;
+    mutable std::mutex mutex;
+    std::map<eprosima::fastrtps::rtps::InstanceHandle_t, std::string> group_of;  // publication handle -> group
+    std::map<std::string, std::set<eprosima::fastrtps::rtps::InstanceHandle_t>> alive;  // group -> live writers
+  };
+  dds::Participant& participant_;
+  Listener listener_;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+};
+
+// One remote group's DDS endpoints, shared by the DdsGroupSolvers of every stream.
+class GroupLink {
+ public:
+  GroupLink(dds::Participant& participant, const std::string& group, const SolverMonitor& monitor,
+            dds::WaitMode wait_mode = dds::WaitMode::Block);
+  const std::string& group() const { return group_; }
+  // True once a solver is matched both ways (its frames reader and its tracks writer).
+  bool waitForSolver(std::chrono::milliseconds timeout);
+  // A solver is matched and not known to have lost liveliness.
+  bool alive() const;
+  // Counts group-frames readers ever matched: grows when a solver (re)appears.
+  std::int32_t generation() const;
+  // Counts group-tracks writers ever matched.
+  std::int32_t writerGeneration() const;
+  // Publishes a request; from now on answers for its stream are kept for await().
+  bool send(const msg::GroupFrame& message);
+  // The answer for (stream, frame), or nothing by `deadline`. Safe from several threads at once
+  // (one per stream): whichever waits takes the answers off the reader and routes each to its
+  // stream's mailbox. Answers for another frame of the stream (late ones, for frames already
+  // solved locally) are dropped.
+  std::optional<msg::GroupTracks> await(const std::string& stream, std::int64_t frame,
+                                        std::chrono::steady_clock::time_point deadline);
+
+ private:
+  void deliver(msg::GroupTracks&& message);  // under mutex_
+
+  std::string group_;
+  const SolverMonitor& monitor_;
+  dds::Writer<msg::GroupFrame, msg::GroupFramePubSubType> frames_;
+  dds::Reader<msg::GroupTracks, msg::GroupTracksPubSubType> tracks_;
+  std::mutex mutex_;
+  std::condition_variable mail_;
+  bool taking_ = false;  // a waiter is taking from tracks_
+  // Per stream that sent a request: answers not yet awaited, at most kMailboxCapacity (the
+  // oldest go first; only one request per stream is outstanding, so older ones are late).
+  std::map<std::string, std::deque<msg::GroupTracks>> mailboxes_;
+};
+
+class DdsGroupSolver final : public RemoteGroupSolver {
+ public:
+  DdsGroupSolver(GroupLink& link, std::string stream, std::chrono::milliseconds timeout);
+
+  // Publishes the GroupFrame. Throws SolverUnavailable when the solver is gone or the frame
+  // cannot be published.
+  void submit(const Frame& frame, const std::vector<int>& detections) override;
+  // Waits for the answer (submitting first if submit() was not called for this frame). Throws
+  // SolverUnavailable on timeout or an invalid answer.
+  const std::vector<TrackReport>& step(const Frame& frame, const std::vector<int>& detections) override;
+  std::size_t trackCount() const override { return live_; }
+  const StageTimings& timings() const override { return timings_; }
+  bool ready() override;
+
+ private:
+  // Remembers which solver generation failed (ready() waits for a newer one) and throws.
+  [[noreturn]] void fail(const std::string& reason);
+
+  GroupLink& link_;
+  std::string stream_;
+  std::chrono::milliseconds timeout_;
+  std::optional<std::int64_t> submitted_frame_;  // sent, answer not yet awaited
+  std::int32_t generation_at_failure_ = 0;
+  std::int32_t writer_generation_at_failure_ = 0;
+  std::optional<std::chrono::steady_clock::time_point> back_since_;  // when a new solver was first seen
+  std::vector<TrackReport> reports_, answer_;  // the last answer; the one being checked
+  std::size_t live_ = 0;
+  StageTimings timings_;
+};
+
+}  // namespace cort::service
