@@ -26,6 +26,9 @@ cort_add_test(class_solver_test unit/class_solver_test.cpp)
 cort_add_test(tracker_test unit/tracker_test.cpp)
 cort_add_test(offline_track_buffer_test unit/offline_track_buffer_test.cpp)
 cort_add_test(worker_pool_test unit/worker_pool_test.cpp)
+cort_add_test(failover_solver_test unit/failover_solver_test.cpp)
+cort_add_test(shared_executor_test unit/shared_executor_test.cpp)
+cort_add_test(frame_gap_test unit/frame_gap_test.cpp)
 cort_add_test(latency_histogram_test unit/latency_histogram_test.cpp)
 cort_add_test(reported_track_count_test unit/reported_track_count_test.cpp)
 cort_add_test(config_test unit/config_test.cpp)
@@ -41,11 +44,13 @@ target_link_libraries(metrics_test PRIVATE cort_metrics)
 target_link_libraries(metrics_reference_test PRIVATE cort_metrics)
 cort_add_test(stream_joiner_test unit/stream_joiner_test.cpp)
 target_link_libraries(stream_joiner_test PRIVATE cort_service)
+cort_add_test(failover_log_test unit/failover_log_test.cpp)
+target_link_libraries(failover_log_test PRIVATE cort_service)
 cort_add_test(accuracy_test integration/accuracy_test.cpp)
 add_dependencies(accuracy_test cort-track cort-eval)
 
 # The DDS layer is optional (services/ skips itself without Fast DDS). Each DDS test uses its own
-# domain id, set in the test itself (dds_smoke_test: 101, tracker_service_test: 121-123).
+# domain id, set in the test itself (dds_smoke_test: 101, tracker_service_test: 121-123, 140, 141).
 if(TARGET cort_dds)
   cort_add_test(dds_smoke_test integration/dds_smoke_test.cpp)
   target_link_libraries(dds_smoke_test PRIVATE cort_dds)
@@ -62,9 +67,11 @@ if(TARGET cort_dds)
     CORT_SUBSCRIBER_BIN="$<TARGET_FILE:cort-track-subscriber>"
     CORT_PING_BIN="$<TARGET_FILE:cort-ping>")
   add_dependencies(replay_record_test cort-ping cort-track-subscriber cort-replay cort-record cort-tracker cort-solver cort-track cort-synth)
-  # cort-tracker as a child process against this test process (domains 121-123).
+  # cort-tracker (and cort-solvers) as child processes against this test process (domains 121-123,
+  # 140, 141).
   cort_add_test(tracker_service_test integration/tracker_service_test.cpp)
   target_link_libraries(tracker_service_test PRIVATE cort_dds)
-  target_compile_definitions(tracker_service_test PRIVATE CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>")
-  add_dependencies(tracker_service_test cort-tracker)
+  target_compile_definitions(tracker_service_test PRIVATE CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
+                                                          CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>")
+  add_dependencies(tracker_service_test cort-tracker cort-solver)
 endif()

@@ -3,8 +3,8 @@
 // frame must come back exactly once, in order, and equal a local cort::Tracker run with the same
 // configuration on the same frames (boxes travel as doubles, so "equal" is exact).
 //
-// Each test has its own DDS domain (121, 122, 123): tests sharing a domain and a topic see each
-// other's samples.
+// Each test has its own DDS domain (121, 122, 123, 140, 141): tests sharing a domain and a topic
+// see each other's samples.
 
 #include <fcntl.h>
 #include <signal.h>
@@ -20,6 +20,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -313,6 +314,69 @@ TEST(TrackerService, MalformedFramesAreSkippedAndCounted) {
       << run.log;
   // The frames after each bad one are tracked, and exactly as a local run that never saw them.
   expectMatchesLocalRun(frames, ofStream(run, "cam0"), "cam0");
+}
+
+// A publisher whose frame numbers jump (frames 10..14 and 40..79 never sent): the service
+// predicts across the gaps exactly as the core does offline (where a file reader pads the missing
+// frames with empty ones, which gives the same tracks: frame_gap_test), so its tracks equal a local
+// Tracker's on the same frames. The 40-frame gap is longer than out_patience (30): every track
+// from before it ends in it, none goes on.
+TEST(TrackerService, FrameGapsArePredictedAcross) {
+  auto all = toOutgoing(makeScene(150, 11), "cam0", false);
+  std::vector<Outgoing> frames;
+  for (Outgoing& o : all) {
+    const std::int64_t n = o.detections.frame();
+    if ((n >= 10 && n < 15) || (n >= 40 && n < 80)) continue;
+    frames.push_back(std::move(o));
+  }
+  const ServiceRun run = runService("tracker_service_gaps", 140,
+                                    {"-c", "synthetic", "--frames", std::to_string(frames.size())}, frames,
+                                    frames.size());
+  ASSERT_EQ(run.exit_code, 0) << run.log;
+  ASSERT_EQ(run.received.size(), frames.size()) << run.log;
+  expectMatchesLocalRun(frames, ofStream(run, "cam0"), "cam0");
+  std::set<std::uint64_t> before_gap, after_gap;
+  for (const Received& r : run.received) {
+    for (const cort::msg::Track& t : r.tracks.tracks()) {
+      if (t.state() == cort::msg::TrackState::TRACK_DELETED) continue;
+      (r.tracks.frame() < 40 ? before_gap : after_gap).insert(t.id());
+    }
+  }
+  EXPECT_FALSE(before_gap.empty());
+  for (std::uint64_t id : after_gap) EXPECT_EQ(before_gap.count(id), 0u) << "track " << id << " outlived the gap";
+}
+
+// Three streams on remote Car and Pedestrian solvers: the streams are tracked in parallel, so
+// several streams' requests for a group are outstanding at once, and each answer must reach its
+// stream. Every stream still equals its local run, with no failover.
+TEST(TrackerService, RemoteSolversServeStreamsTrackedInParallel) {
+  constexpr int kDomain = 141;
+  constexpr int kFrames = 80;
+  const auto dir = cort::testing::scratchDir("tracker_service_remote_streams");
+  const std::vector<std::string> streams = {"cam0", "cam1", "cam2"};
+  std::vector<std::vector<Outgoing>> per_stream;
+  for (std::size_t s = 0; s < streams.size(); ++s)
+    per_stream.push_back(toOutgoing(makeScene(kFrames, 30 + static_cast<std::uint32_t>(s)), streams[s], false));
+  std::vector<Outgoing> interleaved;
+  for (int f = 0; f < kFrames; ++f)
+    for (auto& frames : per_stream) interleaved.push_back(frames[static_cast<std::size_t>(f)]);
+  const std::string domain = std::to_string(kDomain);
+  ChildProcess car({CORT_SOLVER_BIN, "--group", "Car", "-c", "synthetic", "--domain", domain}, (dir / "car.log").string());
+  ChildProcess pedestrian({CORT_SOLVER_BIN, "--group", "Pedestrian", "-c", "synthetic", "--domain", domain},
+                          (dir / "pedestrian.log").string());
+  const ServiceRun run = runService("tracker_service_remote_streams_tracker", kDomain,
+                                    {"-c", "synthetic", "--threads", "3", "--remote-groups", "Car,Pedestrian",
+                                     "--solver-timeout-ms", "5000", "--wait-solvers", "20", "--frames",
+                                     std::to_string(interleaved.size())},
+                                    interleaved, interleaved.size(), 1000us);
+  ASSERT_EQ(run.exit_code, 0) << run.log;
+  ASSERT_EQ(run.received.size(), interleaved.size()) << run.log;
+  for (std::size_t s = 0; s < streams.size(); ++s) {
+    SCOPED_TRACE(streams[s]);
+    expectMatchesLocalRun(per_stream[s], ofStream(run, streams[s]), streams[s]);
+  }
+  EXPECT_NE(run.log.find("failovers 0\n"), std::string::npos) << run.log;
+  EXPECT_EQ(run.log.find("remote_frames 0\n"), std::string::npos) << run.log;
 }
 
 }  // namespace

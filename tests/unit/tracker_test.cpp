@@ -282,3 +282,40 @@ TEST(Tracker, LowScoreRecoveryKeepsTracksButStartsNone) {
 
 }  // namespace
 }  // namespace cort
+
+namespace cort {
+namespace {
+
+TEST(Tracker, ReplacingAGroupSolverEndsItsTracksAndGivesTheNewOnesNewIds) {
+  const auto scene = busyScene(12, 60);
+  TrackerConfig c = baseConfig();
+  c.lifecycle.in_patience = 0;
+  Tracker tracker(c);
+  std::set<std::uint64_t> cars;  // live Car-group ids before the switch
+  std::uint64_t max_id = 0;
+  for (std::size_t f = 0; f < 30; ++f) {
+    cars.clear();
+    for (const TrackReport& t : tracker.step(scene.detections.frames[f]).tracks) {
+      max_id = std::max(max_id, t.id);
+      if (t.state != TrackState::Deleted && tracker.groups().groupOf(t.class_id) == 0) cars.insert(t.id);
+    }
+  }
+  ASSERT_GT(cars.size(), 2u);
+  tracker.replaceGroupSolver(0, tracker.makeLocalSolver(0));
+  std::set<std::uint64_t> ended;
+  for (const TrackReport& t : tracker.step(scene.detections.frames[30]).tracks) {
+    if (tracker.groups().groupOf(t.class_id) != 0) continue;
+    if (cars.count(t.id) != 0) {
+      EXPECT_EQ(t.state, TrackState::Deleted) << "id " << t.id;
+      ended.insert(t.id);
+    } else {
+      EXPECT_GT(t.id, max_id) << "the new solver's track " << t.id << " must get a new id";
+      EXPECT_EQ(t.age, 0u);
+    }
+  }
+  EXPECT_EQ(ended, cars) << "every Car track of the old solver is reported Deleted, once";
+  for (const TrackReport& t : tracker.step(scene.detections.frames[31]).tracks) EXPECT_EQ(cars.count(t.id), 0u);
+}
+
+}  // namespace
+}  // namespace cort

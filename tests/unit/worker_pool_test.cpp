@@ -1,7 +1,9 @@
 #include "cort/tracker/worker_pool.hpp"
 
 #include <atomic>
+#include <string>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -37,6 +39,67 @@ TEST(WorkerPool, RethrowsATaskException) {
   int ran = 0;
   pool.run(1, [&](int) { ++ran; });  // still usable
   EXPECT_EQ(ran, 1);
+}
+
+TEST(WorkerPool, ANestedBatchRunsInlineWithoutDeadlock) {
+  for (int threads : {1, 2, 8}) {
+    WorkerPool pool(threads);
+    std::vector<std::atomic<int>> counts(6 * 5);
+    for (int batch = 0; batch < 200; ++batch) {
+      pool.run(6, [&](int outer) {
+        pool.run(5, [&](int inner) { counts[static_cast<std::size_t>(outer * 5 + inner)].fetch_add(1); });
+      });
+    }
+    for (auto& c : counts) EXPECT_EQ(c.load(), 200) << threads << " threads";
+  }
+}
+
+TEST(WorkerPool, ABatchOfOneTaskLeavesThePoolToTheBatchItStarts) {
+  WorkerPool pool(2);
+  std::atomic<int> other_threads{0};
+  const auto caller = std::this_thread::get_id();
+  // The single task runs on the caller but not as a task: its own batch may use the worker (and,
+  // with 2 tasks spinning until both started, must: the caller alone could not start both).
+  pool.run(1, [&](int) {
+    std::atomic<int> started{0};
+    pool.run(2, [&](int) {
+      started.fetch_add(1);
+      // Bounded, so that a pool that ran the batch inline fails the test instead of hanging it.
+      for (long k = 0; started.load() < 2 && k < 100'000'000; ++k) std::this_thread::yield();
+      if (std::this_thread::get_id() != caller) other_threads.fetch_add(1);
+    });
+  });
+  EXPECT_EQ(other_threads.load(), 1);
+}
+
+TEST(WorkerPool, BatchesFromSeveralThreadsAtOnceEachRunCompletely) {
+  WorkerPool pool(3);
+  std::vector<std::thread> callers;
+  std::vector<std::vector<int>> hits(4, std::vector<int>(7 * 300, 0));
+  for (std::size_t c = 0; c < hits.size(); ++c) {
+    callers.emplace_back([&, c] {
+      for (int batch = 0; batch < 300; ++batch)
+        pool.run(7, [&](int i) { hits[c][static_cast<std::size_t>(batch * 7 + i)] += 1; });
+    });
+  }
+  for (auto& t : callers) t.join();
+  for (const auto& h : hits)
+    for (int n : h) ASSERT_EQ(n, 1);
+}
+
+TEST(WorkerPool, InlineBatchesRunEveryTaskAndRethrowTheFirstException) {
+  WorkerPool pool(1);
+  int ran = 0;
+  try {
+    pool.run(4, [&](int i) {
+      ++ran;
+      if (i >= 1) throw std::runtime_error("task " + std::to_string(i));
+    });
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "task 1");
+  }
+  EXPECT_EQ(ran, 4);
 }
 
 TEST(WorkerPool, ZeroMeansOnePerCore) { EXPECT_GE(resolveThreadCount(0), 1); }
