@@ -258,11 +258,13 @@ void TrackerNode::solveInParallel(std::size_t begin, std::size_t end) {
   // threads, and which stream runs where changes nothing.
   order_.resize(end - begin);
   for (std::size_t i = begin; i < end; ++i) order_[i - begin] = i;
-  std::stable_sort(order_.begin(), order_.end(),
-                   [this](std::size_t a, std::size_t b) { return std::less<const StreamState*>()(jobs_[a].stream, jobs_[b].stream); });
+  std::stable_sort(order_.begin(), order_.end(), [this](std::size_t a, std::size_t b) {
+    return std::less<const StreamState*>()(jobs_[a].stream, jobs_[b].stream);
+  });
   runs_.clear();
   for (std::size_t k = 0; k < order_.size(); ++k) {
-    if (runs_.empty() || jobs_[order_[k]].stream != jobs_[order_[runs_.back().first]].stream) runs_.emplace_back(k, k);
+    if (runs_.empty() || jobs_[order_[k]].stream != jobs_[order_[runs_.back().first]].stream)
+      runs_.emplace_back(k, k);
     runs_.back().second = k + 1;
   }
   pool_.run(static_cast<int>(runs_.size()), [this](int task) {

@@ -311,7 +311,9 @@ TEST(TrackerWithFailover, GlobalIdsStayUniqueAndAreNeverReusedOverSeveralSwitche
     std::map<std::uint64_t, TrackReport> now;
     for (std::size_t i = 0; i < r.tracks.size(); ++i) {
       const TrackReport& t = r.tracks[i];
-      if (i > 0) ASSERT_LT(r.tracks[i - 1].id, t.id) << "ids ascending and unique";
+      if (i > 0) {
+        ASSERT_LT(r.tracks[i - 1].id, t.id) << "ids ascending and unique";
+      }
       ASSERT_EQ(deleted.count(t.id), 0u) << "id " << t.id << " came back after its deletion";
       // (An ended track's Deleted report repeats its last one, age included.)
       const auto before = live.find(t.id);

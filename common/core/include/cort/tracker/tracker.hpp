@@ -30,8 +30,9 @@ namespace cort {
 
 struct FrameResult {
   std::int64_t frame = 0;
-  // Every track alive after the frame plus those deleted in it, ascending id. Use isReported()
-  // to choose the ones a result file should contain.
+  // Every track alive after the frame plus those deleted in it (or in the frame gap before it,
+  // or with a replaced group solver), ascending id. Use isReported() to choose the ones a result
+  // file should contain.
   std::vector<TrackReport> tracks;
   StageTimings timings;          // summed over the groups
   double match_wall_us = 0.0;    // wall time of the per-group phase (what parallelism shortens)
