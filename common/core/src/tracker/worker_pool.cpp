@@ -87,7 +87,14 @@ void WorkerPool::run(int count, const std::function<void(int)>& task) {
     remaining_.store(count, std::memory_order_relaxed);
     generation_.fetch_add(1, std::memory_order_release);
   }
-  wake_.notify_all();
+  // Wake only the sleepers the batch can use (the caller takes a task too): a pool shared by many
+  // streams is sized for all of them, and a woken worker spins after the batch. Workers still
+  // spinning from the last batch join on their own.
+  if (count - 1 >= static_cast<int>(workers_.size())) {
+    wake_.notify_all();
+  } else {
+    for (int i = 1; i < count; ++i) wake_.notify_one();
+  }
   drain();
   // Wait for the tasks other threads took, and for every worker to leave drain() so that the
   // next batch cannot be confused with this one.
