@@ -28,7 +28,8 @@ SolverMonitor::SolverMonitor(dds::Participant& participant) : participant_(parti
   fdds::Topic& topic = participant_.topic<msg::SolverStatusPubSubType>(dds::topic::kSolverStatus);
   subscriber_ = participant_.get().create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (subscriber_ == nullptr) throw std::runtime_error("cannot create subscriber for cort/solver_status");
-  reader_ = subscriber_->create_datareader(&topic, dds::solverStatusQos().reader, &listener_);
+  reader_ = subscriber_->create_datareader(
+      &topic, dds::readerQos(*subscriber_, dds::topic::kSolverStatus, dds::solverStatusQos()), &listener_);
   if (reader_ == nullptr) {
     participant_.get().delete_subscriber(subscriber_);
     throw std::runtime_error("cannot create reader for cort/solver_status");

@@ -1,13 +1,17 @@
 #include "cort/dds/participant.hpp"
 
 #include <cstdlib>
+#include <fstream>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/qos/TopicQos.hpp>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 
 namespace cort::dds {
 
@@ -15,6 +19,34 @@ namespace fdds = eprosima::fastdds::dds;
 
 namespace {
 constexpr int kMaxDomainId = 232;  // 233 and above: "port number too high"
+
+// The files Fast DDS's load_profiles() reads (XMLProfileManager::loadDefaultXMLFile), loaded here
+// first so that a bad one is an error: Fast DDS logs it and carries on with its defaults, which
+// would silently put a deployment on the wrong transports. Loading a file twice is harmless:
+// Fast DDS skips a file it already parsed.
+std::string loadProfileFiles() {
+  namespace xml = eprosima::fastrtps::xmlparser;
+  std::vector<std::pair<std::string, std::string>> files;  // what names it, path
+  if (const char* env = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"); env != nullptr && *env != '\0')
+    files.emplace_back(std::string("FASTRTPS_DEFAULT_PROFILES_FILE=") + env, env);
+  const char* skip = std::getenv("SKIP_DEFAULT_XML_FILE");
+  if (!(skip != nullptr && skip[0] == '1') && std::ifstream("DEFAULT_FASTRTPS_PROFILES.xml"))
+    files.emplace_back("DEFAULT_FASTRTPS_PROFILES.xml in the working directory", "DEFAULT_FASTRTPS_PROFILES.xml");
+  for (const auto& [what, path] : files) {
+    if (!std::ifstream(path)) return what + ": cannot read the Fast DDS XML profiles file";
+    if (xml::XMLProfileManager::loadXMLFile(path) != xml::XMLP_ret::XML_OK)
+      return what + ": Fast DDS rejects this XML profiles file (its XMLPARSER error above says where)";
+  }
+  fdds::DomainParticipantFactory::get_instance()->load_profiles();
+  return {};
+}
+}  // namespace
+
+void loadProfiles() {
+  static std::once_flag once;
+  static std::string error;
+  std::call_once(once, [] { error = loadProfileFiles(); });
+  if (!error.empty()) throw std::runtime_error(error);
 }
 
 int resolveDomainId(int requested) {
@@ -36,8 +68,10 @@ int resolveDomainId(int requested) {
 
 Participant::Participant(const std::string& name, int domain_id)
     : name_(name), domain_id_(resolveDomainId(domain_id)) {
+  // Profiles first: the factory's default participant QoS is the default XML profile's only once
+  // they are loaded (before that it is Fast DDS's built-in default, whatever the XML says).
+  loadProfiles();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  // Starting from the factory default keeps XML profiles working when someone loads them.
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name_);
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id_), qos);

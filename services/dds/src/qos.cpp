@@ -1,5 +1,8 @@
 #include "cort/dds/qos.hpp"
 
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+
 namespace cort::dds {
 
 namespace fdds = eprosima::fastdds::dds;
@@ -13,35 +16,28 @@ fdds::ReliabilityQosPolicyKind kindOf(Reliability reliability) {
   return reliability == Reliability::Reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
 }
 
-// Applies the same policies to both sides. Resource limits must be widened with the depth:
-// Fast DDS's default max_samples_per_instance (400) is below KEEP_LAST 1024 and would make
-// endpoint creation fail as inconsistent.
+bool isInfinite(const eprosima::fastrtps::Duration_t& d) {
+  return d.seconds == TIME_T_INFINITE_SECONDS && d.nanosec == TIME_T_INFINITE_NANOSECONDS;
+}
+
+// The policies both sides share. Resource limits must be widened with the depth: Fast DDS's
+// default max_samples_per_instance (400) is below KEEP_LAST 1024 and would make endpoint
+// creation fail as inconsistent.
 template <class Qos>
-void apply(Qos& qos, Reliability reliability, fdds::DurabilityQosPolicyKind durability, std::int32_t depth) {
-  qos.reliability().kind = kindOf(reliability);
-  qos.durability().kind = durability;
-  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = depth;
+void applyCommon(const EndpointQos& table, fdds::HistoryQosPolicyKind history, Qos& qos) {
+  qos.reliability().kind = kindOf(table.reliability);
+  qos.durability().kind = table.durability;
+  qos.history().kind = history;
+  qos.history().depth = table.depth;
   qos.resource_limits().max_instances = kMaxStreams;
-  qos.resource_limits().max_samples_per_instance = depth;
-  qos.resource_limits().max_samples = depth * kMaxStreams;
+  qos.resource_limits().max_samples_per_instance = table.depth;
+  qos.resource_limits().max_samples = table.depth * kMaxStreams;
   // Memory grows on demand; preallocating depth x streams samples of unbounded types is wasteful.
-  qos.resource_limits().allocated_samples = depth < 100 ? depth : 100;
-}
-
-EndpointQos make(Reliability reliability, fdds::DurabilityQosPolicyKind durability, std::int32_t depth) {
-  EndpointQos qos{fdds::DATAWRITER_QOS_DEFAULT, fdds::DATAREADER_QOS_DEFAULT};
-  apply(qos.writer, reliability, durability, depth);
-  apply(qos.reader, reliability, durability, depth);
-  return qos;
-}
-
-// The per-frame topics: `make` plus the short heartbeat (see kHeartbeatPeriodMs).
-EndpointQos makeStreaming(Reliability reliability, std::int32_t depth) {
-  EndpointQos qos = make(reliability, fdds::VOLATILE_DURABILITY_QOS, depth);
-  qos.writer.reliable_writer_qos().times.heartbeatPeriod =
-      eprosima::fastrtps::Duration_t(0, static_cast<std::uint32_t>(kHeartbeatPeriodMs) * 1000000u);
-  return qos;
+  qos.resource_limits().allocated_samples = table.depth < 100 ? table.depth : 100;
+  // AUTOMATIC: the participant asserts liveliness, so a crashed process goes not-alive within
+  // about one lease.
+  qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+  qos.liveliness().lease_duration = table.liveliness_lease;
 }
 
 // Sensor input. RELIABLE readers keep all (up to the depth per stream) instead of replacing the
@@ -49,42 +45,82 @@ EndpointQos makeStreaming(Reliability reliability, std::int32_t depth) {
 // lets a replay run as fast as the tracker keeps up without losing a frame (topic_io.hpp Reader).
 // The history kind is not a matched (RxO) policy, so any writer still matches.
 EndpointQos sensorQos(Reliability reliability) {
-  EndpointQos qos = makeStreaming(reliability, kDetectionsDepth);
-  if (reliability == Reliability::Reliable) qos.reader.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  EndpointQos qos;
+  qos.reliability = reliability;
+  qos.depth = kDetectionsDepth;
+  qos.heartbeat_period_ms = kHeartbeatPeriodMs;
+  if (reliability == Reliability::Reliable) qos.reader_history = fdds::KEEP_ALL_HISTORY_QOS;
   return qos;
 }
 
 }  // namespace
+
+void EndpointQos::applyTo(fdds::DataWriterQos& qos) const {
+  applyCommon(*this, writer_history, qos);
+  // Announce at half the lease so one lost announcement is tolerated.
+  qos.liveliness().announcement_period =
+      isInfinite(liveliness_lease) ? liveliness_lease
+                                   : eprosima::fastrtps::Duration_t(static_cast<long double>(liveliness_lease.to_ns()) * 1e-9L / 2);
+  if (heartbeat_period_ms > 0)
+    qos.reliable_writer_qos().times.heartbeatPeriod =
+        eprosima::fastrtps::Duration_t(0, static_cast<std::uint32_t>(heartbeat_period_ms) * 1000000u);
+}
+
+void EndpointQos::applyTo(fdds::DataReaderQos& qos) const { applyCommon(*this, reader_history, qos); }
+
+bool EndpointQos::readerBackPressure() const {
+  return reliability == Reliability::Reliable && reader_history == fdds::KEEP_ALL_HISTORY_QOS;
+}
+
+fdds::DataWriterQos writerQos(const fdds::Publisher& publisher, const std::string& topic, const EndpointQos& table) {
+  fdds::DataWriterQos qos;
+  if (publisher.get_datawriter_qos_from_profile(topic, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+    qos = publisher.get_default_datawriter_qos();
+  table.applyTo(qos);
+  return qos;
+}
+
+fdds::DataReaderQos readerQos(const fdds::Subscriber& subscriber, const std::string& topic, const EndpointQos& table) {
+  fdds::DataReaderQos qos;
+  if (subscriber.get_datareader_qos_from_profile(topic, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+    qos = subscriber.get_default_datareader_qos();
+  table.applyTo(qos);
+  return qos;
+}
 
 EndpointQos detectionsQos(Reliability reliability) { return sensorQos(reliability); }
 
 EndpointQos embeddingsQos(Reliability reliability) { return sensorQos(reliability); }
 
 EndpointQos tracksQos(SlowReader slow_reader) {
-  EndpointQos qos = makeStreaming(Reliability::Reliable, kTracksDepth);
-  qos.reader.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-  if (slow_reader == SlowReader::BlocksWriter) qos.writer.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  EndpointQos qos;
+  qos.depth = kTracksDepth;
+  qos.heartbeat_period_ms = kHeartbeatPeriodMs;
+  qos.reader_history = fdds::KEEP_ALL_HISTORY_QOS;
+  if (slow_reader == SlowReader::BlocksWriter) qos.writer_history = fdds::KEEP_ALL_HISTORY_QOS;
   return qos;
 }
 
 EndpointQos imagesQos(Reliability reliability) {
-  return make(reliability, fdds::VOLATILE_DURABILITY_QOS, kImagesDepth);
-}
-
-EndpointQos solverStatusQos() {
-  EndpointQos qos = make(Reliability::Reliable, fdds::TRANSIENT_LOCAL_DURABILITY_QOS, kSolverStatusDepth);
-  const eprosima::fastrtps::Duration_t lease(kSolverLeaseSeconds);
-  // The writer must offer a lease no longer than the reader requests, so both use the same one.
-  // AUTOMATIC: the participant asserts liveliness, so a crashed solver process goes not-alive
-  // within about one lease. Announce at half the lease so one lost heartbeat is tolerated.
-  for (fdds::LivelinessQosPolicy* liveliness : {&qos.writer.liveliness(), &qos.reader.liveliness()}) {
-    liveliness->kind = fdds::AUTOMATIC_LIVELINESS_QOS;
-    liveliness->lease_duration = lease;
-  }
-  qos.writer.liveliness().announcement_period = eprosima::fastrtps::Duration_t(kSolverLeaseSeconds / 2);
+  EndpointQos qos;
+  qos.reliability = reliability;
+  qos.depth = kImagesDepth;
   return qos;
 }
 
-EndpointQos groupQos() { return makeStreaming(Reliability::Reliable, kGroupDepth); }
+EndpointQos solverStatusQos() {
+  EndpointQos qos;
+  qos.durability = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  qos.depth = kSolverStatusDepth;
+  qos.liveliness_lease = eprosima::fastrtps::Duration_t(kSolverLeaseSeconds);
+  return qos;
+}
+
+EndpointQos groupQos() {
+  EndpointQos qos;
+  qos.depth = kGroupDepth;
+  qos.heartbeat_period_ms = kHeartbeatPeriodMs;
+  return qos;
+}
 
 }  // namespace cort::dds

@@ -6,6 +6,11 @@
 // Teardown matters: Fast DDS refuses to delete a participant that still has children
 // (PRECONDITION_NOT_MET), and a participant that is never deleted leaves fastrtps_* files in
 // /dev/shm. The destructor therefore deletes the contained entities first, then the participant.
+//
+// Deploy-time configuration: Fast DDS XML profiles (FASTRTPS_DEFAULT_PROFILES_FILE, or
+// DEFAULT_FASTRTPS_PROFILES.xml in the working directory; deploy/dds/ has CORT's) are loaded
+// before the first participant, and the participant starts from the default profile's QoS
+// (transports, locators, discovery, buffers...). CORT sets only its name and the domain id.
 
 #include <map>
 #include <mutex>
@@ -20,6 +25,13 @@ class Topic;
 
 namespace cort::dds {
 
+// Loads the Fast DDS XML profiles once per process (Participant's constructor calls it; a
+// program that creates its participants with plain Fast DDS may call it first). Throws
+// std::runtime_error naming FASTRTPS_DEFAULT_PROFILES_FILE and the file when that file cannot
+// be read or Fast DDS rejects any of it (Fast DDS's own XMLPARSER error, printed above, says
+// where); the same error again on every later call.
+void loadProfiles();
+
 // The domain for `requested` >= 0, else CORT_DOMAIN_ID from the environment, else 0.
 // Throws std::invalid_argument for a value outside 0..232 (Fast DDS's port arithmetic
 // overflows above 232).
@@ -27,8 +39,10 @@ int resolveDomainId(int requested = -1);
 
 class Participant {
  public:
-  // Default transports (shared memory + UDPv4). `domain_id` < 0 means resolveDomainId().
-  // Throws std::runtime_error if the participant cannot be created.
+  // The default XML profile's participant QoS (Fast DDS's default: shared memory + UDPv4 on every
+  // interface) with `name`. `domain_id` < 0 means resolveDomainId(); a profile's domainId is not
+  // used. Throws std::runtime_error if the profiles do not load (loadProfiles) or the participant
+  // cannot be created.
   explicit Participant(const std::string& name, int domain_id = -1);
   ~Participant();
 

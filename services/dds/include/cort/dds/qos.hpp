@@ -2,12 +2,25 @@
 // The one place that names CORT's topics and chooses their QoS. Every tool and service uses
 // these, so writers and readers always agree (mismatched QoS silently fails to match).
 // services/dds/README.md has the same information as a table; keep both in step.
+//
+// The table is a set of policies, not whole QoS objects: an endpoint starts from the QoS that
+// Fast DDS's XML profiles give it (FASTRTPS_DEFAULT_PROFILES_FILE, deploy/dds/), and
+// EndpointQos::applyTo() overwrites exactly the policies listed in EndpointQos. Everything else
+// (transports and locators live in the participant; here: publish mode, lifespan, deadline,
+// data sharing, ownership, memory policies, max_blocking_time, the heartbeat of the topics that
+// do not set one, ...) is the profile's.
 
 #include <cstdint>
 #include <string>
 
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/rtps/common/Time_t.h>
+
+namespace eprosima::fastdds::dds {
+class Publisher;
+class Subscriber;
+}  // namespace eprosima::fastdds::dds
 
 namespace cort::dds {
 
@@ -26,12 +39,6 @@ std::string groupTracks(const std::string& group);  // "cort/group/<group>/track
 // BEST_EFFORT for live cameras where a late frame is worth less than the next one.
 enum class Reliability { Reliable, BestEffort };
 
-// The writer and reader QoS of one topic, always chosen together.
-struct EndpointQos {
-  eprosima::fastdds::dds::DataWriterQos writer;
-  eprosima::fastdds::dds::DataReaderQos reader;
-};
-
 // History depths, per instance (= per stream, the key).
 inline constexpr std::int32_t kDetectionsDepth = 256;  // 2 KB messages: ~35k msg/s at 256, 6k at 32
 inline constexpr std::int32_t kTracksDepth = 1024;     // lets a recorder absorb a hiccup
@@ -47,6 +54,42 @@ inline constexpr std::int32_t kMaxStreams = 64;
 inline constexpr std::int32_t kHeartbeatPeriodMs = 5;
 // Remote solvers are declared not alive this long after they stop asserting liveliness.
 inline constexpr double kSolverLeaseSeconds = 0.5;
+
+// The policies CORT forces on the writers and readers of one topic, always chosen together.
+// applyTo() sets every one of them, whatever the profile said:
+//   reliability kind, durability kind, history kind and depth, resource limits (max_instances,
+//   max_samples_per_instance, max_samples, allocated_samples), liveliness (kind, lease and the
+//   writer's announcement period), and the writer's heartbeat period where `heartbeat` is set.
+// The rest of the QoS is left as it came (from the profile).
+struct EndpointQos {
+  Reliability reliability = Reliability::Reliable;
+  eprosima::fastdds::dds::DurabilityQosPolicyKind durability = eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS;
+  // KEEP_LAST keeps `depth` samples per stream; KEEP_ALL keeps all of them up to `depth` (the
+  // resource limit), and a full history then refuses more (back-pressure, topic_io.hpp).
+  eprosima::fastdds::dds::HistoryQosPolicyKind writer_history = eprosima::fastdds::dds::KEEP_LAST_HISTORY_QOS;
+  eprosima::fastdds::dds::HistoryQosPolicyKind reader_history = eprosima::fastdds::dds::KEEP_LAST_HISTORY_QOS;
+  std::int32_t depth = 1;
+  // RELIABLE writers' heartbeat period; zero: not forced (the profile's, Fast DDS's 3 s by default).
+  std::int32_t heartbeat_period_ms = 0;
+  // AUTOMATIC liveliness with this lease on both sides (a writer must offer a lease no longer
+  // than the reader requests, so both use the same); the writer announces at half the lease.
+  eprosima::fastrtps::Duration_t liveliness_lease{TIME_T_INFINITE_SECONDS, TIME_T_INFINITE_NANOSECONDS};
+
+  void applyTo(eprosima::fastdds::dds::DataWriterQos& qos) const;
+  void applyTo(eprosima::fastdds::dds::DataReaderQos& qos) const;
+  // True when a reader with these policies withholds acknowledgments instead of discarding
+  // (RELIABLE + KEEP_ALL): see topic_io.hpp Reader.
+  bool readerBackPressure() const;
+};
+
+// The QoS an endpoint of `topic` is created with: the XML data_writer (data_reader) profile
+// named after the topic (profile_name="cort/images") when the loaded profiles have one, else the
+// publisher's (subscriber's) default, which is the default XML profile's or Fast DDS's own;
+// then `table` applied on top.
+eprosima::fastdds::dds::DataWriterQos writerQos(const eprosima::fastdds::dds::Publisher& publisher,
+                                                const std::string& topic, const EndpointQos& table);
+eprosima::fastdds::dds::DataReaderQos readerQos(const eprosima::fastdds::dds::Subscriber& subscriber,
+                                                const std::string& topic, const EndpointQos& table);
 
 // cort/detections and cort/embeddings: VOLATILE; the writer KEEP_LAST 256 per stream; a RELIABLE
 // reader KEEP_ALL up to 256 (back-pressure: a replay at full speed waits for the tracker).

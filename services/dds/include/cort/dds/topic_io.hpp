@@ -5,6 +5,8 @@
 //
 // Each endpoint owns its own Publisher/Subscriber and DataWriter/DataReader; the topic belongs to
 // the Participant (see participant.hpp). Destroy endpoints before their Participant.
+//
+// QoS: the XML profiles' (qos.hpp writerQos/readerQos) with the topic's EndpointQos on top.
 
 #include <atomic>
 #include <chrono>
@@ -80,7 +82,7 @@ class Writer {
     fdds::Topic& topic = participant_.topic<PubSubType>(topic_name_);
     publisher_ = participant_.get().create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     if (publisher_ == nullptr) throw std::runtime_error("cannot create publisher for " + topic_name_);
-    writer_ = publisher_->create_datawriter(&topic, qos.writer, &listener_);
+    writer_ = publisher_->create_datawriter(&topic, writerQos(*publisher_, topic_name_, qos), &listener_);
     if (writer_ == nullptr) {
       participant_.get().delete_publisher(publisher_);
       throw std::runtime_error("cannot create writer for " + topic_name_ + " (inconsistent QoS?)");
@@ -150,14 +152,15 @@ class Reader {
   // (dropped()): a real-time consumer that fell behind should see the newest frames.
   Reader(Participant& participant, const std::string& topic_name, const EndpointQos& qos,
          std::size_t capacity = 256)
-      : participant_(participant), topic_name_(topic_name), listener_(*this, capacity) {
+      : participant_(participant),
+        topic_name_(topic_name),
+        back_pressure_(qos.readerBackPressure()),
+        listener_(*this, capacity) {
     namespace fdds = eprosima::fastdds::dds;
-    back_pressure_ = qos.reader.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS &&
-                     qos.reader.history().kind == fdds::KEEP_ALL_HISTORY_QOS;
     fdds::Topic& topic = participant_.topic<PubSubType>(topic_name_);
     subscriber_ = participant_.get().create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
     if (subscriber_ == nullptr) throw std::runtime_error("cannot create subscriber for " + topic_name_);
-    reader_ = subscriber_->create_datareader(&topic, qos.reader, &listener_);
+    reader_ = subscriber_->create_datareader(&topic, readerQos(*subscriber_, topic_name_, qos), &listener_);
     if (reader_ == nullptr) {
       participant_.get().delete_subscriber(subscriber_);
       throw std::runtime_error("cannot create reader for " + topic_name_ + " (inconsistent QoS?)");
