@@ -3,6 +3,7 @@
 add_library(cort_dds
   src/participant.cpp
   src/qos.cpp
+  src/incompatible_qos.cpp
   src/convert.cpp
   src/shutdown_signal.cpp
 )

@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -12,6 +13,8 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/qos/TopicQos.hpp>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
+
+#include "cort/dds/incompatible_qos.hpp"
 
 namespace cort::dds {
 
@@ -98,6 +101,20 @@ fdds::Topic& Participant::topic(const std::string& name, fdds::TypeSupport type)
   if (topic == nullptr) throw std::runtime_error("cannot create DDS topic '" + name + "' of type " + type_name);
   topics_.emplace(name, topic);
   return *topic;
+}
+
+void Participant::setIncompatibleQosHandler(std::function<void(const IncompatibleQos&)> handler) {
+  std::lock_guard<std::mutex> lock(handler_mutex_);
+  incompatible_qos_handler_ = std::move(handler);
+}
+
+void Participant::reportIncompatibleQos(const IncompatibleQos& report) {
+  std::lock_guard<std::mutex> lock(handler_mutex_);
+  if (incompatible_qos_handler_) {
+    incompatible_qos_handler_(report);
+  } else {
+    std::cerr << name_ << ": warning: " << report.message() << std::endl;
+  }
 }
 
 Participant::~Participant() {

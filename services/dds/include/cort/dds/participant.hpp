@@ -12,6 +12,7 @@
 // before the first participant, and the participant starts from the default profile's QoS
 // (transports, locators, discovery, buffers...). CORT sets only its name and the domain id.
 
+#include <functional>
 #include <map>
 #include <mutex>
 #include <string>
@@ -24,6 +25,8 @@ class Topic;
 }  // namespace eprosima::fastdds::dds
 
 namespace cort::dds {
+
+struct IncompatibleQos;
 
 // Loads the Fast DDS XML profiles once per process (Participant's constructor calls it; a
 // program that creates its participants with plain Fast DDS may call it first). Throws
@@ -63,12 +66,21 @@ class Participant {
   eprosima::fastdds::dds::Topic& topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
   const std::string& name() const { return name_; }
 
+  // Where the endpoints' incompatible-QoS reports go (incompatible_qos.hpp): by default one line
+  // on stderr, "<name>: warning: <report.message()>". Called on a Fast DDS thread, at most once
+  // per endpoint: keep it short. Set it before creating endpoints.
+  void setIncompatibleQosHandler(std::function<void(const IncompatibleQos&)> handler);
+  // Called by the endpoints.
+  void reportIncompatibleQos(const IncompatibleQos& report);
+
  private:
   std::string name_;
   int domain_id_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   std::mutex topics_mutex_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  std::mutex handler_mutex_;
+  std::function<void(const IncompatibleQos&)> incompatible_qos_handler_;
 };
 
 }  // namespace cort::dds

@@ -7,6 +7,9 @@
 // the Participant (see participant.hpp). Destroy endpoints before their Participant.
 //
 // QoS: the XML profiles' (qos.hpp writerQos/readerQos) with the topic's EndpointQos on top.
+// Incompatible QoS (a remote endpoint of the topic that cannot match this one): the first is
+// reported through the Participant (one line naming topic, side and policy), every one is
+// counted (incompatibleQos()).
 
 #include <atomic>
 #include <chrono>
@@ -29,6 +32,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 
 #include "cort/dds/blocking_queue.hpp"
+#include "cort/dds/incompatible_qos.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
 
@@ -77,7 +81,7 @@ class Writer {
  public:
   // Throws std::runtime_error if an entity cannot be created (e.g. inconsistent QoS).
   Writer(Participant& participant, const std::string& topic_name, const EndpointQos& qos)
-      : participant_(participant), topic_name_(topic_name) {
+      : participant_(participant), topic_name_(topic_name), listener_(*this) {
     namespace fdds = eprosima::fastdds::dds;
     fdds::Topic& topic = participant_.topic<PubSubType>(topic_name_);
     publisher_ = participant_.get().create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
@@ -120,16 +124,27 @@ class Writer {
   }
 
   int matchedReaders() const { return listener_.matches.matched(); }
+  // Remote readers of this topic found incompatible with this writer so far (the first was
+  // reported through the Participant).
+  std::uint64_t incompatibleQos() const { return listener_.incompatible.count(); }
   const std::string& topicName() const { return topic_name_; }
   eprosima::fastdds::dds::DataWriter& get() const { return *writer_; }
 
  private:
   struct Listener : eprosima::fastdds::dds::DataWriterListener {
+    explicit Listener(Writer& owner) : owner(owner) {}
     void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
                                 const eprosima::fastdds::dds::PublicationMatchedStatus& status) override {
       matches.update(status.current_count);
     }
+    void on_offered_incompatible_qos(eprosima::fastdds::dds::DataWriter*,
+                                     const eprosima::fastdds::dds::OfferedIncompatibleQosStatus& status) override {
+      if (auto report = incompatible.update(status, owner.topic_name_, EndpointSide::Writer))
+        owner.participant_.reportIncompatibleQos(*report);
+    }
+    Writer& owner;
     detail::MatchCounter matches;
+    detail::IncompatibleQosCounter incompatible;
   };
 
   Participant& participant_;
@@ -195,6 +210,9 @@ class Reader {
   // Samples DDS reported lost before this reader got them (Fast DDS's on_sample_lost): a KEEP_LAST
   // writer that replaced samples this reader had not acknowledged, or gaps on BEST_EFFORT.
   std::uint64_t lost() const { return listener_.lost.load(); }
+  // Remote writers of this topic found incompatible with this reader so far (the first was
+  // reported through the Participant); such a writer's samples never arrive.
+  std::uint64_t incompatibleQos() const { return listener_.incompatible.count(); }
   bool backPressure() const { return back_pressure_; }
   // How take() waits (blocking_queue.hpp): Block (default) or Spin. Set before taking.
   void setWaitMode(WaitMode mode) { listener_.queue.setWaitMode(mode); }
@@ -238,8 +256,14 @@ class Reader {
                         const eprosima::fastdds::dds::SampleLostStatus& status) override {
       if (status.total_count_change > 0) lost += static_cast<std::uint64_t>(status.total_count_change);
     }
+    void on_requested_incompatible_qos(eprosima::fastdds::dds::DataReader*,
+                                       const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& status) override {
+      if (auto report = incompatible.update(status, owner.topic_name_, EndpointSide::Reader))
+        owner.participant_.reportIncompatibleQos(*report);
+    }
     Reader& owner;
     std::atomic<std::uint64_t> lost{0};
+    detail::IncompatibleQosCounter incompatible;
     BlockingQueue<T> queue;
     detail::MatchCounter matches;
   };
