@@ -3,6 +3,12 @@ include(GoogleTest)
 
 # Data the data-driven tests read; they skip with a message when it is absent.
 set(CORT_TEST_ENV "CORT_SHARED_DATA=${CORT_SHARED_DATA}")
+# Every test, and every process a test starts, runs on the loopback-only DDS profile: no DDS
+# traffic, multicast discovery included, leaves the machine's loopback (deploy/dds/README.md).
+# A second property rather than a second ENVIRONMENT entry: gtest_discover_tests (CMake 3.25)
+# splits a list-valued property into separate arguments, and all but the first are lost.
+set(CORT_DDS_TEST_PROFILE "${PROJECT_SOURCE_DIR}/deploy/dds/loopback.xml")
+set(CORT_TEST_ENV_MODIFICATION "FASTRTPS_DEFAULT_PROFILES_FILE=set:${CORT_DDS_TEST_PROFILE}")
 
 function(cort_add_test name)
   add_executable(${name} ${ARGN})
@@ -12,8 +18,10 @@ function(cort_add_test name)
     CORT_TRACK_BIN="$<TARGET_FILE:cort-track>"
     CORT_SYNTH_BIN="$<TARGET_FILE:cort-synth>"
     CORT_EVAL_BIN="$<TARGET_FILE:cort-eval>"
-    CORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} PROPERTIES ENVIRONMENT "${CORT_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+    CORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CORT_DDS_TEST_PROFILE="${CORT_DDS_TEST_PROFILE}")
+  gtest_discover_tests(${name} PROPERTIES ENVIRONMENT "${CORT_TEST_ENV}"
+                       ENVIRONMENT_MODIFICATION "${CORT_TEST_ENV_MODIFICATION}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
 cort_add_test(geometry_test unit/geometry_test.cpp)

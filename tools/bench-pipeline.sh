@@ -39,6 +39,10 @@ Options:
   --out DIR         work and result folder (default out/bench-pipeline)
   -h, --help        this text
 
+DDS: every process runs on the Fast DDS profile of $FASTRTPS_DEFAULT_PROFILES_FILE when it is set,
+else on deploy/dds/loopback.xml (UDP on 127.0.0.1 only, no multicast, data over shared memory:
+no DDS traffic leaves this host). deploy/dds/README.md describes the profiles.
+
 Writes DIR/bench.json and DIR/bench.md (the table it prints). Build first (tools/build.sh); this
 script does not install or build. Figures are only meaningful from a Release (-O3) build on an
 otherwise idle machine.
@@ -84,6 +88,9 @@ if grep -q 'CMAKE_BUILD_TYPE:STRING=Release' "$build/CMakeCache.txt" 2>/dev/null
   build_type=$(sed -n 's/^CMAKE_BUILD_TYPE:STRING=//p' "$build/CMakeCache.txt" 2>/dev/null || true)
   echo "bench-pipeline: warning: the build is '${build_type:-unknown}', not Release: figures are not representative" >&2
 fi
+
+# The loopback-only DDS profile unless the caller chose one (deploy/dds/README.md).
+export FASTRTPS_DEFAULT_PROFILES_FILE="${FASTRTPS_DEFAULT_PROFILES_FILE:-$root/deploy/dds/loopback.xml}"
 
 mkdir -p "$out"
 config=synthetic
@@ -199,6 +206,7 @@ want remote && run_pipeline remote max "--max-speed" "$frames_max"
 {
   echo "CORT pipeline benchmark, $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, build $build_type,"
   echo "synthetic scene ~10 detections/frame, $( (( embeddings )) && echo "with 16-d embeddings" || echo "no embeddings (IoU-only)"), $( (( ${#busy[@]} )) && echo "busy polling" || echo "blocking waits")."
+  echo "DDS profile: $FASTRTPS_DEFAULT_PROFILES_FILE."
   echo "Latency = detections published -> tracks received (ping: one bare DDS hop), microseconds."
   echo
   echo "| scenario | pace | frames | received | p50 us | p99 us | max us | frames/s | notes |"
@@ -206,7 +214,7 @@ want remote && run_pipeline remote max "--max-speed" "$frames_max"
   printf '%s\n' "${rows[@]}"
 } | tee "$out/bench.md"
 {
-  echo "{\"date\":\"$(date -u +%Y-%m-%dT%H:%M:%SZ)\",\"cores\":$(nproc),\"build\":\"$build_type\",\"embeddings\":$embeddings,\"busy_poll\":$( (( ${#busy[@]} )) && echo true || echo false),\"runs\":["
+  echo "{\"date\":\"$(date -u +%Y-%m-%dT%H:%M:%SZ)\",\"cores\":$(nproc),\"build\":\"$build_type\",\"embeddings\":$embeddings,\"busy_poll\":$( (( ${#busy[@]} )) && echo true || echo false),\"dds_profile\":\"$FASTRTPS_DEFAULT_PROFILES_FILE\",\"runs\":["
   (IFS=,; echo "${json_rows[*]}")
   echo "]}"
 } >"$out/bench.json"

@@ -13,6 +13,9 @@ build="${CORT_BUILD_DIR:-$root/build}"
 sample="$root/deploy/samples/synthetic"
 out="$root/out/demo"
 domain="${CORT_DOMAIN_ID:-42}"
+# The loopback-only DDS profile unless the caller chose one: no DDS traffic leaves this host
+# (deploy/dds/README.md).
+export FASTRTPS_DEFAULT_PROFILES_FILE="${FASTRTPS_DEFAULT_PROFILES_FILE:-$root/deploy/dds/loopback.xml}"
 frames=$(awk '{print $1}' "$sample/detections.txt" | sort -n | tail -1)
 frames=$((frames + 1))
 rm -rf "$out" && mkdir -p "$out"

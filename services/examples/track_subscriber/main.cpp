@@ -54,7 +54,9 @@ void usage(std::ostream& out) {
          "Prints 'STREAM FRAME N_TRACKS' for each message on the DDS topic cort/tracks.\n"
          "  --domain N  DDS domain id, 0..232 (default: $CORT_DOMAIN_ID or 0)\n"
          "  --count N   exit after N messages (default: run until SIGINT/SIGTERM)\n"
-         "  --help      this text\n";
+         "  --help      this text\n"
+         "DDS transports and discovery: the Fast DDS XML profiles of $FASTRTPS_DEFAULT_PROFILES_FILE\n"
+         "(deploy/dds/README.md).\n";
 }
 
 bool parseNumber(const char* text, long max, long& value) {
@@ -95,7 +97,18 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
 
+  // Deploy-time DDS configuration (deploy/dds/): Fast DDS reads FASTRTPS_DEFAULT_PROFILES_FILE
+  // itself, but only logs a file it cannot parse and carries on; load it first to refuse one.
+  // PARTICIPANT_QOS_DEFAULT, and the subscriber's default reader QoS below, are then the XML
+  // default profile's.
   auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (const char* profiles = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"); profiles != nullptr && *profiles != '\0' &&
+      factory->load_XML_profiles_file(profiles) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    std::cerr << "cort-track-subscriber: FASTRTPS_DEFAULT_PROFILES_FILE=" << profiles
+              << ": cannot load this Fast DDS XML profiles file\n";
+    return 1;
+  }
+  factory->load_profiles();
   fdds::DomainParticipant* participant =
       factory->create_participant(static_cast<fdds::DomainId_t>(domain), fdds::PARTICIPANT_QOS_DEFAULT);
   if (participant == nullptr) {
@@ -111,8 +124,9 @@ int main(int argc, char** argv) {
   fdds::Subscriber* subscriber = topic ? participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT) : nullptr;
 
   // Compatible with CORT's writer (RELIABLE, VOLATILE, KEEP_LAST 1024). RELIABLE so that no
-  // frame is lost; the resource limit must be at least the depth or creation fails.
-  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+  // frame is lost; the resource limit must be at least the depth or creation fails. The other
+  // policies are the XML profile's (DATAREADER_QOS_DEFAULT would ignore it).
+  fdds::DataReaderQos qos = subscriber ? subscriber->get_default_datareader_qos() : fdds::DATAREADER_QOS_DEFAULT;
   qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
