@@ -75,4 +75,16 @@ if(TARGET cort_dds)
   target_link_libraries(tracker_service_test PRIVATE cort_dds)
   target_compile_definitions(tracker_service_test PRIVATE CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>")
   add_dependencies(tracker_service_test cort-tracker)
+  # Fast DDS XML profiles reach participants and endpoints, and the loopback profile keeps the
+  # traffic on 127.0.0.1 (cort-ping and this test process, domains 130-133).
+  cort_add_test(dds_profile_test integration/dds_profile_test.cpp)
+  target_link_libraries(dds_profile_test PRIVATE cort_dds)
+  target_compile_definitions(dds_profile_test PRIVATE CORT_PING_BIN="$<TARGET_FILE:cort-ping>")
+  add_dependencies(dds_profile_test cort-ping)
+  # Incompatible QoS reported once per endpoint with the policy's name (this test process and
+  # cort-tracker, domains 135 and 136).
+  cort_add_test(dds_incompatible_qos_test integration/dds_incompatible_qos_test.cpp)
+  target_link_libraries(dds_incompatible_qos_test PRIVATE cort_dds)
+  target_compile_definitions(dds_incompatible_qos_test PRIVATE CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>")
+  add_dependencies(dds_incompatible_qos_test cort-tracker)
 endif()
