@@ -5,6 +5,11 @@
 //
 // Each endpoint owns its own Publisher/Subscriber and DataWriter/DataReader; the topic belongs to
 // the Participant (see participant.hpp). Destroy endpoints before their Participant.
+//
+// QoS: the XML profiles' (qos.hpp writerQos/readerQos) with the topic's EndpointQos on top.
+// Incompatible QoS (a remote endpoint of the topic that cannot match this one): the first is
+// reported through the Participant (one line naming topic, side and policy), every one is
+// counted (incompatibleQos()).
 
 #include <atomic>
 #include <chrono>
@@ -27,6 +32,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 
 #include "cort/dds/blocking_queue.hpp"
+#include "cort/dds/incompatible_qos.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
 
@@ -75,12 +81,12 @@ class Writer {
  public:
   // Throws std::runtime_error if an entity cannot be created (e.g. inconsistent QoS).
   Writer(Participant& participant, const std::string& topic_name, const EndpointQos& qos)
-      : participant_(participant), topic_name_(topic_name) {
+      : participant_(participant), topic_name_(topic_name), listener_(*this) {
     namespace fdds = eprosima::fastdds::dds;
     fdds::Topic& topic = participant_.topic<PubSubType>(topic_name_);
     publisher_ = participant_.get().create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     if (publisher_ == nullptr) throw std::runtime_error("cannot create publisher for " + topic_name_);
-    writer_ = publisher_->create_datawriter(&topic, qos.writer, &listener_);
+    writer_ = publisher_->create_datawriter(&topic, writerQos(*publisher_, topic_name_, qos), &listener_);
     if (writer_ == nullptr) {
       participant_.get().delete_publisher(publisher_);
       throw std::runtime_error("cannot create writer for " + topic_name_ + " (inconsistent QoS?)");
@@ -118,16 +124,27 @@ class Writer {
   }
 
   int matchedReaders() const { return listener_.matches.matched(); }
+  // Remote readers of this topic found incompatible with this writer so far (the first was
+  // reported through the Participant).
+  std::uint64_t incompatibleQos() const { return listener_.incompatible.count(); }
   const std::string& topicName() const { return topic_name_; }
   eprosima::fastdds::dds::DataWriter& get() const { return *writer_; }
 
  private:
   struct Listener : eprosima::fastdds::dds::DataWriterListener {
+    explicit Listener(Writer& owner) : owner(owner) {}
     void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
                                 const eprosima::fastdds::dds::PublicationMatchedStatus& status) override {
       matches.update(status.current_count);
     }
+    void on_offered_incompatible_qos(eprosima::fastdds::dds::DataWriter*,
+                                     const eprosima::fastdds::dds::OfferedIncompatibleQosStatus& status) override {
+      if (auto report = incompatible.update(status, owner.topic_name_, EndpointSide::Writer))
+        owner.participant_.reportIncompatibleQos(*report);
+    }
+    Writer& owner;
     detail::MatchCounter matches;
+    detail::IncompatibleQosCounter incompatible;
   };
 
   Participant& participant_;
@@ -150,14 +167,15 @@ class Reader {
   // (dropped()): a real-time consumer that fell behind should see the newest frames.
   Reader(Participant& participant, const std::string& topic_name, const EndpointQos& qos,
          std::size_t capacity = 256)
-      : participant_(participant), topic_name_(topic_name), listener_(*this, capacity) {
+      : participant_(participant),
+        topic_name_(topic_name),
+        back_pressure_(qos.readerBackPressure()),
+        listener_(*this, capacity) {
     namespace fdds = eprosima::fastdds::dds;
-    back_pressure_ = qos.reader.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS &&
-                     qos.reader.history().kind == fdds::KEEP_ALL_HISTORY_QOS;
     fdds::Topic& topic = participant_.topic<PubSubType>(topic_name_);
     subscriber_ = participant_.get().create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
     if (subscriber_ == nullptr) throw std::runtime_error("cannot create subscriber for " + topic_name_);
-    reader_ = subscriber_->create_datareader(&topic, qos.reader, &listener_);
+    reader_ = subscriber_->create_datareader(&topic, readerQos(*subscriber_, topic_name_, qos), &listener_);
     if (reader_ == nullptr) {
       participant_.get().delete_subscriber(subscriber_);
       throw std::runtime_error("cannot create reader for " + topic_name_ + " (inconsistent QoS?)");
@@ -192,6 +210,9 @@ class Reader {
   // Samples DDS reported lost before this reader got them (Fast DDS's on_sample_lost): a KEEP_LAST
   // writer that replaced samples this reader had not acknowledged, or gaps on BEST_EFFORT.
   std::uint64_t lost() const { return listener_.lost.load(); }
+  // Remote writers of this topic found incompatible with this reader so far (the first was
+  // reported through the Participant); such a writer's samples never arrive.
+  std::uint64_t incompatibleQos() const { return listener_.incompatible.count(); }
   bool backPressure() const { return back_pressure_; }
   // How take() waits (blocking_queue.hpp): Block (default) or Spin. Set before taking.
   void setWaitMode(WaitMode mode) { listener_.queue.setWaitMode(mode); }
@@ -235,8 +256,14 @@ class Reader {
                         const eprosima::fastdds::dds::SampleLostStatus& status) override {
       if (status.total_count_change > 0) lost += static_cast<std::uint64_t>(status.total_count_change);
     }
+    void on_requested_incompatible_qos(eprosima::fastdds::dds::DataReader*,
+                                       const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& status) override {
+      if (auto report = incompatible.update(status, owner.topic_name_, EndpointSide::Reader))
+        owner.participant_.reportIncompatibleQos(*report);
+    }
     Reader& owner;
     std::atomic<std::uint64_t> lost{0};
+    detail::IncompatibleQosCounter incompatible;
     BlockingQueue<T> queue;
     detail::MatchCounter matches;
   };
