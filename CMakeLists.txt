@@ -18,6 +18,21 @@ option(CORT_BUILD_BENCHMARKS "Build cort-bench (Google Benchmark)" ON)
 set(CORT_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder holding kitti/ and mot15/ evaluation data")
 
+# The version every binary reports, in --version and in the "version" field of every --stats JSON:
+# the project version, plus `git describe` of the source tree when it is a git checkout. Taken at
+# configure time: re-run CMake (or tools/build.sh) after a commit to refresh it.
+set(CORT_VERSION_STRING "${PROJECT_VERSION}")
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND "${GIT_EXECUTABLE}" describe --always --dirty --tags
+                  WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+                  OUTPUT_VARIABLE CORT_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
+                  RESULT_VARIABLE CORT_GIT_RESULT ERROR_QUIET)
+  if(CORT_GIT_RESULT EQUAL 0 AND NOT CORT_GIT_DESCRIBE STREQUAL "")
+    set(CORT_VERSION_STRING "${PROJECT_VERSION} (git ${CORT_GIT_DESCRIBE})")
+  endif()
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -55,12 +55,22 @@ target_sources(cort_config PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/presets.cpp")
 add_subdirectory(metrics)
 
 # cort_app: what every command-line tool and process shares, above the core and below the
-# middleware (no DDS here): input discovery, the progress bar, latency and track counters.
+# middleware (no DDS here): the common options, the effective configuration, input discovery,
+# the result writer, --stats JSON, the exit-status convention, the version, the progress bar,
+# latency and track counters.
+configure_file(app/src/version.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/version.cpp" @ONLY)
 add_library(cort_app
+  app/src/common_options.cpp
+  app/src/effective_config.cpp
+  app/src/input_options.cpp
   app/src/sequence_source.cpp
+  app/src/result_writer.cpp
+  app/src/stats_file.cpp
+  app/src/run_main.cpp
   app/src/progress_bar.cpp
   app/src/latency_histogram.cpp
   app/src/reported_track_count.cpp
+  "${CMAKE_CURRENT_BINARY_DIR}/version.cpp"
 )
 target_include_directories(cort_app PUBLIC app/include)
-target_link_libraries(cort_app PUBLIC cort_core cort_io cort_config)
+target_link_libraries(cort_app PUBLIC cort_core cort_io cort_config CLI11::CLI11 nlohmann_json::nlohmann_json)

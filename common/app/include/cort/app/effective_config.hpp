@@ -1,0 +1,51 @@
+#pragma once
+// The tracker configuration a process runs, built the same way in every tool from its common
+// options (common_options.hpp), in this order:
+//   1. -c FILE or PRESET; without -c the default preset, by one rule for every tool:
+//      defaultPreset() of the tool's input ("mot" for MOTChallenge input, else "kitti")
+//   2. --set KEY=VALUE overrides, in order
+//   3. -t threads, -g groups (per-class, all, or a spec list)
+//   4. the mode: -m, else the configuration's `mode` key
+//   5. checks: -g conflicts with the monolithic mode (one group of every class) unless it is
+//      `all`; validate() for every mode
+// Errors: a missing or malformed file or preset is config::ConfigError (exit 1); a --set that does
+// not apply, a bad -g or -m, or the conflict are UsageError (exit 2); validation failures are
+// std::invalid_argument (exit 1).
+//
+// Whether -c was given is kept (`default_config`): a process that can take its configuration from
+// elsewhere (the tracker's, published on DDS) only falls back to the default preset.
+
+#include <string>
+#include <vector>
+
+#include "cort/app/common_options.hpp"
+#include "cort/app/sequence_source.hpp"
+#include "cort/config/tracker_config_yaml.hpp"
+#include "cort/tracker/tracker_config.hpp"
+
+namespace cort::app {
+
+// The preset used when no -c is given: "mot" for MOTChallenge input, else "kitti" (also for the
+// processes that read no input files: cort-tracker, cort-record, cort-solver).
+std::string defaultPreset(InputFormat input = InputFormat::Auto);
+
+struct EffectiveConfig {
+  config::CortConfig config;       // steps 1-3; `mode` is modes.front()
+  std::vector<TrackerMode> modes;  // one, or several when the tool compares modes (cort-track)
+  std::vector<std::string> mode_names;  // as given (for labels), same order as `modes`
+  std::string source;              // "preset kitti" or the file's path
+  bool default_config = false;     // no -c: `source` is defaultPreset()
+
+  // config.tracker with `mode` applied (already validated).
+  TrackerConfig tracker(TrackerMode mode) const;
+  TrackerConfig tracker() const { return tracker(modes.front()); }
+  // What --print-config prints: the first mode applied and `mode` set, so that loading it again
+  // gives the same tracker.
+  config::CortConfig printable() const;
+};
+
+// `input` picks the default preset. `mode_list`: -m may be a comma list of modes.
+EffectiveConfig effectiveConfig(const CommonOptions& options, InputFormat input = InputFormat::Auto,
+                                bool mode_list = false);
+
+}  // namespace cort::app

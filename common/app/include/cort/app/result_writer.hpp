@@ -1,0 +1,92 @@
+#pragma once
+// Tracker results as MOTChallenge or KITTI result files, one per sequence (cort-track) or stream
+// (cort-record): the rows the tracker reports (isReported() under the configuration's `output`
+// section), the counts every summary gives (frames, rows, distinct track ids), written once.
+//
+//   MOT    frame,id,x,y,w,h,score,-1,-1,-1
+//   KITTI  frame id Type -1 -1 -10 x1 y1 x2 y2 -1 -1 -1 -1000 -1000 -1000 -10 score
+//          (Type from the class table; a class id outside it is an error)
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <unordered_set>
+#include <vector>
+
+#include "cort/app/reported_track_count.hpp"
+#include "cort/tracker/class_names.hpp"
+#include "cort/tracker/track_report.hpp"
+#include "cort/tracker/tracker_config.hpp"
+
+namespace cort::app {
+
+enum class ResultFormat { Mot, Kitti };
+
+ResultFormat parseResultFormat(const std::string& name);  // "mot" | "kitti"; else std::invalid_argument
+const char* toString(ResultFormat format);
+
+// "<name>.txt" with '/' and every character other than letters, digits, '-', '_' and '.' made
+// '_' (stream names come from publishers; sequence names from file names).
+std::string resultFileName(const std::string& name);
+
+// One sequence's or stream's file. Frames are written in the order given.
+class ResultFile {
+ public:
+  // Creates the folder and truncates the file; throws std::runtime_error naming it on failure.
+  ResultFile(std::filesystem::path path, ResultFormat format, ClassNames classes, const OutputParams& output);
+
+  // One frame's tracks as the tracker reports them (FrameResult::tracks: every live track and
+  // those deleted in the frame): writes those isReported() picks. Distinct ids are counted in
+  // memory bounded by the live tracks (ReportedTrackCount), so a stream may run for days.
+  void writeFrame(std::int64_t frame, const std::vector<TrackReport>& tracks);
+  // Rows chosen already (OfflineTrackBuffer::finish()): written as given. Counting their ids keeps
+  // every id: offline runs hold the whole sequence in memory anyway.
+  void writeRows(std::int64_t frame, const std::vector<TrackReport>& rows);
+  // Throws std::runtime_error naming the file when writing failed. Idempotent.
+  void close();
+
+  const std::string& path() const { return path_; }
+  std::uint64_t frames() const { return frames_; }
+  std::uint64_t rows() const { return rows_; }
+  std::uint64_t tracks() const { return reported_.count() + chosen_ids_.size(); }  // distinct ids written
+
+ private:
+  void write(std::int64_t frame, const std::vector<TrackReport>& rows);
+
+  std::string path_;
+  ResultFormat format_;
+  ClassNames classes_;
+  OutputParams output_;
+  std::ofstream out_;
+  std::uint64_t frames_ = 0, rows_ = 0;
+  ReportedTrackCount reported_;
+  std::unordered_set<std::uint64_t> chosen_ids_;
+  std::vector<TrackReport> chosen_;  // writeFrame's rows, reused
+};
+
+// The files of one folder, one per sequence or stream, opened on first use.
+class ResultWriter {
+ public:
+  ResultWriter(std::filesystem::path folder, ResultFormat format, ClassNames classes, OutputParams output);
+
+  // folder/resultFileName(name), or `path` when one is given (a single sequence written to -o FILE).
+  ResultFile& file(const std::string& name, const std::filesystem::path& path = {});
+  // Throws std::invalid_argument when a track cannot be written: a class id outside the class
+  // table in KITTI format. Checked before a message is accepted, so a bad one is skipped whole.
+  void check(const std::vector<TrackReport>& tracks) const;
+  void close();  // every file; throws as ResultFile::close
+
+  ResultFormat format() const { return format_; }
+  const std::map<std::string, ResultFile>& files() const { return files_; }
+
+ private:
+  std::filesystem::path folder_;
+  ResultFormat format_;
+  ClassNames classes_;
+  OutputParams output_;
+  std::map<std::string, ResultFile> files_;  // by name
+};
+
+}  // namespace cort::app

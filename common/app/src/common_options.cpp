@@ -1,0 +1,42 @@
+#include "cort/app/common_options.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include "cort/app/version.hpp"
+
+namespace cort::app {
+
+void addVersionFlag(CLI::App& app) {
+  app.set_version_flag("--version", app.get_name() + " " + version(), "Print the version and exit");
+}
+
+void addCommonOptions(CLI::App& app, CommonOptions& options, unsigned which) {
+  addVersionFlag(app);
+  if (which & kConfig)
+    app.add_option("-c,--config", options.config, "YAML file or preset name (default, kitti, mot, synthetic, ...)");
+  if (which & kSet)
+    app.add_option("--set", options.overrides, "Override a configuration key, e.g. --set track.out_patience=20 (repeatable)")
+        ->type_name("KEY=VALUE")
+        ->allow_extra_args(false)
+        ->take_all();
+  if (which & kGroups)
+    app.add_option("-g,--groups", options.groups, "Class groups: per-class, all, or e.g. 'Car+Van+Truck,Pedestrian'");
+  if (which & kMode)
+    app.add_option("-m,--mode", options.mode, "cort, monolithic or iou-only (default: the configuration's `mode`)");
+  if (which & kThreads)
+    app.add_option("-t,--threads", options.threads, "Worker threads; 0 = one per core (default: config `threads`)")
+        ->check(CLI::NonNegativeNumber);
+  if (which & kPrintConfig)
+    app.add_flag("--print-config", options.print_config, "Print the effective configuration and exit");
+  if (which & kDomain)
+    app.add_option("--domain", options.domain, "DDS domain id, 0..232 (default: $CORT_DOMAIN_ID, else 0)")
+        ->check(CLI::Range(0, 232));
+  if (which & kBusyPoll)
+    app.add_flag("--busy-poll", options.busy_poll, "Wait for input by polling, not sleeping: lower latency, one core kept busy");
+  if (which & kStats)
+    app.add_option("--stats", options.stats_path, "Write the summary as JSON to this file (with the tool and version)")
+        ->type_name("FILE");
+  if (which & kQuiet) app.add_flag("-q,--quiet", options.quiet, "Fewer lines on the terminal");
+}
+
+}  // namespace cort::app

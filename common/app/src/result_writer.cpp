@@ -1,0 +1,89 @@
+#include "cort/app/result_writer.hpp"
+
+#include <cctype>
+#include <stdexcept>
+
+#include "cort/io/formats.hpp"
+#include "cort/tracker/tracker.hpp"
+
+namespace fs = std::filesystem;
+
+namespace cort::app {
+
+ResultFormat parseResultFormat(const std::string& name) {
+  if (name == "mot") return ResultFormat::Mot;
+  if (name == "kitti") return ResultFormat::Kitti;
+  throw std::invalid_argument("result format must be mot or kitti (got '" + name + "')");
+}
+
+const char* toString(ResultFormat format) { return format == ResultFormat::Mot ? "mot" : "kitti"; }
+
+std::string resultFileName(const std::string& name) {
+  std::string out = name;
+  for (char& c : out) {
+    const bool ok = std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+    if (!ok) c = '_';
+  }
+  if (out.empty() || out == "." || out == "..") out = "_" + out;
+  return out + ".txt";
+}
+
+ResultFile::ResultFile(fs::path path, ResultFormat format, ClassNames classes, const OutputParams& output)
+    : path_(path.string()), format_(format), classes_(std::move(classes)), output_(output) {
+  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  out_.open(path, std::ios::binary);
+  if (!out_) throw std::runtime_error(path_ + ": cannot write result file");
+}
+
+void ResultFile::writeFrame(std::int64_t frame, const std::vector<TrackReport>& tracks) {
+  reported_.add(tracks, output_);
+  chosen_.clear();
+  for (const TrackReport& t : tracks)
+    if (isReported(t, output_)) chosen_.push_back(t);
+  write(frame, chosen_);
+}
+
+void ResultFile::writeRows(std::int64_t frame, const std::vector<TrackReport>& rows) {
+  for (const TrackReport& t : rows) chosen_ids_.insert(t.id);
+  write(frame, rows);
+}
+
+void ResultFile::write(std::int64_t frame, const std::vector<TrackReport>& rows) {
+  if (format_ == ResultFormat::Mot) {
+    io::writeMotResults(out_, frame, rows);
+  } else {
+    io::writeKittiResults(out_, frame, rows, classes_);
+  }
+  ++frames_;
+  rows_ += rows.size();
+}
+
+void ResultFile::close() {
+  if (!out_.is_open()) return;  // closed already
+  out_.close();
+  if (!out_) throw std::runtime_error(path_ + ": write failed");
+}
+
+ResultWriter::ResultWriter(fs::path folder, ResultFormat format, ClassNames classes, OutputParams output)
+    : folder_(std::move(folder)), format_(format), classes_(std::move(classes)), output_(output) {}
+
+ResultFile& ResultWriter::file(const std::string& name, const fs::path& path) {
+  auto it = files_.find(name);
+  if (it == files_.end()) {
+    it = files_.try_emplace(name, path.empty() ? folder_ / resultFileName(name) : path, format_, classes_, output_).first;
+  }
+  return it->second;
+}
+
+void ResultWriter::check(const std::vector<TrackReport>& tracks) const {
+  if (format_ != ResultFormat::Kitti) return;
+  for (const TrackReport& t : tracks)
+    if (t.class_id < 0 || static_cast<std::size_t>(t.class_id) >= classes_.size())
+      throw std::invalid_argument("class id " + std::to_string(t.class_id) + " is not in the configuration");
+}
+
+void ResultWriter::close() {
+  for (auto& [name, f] : files_) f.close();
+}
+
+}  // namespace cort::app
