@@ -1,8 +1,8 @@
 add_subdirectory(synth)
 
 
-add_executable(cort-track cort-track/main.cpp)
-target_link_libraries(cort-track PRIVATE cort_app CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(cort-track cort-track/main.cpp cort-track/offline_run.cpp)
+target_link_libraries(cort-track PRIVATE cort_app)
 
 if(CORT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
@@ -10,7 +10,7 @@ if(CORT_BUILD_BENCHMARKS)
     cort-bench/assignment_bench.cpp
     cort-bench/tracker_bench.cpp
   )
-  target_link_libraries(cort-bench PRIVATE cort_core cort_io cort_synth benchmark::benchmark nlohmann_json::nlohmann_json)
+  target_link_libraries(cort-bench PRIVATE cort_app cort_synth benchmark::benchmark)
   target_compile_definitions(cort-bench PRIVATE CORT_SHARED_DATA="${CORT_SHARED_DATA}")
 endif()
 add_subdirectory(cort-eval)
