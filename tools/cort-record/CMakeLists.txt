@@ -1,3 +1,3 @@
 # cort-record: writes the tracks published on cort/tracks to MOT or KITTI result files.
-add_executable(cort-record main.cpp)
-target_link_libraries(cort-record PRIVATE cort_dds cort_app CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(cort-record main.cpp record_node.cpp)
+target_link_libraries(cort-record PRIVATE cort_dds cort_app)

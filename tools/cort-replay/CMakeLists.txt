@@ -1,3 +1,3 @@
 # cort-replay: publishes recorded detection sequences on cort/detections (and cort/embeddings).
-add_executable(cort-replay main.cpp)
-target_link_libraries(cort-replay PRIVATE cort_dds cort_app CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(cort-replay main.cpp replay_node.cpp)
+target_link_libraries(cort-replay PRIVATE cort_dds cort_app)

@@ -1,0 +1,166 @@
+#include "replay_node.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <stdexcept>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "cort/app/progress_bar.hpp"
+#include "cort/app/run_main.hpp"
+#include "cort/dds/convert.hpp"
+#include "cort/dds/shutdown_signal.hpp"
+#include "cort/io/formats.hpp"
+
+namespace cort::tools {
+
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+std::int64_t nowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
+}
+
+// Checked before any DDS entity exists.
+ReplayNodeOptions checked(ReplayNodeOptions options) {
+  if (!options.stream.empty() && options.sequences.size() != 1)
+    throw app::UsageError("--stream needs a single sequence (input has " + std::to_string(options.sequences.size()) +
+                          ")");
+  return options;
+}
+
+}  // namespace
+
+ReplayNode::ReplayNode(ReplayNodeOptions options)
+    : options_(checked(std::move(options))),
+      log_(options_.log ? *options_.log : std::cerr),
+      participant_("cort-replay", options_.domain) {
+  detections_ = std::make_unique<DetectionsWriter>(participant_, dds::topic::kDetections,
+                                                   dds::detectionsQos(options_.reliability));
+  if (options_.embeddings)
+    embeddings_ = std::make_unique<EmbeddingsWriter>(participant_, dds::topic::kEmbeddings,
+                                                     dds::embeddingsQos(options_.reliability));
+  summary_.domain = participant_.domainId();
+}
+
+ReplayNode::~ReplayNode() = default;
+
+bool ReplayNode::stopping() const { return stop_ || dds::shutdownRequested(); }
+
+// Waits in short slices so that stop() and Ctrl-C stay responsive.
+template <class W>
+bool ReplayNode::waitForReaders(W& writer) {
+  const auto deadline = Clock::now() + std::chrono::duration<double>(options_.wait_timeout_s);
+  while (!stopping()) {
+    if (writer.waitForReaders(options_.wait_subscribers, 50ms)) return true;
+    if (Clock::now() >= deadline) return false;
+  }
+  return false;
+}
+
+bool ReplayNode::waitForAcknowledgments() {
+  while (!stopping()) {
+    const bool done = detections_->waitForAcknowledgments(100ms) && (!embeddings_ || embeddings_->waitForAcknowledgments(100ms));
+    if (done) return true;
+  }
+  return false;
+}
+
+void ReplayNode::run() {
+  if (options_.wait_subscribers > 0) {
+    if (options_.progress)
+      log_ << "cort-replay: domain " << summary_.domain << ", waiting for " << options_.wait_subscribers
+           << " subscriber(s)\n";
+    bool ok = waitForReaders(*detections_);
+    if (ok && embeddings_) ok = waitForReaders(*embeddings_);
+    summary_.subscribers_matched = ok;
+    if (!stopping() && !ok)
+      log_ << "cort-replay: warning: fewer than " << options_.wait_subscribers << " subscriber(s) after "
+           << options_.wait_timeout_s << " s; publishing anyway\n";
+  }
+  const auto start = Clock::now();
+  app::ProgressBar bar(options_.sequences.size() * 1000, options_.progress);
+  for (std::size_t s = 0; s < options_.sequences.size() && !stopping(); ++s) publish(options_.sequences[s], s, bar);
+  bar.clear();
+  const bool reliable = options_.reliability == dds::Reliability::Reliable;
+  const bool acknowledged = !reliable || waitForAcknowledgments();
+  summary_.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  summary_.frames_per_second = summary_.seconds > 0 ? static_cast<double>(summary_.frames) / summary_.seconds : 0.0;
+  summary_.interrupted = stopping() || !acknowledged;
+}
+
+void ReplayNode::publish(const app::SequenceInput& input, std::size_t index, app::ProgressBar& bar) {
+  const io::DetectionSequence seq = app::loadSequence(input, options_.classes);
+  const std::string stream = options_.stream.empty() ? input.name : options_.stream;
+  double recorded_rate = 10.0;
+  dds::StreamInfo info{stream, 0, 1242, 375};
+  if (!input.seqinfo.empty()) {
+    const io::SeqInfo si = io::readSeqInfo(input.seqinfo);
+    if (si.frame_rate > 0) recorded_rate = si.frame_rate;
+    if (si.width > 0 && si.height > 0) {
+      info.width = static_cast<std::uint32_t>(si.width);
+      info.height = static_cast<std::uint32_t>(si.height);
+    }
+  }
+  if (options_.image_size) std::tie(info.width, info.height) = *options_.image_size;
+  const double hz = (options_.rate > 0 ? options_.rate : recorded_rate) * options_.speed;
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / hz));
+  // RELIABLE KEEP_LAST replaces unacknowledged samples once the history (kDetectionsDepth per
+  // stream) is full, so at full speed wait for acknowledgments every half history.
+  const bool reliable = options_.reliability == dds::Reliability::Reliable;
+  constexpr std::size_t kAckEvery = dds::kDetectionsDepth / 2;
+
+  ReplayStreamSummary s{stream, 0, 0, 0.0, options_.max_speed ? 0.0 : hz};
+  const auto seq_start = Clock::now();
+  auto next = seq_start;
+  for (const Frame& frame : seq.frames) {
+    if (stopping()) break;
+    if (!options_.max_speed) {
+      while (Clock::now() < next && !stopping())
+        std::this_thread::sleep_for(std::min<Clock::duration>(next - Clock::now(), 100ms));
+      next += period;
+    } else if (reliable && s.frames > 0 && s.frames % kAckEvery == 0) {
+      if (!waitForAcknowledgments()) break;
+    }
+    info.stamp_ns = nowNs();
+    // Embeddings first: the tracker joins them to the detections of the same frame.
+    if (embeddings_ && !embeddings_->write(dds::toEmbeddingsMessage(frame, stream, "recorded")))
+      throw std::runtime_error("cort/embeddings: write failed at " + stream + " frame " + std::to_string(frame.number));
+    if (!detections_->write(dds::toDetectionsMessage(frame, info)))
+      throw std::runtime_error("cort/detections: write failed at " + stream + " frame " + std::to_string(frame.number));
+    ++s.frames;
+    s.detections += frame.detections.size();
+    if ((s.frames & 63) == 0) bar.update(index * 1000 + s.frames * 1000 / seq.frames.size(), stream);
+  }
+  s.seconds = std::chrono::duration<double>(Clock::now() - seq_start).count();
+  summary_.frames += s.frames;
+  summary_.detections += s.detections;
+  if (options_.progress) {
+    bar.clear();
+    log_ << "cort-replay: " << stream << ": " << s.frames << " frames, " << s.detections << " detections in "
+         << s.seconds << " s ("
+         << (options_.max_speed ? std::string("max speed") : std::to_string(static_cast<int>(hz + 0.5)) + " Hz") << ")\n";
+  }
+  summary_.streams.push_back(std::move(s));
+}
+
+nlohmann::json toJson(const ReplaySummary& summary) {
+  nlohmann::json j{{"domain", summary.domain},
+                   {"frames", summary.frames},
+                   {"detections", summary.detections},
+                   {"seconds", summary.seconds},
+                   {"frames_per_second", summary.frames_per_second},
+                   {"subscribers_matched", summary.subscribers_matched},
+                   {"interrupted", summary.interrupted},
+                   {"streams", nlohmann::json::array()}};
+  for (const auto& s : summary.streams)
+    j["streams"].push_back({{"stream", s.stream}, {"frames", s.frames}, {"detections", s.detections},
+                            {"seconds", s.seconds}, {"rate_hz", s.rate_hz}});
+  return j;
+}
+
+}  // namespace cort::tools

@@ -1,0 +1,104 @@
+#pragma once
+// ReplayNode: cort-replay's process. Publishes recorded detection sequences on cort/detections
+// (and their embeddings on cort/embeddings), one DDS stream per sequence, one sequence after
+// another, paced at the recorded rate (or a given one, times a speed) or as fast as RELIABLE
+// flow control allows.
+//
+// run() waits for the subscribers, publishes, and waits for every RELIABLE sample to be
+// acknowledged. stop() (any thread) or SIGINT/SIGTERM (cort::dds::shutdownRequested()) end it
+// early; summary().interrupted then says so.
+
+#include <atomic>
+#include <cstdint>
+#include <iosfwd>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "cort/app/sequence_source.hpp"
+#include "cort/dds/participant.hpp"
+#include "cort/dds/qos.hpp"
+#include "cort/dds/topic_io.hpp"
+#include "cort/tracker/class_names.hpp"
+#include "cortPubSubTypes.h"
+
+namespace cort::app {
+class ProgressBar;
+}
+
+namespace cort::tools {
+
+struct ReplayNodeOptions {
+  std::vector<app::SequenceInput> sequences;
+  ClassNames classes;       // the class table the detections are read with
+  std::string stream;       // renames the stream of a single sequence; empty: the sequence name
+  double rate = 0.0;        // frames per second; 0: the recorded rate (seqinfo frameRate, else 10)
+  double speed = 1.0;       // multiple of the rate
+  bool max_speed = false;   // no pacing
+  dds::Reliability reliability = dds::Reliability::Reliable;
+  int domain = -1;
+  bool embeddings = false;  // publish cort/embeddings too
+  int wait_subscribers = 1;  // matched readers to wait for before publishing
+  double wait_timeout_s = 10.0;
+  std::optional<std::pair<std::uint32_t, std::uint32_t>> image_size;  // else seqinfo, else 1242x375
+  bool progress = true;     // per-sequence lines on the log
+  std::ostream* log = nullptr;  // progress and warnings; nullptr = std::cerr
+};
+
+struct ReplayStreamSummary {
+  std::string stream;
+  std::uint64_t frames = 0, detections = 0;
+  double seconds = 0.0;
+  double rate_hz = 0.0;  // the pace; 0 at max speed
+};
+
+struct ReplaySummary {
+  int domain = 0;
+  std::uint64_t frames = 0, detections = 0;
+  double seconds = 0.0;  // from the first frame to the last acknowledgment
+  double frames_per_second = 0.0;
+  bool subscribers_matched = true;  // --wait-subscribers readers matched in time
+  bool interrupted = false;         // stopped before every frame was published and acknowledged
+  std::vector<ReplayStreamSummary> streams;
+};
+
+class ReplayNode {
+ public:
+  // Creates the participant and the writers. Throws app::UsageError when --stream is given for
+  // several sequences, std::runtime_error when DDS entities cannot be created.
+  explicit ReplayNode(ReplayNodeOptions options);
+  ~ReplayNode();
+  ReplayNode(const ReplayNode&) = delete;
+  ReplayNode& operator=(const ReplayNode&) = delete;
+
+  // Throws io::ParseError for a bad sequence, std::runtime_error when a write fails.
+  void run();
+  void stop() { stop_ = true; }
+  const ReplaySummary& summary() const { return summary_; }
+
+ private:
+  using DetectionsWriter = dds::Writer<msg::DetectionFrame, msg::DetectionFramePubSubType>;
+  using EmbeddingsWriter = dds::Writer<msg::EmbeddingFrame, msg::EmbeddingFramePubSubType>;
+
+  bool stopping() const;
+  template <class W>
+  bool waitForReaders(W& writer);
+  bool waitForAcknowledgments();
+  void publish(const app::SequenceInput& input, std::size_t index, app::ProgressBar& bar);
+
+  ReplayNodeOptions options_;
+  std::ostream& log_;
+  std::atomic<bool> stop_{false};
+  dds::Participant participant_;
+  std::unique_ptr<DetectionsWriter> detections_;
+  std::unique_ptr<EmbeddingsWriter> embeddings_;
+  ReplaySummary summary_;
+};
+
+nlohmann::json toJson(const ReplaySummary& summary);
+
+}  // namespace cort::tools
