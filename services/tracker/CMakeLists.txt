@@ -2,8 +2,9 @@
 # in cort_service, defined in services/CMakeLists.txt so that they build and test without DDS.
 add_executable(cort-tracker
   main.cpp
+  tracker_summary_report.cpp
   tracker_node.cpp
   remote_group_solver.cpp
 )
 target_include_directories(cort-tracker PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cort-tracker PRIVATE cort_dds cort_service cort_app CLI11::CLI11)
+target_link_libraries(cort-tracker PRIVATE cort_dds cort_service cort_app)

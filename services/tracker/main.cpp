@@ -1,25 +1,27 @@
 // cort-tracker: the real-time CORT tracker as a DDS service. Subscribes cort/detections (and
 // cort/embeddings), tracks each stream with its own cort::Tracker and publishes cort/tracks.
-
-#include <unistd.h>
+// The work is TrackerNode's (tracker_node.hpp); main parses, builds, runs and prints.
 
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
-#include "cort/config/tracker_config_yaml.hpp"
+#include "cort/app/common_options.hpp"
+#include "cort/app/effective_config.hpp"
+#include "cort/app/run_main.hpp"
+#include "cort/app/stats_file.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/shutdown_signal.hpp"
 #include "cort/tracker/tracker.hpp"
 #include "tracker_node.hpp"
+#include "tracker_summary_report.hpp"
 
-namespace fs = std::filesystem;
 using namespace cort;
 
 namespace {
@@ -41,8 +43,9 @@ Invalid input (a NaN or negative-size box, a non-finite score, an unknown class 
 of the wrong size...) is reported on stderr with its topic, stream, frame and field, counted,
 and skipped; the service keeps running.
 
-Configuration: --config takes a YAML file or a preset name (default: kitti);
-deploy/config/README.md documents every key. The offline refinement (the `offline.*` keys:
+Configuration: --config takes a YAML file or a preset name (without it the preset kitti);
+--set, --groups, --threads and --mode apply on top, as in cort-track; deploy/config/README.md
+documents every key. --print-config prints the result and exits. The offline refinement (the `offline.*` keys:
 backfilling, interpolation, min_track_hits) needs whole sequences and does NOT apply to this
 real-time service; it is ignored here.
 
@@ -75,13 +78,37 @@ sleeping until a message arrives. It saves a thread wake-up per frame (about 0.3
 Stops on SIGINT/SIGTERM, after --frames frames or --idle-timeout seconds without input, waits
 for the tracks subscribers to acknowledge what was published, and prints: frames, streams,
 tracks, IoU-only (late) frames, invalid frames, dropped and lost input, and the mean and p99
-Tracker::step time.
+Tracker::step time (and the remote groups' frames, failovers and hand-backs). --stats FILE
+writes every figure of the summary as JSON.
 
-Exit status: 0 on success, 1 on bad configuration or DDS failure, 2 on bad command-line options.)";
+Exit status: 0 on success (also --help, --version), 1 on bad configuration or DDS failure,
+2 on bad command-line options.)";
 
-config::CortConfig loadConfiguration(const std::string& name_or_path, const std::vector<std::string>& overrides) {
-  const std::string chosen = name_or_path.empty() ? "kitti" : name_or_path;
-  return config::loadConfigOrPreset(chosen, overrides);
+std::chrono::milliseconds seconds(double s) { return std::chrono::milliseconds(static_cast<long long>(s * 1000.0)); }
+
+// The start-up line: what this tracker runs.
+void describe(const service::TrackerNode& node, const app::EffectiveConfig& effective,
+              const service::TrackerNodeOptions& options, const std::string& reliability) {
+  const TrackerConfig& config = options.config;
+  const bool embeddings = options.expect_embeddings;
+  const auto join_wait_ms = std::chrono::duration_cast<std::chrono::milliseconds>(options.join_wait).count();
+  std::cerr << "cort-tracker: domain " << node.domainId() << ", " << effective.source
+            << (effective.default_config ? " (no --config)" : "") << ", mode " << toString(effective.modes.front())
+            << ", groups " << makeClassGroups(config, ClassNames(config.classes)).describe() << ", threads "
+            << resolveThreadCount(config.threads) << " per stream, "
+            << (embeddings ? "embeddings (join wait " + std::to_string(join_wait_ms) + " ms)"
+                           : std::string("IoU-only (no --embeddings)"))
+            << ", " << reliability << "\n";
+  if (!node.remoteGroups().empty()) {
+    std::string names;
+    for (const auto& n : node.remoteGroups()) names += (names.empty() ? "" : ",") + n;
+    std::cerr << "cort-tracker: remote groups " << names << " (solver timeout " << options.solver_timeout.count()
+              << " ms)\n";
+  }
+  if (config.offline.enabled())
+    std::cerr << "cort-tracker: note: offline.* refinement does not apply to the real-time service; ignored\n";
+  if (embeddings && !config.stage2.enabled)
+    std::cerr << "cort-tracker: note: stage2 is disabled; embeddings are joined but unused\n";
 }
 
 }  // namespace
@@ -89,37 +116,23 @@ config::CortConfig loadConfiguration(const std::string& name_or_path, const std:
 int main(int argc, char** argv) {
   CLI::App app{kDescription, "cort-tracker"};
   app.get_formatter()->column_width(34);
-  std::string config_name, groups, mode_name, reliability = "reliable";
-  std::vector<std::string> overrides;
-  int threads = -1;
-  int domain = -1;
-  int join_wait_ms = 20;
-  std::uint64_t max_frames = 0;
-  double idle_timeout = 0.0;
-  bool expect_embeddings = false, quiet = false, print_config = false;
-  std::string remote_groups;
-  int solver_timeout_ms = 500;
-  double wait_solvers = 10.0;
-  int wait_subscribers = 0;
-  bool lossless = false, busy_poll = false;
-  double wait_subscribers_timeout = 10.0;
-
-  app.add_option("-c,--config", config_name, "YAML file or preset name (default: kitti)");
-  app.add_option("--set", overrides, "Override a configuration key, e.g. --set track.out_patience=20 (repeatable)")
-      ->type_name("KEY=VALUE")->allow_extra_args(false)->take_all();
-  app.add_option("-t,--threads", threads, "Worker threads per stream; 0 = one per core (default: config `threads`)");
-  app.add_option("-g,--groups", groups, "Class groups: per-class, all, or e.g. 'Car+Van+Truck,Pedestrian'");
-  app.add_option("-m,--mode", mode_name, "cort, monolithic or iou-only (default: the configuration's `mode`)");
-  app.add_option("--domain", domain, "DDS domain id, 0..232 (default: $CORT_DOMAIN_ID, else 0)")
-      ->check(CLI::Range(0, 232));
-  app.add_flag("-e,--embeddings", expect_embeddings, "Subscribe cort/embeddings and join them with the detections");
+  app::CommonOptions common;
+  service::TrackerNodeOptions options;
+  std::string reliability = "reliable", remote_groups;
+  int join_wait_ms = 20, solver_timeout_ms = 500;
+  double wait_solvers = 10.0, wait_timeout = 10.0;
+  app::addCommonOptions(app, common, app::kTrackerConfig | app::kDomain | app::kBusyPoll | app::kQuiet | app::kStats);
+  app.get_option("--threads")->description("Worker threads per stream; 0 = one per core (default: config `threads`)");
+  app.get_option("--config")->description("YAML file or preset name (default: kitti)");
+  app.get_option("--quiet")->description("No start-up line and no summary (errors still go to stderr)");
+  app.add_flag("-e,--embeddings", options.expect_embeddings, "Subscribe cort/embeddings and join them with the detections");
   app.add_option("--join-wait-ms", join_wait_ms, "Longest wait for a frame's embeddings before tracking it IoU-only")
       ->capture_default_str()->check(CLI::Range(0, 60000));
   app.add_option("--reliability", reliability, "QoS of cort/detections and cort/embeddings: reliable or best-effort")
       ->capture_default_str()->check(CLI::IsMember({"reliable", "best-effort"}));
-  app.add_option("--frames", max_frames, "Exit after N frames tracked (tests, benchmarks); 0 = run until stopped")
+  app.add_option("--frames", options.max_frames, "Exit after N frames tracked (tests, benchmarks); 0 = run until stopped")
       ->capture_default_str();
-  app.add_option("--idle-timeout", idle_timeout, "Exit S seconds after the last input, once some came; 0 = never")
+  app.add_option("--idle-timeout", options.idle_timeout_s, "Exit S seconds after the last input, once some came; 0 = never")
       ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--remote-groups", remote_groups,
                  "Class groups solved by cort-solver processes: all or NAME,NAME (default: none, all local)");
@@ -127,112 +140,40 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::Range(1, 600000));
   app.add_option("--wait-solvers", wait_solvers, "Start-up wait for every remote group's solver, seconds")
       ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
-  app.add_option("--wait-subscribers", wait_subscribers,
+  app.add_option("--wait-subscribers", options.wait_subscribers,
                  "Subscribe to the input only once N cort/tracks readers are matched (0 = at once)")
       ->capture_default_str()->check(CLI::Range(0, 1000));
-  app.add_option("--wait-timeout", wait_subscribers_timeout, "Longest --wait-subscribers wait, seconds; then start anyway")
+  app.add_option("--wait-timeout", wait_timeout, "Longest --wait-subscribers wait, seconds; then start anyway")
       ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
-  app.add_flag("--lossless", lossless,
+  app.add_flag("--lossless", options.lossless,
                "cort/tracks waits for the slowest reader instead of letting it lose frames (recording a replay)");
-  app.add_flag("--busy-poll", busy_poll,
-               "Wait for input by polling, not sleeping: lower latency at low rates, one core kept busy");
-  app.add_flag("--print-config", print_config, "Print the effective configuration and exit");
-  app.add_flag("-q,--quiet", quiet, "No start-up line and no summary (errors still go to stderr)");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-
-  try {
-    config::CortConfig loaded = loadConfiguration(config_name, overrides);
-    TrackerConfig& config = loaded.tracker;
-    if (threads >= 0) config.threads = threads;
-    if (!groups.empty()) {
-      config.monolithic_groups = false;
-      config.groups.clear();
-      if (groups == "all") {
-        config.monolithic_groups = true;
-      } else if (groups != "per-class") {
-        config.groups = ClassGroups::parseSpecs(groups);
-      }
-    }
-    const TrackerMode mode = mode_name.empty() ? loaded.mode : parseTrackerMode(mode_name);
-    if (mode == TrackerMode::Monolithic && !groups.empty() && groups != "all") {
-      throw std::invalid_argument("--groups conflicts with --mode monolithic (which is one group of every class)");
-    }
-    loaded.mode = mode;
-    applyMode(config, mode);
-    validate(config);
-    if (print_config) {
-      std::cout << config::toYaml(loaded);
+  return app::runMain(app, argc, argv, [&] {
+    app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
+    const app::EffectiveConfig config = app::effectiveConfig(common);
+    if (common.print_config) {
+      std::cout << config::toYaml(config.printable());
       return 0;
     }
-
-    service::TrackerNodeOptions options;
-    options.config = config;
-    options.domain = cort::dds::resolveDomainId(domain);
-    options.expect_embeddings = expect_embeddings;
+    options.config = config.tracker();
     options.join_wait = std::chrono::milliseconds(join_wait_ms);
     options.reliability = reliability == "best-effort" ? cort::dds::Reliability::BestEffort : cort::dds::Reliability::Reliable;
-    options.max_frames = max_frames;
-    options.idle_timeout_s = idle_timeout;
-    if (!remote_groups.empty()) {
-      std::stringstream list(remote_groups);
-      for (std::string name; std::getline(list, name, ',');)
-        if (!name.empty()) options.remote_groups.push_back(name);
-    }
+    std::stringstream list(remote_groups);
+    for (std::string name; std::getline(list, name, ',');)
+      if (!name.empty()) options.remote_groups.push_back(name);
     options.solver_timeout = std::chrono::milliseconds(solver_timeout_ms);
-    options.wait_solvers = std::chrono::milliseconds(static_cast<long long>(wait_solvers * 1000.0));
-    options.wait_subscribers = wait_subscribers;
-    options.lossless = lossless;
-    options.wait_mode = busy_poll ? cort::dds::WaitMode::Spin : cort::dds::WaitMode::Block;
-    options.wait_subscribers_timeout =
-        std::chrono::milliseconds(static_cast<long long>(wait_subscribers_timeout * 1000.0));
+    options.wait_solvers = seconds(wait_solvers);
+    options.wait_subscribers_timeout = seconds(wait_timeout);
+    options.wait_mode = common.busy_poll ? cort::dds::WaitMode::Spin : cort::dds::WaitMode::Block;
+    app::StatsFile stats(common.stats_path, "cort-tracker");
 
     cort::dds::installShutdownHandlers();
     service::TrackerNode node(options);
-    if (!quiet) {
-      const ClassNames classes(config.classes);
-      std::cerr << "cort-tracker: domain " << node.domainId() << ", mode " << toString(mode) << ", groups "
-                << makeClassGroups(config, classes).describe() << ", threads " << resolveThreadCount(config.threads)
-                << " per stream, " << (expect_embeddings ? "embeddings (join wait " + std::to_string(join_wait_ms) + " ms)"
-                                                         : std::string("IoU-only (no --embeddings)"))
-                << ", " << reliability << "\n";
-      if (!node.remoteGroups().empty()) {
-        std::string names;
-        for (const auto& n : node.remoteGroups()) names += (names.empty() ? "" : ",") + n;
-        std::cerr << "cort-tracker: remote groups " << names << " (solver timeout " << solver_timeout_ms << " ms)\n";
-      }
-      if (config.offline.enabled())
-        std::cerr << "cort-tracker: note: offline.* refinement does not apply to the real-time service; ignored\n";
-      if (expect_embeddings && !config.stage2.enabled)
-        std::cerr << "cort-tracker: note: stage2 is disabled; embeddings are joined but unused\n";
-    }
+    if (!common.quiet) describe(node, config, options, reliability);
     node.run();
     const service::TrackerNodeSummary s = node.summary();
-    if (!quiet) {
-      std::printf("frames %llu\nstreams %zu\ntracks %llu\niou_only_late %llu\niou_only_overflow %llu\n"
-                  "invalid_frames %llu\n",
-                  static_cast<unsigned long long>(s.frames), s.streams, static_cast<unsigned long long>(s.tracks),
-                  static_cast<unsigned long long>(s.iou_only_late), static_cast<unsigned long long>(s.iou_only_overflow),
-                  static_cast<unsigned long long>(s.invalid_frames));
-      std::printf("invalid_embeddings %llu\nstale_embeddings %llu\ndropped %llu\nlost %llu\n",
-                  static_cast<unsigned long long>(s.invalid_embeddings),
-                  static_cast<unsigned long long>(s.stale_embeddings + s.mismatched_embeddings),
-                  static_cast<unsigned long long>(s.dropped + s.publish_failures),
-                  static_cast<unsigned long long>(s.lost));
-      std::printf("step_mean_us %.2f\nstep_p99_us %.2f\n", s.step_mean_us, s.step_p99_us);
-      if (!options.remote_groups.empty())
-        std::printf("remote_frames %llu\nfailovers %llu\nhandbacks %llu\n",
-                    static_cast<unsigned long long>(s.remote_frames), static_cast<unsigned long long>(s.failovers),
-                    static_cast<unsigned long long>(s.handbacks));
-      std::fflush(stdout);
-    }
+    if (!common.quiet) service::printSummary(s, !options.remote_groups.empty(), stdout);
+    stats.write(service::toJson(s));
     return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "cort-tracker: error: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

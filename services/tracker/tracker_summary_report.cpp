@@ -1,0 +1,49 @@
+#include "tracker_summary_report.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace cort::service {
+
+nlohmann::json toJson(const TrackerNodeSummary& s) {
+  return {{"frames", s.frames},
+          {"streams", s.streams},
+          {"tracks", s.tracks},
+          {"iou_only_late", s.iou_only_late},
+          {"iou_only_overflow", s.iou_only_overflow},
+          {"invalid_frames", s.invalid_frames},
+          {"invalid_embeddings", s.invalid_embeddings},
+          {"stale_embeddings", s.stale_embeddings},
+          {"mismatched_embeddings", s.mismatched_embeddings},
+          {"dropped", s.dropped},
+          {"lost", s.lost},
+          {"publish_failures", s.publish_failures},
+          {"step_mean_us", s.step_mean_us},
+          {"step_p99_us", s.step_p99_us},
+          {"step_max_us", s.step_max_us},
+          {"remote_frames", s.remote_frames},
+          {"failovers", s.failovers},
+          {"handbacks", s.handbacks}};
+}
+
+void printSummary(const TrackerNodeSummary& s, bool remote_groups, std::FILE* out) {
+  const auto line = [out](const char* key, unsigned long long value) { std::fprintf(out, "%s %llu\n", key, value); };
+  line("frames", s.frames);
+  line("streams", s.streams);
+  line("tracks", s.tracks);
+  line("iou_only_late", s.iou_only_late);
+  line("iou_only_overflow", s.iou_only_overflow);
+  line("invalid_frames", s.invalid_frames);
+  line("invalid_embeddings", s.invalid_embeddings);
+  line("stale_embeddings", s.stale_embeddings + s.mismatched_embeddings);
+  line("dropped", s.dropped + s.publish_failures);
+  line("lost", s.lost);
+  std::fprintf(out, "step_mean_us %.2f\nstep_p99_us %.2f\n", s.step_mean_us, s.step_p99_us);
+  if (remote_groups) {
+    line("remote_frames", s.remote_frames);
+    line("failovers", s.failovers);
+    line("handbacks", s.handbacks);
+  }
+  std::fflush(out);
+}
+
+}  // namespace cort::service
