@@ -1,0 +1,72 @@
+#include "ping_publisher.hpp"
+
+#include <chrono>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "cort/dds/shutdown_signal.hpp"
+
+namespace cort::tools {
+
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+std::int64_t nowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+PingPublisher::PingPublisher(const PingPublisherOptions& options)
+    : options_(options), participant_("cort-ping-pub", options.domain) {
+  writer_ = std::make_unique<DetectionsWriter>(participant_, "cort/ping", dds::detectionsQos(options_.reliability));
+}
+
+PingPublisher::~PingPublisher() = default;
+
+bool PingPublisher::stopping() const { return stop_ || dds::shutdownRequested(); }
+
+void PingPublisher::run() {
+  if (!writer_->waitForReaders(1, 20s)) throw std::runtime_error("the subscriber never matched cort/ping");
+  std::this_thread::sleep_for(300ms);  // matching is seen by each side separately
+  msg::DetectionFrame m;
+  m.stream("ping");
+  m.width(1242);
+  m.height(375);
+  m.detections().resize(static_cast<std::size_t>(options_.detections));
+  for (int i = 0; i < options_.detections; ++i) {
+    auto& d = m.detections()[static_cast<std::size_t>(i)];
+    d.class_id(i % 3);
+    d.score(0.9f);
+    d.box().x1(10.0 * i);
+    d.box().y1(20.0);
+    d.box().x2(10.0 * i + 40.0);
+    d.box().y2(120.0);
+  }
+  const bool reliable = options_.reliability == dds::Reliability::Reliable;
+  const auto period = options_.rate_hz > 0
+                          ? std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / options_.rate_hz))
+                          : Clock::duration::zero();
+  constexpr std::uint64_t kAckEvery = dds::kDetectionsDepth / 2;
+  const auto start = Clock::now();
+  auto next = start;
+  for (std::uint64_t i = 0; i < options_.count && !stopping(); ++i) {
+    if (options_.rate_hz > 0) {
+      std::this_thread::sleep_until(next);
+      next += period;
+    } else if (reliable && i > 0 && i % kAckEvery == 0) {
+      writer_->waitForAcknowledgments(10s);
+    }
+    m.frame(static_cast<std::int64_t>(i));
+    m.stamp_ns(nowNs());
+    if (!writer_->write(m)) throw std::runtime_error("write failed at message " + std::to_string(i));
+    ++summary_.sent;
+  }
+  if (reliable) writer_->waitForAcknowledgments(10s);
+  summary_.send_s = std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+}  // namespace cort::tools

@@ -1,0 +1,46 @@
+#include "ping_subscriber.hpp"
+
+#include "cort/app/latency_histogram.hpp"
+#include "cort/dds/shutdown_signal.hpp"
+
+namespace cort::tools {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+}
+
+PingSubscriber::PingSubscriber(const PingSubscriberOptions& options)
+    : options_(options), participant_("cort-ping-sub", options.domain) {
+  reader_ = std::make_unique<DetectionsReader>(participant_, "cort/ping", dds::detectionsQos(options_.reliability), 1u << 16);
+  reader_->setWaitMode(options_.wait_mode);
+}
+
+PingSubscriber::~PingSubscriber() = default;
+
+void PingSubscriber::run() {
+  app::LatencyHistogram latency;
+  Clock::time_point first, last;
+  auto waited_since = Clock::now();
+  PingReceived& r = summary_;
+  while (r.received < options_.count && !stop_ && !dds::shutdownRequested()) {
+    auto m = reader_->take(std::chrono::milliseconds(100));
+    const auto now = Clock::now();
+    if (!m) {
+      if (now - waited_since > options_.idle) break;
+      continue;
+    }
+    waited_since = now;
+    const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(now.time_since_epoch()).count();
+    latency.add(static_cast<double>(now_ns - m->stamp_ns()) / 1000.0);
+    if (r.received++ == 0) first = now;
+    last = now;
+  }
+  r.p50_us = latency.percentile(50);
+  r.p99_us = latency.percentile(99);
+  r.max_us = latency.max();
+  r.mean_us = latency.mean();
+  const double span = std::chrono::duration<double>(last - first).count();
+  r.arrival_fps = r.received > 1 && span > 0 ? static_cast<double>(r.received - 1) / span : 0.0;
+}
+
+}  // namespace cort::tools

@@ -1,0 +1,50 @@
+#pragma once
+// PingSubscriber: cort-ping's subscriber process. Takes the cort/ping messages through the same
+// listener queue as cort-tracker and cort-record and measures now - stamp_ns on the steady clock.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+
+#include "cort/dds/participant.hpp"
+#include "cort/dds/qos.hpp"
+#include "cort/dds/topic_io.hpp"
+#include "cortPubSubTypes.h"
+
+namespace cort::tools {
+
+// Plain data: it crosses a pipe from the subscriber process to the publisher process.
+struct PingReceived {
+  std::uint64_t received = 0;
+  double p50_us = 0, p99_us = 0, max_us = 0, mean_us = 0;
+  double arrival_fps = 0;
+};
+
+struct PingSubscriberOptions {
+  int domain = 0;
+  dds::Reliability reliability = dds::Reliability::Reliable;
+  dds::WaitMode wait_mode = dds::WaitMode::Block;
+  std::uint64_t count = 0;                // stop after this many messages
+  std::chrono::milliseconds idle{10000};  // or this long without one
+};
+
+class PingSubscriber {
+ public:
+  // Creates the participant and the reader (matched from then on).
+  explicit PingSubscriber(const PingSubscriberOptions& options);
+  ~PingSubscriber();
+  void run();
+  void stop() { stop_ = true; }
+  const PingReceived& summary() const { return summary_; }
+
+ private:
+  using DetectionsReader = dds::Reader<msg::DetectionFrame, msg::DetectionFramePubSubType>;
+  PingSubscriberOptions options_;
+  std::atomic<bool> stop_{false};
+  dds::Participant participant_;
+  std::unique_ptr<DetectionsReader> reader_;
+  PingReceived summary_;
+};
+
+}  // namespace cort::tools
