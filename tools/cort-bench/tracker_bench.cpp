@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cort/app/version.hpp"
 #include "cort/synth/synthetic_scene.hpp"
 #include "cort/tracker/tracker.hpp"
 
@@ -147,13 +148,19 @@ int main(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) {
     if (std::strncmp(argv[i], "--ratios_out=", 13) == 0) {
       ratios_out = argv[i] + 13;
+    } else if (std::strcmp(argv[i], "--version") == 0) {
+      // Before Google Benchmark sees the arguments: it has its own flags and knows no --version.
+      std::cout << "cort-bench " << cort::app::version() << "\n";
+      return 0;
     } else if (std::strcmp(argv[i], "--help") == 0) {
       std::cout << "cort-bench: Google Benchmark suite for CORT (assignment solvers, tracker per frame).\n"
                    "  --ratios_out=FILE   write the mode ratios per scenario as JSON (default "
                    "cort-bench-ratios.json)\n"
                    "  --benchmark_filter=REGEX, --benchmark_out=FILE --benchmark_out_format=json,\n"
                    "  --benchmark_repetitions=N, --benchmark_min_time=S: see Google Benchmark.\n"
-                   "Build Release (-O3) before quoting any figure.\n";
+                   "  --version           print the version and exit\n"
+                   "Build Release (-O3) before quoting any figure. Exit status: 0 on success, 2 on an\n"
+                   "unknown option.\n";
       return 0;
     } else {
       args.push_back(argv[i]);

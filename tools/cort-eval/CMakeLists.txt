@@ -1,3 +1,3 @@
 # cort-eval: TrackEval-compatible HOTA / CLEAR / Identity evaluation of tracker result files.
 add_executable(cort-eval main.cpp)
-target_link_libraries(cort-eval PRIVATE cort_metrics cort_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(cort-eval PRIVATE cort_metrics cort_io cort_app)

@@ -17,6 +17,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "cort/app/common_options.hpp"
+#include "cort/app/run_main.hpp"
 #include "cort/io/formats.hpp"
 #include "cort/metrics/evaluation.hpp"
 #include "cort/metrics/kitti_dataset.hpp"
@@ -60,14 +62,11 @@ Output: a table per class (scores in percent), the JSON (--json) and CSV (--csv)
 TrackEval field per sequence, per class (COMBINED_SEQ) and over the classes (cls_comb_cls_av,
 cls_comb_det_av), scores as fractions in [0, 1], HOTA fields also per alpha (0.05 .. 0.95).
 
-Exit status: 0 on success, 1 on bad input (missing files, bad rows: the message names the file
-and line), 2 on bad command-line options.)";
+Exit status: 0 on success (also --help, --version), 1 on bad input (missing files, bad rows:
+the message names the file and line), 2 on bad command-line options.)";
 
 // Bad command-line usage found after parsing: exit status 2.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+using cort::app::UsageError;
 
 std::vector<std::string> splitList(const std::string& text) {
   std::vector<std::string> out;
@@ -429,6 +428,7 @@ int run(const Options& opt) {
 int main(int argc, char** argv) {
   CLI::App app{kDescription, "cort-eval"};
   app.get_formatter()->column_width(30);
+  cort::app::addVersionFlag(app);
   Options opt;
   app.add_option("--benchmark", opt.benchmark, "kitti or mot")
       ->required()
@@ -450,23 +450,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 256));
   app.add_flag("-q,--quiet", opt.quiet, "Print only the timing line");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  if (!opt.seqmap.empty() && !opt.sequences.empty()) {
-    std::cerr << "cort-eval: error: --seqmap and --sequences exclude each other\n";
-    return 2;
-  }
-
-  try {
+  return cort::app::runMain(app, argc, argv, [&] {
+    if (!opt.seqmap.empty() && !opt.sequences.empty()) throw UsageError("--seqmap and --sequences exclude each other");
     return run(opt);
-  } catch (const UsageError& e) {
-    std::cerr << "cort-eval: error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "cort-eval: error: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -7,4 +7,4 @@ target_link_libraries(cort_synth PUBLIC cort_core cort_io)
 target_compile_options(cort_synth PRIVATE -ffp-contract=off)
 
 add_executable(cort-synth cort_synth_main.cpp)
-target_link_libraries(cort-synth PRIVATE cort_synth CLI11::CLI11)
+target_link_libraries(cort-synth PRIVATE cort_synth cort_app)

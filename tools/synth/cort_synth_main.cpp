@@ -20,6 +20,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cort/app/common_options.hpp"
 #include "cort/tracker/class_names.hpp"
 #include "cort/io/formats.hpp"
 #include "cort/synth/synthetic_scene.hpp"
@@ -287,7 +288,7 @@ constexpr const char* kFooter = R"(Output files (in --output DIR, created if mis
                   regenerates the scene
 
 The same options give byte-identical files on every platform.
-Exit status: 0 success, 1 output could not be written, 2 bad option values.
+Exit status: 0 success (also --help, --version), 1 output could not be written, 2 bad option values.
 
 Example (the README demo scene, about 620 kB):
   cort-synth --classes Car,Pedestrian,Cyclist --objects 4,3,2 --frames 200 --embedding-dim 16 \
@@ -310,6 +311,7 @@ int run(int argc, char** argv) {
       "noisy boxes and appearance embeddings).",
       "cort-synth"};
   app.footer(kFooter);
+  cort::app::addVersionFlag(app);
   app.add_option("--classes", classes_text,
                  "Comma-separated class names; the position is the class id. Car/Van/Truck/Tram, "
                  "Pedestrian/Person and Cyclist get KITTI-like box sizes, others a generic size")
@@ -374,7 +376,7 @@ int run(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
     if (error.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) {
-      return app.exit(error);  // --help
+      return app.exit(error);  // --help, --version
     }
     std::cerr << "cort-synth: " << error.what() << "\nRun 'cort-synth --help' for usage.\n";
     return kExitBadOptions;

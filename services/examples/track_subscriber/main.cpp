@@ -54,7 +54,9 @@ void usage(std::ostream& out) {
          "Prints 'STREAM FRAME N_TRACKS' for each message on the DDS topic cort/tracks.\n"
          "  --domain N  DDS domain id, 0..232 (default: $CORT_DOMAIN_ID or 0)\n"
          "  --count N   exit after N messages (default: run until SIGINT/SIGTERM)\n"
-         "  --help      this text\n";
+         "  --version   print the version and exit\n"
+         "  --help      this text\n"
+         "Exit status: 0 on success, 1 on a DDS failure, 2 on bad options.\n";
 }
 
 bool parseNumber(const char* text, long max, long& value) {
@@ -76,6 +78,10 @@ int main(int argc, char** argv) {
     const std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {
       usage(std::cout);
+      return 0;
+    }
+    if (arg == "--version") {
+      std::cout << "cort-track-subscriber " << CORT_VERSION << "\n";
       return 0;
     }
     const bool takes_value = arg == "--domain" || arg == "--count";
