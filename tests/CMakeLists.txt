@@ -28,6 +28,9 @@ cort_add_test(offline_track_buffer_test unit/offline_track_buffer_test.cpp)
 cort_add_test(worker_pool_test unit/worker_pool_test.cpp)
 cort_add_test(latency_histogram_test unit/latency_histogram_test.cpp)
 cort_add_test(reported_track_count_test unit/reported_track_count_test.cpp)
+cort_add_test(effective_config_test unit/effective_config_test.cpp)
+cort_add_test(result_writer_test unit/result_writer_test.cpp)
+cort_add_test(run_main_test unit/run_main_test.cpp)
 cort_add_test(config_test unit/config_test.cpp)
 cort_add_test(io_test unit/io_test.cpp)
 cort_add_test(synthetic_scene_test unit/synthetic_scene_test.cpp)
@@ -44,24 +47,49 @@ target_link_libraries(stream_joiner_test PRIVATE cort_service)
 cort_add_test(accuracy_test integration/accuracy_test.cpp)
 add_dependencies(accuracy_test cort-track cort-eval)
 
-# The DDS layer is optional (services/ skips itself without Fast DDS). Each DDS test uses its own
-# domain id, set in the test itself (dds_smoke_test: 101, tracker_service_test: 121-123).
-if(TARGET cort_dds)
-  cort_add_test(dds_smoke_test integration/dds_smoke_test.cpp)
-  target_link_libraries(dds_smoke_test PRIVATE cort_dds)
-  # cort-replay and cort-record against this test process (domains 111-113), the whole
-  # replay -> tracker -> record pipeline (114-117, 119, 120), the example subscriber (118) and
-  # cort-ping (125). dds_smoke_test uses 101 and 102.
-  cort_add_test(replay_record_test integration/replay_record_test.cpp)
-  target_link_libraries(replay_record_test PRIVATE cort_dds)
-  target_compile_definitions(replay_record_test PRIVATE
+# Every binary's --version, --help and exit statuses (CORT_DOMAIN_ID 150, though none of its runs
+# creates a participant).
+cort_add_test(cli_conventions_test integration/cli_conventions_test.cpp)
+target_compile_definitions(cli_conventions_test PRIVATE CORT_VERSION="${CORT_VERSION_STRING}")
+add_dependencies(cli_conventions_test cort-track cort-eval cort-synth)
+if(TARGET cort-bench)
+  target_compile_definitions(cli_conventions_test PRIVATE CORT_BENCH_BIN="$<TARGET_FILE:cort-bench>")
+  add_dependencies(cli_conventions_test cort-bench)
+endif()
+if(TARGET cort-tracker)
+  target_compile_definitions(cli_conventions_test PRIVATE
     CORT_REPLAY_BIN="$<TARGET_FILE:cort-replay>"
     CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"
     CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
     CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>"
     CORT_SUBSCRIBER_BIN="$<TARGET_FILE:cort-track-subscriber>"
     CORT_PING_BIN="$<TARGET_FILE:cort-ping>")
-  add_dependencies(replay_record_test cort-ping cort-track-subscriber cort-replay cort-record cort-tracker cort-solver cort-track cort-synth)
+  add_dependencies(cli_conventions_test cort-replay cort-record cort-tracker cort-solver cort-track-subscriber cort-ping)
+endif()
+
+# The DDS layer is optional (services/ skips itself without Fast DDS). Each DDS test uses its own
+# domain id, set in the test itself (dds_smoke_test: 101, 102; tracker_service_test: 121-123;
+# cli_conventions_test: 150; the ones below).
+if(TARGET cort_dds)
+  cort_add_test(dds_smoke_test integration/dds_smoke_test.cpp)
+  target_link_libraries(dds_smoke_test PRIVATE cort_dds)
+  # The DDS processes as child processes (integration/dds_pipeline.hpp): cort-replay and
+  # cort-record against this test process (domains 111-113), the example subscriber (118) and
+  # cort-ping (125) in replay_record_test; the whole replay -> tracker -> record pipeline (114,
+  # 115, 120, 126, 127) in pipeline_test; with remote cort-solvers (116, 117, 119) in
+  # remote_solver_test.
+  foreach(test replay_record_test pipeline_test remote_solver_test)
+    cort_add_test(${test} integration/${test}.cpp)
+    target_link_libraries(${test} PRIVATE cort_dds)
+    target_compile_definitions(${test} PRIVATE
+      CORT_REPLAY_BIN="$<TARGET_FILE:cort-replay>"
+      CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"
+      CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
+      CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>"
+      CORT_SUBSCRIBER_BIN="$<TARGET_FILE:cort-track-subscriber>"
+      CORT_PING_BIN="$<TARGET_FILE:cort-ping>")
+    add_dependencies(${test} cort-ping cort-track-subscriber cort-replay cort-record cort-tracker cort-solver cort-track cort-synth)
+  endforeach()
   # cort-tracker as a child process against this test process (domains 121-123).
   cort_add_test(tracker_service_test integration/tracker_service_test.cpp)
   target_link_libraries(tracker_service_test PRIVATE cort_dds)

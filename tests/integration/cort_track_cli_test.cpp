@@ -73,6 +73,21 @@ TEST(CortTrackCli, BadConfigNamesFileAndLine) {
   EXPECT_EQ(runCommand(trackCmd((dir / "scene" / "detections.txt").string() + " -c no-such-preset")).exit_code, 1);
 }
 
+TEST(CortTrackCli, OptionsThatDoNotApplyExitTwo) {
+  const fs::path dir = cort::testing::scratchDir("cli-options");
+  makeScene(dir / "scene", 1, 5);
+  const std::string in = (dir / "scene" / "detections.txt").string() + " -c synthetic -o " + (dir / "out").string();
+  auto r = runCommand(trackCmd(in + " --set track.in_patiense=3"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--set track.in_patiense=3"), std::string::npos) << r.output;
+  r = runCommand(trackCmd(in + " -m monolithic -g Car+Cyclist,Pedestrian"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--groups conflicts with --mode monolithic"), std::string::npos) << r.output;
+  EXPECT_EQ(runCommand(trackCmd(in + " -m fastest")).exit_code, 2);
+  EXPECT_EQ(runCommand(trackCmd(in + " --output-format csv")).exit_code, 2);
+  EXPECT_FALSE(fs::exists(dir / "out")) << "nothing is written before the options are checked";
+}
+
 TEST(CortTrackCli, ThreadCountDoesNotChangeTheOutput) {
   const fs::path dir = cort::testing::scratchDir("cli-threads");
   makeScene(dir / "scene", 4, 120);
@@ -103,6 +118,7 @@ TEST(CortTrackCli, ComparesModesSideBySideAndWritesJson) {
   EXPECT_NE(r.output.find("TOTAL"), std::string::npos);
   EXPECT_NE(r.output.find("the time of cort"), std::string::npos);
   const auto json = nlohmann::json::parse(readFile(dir / "t.json"));
+  EXPECT_EQ(json["tool"], "cort-track");
   ASSERT_EQ(json["modes"].size(), 3u);
   EXPECT_EQ(json["modes"][1]["mode"], "monolithic");
   EXPECT_GT(json["modes"][0]["us_per_frame"].get<double>(), 0.0);

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cort/config/presets.hpp"
 #include "cort/config/tracker_config_yaml.hpp"
@@ -91,6 +92,7 @@ struct ServiceRun {
   std::vector<Received> received;
   int exit_code = -1;
   std::string log;
+  nlohmann::json stats;  // the service's --stats JSON
 };
 
 std::int64_t nowNs() {
@@ -104,7 +106,8 @@ ServiceRun runService(const std::string& name, int domain, std::vector<std::stri
                       std::chrono::microseconds period = 5000us) {
   const auto dir = cort::testing::scratchDir(name);
   const std::string log_path = (dir / "cort-tracker.log").string();
-  args.insert(args.begin(), {CORT_TRACKER_BIN, "--domain", std::to_string(domain), "--idle-timeout", "30"});
+  args.insert(args.begin(), {CORT_TRACKER_BIN, "--domain", std::to_string(domain), "--idle-timeout", "30", "--stats",
+                             (dir / "stats.json").string()});
   ServiceRun run;
   {
     ChildProcess service(args, log_path);
@@ -156,6 +159,8 @@ ServiceRun runService(const std::string& name, int domain, std::vector<std::stri
     }
   }
   run.log = cort::testing::readFile(log_path);
+  run.stats = nlohmann::json::parse(cort::testing::readFile(dir / "stats.json"), nullptr, false);
+  if (!run.stats.is_object()) run.stats = nlohmann::json::object();  // the checks then fail on the values
   return run;
 }
 
@@ -252,8 +257,9 @@ TEST(TrackerService, TracksEqualLocalRunWithEmbeddings) {
     EXPECT_GT(r.tracks.timings().total_us(), 0.0f);
   }
   EXPECT_EQ(iou_only, 0u) << "embeddings were late although the join wait is 1 s";
-  EXPECT_NE(run.log.find("frames 200\n"), std::string::npos) << run.log;
-  EXPECT_NE(run.log.find("invalid_frames 0\n"), std::string::npos) << run.log;
+  EXPECT_EQ(run.stats.value("frames", 0), kFrames) << run.log;
+  EXPECT_EQ(run.stats.value("invalid_frames", -1), 0) << run.log;
+  EXPECT_EQ(run.stats.value("iou_only_late", -1), 0) << run.log;
   reportLatency(run, "200 Hz, with embeddings");
 }
 
@@ -305,7 +311,7 @@ TEST(TrackerService, MalformedFramesAreSkippedAndCounted) {
                                     {"-c", "synthetic", "--frames", std::to_string(expected)}, frames, expected);
   ASSERT_EQ(run.exit_code, 0) << run.log;
   ASSERT_EQ(run.received.size(), expected) << run.log;
-  EXPECT_NE(run.log.find("invalid_frames 2\n"), std::string::npos) << run.log;
+  EXPECT_EQ(run.stats.value("invalid_frames", 0), 2) << run.log;
   EXPECT_NE(run.log.find("cort/detections frame " + std::to_string(bad[0]) + ": detections[0].box.x1 is NaN"),
             std::string::npos)
       << run.log;

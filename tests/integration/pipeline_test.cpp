@@ -1,0 +1,198 @@
+// The whole pipeline, as separate processes: cort-replay -> cort-tracker -> cort-record, checked
+// against cort-track byte for byte, and the flow control between them (a slow subscriber with
+// and without --lossless). The remote-solver variants are in remote_solver_test.cpp. Figures
+// are read from each process's --stats JSON.
+//
+// Start-up order comes from the processes' own waits, never from sleeps: cort-tracker
+// --wait-subscribers 1 subscribes to detections only once the recorder (or this test's reader)
+// is matched, and cort-replay waits for the tracker's readers.
+//
+// Each test has its own DDS domain (114, 115, 120, 126, 127).
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cort/dds/participant.hpp"
+#include "cort/dds/qos.hpp"
+#include "cort/dds/topic_io.hpp"
+#include "cortPubSubTypes.h"
+#include "integration/child_process.hpp"
+#include "integration/dds_pipeline.hpp"
+#include "integration/run_command.hpp"
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using namespace cort::testing;
+
+namespace {
+
+using Child = cort::testing::ChildProcess;
+
+// cort-replay -> cort-tracker -> cort-record gives cort-track's file byte for byte, with the
+// groups solved on one thread or on two.
+TEST(Pipeline, ReplayTrackerRecordEqualsCortTrack) {
+  const fs::path dir = scratchDir("pipeline");
+  const auto seq = makeScene(dir / "scene", 150, 17);
+  const std::string scene = sceneArgs(dir / "scene");
+  const auto track = runCommand(std::string(CORT_TRACK_BIN) + " " + scene + " -q -o " + (dir / "track.txt").string());
+  ASSERT_EQ(track.exit_code, 0) << track.output;
+  const std::string frames = std::to_string(seq.frames.size());
+
+  for (int threads : {1, 2}) {
+    SCOPED_TRACE("threads " + std::to_string(threads));
+    const int domain = 113 + threads;  // 114, 115
+    const std::string n = std::to_string(threads);
+    const fs::path out = dir / ("out" + n);
+    Child record(std::string(CORT_RECORD_BIN) + " -q -o " + out.string() + " -c synthetic --expect-frames " + frames +
+                     domainArg(domain) + statsArg(dir / ("record" + n + ".json")),
+                 dir / ("record" + n + ".log"));
+    Child tracker(std::string(CORT_TRACKER_BIN) + " -q -c synthetic --embeddings --join-wait-ms 2000 --threads " + n +
+                      " --set parallel_min_pairs=0 --wait-subscribers 1 --wait-timeout 30 --frames " + frames +
+                      domainArg(domain) + statsArg(dir / ("tracker" + n + ".json")),
+                  dir / ("tracker" + n + ".log"));
+    const auto replay = runCommand(std::string(CORT_REPLAY_BIN) + " " + scene + " -q --max-speed --wait-timeout 30" +
+                                   domainArg(domain));
+    ASSERT_EQ(replay.exit_code, 0) << replay.output;
+    EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
+    EXPECT_EQ(record.wait(60s), 0) << record.log();
+    EXPECT_EQ(readFile(out / "scene.txt"), readFile(dir / "track.txt")) << record.log() << tracker.log();
+    const auto tracked = readStats(dir / ("tracker" + n + ".json"));
+    EXPECT_EQ(count(tracked, "frames"), seq.frames.size());
+    EXPECT_EQ(count(tracked, "iou_only_late"), 0u);
+    EXPECT_EQ(count(readStats(dir / ("record" + n + ".json")), "frames"), seq.frames.size());
+  }
+}
+
+// A 3000-frame scene replayed at full speed into cort-tracker (plus `tracker_args`), whose tracks
+// a slow subscriber in this process reads through a 16-sample queue, 0.5 ms per frame (about
+// 2000 frames/s at best, a fifth of the tracker's pace). Back-pressure, if any, reaches the
+// tracker after 16 + 1024 (reader history) frames.
+struct SlowSubscriberRun {
+  std::size_t published = 0;
+  std::vector<std::int64_t> received;  // frame numbers, in arrival order
+  std::uint64_t lost = 0, dropped = 0;
+  int replay_exit = -1, tracker_exit = -1;
+  std::string tracker_log;
+  nlohmann::json tracker_stats;
+};
+
+SlowSubscriberRun runSlowSubscriber(int domain, const std::string& name, const std::string& tracker_args) {
+  const fs::path dir = scratchDir(name);
+  const auto seq = makeScene(dir / "scene", 3000, 31);
+  SlowSubscriberRun run;
+  run.published = seq.frames.size();
+  cort::dds::Participant participant(name, domain);
+  cort::dds::Reader<cort::msg::TrackFrame, cort::msg::TrackFramePubSubType> reader(participant, cort::dds::topic::kTracks,
+                                                                          cort::dds::tracksQos(), 16);
+  Child tracker(std::string(CORT_TRACKER_BIN) + " -c synthetic --wait-subscribers 1 --frames " +
+                    std::to_string(seq.frames.size()) + " " + tracker_args + domainArg(domain) +
+                    statsArg(dir / "tracker.json"),
+                dir / "tracker.log");
+  Child replay(std::string(CORT_REPLAY_BIN) + " " + (dir / "scene" / "detections.txt").string() +
+                   " -c synthetic -q --max-speed --wait-timeout 30" + domainArg(domain),
+               dir / "replay.log");
+  const auto deadline = std::chrono::steady_clock::now() + 120s;
+  auto last_arrival = std::chrono::steady_clock::now();
+  while (run.received.size() + reader.lost() < seq.frames.size() && std::chrono::steady_clock::now() < deadline) {
+    auto m = reader.take(100ms);
+    if (!m) {
+      if (!run.received.empty() && std::chrono::steady_clock::now() - last_arrival > 5s) break;  // nothing more comes
+      continue;
+    }
+    last_arrival = std::chrono::steady_clock::now();
+    run.received.push_back(m->frame());
+    std::this_thread::sleep_for(500us);
+  }
+  run.replay_exit = replay.wait(60s);
+  run.tracker_exit = tracker.wait(60s);
+  run.tracker_log = tracker.log();
+  run.tracker_stats = readStats(dir / "tracker.json");
+  run.lost = reader.lost();
+  run.dropped = reader.dropped();
+  return run;
+}
+
+// cort-tracker --lossless with a subscriber slower than the tracker: cort/tracks waits for it,
+// the tracker waits, cort-replay --max-speed waits, and every frame arrives, in order.
+TEST(Pipeline, LosslessTracksWaitForASlowSubscriber) {
+  const SlowSubscriberRun run = runSlowSubscriber(120, "pipeline-lossless", "--lossless");
+  EXPECT_EQ(run.replay_exit, 0);
+  EXPECT_EQ(run.tracker_exit, 0) << run.tracker_log;
+  ASSERT_EQ(run.received.size(), run.published) << run.tracker_log;
+  for (std::size_t i = 0; i < run.received.size(); ++i) ASSERT_EQ(run.received[i], static_cast<std::int64_t>(i));
+  EXPECT_EQ(run.dropped, 0u);
+  EXPECT_EQ(run.lost, 0u);
+  EXPECT_EQ(count(run.tracker_stats, "frames"), run.published) << run.tracker_log;
+  EXPECT_EQ(count(run.tracker_stats, "dropped"), 0u) << run.tracker_log;
+  EXPECT_EQ(count(run.tracker_stats, "publish_failures"), 0u) << run.tracker_log;
+  EXPECT_EQ(count(run.tracker_stats, "lost"), 0u) << run.tracker_log;
+}
+
+// The real-time default: the tracker never waits for a subscriber, so a slow one loses frames,
+// but never silently: every frame is either received or counted lost, and what arrives is in order.
+TEST(Pipeline, ASlowSubscriberWithoutLosslessCountsWhatItLoses) {
+  const SlowSubscriberRun run = runSlowSubscriber(126, "pipeline-lossy", "");
+  EXPECT_EQ(run.replay_exit, 0);
+  EXPECT_EQ(run.tracker_exit, 0) << run.tracker_log;
+  EXPECT_TRUE(std::is_sorted(run.received.begin(), run.received.end()));
+  EXPECT_EQ(std::adjacent_find(run.received.begin(), run.received.end()), run.received.end());  // no repeats
+  EXPECT_EQ(run.received.size() + run.lost, run.published) << "received " << run.received.size() << ", lost " << run.lost;
+  EXPECT_EQ(count(run.tracker_stats, "frames"), run.published) << "the tracker itself tracked every frame";
+  std::cout << "slow subscriber: received " << run.received.size() << ", counted lost " << run.lost << "\n";
+}
+
+// Real data, many streams: the ten KITTI dev sequences (PointRCNN detections) replayed at full
+// speed, one DDS stream each, tracked by cort-tracker (--lossless) and recorded, give cort-track's
+// files byte for byte. cort-track runs online only here: the offline refinement of the kitti
+// preset needs whole sequences and does not apply to the service. Skips without the data.
+TEST(Pipeline, KittiDevSplitOverDdsEqualsCortTrack) {
+  constexpr int kDomain = 127;
+  const char* data = std::getenv("CORT_SHARED_DATA");
+  const fs::path detections = fs::path(data ? data : "") / "kitti" / "detections" / "pointrcnn";
+  if (data == nullptr || !fs::is_directory(detections / "Car"))
+    GTEST_SKIP() << "KITTI PointRCNN detections not found (CORT_SHARED_DATA=" << (data ? data : "unset")
+                 << "); this test needs ../shared/data";
+  const fs::path dir = scratchDir("pipeline-kitti");
+  const auto track = runCommand(std::string(CORT_TRACK_BIN) + " " + detections.string() + " -c kitti -q -o " +
+                                (dir / "track").string() +
+                                " --set offline.backfill_tentative=false --set offline.max_interpolation_gap=0"
+                                " --set offline.min_track_hits=0");
+  ASSERT_EQ(track.exit_code, 0) << track.output;
+  Child record(std::string(CORT_RECORD_BIN) + " -q -o " + (dir / "live").string() + " -c kitti --expect-frames 4100" +
+                   domainArg(kDomain) + statsArg(dir / "record.json"),
+               dir / "record.log");
+  Child tracker(std::string(CORT_TRACKER_BIN) + " -c kitti --lossless --wait-subscribers 1 --frames 4100" +
+                    domainArg(kDomain) + statsArg(dir / "tracker.json"),
+                dir / "tracker.log");
+  const auto replay = runCommand(std::string(CORT_REPLAY_BIN) + " " + detections.string() +
+                                 " -c kitti -q --max-speed --wait-timeout 30" + domainArg(kDomain) +
+                                 statsArg(dir / "replay.json"));
+  ASSERT_EQ(replay.exit_code, 0) << replay.output;
+  EXPECT_EQ(count(readStats(dir / "replay.json"), "frames"), 4100u);
+  EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
+  EXPECT_EQ(record.wait(60s), 0) << record.log();
+  const auto tracked = readStats(dir / "tracker.json");
+  EXPECT_EQ(count(tracked, "streams"), 10u) << tracker.log();
+  EXPECT_EQ(count(tracked, "frames"), 4100u) << tracker.log();
+  const auto recorded = readStats(dir / "record.json");
+  EXPECT_EQ(count(recorded, "stream_count"), 10u);
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir / "track")) {
+    const fs::path live = dir / "live" / entry.path().filename();
+    ASSERT_TRUE(fs::exists(live)) << live << "\n" << record.log();
+    EXPECT_EQ(readFile(live), readFile(entry.path())) << entry.path().filename();
+    ++files;
+  }
+  EXPECT_EQ(files, 10);
+}
+
+}  // namespace

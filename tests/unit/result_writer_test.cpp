@@ -1,0 +1,148 @@
+#include "cort/app/result_writer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+#include <vector>
+
+#include "cort/io/formats.hpp"
+#include "cort/tracker/tracker.hpp"
+#include "integration/run_command.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using cort::ClassNames;
+using cort::OutputParams;
+using cort::TrackReport;
+using cort::TrackState;
+using cort::app::ResultFile;
+using cort::app::ResultFormat;
+using cort::app::ResultWriter;
+using cort::testing::readFile;
+
+TrackReport report(std::uint64_t id, TrackState state, std::uint32_t misses = 0, cort::ClassId class_id = 0) {
+  TrackReport r;
+  r.id = id;
+  r.class_id = class_id;
+  r.state = state;
+  r.misses = misses;
+  r.box = cort::Box::fromXywh(10.0 * static_cast<double>(id), 20, 30, 40);
+  r.score = 0.5f;
+  return r;
+}
+
+const ClassNames& classes() {
+  static const ClassNames c({"Car", "Pedestrian"});
+  return c;
+}
+
+// Three frames: track 1 confirmed from frame 1 and dead-reckoning in 2, track 2 tentative then
+// deleted, track 3 effective in frame 2.
+std::vector<std::vector<TrackReport>> frames() {
+  return {{report(1, TrackState::Tentative), report(2, TrackState::Tentative)},
+          {report(1, TrackState::Effective), report(2, TrackState::Deleted)},
+          {report(1, TrackState::Effective, 1), report(3, TrackState::Effective, 0, 1)}};
+}
+
+TEST(ResultFile, WritesTheReportedTracksInTheChosenFormatAndCountsThem) {
+  const fs::path dir = cort::testing::scratchDir("result-file");
+  for (const ResultFormat format : {ResultFormat::Kitti, ResultFormat::Mot}) {
+    SCOPED_TRACE(cort::app::toString(format));
+    const OutputParams output;  // effective and matched only
+    ResultFile file(dir / "sub" / "seq.txt", format, classes(), output);
+    std::ostringstream expected;
+    const auto all = frames();
+    for (std::size_t f = 0; f < all.size(); ++f) {
+      file.writeFrame(static_cast<std::int64_t>(f), all[f]);
+      std::vector<TrackReport> rows;
+      for (const auto& t : all[f])
+        if (cort::isReported(t, output)) rows.push_back(t);
+      if (format == ResultFormat::Kitti) {
+        cort::io::writeKittiResults(expected, static_cast<std::int64_t>(f), rows, classes());
+      } else {
+        cort::io::writeMotResults(expected, static_cast<std::int64_t>(f), rows);
+      }
+    }
+    file.close();
+    file.close();  // idempotent
+    EXPECT_EQ(readFile(dir / "sub" / "seq.txt"), expected.str());
+    EXPECT_EQ(file.frames(), 3u);
+    EXPECT_EQ(file.rows(), 2u);    // 1 in frame 1, 3 in frame 2 (1 dead-reckons: not reported)
+    EXPECT_EQ(file.tracks(), 2u);  // ids 1 and 3
+  }
+}
+
+TEST(ResultFile, TheOutputSectionChoosesTheRows) {
+  const fs::path dir = cort::testing::scratchDir("result-file-output");
+  OutputParams output;
+  output.tentative = true;
+  output.dead_reckoned = true;
+  ResultFile file(dir / "seq.txt", ResultFormat::Mot, classes(), output);
+  const auto all = frames();
+  for (std::size_t f = 0; f < all.size(); ++f) file.writeFrame(static_cast<std::int64_t>(f), all[f]);
+  file.close();
+  EXPECT_EQ(file.rows(), 5u);  // everything but the Deleted report
+  EXPECT_EQ(file.tracks(), 3u);
+}
+
+TEST(ResultFile, ChosenRowsAreWrittenAsGiven) {
+  const fs::path dir = cort::testing::scratchDir("result-file-rows");
+  ResultFile file(dir / "seq.txt", ResultFormat::Mot, classes(), OutputParams{});
+  // Offline rows may be tentative (backfilled): written anyway.
+  file.writeRows(0, {report(7, TrackState::Tentative)});
+  file.writeRows(1, {report(7, TrackState::Tentative), report(8, TrackState::Effective)});
+  file.close();
+  std::ostringstream expected;
+  cort::io::writeMotResults(expected, 0, {report(7, TrackState::Tentative)});
+  cort::io::writeMotResults(expected, 1, {report(7, TrackState::Tentative), report(8, TrackState::Effective)});
+  EXPECT_EQ(readFile(dir / "seq.txt"), expected.str());
+  EXPECT_EQ(file.rows(), 3u);
+  EXPECT_EQ(file.tracks(), 2u);
+}
+
+TEST(ResultFile, AnUnwritablePathIsAnErrorNamingIt) {
+  try {
+    ResultFile file("/proc/nonexistent/seq.txt", ResultFormat::Mot, classes(), OutputParams{});
+    FAIL() << "no error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("/proc/nonexistent"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ResultWriter, OneFilePerNameWithSafeFileNames) {
+  EXPECT_EQ(cort::app::resultFileName("0000"), "0000.txt");
+  EXPECT_EQ(cort::app::resultFileName("TUD-Campus"), "TUD-Campus.txt");
+  EXPECT_EQ(cort::app::resultFileName("site/cam 1"), "site_cam_1.txt");
+  EXPECT_EQ(cort::app::resultFileName(""), "_.txt");
+  EXPECT_EQ(cort::app::resultFileName(".."), "_...txt");
+
+  const fs::path dir = cort::testing::scratchDir("result-writer");
+  ResultWriter writer(dir, ResultFormat::Kitti, classes(), OutputParams{});
+  ResultFile& a = writer.file("cam/0");
+  EXPECT_EQ(&writer.file("cam/0"), &a);  // opened once
+  writer.file("cam1").writeFrame(0, {report(1, TrackState::Effective)});
+  ResultFile& single = writer.file("one", dir / "elsewhere.txt");
+  EXPECT_EQ(single.path(), (dir / "elsewhere.txt").string());
+  writer.close();
+  EXPECT_TRUE(fs::exists(dir / "cam_0.txt"));
+  EXPECT_EQ(writer.files().size(), 3u);
+  EXPECT_EQ(writer.files().at("cam1").rows(), 1u);
+}
+
+TEST(ResultWriter, KittiNeedsEveryClassInTheTable) {
+  const fs::path dir = cort::testing::scratchDir("result-writer-check");
+  const ResultWriter kitti(dir, ResultFormat::Kitti, classes(), OutputParams{});
+  EXPECT_NO_THROW(kitti.check({report(1, TrackState::Effective, 0, 1)}));
+  EXPECT_THROW(kitti.check({report(1, TrackState::Effective, 0, 2)}), std::invalid_argument);
+  EXPECT_THROW(kitti.check({report(1, TrackState::Effective, 0, -1)}), std::invalid_argument);
+  const ResultWriter mot(dir, ResultFormat::Mot, classes(), OutputParams{});
+  EXPECT_NO_THROW(mot.check({report(1, TrackState::Effective, 0, 9)}));  // MOT rows name no class
+
+  EXPECT_EQ(cort::app::parseResultFormat("mot"), ResultFormat::Mot);
+  EXPECT_EQ(cort::app::parseResultFormat("kitti"), ResultFormat::Kitti);
+  EXPECT_THROW(cort::app::parseResultFormat("csv"), std::invalid_argument);
+}
+
+}  // namespace
