@@ -39,7 +39,9 @@ Options:
   --out DIR         work and result folder (default out/bench-pipeline)
   -h, --help        this text
 
-Writes DIR/bench.json and DIR/bench.md (the table it prints). Build first (tools/build.sh); this
+Writes DIR/bench.json and DIR/bench.md (the table it prints). Every figure comes from the
+processes' --stats JSON files (DIR/ping-PACE.json, DIR/SCENARIO-PACE/record.json and
+tracker.json, kept with the logs), never from their printed lines; python3 reads them. Build first (tools/build.sh); this
 script does not install or build. Figures are only meaningful from a Release (-O3) build on an
 otherwise idle machine.
 EOF
@@ -96,10 +98,27 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
-# A number from a JSON file written by our tools (one "key": value per line), first match.
-json_num() { sed -n "s/^ *\"$2\": \([-0-9.eE+]*\),\{0,1\}$/\1/p" "$1" | head -n 1; }
-# "key value" lines printed by cort-tracker.
-kv_num() { sed -n "s/^$2 \([-0-9.eE+]*\)$/\1/p" "$1" | head -n 1; }
+# A figure of a process's --stats JSON: json_num FILE KEY[.KEY...] [KEY...]: the sum of the
+# keys' values, empty when the file or a key is missing. Every figure of this script comes from
+# these files, never from printed text.
+json_num() {
+  python3 - "$@" <<'PY' 2>/dev/null || true
+import json, sys
+try:
+    stats = json.load(open(sys.argv[1]))
+    total = 0
+    for path in sys.argv[2:]:
+        v = stats
+        for key in path.split("."):
+            v = v[key]
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise KeyError(path)
+        total += v
+    print(total)
+except (OSError, ValueError, KeyError, TypeError):
+    pass
+PY
+}
 
 scene() {  # scene DIR FRAMES
   local dir="$1" n="$2"
@@ -111,6 +130,7 @@ scene() {  # scene DIR FRAMES
 rows=()
 json_rows=()
 fmt() { [[ -n "$1" ]] && printf '%.0f' "$1" || printf '?'; }
+fmt2() { [[ -n "$1" ]] && printf '%.2f' "$1" || printf '?'; }
 add_row() {  # scenario pace frames received p50 p99 max fps extra
   rows+=("| $1 | $2 | $3 | $4 | $(fmt "$5") | $(fmt "$6") | $(fmt "$7") | $(fmt "$8") | $9 |")
   local j=() v
@@ -121,10 +141,10 @@ add_row() {  # scenario pace frames received p50 p99 max fps extra
 run_ping() {  # pace_name rate frames
   local name="$1" rate="$2" n="$3" j="$out/ping-$1.json"
   echo "bench-pipeline: ping $name ($n messages)..." >&2
-  "$ping" --rate "$rate" --count "$n" --detections 10 --domain "$domain" --json "$j" "${busy[@]}" >"$out/ping-$name.log" 2>&1 ||
+  "$ping" --rate "$rate" --count "$n" --detections 10 --domain "$domain" --stats "$j" "${busy[@]}" >"$out/ping-$name.log" 2>&1 ||
     { echo "bench-pipeline: cort-ping failed:" >&2; cat "$out/ping-$name.log" >&2; exit 1; }
-  add_row ping "$name" "$n" "$(json_num "$j" received)" "$(json_num "$j" p50)" "$(json_num "$j" p99)" \
-    "$(json_num "$j" max)" "$(json_num "$j" arrival_fps)" "one hop, no tracking"
+  add_row ping "$name" "$n" "$(json_num "$j" received)" "$(json_num "$j" latency_us.p50)" "$(json_num "$j" latency_us.p99)" \
+    "$(json_num "$j" latency_us.max)" "$(json_num "$j" arrival_fps)" "one hop, no tracking"
 }
 
 run_pipeline() {  # mode(threads|remote) pace_name replay_pace_args frames
@@ -149,7 +169,7 @@ run_pipeline() {  # mode(threads|remote) pace_name replay_pace_args frames
   # Start-up chain: the tracker subscribes to detections only once the recorder (and the solvers)
   # are matched, and cort-replay waits for the tracker's readers, so no frame is published early.
   "$tracker" -c "$config" --frames "$n" --domain "$domain" --wait-subscribers 1 --wait-timeout 30 --idle-timeout 20 --lossless \
-    "${emb_tracker[@]}" "${remote[@]}" "${busy[@]}" >"$dir/tracker.log" 2>&1 &
+    --stats "$dir/tracker.json" "${emb_tracker[@]}" "${remote[@]}" "${busy[@]}" >"$dir/tracker.log" 2>&1 &
   local trk=$!
   pids+=("$trk")
   # shellcheck disable=SC2086
@@ -169,17 +189,17 @@ run_pipeline() {  # mode(threads|remote) pace_name replay_pace_args frames
   "$track" "$input/detections.txt" "${emb_track[@]}" -c "$config" -q -o "$dir/cort-track.txt"
   local same=identical
   cmp -s "$dir/live/bench.txt" "$dir/cort-track.txt" || same=DIFFERENT
-  local j="$dir/record.json" received dropped failovers remote_frames
+  local j="$dir/record.json" t="$dir/tracker.json" received dropped failovers remote_frames lost step_mean
   received=$(json_num "$j" frames)
-  dropped=$(kv_num "$dir/tracker.log" dropped)
-  failovers=$(kv_num "$dir/tracker.log" failovers)
-  remote_frames=$(kv_num "$dir/tracker.log" remote_frames)
-  local lost
-  lost=$(kv_num "$dir/tracker.log" lost)
-  local extra="tracks $same to cort-track; step mean $(kv_num "$dir/tracker.log" step_mean_us) us; dropped ${dropped:-?}, lost ${lost:-?}"
+  dropped=$(json_num "$t" dropped publish_failures)
+  lost=$(json_num "$t" lost)
+  failovers=$(json_num "$t" failovers)
+  remote_frames=$(json_num "$t" remote_frames)
+  step_mean=$(json_num "$t" step_mean_us)
+  local extra="tracks $same to cort-track; step mean $(fmt2 "$step_mean") us; dropped ${dropped:-?}, lost ${lost:-?}"
   [[ "$mode" == remote ]] && extra+="; remote group frames ${remote_frames:-?}, failovers ${failovers:-?}"
-  add_row "$mode" "$name" "$n" "$received" "$(json_num "$j" p50)" "$(json_num "$j" p99)" "$(json_num "$j" max)" \
-    "$(json_num "$j" arrival_fps)" "$extra"
+  add_row "$mode" "$name" "$n" "$received" "$(json_num "$j" latency_us.p50)" "$(json_num "$j" latency_us.p99)" \
+    "$(json_num "$j" latency_us.max)" "$(json_num "$j" arrival_fps)" "$extra"
   if [[ "$same" != identical || "$received" != "$n" || "${dropped:-1}" != 0 || "${lost:-1}" != 0 || ( "$mode" == remote && "${failovers:-1}" != 0 ) ]]; then
     failed+=("$mode $name")
   fi

@@ -50,7 +50,7 @@ struct TracksPrinter : fdds::DataReaderListener {
 };
 
 void usage(std::ostream& out) {
-  out << "usage: cort-track-subscriber [--domain N] [--count N]\n"
+  out << "usage: cort-track-subscriber [--domain N] [--count N] [--version]\n"
          "Prints 'STREAM FRAME N_TRACKS' for each message on the DDS topic cort/tracks.\n"
          "  --domain N  DDS domain id, 0..232 (default: $CORT_DOMAIN_ID or 0)\n"
          "  --count N   exit after N messages (default: run until SIGINT/SIGTERM)\n"
