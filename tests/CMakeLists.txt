@@ -93,6 +93,9 @@ endif()
 if(TARGET cort_dds)
   cort_add_test(dds_smoke_test integration/dds_smoke_test.cpp)
   target_link_libraries(dds_smoke_test PRIVATE cort_dds)
+  # The cort/tracker_config message and its checks, without DDS traffic.
+  cort_add_test(tracker_configuration_test unit/tracker_configuration_test.cpp)
+  target_link_libraries(tracker_configuration_test PRIVATE cort_dds)
   # The DDS processes as child processes (integration/dds_pipeline.hpp): cort-replay and
   # cort-record against this test process (domains 111-113), the example subscriber (118) and
   # cort-ping (125) in replay_record_test; the whole replay -> tracker -> record pipeline (114,

@@ -6,6 +6,8 @@ add_library(cort_dds
   src/incompatible_qos.cpp
   src/convert.cpp
   src/shutdown_signal.cpp
+  src/tracker_configuration.cpp
 )
 target_include_directories(cort_dds PUBLIC include)
-target_link_libraries(cort_dds PUBLIC cort_idl cort_core Threads::Threads)
+# cort_config: the configuration on cort/tracker_config is YAML (tracker_configuration.hpp).
+target_link_libraries(cort_dds PUBLIC cort_idl cort_core cort_config Threads::Threads)

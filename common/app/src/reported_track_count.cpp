@@ -14,4 +14,15 @@ void ReportedTrackCount::add(const std::vector<TrackReport>& frame_tracks, const
   }
 }
 
+void ReportedTrackCount::add(const std::vector<TrackReport>& frame_tracks, const std::vector<bool>& reported) {
+  for (std::size_t i = 0; i < frame_tracks.size(); ++i) {
+    const TrackReport& t = frame_tracks[i];
+    if (t.state == TrackState::Deleted) {
+      reported_live_.erase(t.id);
+    } else if (reported[i] && reported_live_.insert(t.id).second) {
+      ++count_;
+    }
+  }
+}
+
 }  // namespace cort::app

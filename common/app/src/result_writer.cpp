@@ -40,19 +40,28 @@ void ResultFile::writeFrame(std::int64_t frame, const std::vector<TrackReport>& 
   chosen_.clear();
   for (const TrackReport& t : tracks)
     if (isReported(t, output_)) chosen_.push_back(t);
-  write(frame, chosen_);
+  write(frame, chosen_, classes_);
+}
+
+void ResultFile::writeFrame(std::int64_t frame, const std::vector<TrackReport>& tracks, const std::vector<bool>& reported,
+                            const ClassNames& classes) {
+  reported_.add(tracks, reported);
+  chosen_.clear();
+  for (std::size_t i = 0; i < tracks.size(); ++i)
+    if (reported[i] && tracks[i].state != TrackState::Deleted) chosen_.push_back(tracks[i]);
+  write(frame, chosen_, classes);
 }
 
 void ResultFile::writeRows(std::int64_t frame, const std::vector<TrackReport>& rows) {
   for (const TrackReport& t : rows) chosen_ids_.insert(t.id);
-  write(frame, rows);
+  write(frame, rows, classes_);
 }
 
-void ResultFile::write(std::int64_t frame, const std::vector<TrackReport>& rows) {
+void ResultFile::write(std::int64_t frame, const std::vector<TrackReport>& rows, const ClassNames& classes) {
   if (format_ == ResultFormat::Mot) {
     io::writeMotResults(out_, frame, rows);
   } else {
-    io::writeKittiResults(out_, frame, rows, classes_);
+    io::writeKittiResults(out_, frame, rows, classes);
   }
   ++frames_;
   rows_ += rows.size();
@@ -76,10 +85,17 @@ ResultFile& ResultWriter::file(const std::string& name, const fs::path& path) {
 }
 
 void ResultWriter::check(const std::vector<TrackReport>& tracks) const {
+  check(tracks, std::vector<bool>(tracks.size(), true), classes_);
+}
+
+void ResultWriter::check(const std::vector<TrackReport>& tracks, const std::vector<bool>& reported,
+                         const ClassNames& classes) const {
   if (format_ != ResultFormat::Kitti) return;
-  for (const TrackReport& t : tracks)
-    if (t.class_id < 0 || static_cast<std::size_t>(t.class_id) >= classes_.size())
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    const TrackReport& t = tracks[i];
+    if (reported[i] && (t.class_id < 0 || static_cast<std::size_t>(t.class_id) >= classes.size()))
       throw std::invalid_argument("class id " + std::to_string(t.class_id) + " is not in the configuration");
+  }
 }
 
 void ResultWriter::close() {

@@ -116,6 +116,19 @@ EndpointQos solverStatusQos() {
   return qos;
 }
 
+EndpointQos trackerConfigQos() {
+  EndpointQos qos;
+  qos.durability = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  qos.depth = kTrackerConfigDepth;
+  // The sample is written before any reader exists. A late reader gets it when both sides have
+  // matched; when the writer sends it before the reader has matched the writer, it is dropped
+  // and only repaired at the next heartbeat, which at Fast DDS's 3 s is often after a short-lived
+  // tracker has gone (measured: a 150-frame run recorded no class names). A fast heartbeat costs
+  // nothing once every reader acknowledged.
+  qos.heartbeat_period_ms = kHeartbeatPeriodMs;
+  return qos;
+}
+
 EndpointQos groupQos() {
   EndpointQos qos;
   qos.depth = kGroupDepth;

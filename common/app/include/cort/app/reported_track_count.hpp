@@ -19,6 +19,9 @@ namespace cort::app {
 class ReportedTrackCount {
  public:
   void add(const std::vector<TrackReport>& frame_tracks, const OutputParams& output);
+  // The same with the choice made already: frame_tracks[i] is reported when reported[i] (the
+  // tracker's Track.reported, as cort/tracks carries it). Same size as frame_tracks.
+  void add(const std::vector<TrackReport>& frame_tracks, const std::vector<bool>& reported);
   std::uint64_t count() const { return count_; }
   // Ids reported and not yet deleted: what the memory is proportional to.
   std::size_t live() const { return reported_live_.size(); }

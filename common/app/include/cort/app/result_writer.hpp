@@ -1,7 +1,8 @@
 #pragma once
 // Tracker results as MOTChallenge or KITTI result files, one per sequence (cort-track) or stream
 // (cort-record): the rows the tracker reports (isReported() under the configuration's `output`
-// section), the counts every summary gives (frames, rows, distinct track ids), written once.
+// section, or the tracker's own choice as cort/tracks carries it in Track.reported), the counts
+// every summary gives (frames, rows, distinct track ids), written once.
 //
 //   MOT    frame,id,x,y,w,h,score,-1,-1,-1
 //   KITTI  frame id Type -1 -1 -10 x1 y1 x2 y2 -1 -1 -1 -1000 -1000 -1000 -10 score
@@ -41,6 +42,11 @@ class ResultFile {
   // those deleted in the frame): writes those isReported() picks. Distinct ids are counted in
   // memory bounded by the live tracks (ReportedTrackCount), so a stream may run for days.
   void writeFrame(std::int64_t frame, const std::vector<TrackReport>& tracks);
+  // The same with the rows chosen by the tracker (cort-record: Track.reported): tracks[i] is a
+  // row when reported[i]; KITTI types come from `classes` (the tracker's published table) rather
+  // than from the file's. Counted as writeFrame counts.
+  void writeFrame(std::int64_t frame, const std::vector<TrackReport>& tracks, const std::vector<bool>& reported,
+                  const ClassNames& classes);
   // Rows chosen already (OfflineTrackBuffer::finish()): written as given. Counting their ids keeps
   // every id: offline runs hold the whole sequence in memory anyway.
   void writeRows(std::int64_t frame, const std::vector<TrackReport>& rows);
@@ -53,7 +59,7 @@ class ResultFile {
   std::uint64_t tracks() const { return reported_.count() + chosen_ids_.size(); }  // distinct ids written
 
  private:
-  void write(std::int64_t frame, const std::vector<TrackReport>& rows);
+  void write(std::int64_t frame, const std::vector<TrackReport>& rows, const ClassNames& classes);
 
   std::string path_;
   ResultFormat format_;
@@ -76,6 +82,9 @@ class ResultWriter {
   // Throws std::invalid_argument when a track cannot be written: a class id outside the class
   // table in KITTI format. Checked before a message is accepted, so a bad one is skipped whole.
   void check(const std::vector<TrackReport>& tracks) const;
+  // The same for the rows the tracker chose (tracks[i] when reported[i]) named with `classes`.
+  void check(const std::vector<TrackReport>& tracks, const std::vector<bool>& reported,
+             const ClassNames& classes) const;
   void close();  // every file; throws as ResultFile::close
 
   ResultFormat format() const { return format_; }

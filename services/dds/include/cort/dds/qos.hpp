@@ -30,6 +30,8 @@ inline constexpr const char* kEmbeddings = "cort/embeddings";
 inline constexpr const char* kTracks = "cort/tracks";
 inline constexpr const char* kImages = "cort/images";
 inline constexpr const char* kSolverStatus = "cort/solver_status";
+// The tracker's effective configuration (TrackerConfiguration, keyed on `tracker`).
+inline constexpr const char* kTrackerConfig = "cort/tracker_config";
 // A class group's traffic between the tracker and its remote solver.
 std::string groupFrames(const std::string& group);  // "cort/group/<group>/frames"
 std::string groupTracks(const std::string& group);  // "cort/group/<group>/tracks"
@@ -45,10 +47,11 @@ inline constexpr std::int32_t kTracksDepth = 1024;     // lets a recorder absorb
 inline constexpr std::int32_t kImagesDepth = 4;        // large; only the newest matter
 inline constexpr std::int32_t kGroupDepth = 256;
 inline constexpr std::int32_t kSolverStatusDepth = 1;
+inline constexpr std::int32_t kTrackerConfigDepth = 1;  // only a tracker's current configuration matters
 // Streams (instances) a reader or writer keeps at once.
 inline constexpr std::int32_t kMaxStreams = 64;
 // RELIABLE writers of the per-frame topics (detections, embeddings, tracks, group frames and
-// tracks) send a heartbeat this often instead of Fast DDS's 3 s: waitForAcknowledgments (the
+// tracks) and of cort/tracker_config send a heartbeat this often instead of Fast DDS's 3 s: waitForAcknowledgments (the
 // replay's flow control, a clean exit) returns only after the readers answered one, and a sample
 // lost on UDP is repaired at the next one. Writer-side timing: it does not affect matching.
 inline constexpr std::int32_t kHeartbeatPeriodMs = 5;
@@ -111,6 +114,11 @@ EndpointQos imagesQos(Reliability reliability = Reliability::BestEffort);
 // cort/solver_status: RELIABLE + TRANSIENT_LOCAL (TRANSIENT_LOCAL needs RELIABLE: a late
 // BEST_EFFORT reader gets nothing), KEEP_LAST 1, LIVELINESS AUTOMATIC with a 0.5 s lease.
 EndpointQos solverStatusQos();
+// cort/tracker_config: RELIABLE + TRANSIENT_LOCAL, KEEP_LAST 1 per tracker (the key): a solver or
+// recorder that starts after the tracker still gets its configuration. Liveliness as the
+// per-frame topics (infinite). The writer heartbeats every kHeartbeatPeriodMs, so a late reader
+// that missed the first send is repaired at once, not 3 s later.
+EndpointQos trackerConfigQos();
 // cort/group/<group>/frames and .../tracks: RELIABLE, KEEP_LAST 256, VOLATILE. A lost group
 // frame would desynchronise the remote solver's tracks, hence RELIABLE.
 EndpointQos groupQos();

@@ -1,0 +1,146 @@
+#include "cort/dds/tracker_configuration.hpp"
+
+#include <unistd.h>
+
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "cort/dds/qos.hpp"
+#include "cort/tracker/class_groups.hpp"
+#include "cort/tracker/class_names.hpp"
+
+namespace cort::dds {
+
+config::CortConfig pipelineConfig(const TrackerConfig& tracker, TrackerMode mode) {
+  config::CortConfig c;
+  c.tracker = tracker;
+  c.mode = mode;
+  const TrackerConfig defaults;
+  c.tracker.threads = defaults.threads;
+  c.tracker.parallel_min_pairs = defaults.parallel_min_pairs;
+  return c;
+}
+
+std::string processId() {
+  char name[256] = {};
+  if (::gethostname(name, sizeof(name) - 1) != 0) return "unknown:" + std::to_string(::getpid());
+  return std::string(name) + ":" + std::to_string(::getpid());
+}
+
+msg::TrackerConfiguration toConfigurationMessage(const config::CortConfig& config, const std::string& tracker) {
+  msg::TrackerConfiguration m;
+  m.tracker(tracker);
+  m.yaml(config::toYaml(config));
+  m.fingerprint(config::configFingerprint(config));
+  m.class_names(config.tracker.classes);
+  const ClassNames classes(config.tracker.classes);
+  const ClassGroups groups = makeClassGroups(config.tracker, classes);
+  std::vector<std::string> names;
+  for (const ClassGroup& g : groups.groups()) names.push_back(g.name);
+  m.groups(std::move(names));
+  m.output_tentative(config.tracker.output.tentative);
+  m.output_dead_reckoned(config.tracker.output.dead_reckoned);
+  return m;
+}
+
+AdoptedConfiguration fromConfigurationMessage(const msg::TrackerConfiguration& message) {
+  const std::string where = std::string(topic::kTrackerConfig) + " of tracker '" + message.tracker() + "'";
+  AdoptedConfiguration a;
+  a.tracker_id = message.tracker();
+  try {
+    a.config = config::parseConfig(message.yaml(), where);
+  } catch (const config::ConfigError& e) {
+    throw std::invalid_argument(e.what());
+  }
+  a.fingerprint = config::configFingerprint(a.config);
+  if (a.fingerprint != message.fingerprint())
+    throw std::invalid_argument(where + ": fingerprint " + config::formatFingerprint(message.fingerprint()) +
+                                " is not its yaml's (" + config::formatFingerprint(a.fingerprint) + ")");
+  if (message.class_names() != a.config.tracker.classes)
+    throw std::invalid_argument(where + ": class_names differ from its yaml's classes");
+  a.tracker = a.config.tracker;
+  applyMode(a.tracker, a.config.mode);
+  try {
+    validate(a.tracker);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(where + ": " + e.what());
+  }
+  return a;
+}
+
+namespace {
+
+struct YamlLine {
+  std::size_t indent = 0;
+  std::string key, value;  // value empty for a "key:" line that opens a map
+};
+
+YamlLine parseLine(const std::string& line) {
+  YamlLine l;
+  while (l.indent < line.size() && line[l.indent] == ' ') ++l.indent;
+  const std::string content = line.substr(l.indent);
+  const auto colon = content.find(": ");
+  if (colon != std::string::npos) {
+    l.key = content.substr(0, colon);
+    l.value = content.substr(colon + 2);
+  } else if (!content.empty() && content.back() == ':') {
+    l.key = content.substr(0, content.size() - 1);
+  } else {
+    l.key = content;  // not a mapping line (toYaml writes none): shown whole
+  }
+  return l;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+}  // namespace
+
+ConfigDifference firstDifference(const std::string& first_yaml, const std::string& second_yaml) {
+  const std::vector<std::string> a = lines(first_yaml), b = lines(second_yaml);
+  // The open maps above the current line: (indent, key). Equal lines keep both texts' paths equal.
+  std::vector<std::pair<std::size_t, std::string>> path;
+  const auto dotted = [&path](const YamlLine& l) {
+    while (!path.empty() && path.back().first >= l.indent) path.pop_back();
+    std::string key;
+    for (const auto& p : path) key += p.second + ".";
+    return key + l.key;
+  };
+  for (std::size_t i = 0; i < a.size() || i < b.size(); ++i) {
+    const bool has_a = i < a.size(), has_b = i < b.size();
+    if (has_a && has_b && a[i] == b[i]) {
+      const YamlLine l = parseLine(a[i]);
+      dotted(l);
+      if (l.value.empty()) path.emplace_back(l.indent, l.key);
+      continue;
+    }
+    ConfigDifference d;
+    const YamlLine la = has_a ? parseLine(a[i]) : YamlLine{}, lb = has_b ? parseLine(b[i]) : YamlLine{};
+    const auto show = [](const YamlLine& l) { return l.value.empty() ? "(a section)" : l.value; };
+    if (has_a && has_b && la.key == lb.key && la.indent == lb.indent) {
+      d.key = dotted(la);
+      d.first = show(la);
+      d.second = show(lb);
+    } else {
+      // Different keys here: one side has a key (e.g. a group's parameter) the other lacks.
+      const YamlLine& first = has_a ? la : lb;
+      d.key = dotted(first);
+      d.first = has_a ? show(la) : "(absent)";
+      d.second = has_b && lb.key == la.key ? show(lb) : "(absent)";
+    }
+    return d;
+  }
+  return {};
+}
+
+std::string ConfigDifference::describe(const std::string& first_name, const std::string& second_name) const {
+  if (key.empty()) return "";
+  return key + ": " + first + " (" + first_name + ") vs " + second + " (" + second_name + ")";
+}
+
+}  // namespace cort::dds
