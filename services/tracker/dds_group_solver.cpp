@@ -8,6 +8,7 @@
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include "cort/config/tracker_config_yaml.hpp"
 #include "cort/dds/convert.hpp"
 #include "cort/dds/qos.hpp"
 
@@ -26,7 +27,10 @@ constexpr std::size_t kMailboxCapacity = 8;
 
 // --- SolverMonitor -------------------------------------------------------------------------------
 
-SolverMonitor::SolverMonitor(dds::Participant& participant) : participant_(participant) {
+SolverMonitor::SolverMonitor(dds::Participant& participant, std::uint64_t fingerprint, Report report)
+    : fingerprint_(fingerprint), participant_(participant) {
+  listener_.fingerprint = fingerprint;
+  listener_.report = std::move(report);
   fdds::Topic& topic = participant_.topic<msg::SolverStatusPubSubType>(dds::topic::kSolverStatus);
   subscriber_ = participant_.get().create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (subscriber_ == nullptr) throw std::runtime_error("cannot create subscriber for cort/solver_status");
@@ -43,10 +47,25 @@ SolverMonitor::~SolverMonitor() {
   participant_.get().delete_subscriber(subscriber_);
 }
 
-bool SolverMonitor::lost(const std::string& group) const {
+bool SolverMonitor::usable(const std::string& group) const {
   std::lock_guard<std::mutex> lock(listener_.mutex);
   const auto it = listener_.alive.find(group);
-  return it != listener_.alive.end() && it->second.empty();
+  return it != listener_.alive.end() && !it->second.empty();
+}
+
+std::string SolverMonitor::unusableReason(const std::string& group) const {
+  std::lock_guard<std::mutex> lock(listener_.mutex);
+  const auto it = listener_.refused.find(group);
+  if (it != listener_.refused.end()) return it->second;
+  return "the remote solver is gone (liveliness lost or unmatched)";
+}
+
+bool SolverMonitor::waitForAnnouncement(const std::string& group, std::chrono::steady_clock::time_point deadline) const {
+  std::unique_lock<std::mutex> lock(listener_.mutex);
+  return listener_.changed.wait_until(lock, deadline, [&] {
+    const auto it = listener_.alive.find(group);
+    return (it != listener_.alive.end() && !it->second.empty()) || listener_.refused.count(group) != 0;
+  });
 }
 
 void SolverMonitor::Listener::on_data_available(fdds::DataReader* reader) {
@@ -54,21 +73,44 @@ void SolverMonitor::Listener::on_data_available(fdds::DataReader* reader) {
   msg::SolverStatus sample;
   while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
-    std::lock_guard<std::mutex> lock(mutex);
-    group_of[info.publication_handle] = sample.group();
-    if (sample.active()) alive[sample.group()].insert(info.publication_handle);
+    std::string line;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      const bool matches = sample.config_fingerprint() == fingerprint;
+      solvers[info.publication_handle] = {sample.group(), matches};
+      if (matches) {
+        if (sample.active()) alive[sample.group()].insert(info.publication_handle);
+      } else {
+        alive[sample.group()].erase(info.publication_handle);
+        const std::string theirs = sample.config_fingerprint() == 0
+                                       ? std::string("no configuration (fingerprint 0)")
+                                       : "configuration " + config::formatFingerprint(sample.config_fingerprint());
+        refused[sample.group()] = "solver " + sample.solver_id() + " runs " + theirs + ", not this tracker's " +
+                                  config::formatFingerprint(fingerprint);
+        if (reported.insert(sample.solver_id()).second)
+          line = "cort-tracker: error: cort-solver " + sample.solver_id() + " (group " + sample.group() + ") runs " +
+                 theirs + ", not this tracker's configuration " + config::formatFingerprint(fingerprint) +
+                 "; it is not used and group " + sample.group() +
+                 " is solved here: start cort-solver without -c to adopt the tracker's configuration";
+      }
+    }
+    changed.notify_all();
+    if (!line.empty() && report) report(line);
   }
 }
 
 void SolverMonitor::Listener::on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) {
-  std::lock_guard<std::mutex> lock(mutex);
-  const auto it = group_of.find(status.last_publication_handle);
-  if (it == group_of.end()) return;  // not announced yet: on_data_available will add it
-  if (status.not_alive_count_change > 0 || status.alive_count_change < 0) {
-    alive[it->second].erase(status.last_publication_handle);
-  } else if (status.alive_count_change > 0) {
-    alive[it->second].insert(status.last_publication_handle);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    const auto it = solvers.find(status.last_publication_handle);
+    if (it == solvers.end()) return;  // not announced yet: on_data_available will add it
+    if (status.not_alive_count_change > 0 || status.alive_count_change < 0) {
+      alive[it->second.group].erase(status.last_publication_handle);
+    } else if (status.alive_count_change > 0 && it->second.matches) {
+      alive[it->second.group].insert(status.last_publication_handle);
+    }
   }
+  changed.notify_all();
 }
 
 // --- GroupLink -----------------------------------------------------------------------------------
@@ -85,10 +127,16 @@ GroupLink::GroupLink(dds::Participant& participant, const std::string& group, co
 bool GroupLink::waitForSolver(std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   if (!frames_.waitForReaders(1, timeout)) return false;
-  return tracks_.waitForWriters(1, deadline - std::chrono::steady_clock::now());
+  if (!tracks_.waitForWriters(1, deadline - std::chrono::steady_clock::now())) return false;
+  return monitor_.waitForAnnouncement(group_, deadline);
 }
 
-bool GroupLink::alive() const { return frames_.matchedReaders() > 0 && !monitor_.lost(group_); }
+bool GroupLink::alive() const { return frames_.matchedReaders() > 0 && monitor_.usable(group_); }
+
+std::string GroupLink::unavailableReason() const {
+  if (frames_.matchedReaders() == 0) return "the remote solver is gone (unmatched)";
+  return monitor_.unusableReason(group_);
+}
 
 std::int32_t GroupLink::generation() const {
   fdds::PublicationMatchedStatus status;
@@ -102,7 +150,8 @@ std::int32_t GroupLink::writerGeneration() const {
   return status.total_count;
 }
 
-bool GroupLink::send(const msg::GroupFrame& message) {
+bool GroupLink::send(msg::GroupFrame& message) {
+  message.config_fingerprint(monitor_.fingerprint());
   {
     std::lock_guard<std::mutex> lock(mutex_);
     mailboxes_.try_emplace(message.stream());  // before the answer can come
@@ -180,9 +229,9 @@ bool DdsGroupSolver::ready() {
 
 void DdsGroupSolver::submit(const Frame& frame, const std::vector<int>& detections) {
   submitted_frame_.reset();
-  if (!link_.alive()) fail("the remote solver is gone (liveliness lost or unmatched)");
-  if (!link_.send(dds::toGroupFrameMessage(frame, detections, stream_, link_.group())))
-    fail("cannot publish " + dds::topic::groupFrames(link_.group()));
+  if (!link_.alive()) fail(link_.unavailableReason());
+  msg::GroupFrame message = dds::toGroupFrameMessage(frame, detections, stream_, link_.group());
+  if (!link_.send(message)) fail("cannot publish " + dds::topic::groupFrames(link_.group()));
   submitted_frame_ = frame.number;
 }
 

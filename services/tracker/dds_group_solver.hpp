@@ -7,18 +7,26 @@
 // solves locally while it throws cort::SolverUnavailable.
 //
 // It throws when the answer does not come within the timeout, when the answer is invalid, and
-// when the solver is known to be gone (its cort/solver_status writer lost liveliness, or no
-// group-frames reader is matched). It is ready() to take the group back once a new solver is
-// there: a new group-frames reader and a new group-tracks writer matched since the failure, alive,
-// and seen so for kHandBackDelay (so that its answers reach us).
+// when the solver is known to be gone or unusable (its cort/solver_status writer lost
+// liveliness, it announced another configuration, or no group-frames reader is matched). It is
+// ready() to take the group back once a new solver is there: a new group-frames reader and a new
+// group-tracks writer matched since the failure, alive with the tracker's configuration, and seen
+// so for kHandBackDelay (so that its answers reach us).
 //
 // Streams are tracked in parallel, so several streams' requests for one group can be
 // outstanding: GroupLink routes the answers to per-stream mailboxes.
+//
+// Configuration: a solver is used only when its SolverStatus.config_fingerprint is the
+// tracker's (tracker_configuration.hpp). One that announces another configuration is refused: it
+// is never alive() nor ready(), so its group is solved locally (and fails over if that solver
+// had it), and the SolverMonitor reports it once, naming the solver, both fingerprints and the
+// fix. Every GroupFrame carries the tracker's fingerprint, so a solver can refuse it as well.
 
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -37,26 +45,47 @@
 
 namespace cort::service {
 
-// Watches cort/solver_status: which groups have a live remote solver (AUTOMATIC liveliness, 0.5 s).
+// Watches cort/solver_status: which groups have a live remote solver (AUTOMATIC liveliness, 0.5 s)
+// running the tracker's configuration.
 class SolverMonitor {
  public:
-  explicit SolverMonitor(dds::Participant& participant);
+  // Called once per refused solver with the line to log, on a Fast DDS thread: keep it short.
+  using Report = std::function<void(const std::string&)>;
+
+  // `fingerprint`: the tracker's configuration.
+  SolverMonitor(dds::Participant& participant, std::uint64_t fingerprint, Report report);
   ~SolverMonitor();
   SolverMonitor(const SolverMonitor&) = delete;
   SolverMonitor& operator=(const SolverMonitor&) = delete;
 
-  // True once a solver of `group` announced itself and every one of them then lost liveliness.
-  bool lost(const std::string& group) const;
+  std::uint64_t fingerprint() const { return fingerprint_; }
+  // A solver of `group` announced itself active with the tracker's fingerprint and is alive.
+  bool usable(const std::string& group) const;
+  // Why `group` has no usable solver: the refused solver and both fingerprints, when one was
+  // refused; else "the remote solver is gone (...)".
+  std::string unusableReason(const std::string& group) const;
+  // Waits until `group` has a usable solver or one was refused; false at `deadline`.
+  bool waitForAnnouncement(const std::string& group, std::chrono::steady_clock::time_point deadline) const;
 
  private:
+  struct Announced {
+    std::string group;
+    bool matches = false;  // runs the tracker's configuration
+  };
   struct Listener : eprosima::fastdds::dds::DataReaderListener {
     void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
     void on_liveliness_changed(eprosima::fastdds::dds::DataReader* reader,
                                const eprosima::fastdds::dds::LivelinessChangedStatus& status) override;
+    std::uint64_t fingerprint = 0;
+    Report report;
     mutable std::mutex mutex;
-    std::map<eprosima::fastrtps::rtps::InstanceHandle_t, std::string> group_of;  // publication handle -> group
-    std::map<std::string, std::set<eprosima::fastrtps::rtps::InstanceHandle_t>> alive;  // group -> live writers
+    mutable std::condition_variable changed;
+    std::map<eprosima::fastrtps::rtps::InstanceHandle_t, Announced> solvers;  // publication handle -> solver
+    std::map<std::string, std::set<eprosima::fastrtps::rtps::InstanceHandle_t>> alive;  // group -> usable, live writers
+    std::map<std::string, std::string> refused;  // group -> why its last refused solver is not used
+    std::set<std::string> reported;             // solver ids refused (and logged) already
   };
+  std::uint64_t fingerprint_;
   dds::Participant& participant_;
   Listener listener_;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
@@ -69,16 +98,20 @@ class GroupLink {
   GroupLink(dds::Participant& participant, const std::string& group, const SolverMonitor& monitor,
             dds::WaitMode wait_mode = dds::WaitMode::Block);
   const std::string& group() const { return group_; }
-  // True once a solver is matched both ways (its frames reader and its tracks writer).
+  // True once a solver is matched both ways (its frames reader and its tracks writer) and
+  // announced: usable, or refused for another configuration (reported by the SolverMonitor).
   bool waitForSolver(std::chrono::milliseconds timeout);
-  // A solver is matched and not known to have lost liveliness.
+  // A solver is matched, alive and runs the tracker's configuration.
   bool alive() const;
+  // Why alive() is false (SolverMonitor::unusableReason).
+  std::string unavailableReason() const;
   // Counts group-frames readers ever matched: grows when a solver (re)appears.
   std::int32_t generation() const;
   // Counts group-tracks writers ever matched.
   std::int32_t writerGeneration() const;
-  // Publishes a request; from now on answers for its stream are kept for await().
-  bool send(const msg::GroupFrame& message);
+  // Publishes a request with the tracker's configuration fingerprint; from now on answers for
+  // its stream are kept for await().
+  bool send(msg::GroupFrame& message);
   // The answer for (stream, frame), or nothing by `deadline`. Safe from several threads at once
   // (one per stream): whichever waits takes the answers off the reader and routes each to its
   // stream's mailbox. Answers for another frame of the stream (late ones, for frames already

@@ -17,6 +17,7 @@
 #include "cort/app/run_main.hpp"
 #include "cort/app/stats_file.hpp"
 #include "cort/dds/participant.hpp"
+#include "cort/dds/qos.hpp"
 #include "cort/dds/shutdown_signal.hpp"
 #include "cort/tracker/tracker.hpp"
 #include "tracker_node.hpp"
@@ -43,6 +44,17 @@ Invalid input (a NaN or negative-size box, a non-finite score, an unknown class 
 of the wrong size...) is reported on stderr with its topic, stream, frame and field, counted,
 and skipped; the service keeps running.
 
+The configuration travels with the data: at start the tracker publishes it on
+cort/tracker_config (RELIABLE, TRANSIENT_LOCAL: the YAML with `threads` and
+`parallel_min_pairs` at their defaults, since they never change a track, its fingerprint, the
+class names, the groups and the output policy), and every cort/tracks message carries the
+fingerprint and marks the tracks a result file keeps (Track.reported), so cort-record and other
+subscribers need no configuration of their own. A DetectionFrame whose class_names (the
+publisher's class table; empty = the tracker's) differ from the configured classes is
+rejected: one error per stream naming both tables, then counted (invalid_frames,
+class_table_mismatches). cort-replay publishes its table: replay MOT input to a tracker run
+with -c mot.
+
 Configuration: --config takes a YAML file or a preset name (without it the preset kitti);
 --set, --groups, --threads and --mode apply on top, as in cort-track; deploy/config/README.md
 documents every key. --print-config prints the result and exits. The offline refinement (the `offline.*` keys:
@@ -60,7 +72,10 @@ seconds for each remote group's solver. Failover: when a solver does not answer 
 --solver-timeout-ms or loses liveliness, the frame (and the following ones) are solved by a
 fresh local solver, so no frame is missing; that group's tracks restart empty (new ids). A
 solver that comes back gets the group back from the next frame, again starting empty. Each
-failover prints a line on stderr (services/solver/README.md).
+failover prints a line on stderr (services/solver/README.md). A solver that announces another
+configuration's fingerprint (cort-solver run with a different -c or --set) is never used: one
+error line names it and both fingerprints, and its group is solved here. Start cort-solver
+without -c to adopt this tracker's configuration.
 
 Start-up order: remote solvers (--wait-solvers), then --wait-subscribers cort/tracks readers
 (e.g. the recorder), and only then the input readers. A cort-replay that waits for its
@@ -77,9 +92,9 @@ sleeping until a message arrives. It saves a thread wake-up per frame (about 0.3
 
 Stops on SIGINT/SIGTERM, after --frames frames or --idle-timeout seconds without input, waits
 for the tracks subscribers to acknowledge what was published, and prints: frames, streams,
-tracks, IoU-only (late) frames, invalid frames, dropped and lost input, and the mean and p99
-Tracker::step time (and the remote groups' frames, failovers and hand-backs). --stats FILE
-writes every figure of the summary as JSON.
+tracks, IoU-only (late) frames, invalid frames (class_table_mismatches among them), dropped and
+lost input, and the mean and p99 Tracker::step time (and the remote groups' frames, failovers
+and hand-backs). --stats FILE writes every figure of the summary as JSON.
 
 Exit status: 0 on success (also --help, --version), 1 on bad configuration or DDS failure,
 2 on bad command-line options.)";
@@ -98,7 +113,8 @@ void describe(const service::TrackerNode& node, const app::EffectiveConfig& effe
             << resolveThreadCount(config.threads) << " per stream, "
             << (embeddings ? "embeddings (join wait " + std::to_string(join_wait_ms) + " ms)"
                            : std::string("IoU-only (no --embeddings)"))
-            << ", " << reliability << "\n";
+            << ", " << reliability << ", configuration " << config::formatFingerprint(node.configFingerprint())
+            << " on " << cort::dds::topic::kTrackerConfig << "\n";
   if (!node.remoteGroups().empty()) {
     std::string names;
     for (const auto& n : node.remoteGroups()) names += (names.empty() ? "" : ",") + n;
@@ -156,6 +172,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     options.config = config.tracker();
+    options.mode = config.modes.front();
     options.join_wait = std::chrono::milliseconds(join_wait_ms);
     options.reliability = reliability == "best-effort" ? cort::dds::Reliability::BestEffort : cort::dds::Reliability::Reliable;
     std::stringstream list(remote_groups);

@@ -10,8 +10,10 @@
 #include <string>
 #include <utility>
 
+#include "cort/config/presets.hpp"
 #include "cort/dds/convert.hpp"
 #include "cort/dds/shutdown_signal.hpp"
+#include "cort/dds/tracker_configuration.hpp"
 
 namespace cort::service {
 
@@ -57,6 +59,31 @@ void validateEmbeddings(const msg::EmbeddingFrame& m) {
   }
 }
 
+// A class table as "[a, b, c]".
+std::string tableText(const std::vector<std::string>& names) {
+  std::string text = "[";
+  for (const std::string& n : names) text += (text.size() > 1 ? ", " : "") + n;
+  return text + "]";
+}
+
+// Whether class id i of `names` is class i of `classes`, for every i (names compared
+// case-insensitively, as ClassNames::find does).
+bool sameTable(const ClassNames& classes, const std::vector<std::string>& names) {
+  if (names.size() != classes.size()) return false;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (classes.find(names[i]) != static_cast<ClassId>(i)) return false;
+  return true;
+}
+
+// " (-c <preset>)" for a compiled-in preset whose classes are `names`, else "".
+std::string presetWithTable(const std::vector<std::string>& names) {
+  for (const std::string& preset : config::presetNames()) {
+    const ClassNames classes(config::parseConfig(*config::presetYaml(preset), "preset " + preset).tracker.classes);
+    if (sameTable(classes, names)) return " (-c " + preset + ")";
+  }
+  return "";
+}
+
 }  // namespace
 
 // --- TrackerNode ---------------------------------------------------------------------------------
@@ -68,12 +95,15 @@ TrackerNode::TrackerNode(TrackerNodeOptions options)
       participant_("cort-tracker", options_.domain),
       joiner_(options_.expect_embeddings, options_.join_wait) {
   validate(options_.config);
+  classes_ = ClassNames(options_.config.classes);
+  config_fingerprint_ = dds::pipelineFingerprint(options_.config, options_.mode);
   // Writers first: a subscriber that matched cort/tracks before the first detection arrives
   // gets every frame.
   tracks_ = std::make_unique<TracksWriter>(
       participant_, dds::topic::kTracks,
       dds::tracksQos(options_.lossless ? dds::SlowReader::BlocksWriter : dds::SlowReader::LosesOldest));
   status_ = std::make_unique<StatusWriter>(participant_, dds::topic::kSolverStatus, dds::solverStatusQos());
+  publishConfiguration();
   if (!options_.remote_groups.empty()) {
     const ClassNames classes(options_.config.classes);
     const ClassGroups groups = makeClassGroups(options_.config, classes);
@@ -81,7 +111,9 @@ TrackerNode::TrackerNode(TrackerNodeOptions options)
     for (const ClassGroup& g : groups.groups()) names += (names.empty() ? "" : ", ") + g.name;
     remote_stats_ = std::make_unique<RemoteStats>();
     remote_stats_->log = &log_;
-    monitor_ = std::make_unique<SolverMonitor>(participant_);
+    RemoteStats* stats = remote_stats_.get();
+    monitor_ = std::make_unique<SolverMonitor>(participant_, config_fingerprint_,
+                                               [stats](const std::string& line) { stats->print(line); });
     const bool all = options_.remote_groups.size() == 1 && options_.remote_groups[0] == "all";
     for (std::size_t g = 0; g < groups.size(); ++g)
       if (all) links_[g] = nullptr;
@@ -113,7 +145,41 @@ TrackerNode::~TrackerNode() {
   links_.clear();
   monitor_.reset();
   status_.reset();
+  config_writer_.reset();
   tracks_.reset();
+}
+
+void TrackerNode::publishConfiguration() {
+  // Once, before any input is subscribed: TRANSIENT_LOCAL keeps the sample for solvers and
+  // recorders that start later.
+  config_writer_ = std::make_unique<ConfigWriter>(participant_, dds::topic::kTrackerConfig, dds::trackerConfigQos());
+  const msg::TrackerConfiguration message =
+      dds::toConfigurationMessage(dds::pipelineConfig(options_.config, options_.mode), dds::processId());
+  if (!config_writer_->write(message))
+    log_ << "cort-tracker: warning: cannot publish " << dds::topic::kTrackerConfig << "\n";
+}
+
+bool TrackerNode::checkClassTable(StreamState& s, const msg::DetectionFrame& message) {
+  const auto& names = message.class_names();
+  // Empty: the publisher uses the tracker's classes (a third party that knows no table).
+  if (names.empty()) return true;
+  // The hot path: the table the stream sent last time, compared without building anything.
+  if (names != s.class_table) {
+    s.class_table = names;
+    s.class_table_matches = sameTable(classes_, names);
+  }
+  if (s.class_table_matches) return true;
+  ++invalid_frames_;
+  ++class_table_mismatches_;
+  if (!s.class_table_reported) {
+    s.class_table_reported = true;
+    log_ << "cort-tracker: error: " << dds::topic::kDetections << " stream '" << message.stream() << "' frame "
+         << message.frame() << ": class table " << tableText(names) << " differs from the tracker's "
+         << tableText(classes_.names()) << "; run cort-tracker with the publisher's configuration"
+         << presetWithTable(names) << "; frames with this table are rejected and counted (invalid_frames)\n";
+    log_.flush();
+  }
+  return false;
 }
 
 void TrackerNode::announceSolvers() {
@@ -129,6 +195,7 @@ void TrackerNode::announceSolvers() {
     status.solver_id(prefix + g.name);
     status.group(g.name);
     status.host(host);
+    status.config_fingerprint(config_fingerprint_);
     status.frames_solved(0);
     status.active(true);
     solver_ids_.push_back(status.solver_id());
@@ -155,6 +222,7 @@ void TrackerNode::onDetections(const msg::DetectionFrame& message, Clock::time_p
     return;
   }
   StreamState& s = streams_[message.stream()];
+  if (!checkClassTable(s, message)) return;
   s.stamps.emplace_back(message.frame(), message.stamp_ns());
   joiner_.addDetections(message.stream(), std::move(frame), now);
 }
@@ -238,6 +306,7 @@ void TrackerNode::solve(FrameJob& job) {
     // Per-stream state only: this stream's task is the only one touching it.
     job.stream->reported.add(result.tracks, options_.config.output);
     job.message = dds::toTracksMessage(result, joined.stream, job.stamp_ns, joined.iou_only, options_.config.output);
+    job.message.config_fingerprint(config_fingerprint_);
   } catch (const std::invalid_argument& e) {
     // Tracker::step validates before it changes any state, so the stream continues unharmed.
     job.error = std::string(dds::topic::kDetections) + " stream '" + joined.stream + "': " + e.what();
@@ -366,6 +435,7 @@ void TrackerNode::run(std::chrono::milliseconds ack_timeout) {
 
 TrackerNodeSummary TrackerNode::summary() const {
   TrackerNodeSummary s;
+  s.config_fingerprint = config_fingerprint_;
   s.frames = frames_;
   for (const auto& [name, stream] : streams_) {
     if (stream.tracker) ++s.streams;
@@ -377,6 +447,7 @@ TrackerNodeSummary TrackerNode::summary() const {
   s.stale_embeddings = j.stale_embeddings;
   s.mismatched_embeddings = j.mismatched_embeddings;
   s.invalid_frames = invalid_frames_;
+  s.class_table_mismatches = class_table_mismatches_;
   s.invalid_embeddings = invalid_embeddings_;
   s.dropped = (detections_ ? detections_->dropped() : 0) + (embeddings_ ? embeddings_->dropped() : 0);
   s.lost = (detections_ ? detections_->lost() : 0) + (embeddings_ ? embeddings_->lost() : 0);

@@ -25,6 +25,12 @@
 // Invalid input never stops the service: a message that fails cort::dds::validate or that
 // Tracker::step rejects (std::invalid_argument, e.g. an unknown class id) is reported on the log
 // stream with its topic, stream, frame and field, counted, and skipped.
+//
+// The configuration travels with the data (tracker_configuration.hpp): the constructor publishes
+// it once on cort/tracker_config (TRANSIENT_LOCAL: later subscribers get it too), every TrackFrame,
+// GroupFrame and SolverStatus carries its fingerprint, a remote solver announcing another
+// fingerprint is not used (dds_group_solver.hpp), and a DetectionFrame whose class_names differ
+// from the configured classes is rejected: one error per stream naming both tables, then counted.
 
 #include <chrono>
 #include <cstdint>
@@ -41,6 +47,7 @@
 #include "cort/dds/topic_io.hpp"
 #include "cort/app/latency_histogram.hpp"
 #include "cort/app/reported_track_count.hpp"
+#include "cort/tracker/class_names.hpp"
 #include "cort/tracker/tracker.hpp"
 #include "cort/tracker/tracker_config.hpp"
 #include "cort/tracker/worker_pool.hpp"
@@ -53,6 +60,7 @@ namespace cort::service {
 
 struct TrackerNodeOptions {
   TrackerConfig config;                 // validated by the caller or by the first Tracker
+  TrackerMode mode = TrackerMode::Cort; // the mode applied to `config`: published with it
   int domain = -1;                      // < 0: CORT_DOMAIN_ID, else 0
   bool expect_embeddings = false;       // subscribe cort/embeddings and join them
   std::chrono::microseconds join_wait{20000};
@@ -77,12 +85,14 @@ struct TrackerNodeOptions {
 };
 
 struct TrackerNodeSummary {
+  std::uint64_t config_fingerprint = 0;  // of the configuration published on cort/tracker_config
   std::uint64_t frames = 0;             // tracked and published
   std::size_t streams = 0;
   std::uint64_t tracks = 0;             // distinct reported track ids, summed over streams
   std::uint64_t iou_only_late = 0;      // embeddings expected, not there within --join-wait-ms
   std::uint64_t iou_only_overflow = 0;  // released early because too many frames waited
   std::uint64_t invalid_frames = 0;     // detections rejected by validation or Tracker::step
+  std::uint64_t class_table_mismatches = 0;  // of those: class_names differ from the configured classes
   std::uint64_t invalid_embeddings = 0;
   std::uint64_t stale_embeddings = 0;   // arrived after their frame was tracked
   std::uint64_t mismatched_embeddings = 0;
@@ -104,10 +114,11 @@ class TrackerNode {
   using EmbeddingsReader = dds::Reader<msg::EmbeddingFrame, msg::EmbeddingFramePubSubType>;
   using TracksWriter = dds::Writer<msg::TrackFrame, msg::TrackFramePubSubType>;
   using StatusWriter = dds::Writer<msg::SolverStatus, msg::SolverStatusPubSubType>;
+  using ConfigWriter = dds::Writer<msg::TrackerConfiguration, msg::TrackerConfigurationPubSubType>;
 
-  // Creates the participant, the writers and the remote groups' links, and announces one
-  // SolverStatus per local class group. The input readers come later, in run(), after the
-  // start-up waits.
+  // Creates the participant, the writers and the remote groups' links, publishes the
+  // configuration on cort/tracker_config and announces one SolverStatus per local class group.
+  // The input readers come later, in run(), after the start-up waits.
   // Throws std::invalid_argument for a bad configuration or domain, std::runtime_error when DDS
   // entities cannot be created.
   explicit TrackerNode(TrackerNodeOptions options);
@@ -127,6 +138,8 @@ class TrackerNode {
   std::vector<std::string> remoteGroups() const;
   // Threads of the pool shared by every stream's Tracker (config.threads; 0 = one per core).
   int threads() const { return pool_.threads(); }
+  // The fingerprint of the published configuration (tracker_configuration.hpp).
+  std::uint64_t configFingerprint() const { return config_fingerprint_; }
 
  private:
   // One camera: its tracker (created on its first frame), the stamps of its frames waiting in the
@@ -136,9 +149,18 @@ class TrackerNode {
     std::deque<std::pair<std::int64_t, std::int64_t>> stamps;  // (frame, stamp_ns) waiting in the joiner
     std::uint32_t embedding_dimension = 0;                     // fixed by the first embeddings message
     app::ReportedTrackCount reported;                               // distinct ids published
+    // The last non-empty DetectionFrame.class_names seen and whether it is the configured table
+    // (checked again only when it changes).
+    std::vector<std::string> class_table;
+    bool class_table_matches = true;
+    bool class_table_reported = false;  // its mismatch was logged (once per stream)
   };
 
+  void publishConfiguration();
   void announceSolvers();
+  // False (the frame is rejected, counted, the first time per stream logged) when the frame's
+  // non-empty class_names differ from the configured classes.
+  bool checkClassTable(StreamState& stream, const msg::DetectionFrame& message);
   // The start-up waits, then the input readers (cort/detections, cort/embeddings).
   void startUp();
   // Pops what the readers queued, blocking at most until `until`. Returns true if anything came.
@@ -176,6 +198,9 @@ class TrackerNode {
   std::unique_ptr<EmbeddingsReader> embeddings_;
   std::unique_ptr<TracksWriter> tracks_;
   std::unique_ptr<StatusWriter> status_;
+  std::unique_ptr<ConfigWriter> config_writer_;
+  ClassNames classes_;                   // the configured class table
+  std::uint64_t config_fingerprint_ = 0;  // of the published configuration
   StreamJoiner joiner_;
   std::map<std::string, StreamState> streams_;
   std::vector<std::string> solver_ids_;
@@ -190,6 +215,7 @@ class TrackerNode {
   std::uint64_t frames_ = 0;
   std::uint64_t invalid_frames_ = 0;
   std::uint64_t invalid_embeddings_ = 0;
+  std::uint64_t class_table_mismatches_ = 0;
   std::uint64_t publish_failures_ = 0;
   std::uint64_t logged_ = 0;
   app::LatencyHistogram step_us_;

@@ -2,15 +2,19 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cort/config/tracker_config_yaml.hpp"
+
 namespace cort::service {
 
 nlohmann::json toJson(const TrackerNodeSummary& s) {
-  return {{"frames", s.frames},
+  return {{"config_fingerprint", config::formatFingerprint(s.config_fingerprint)},
+          {"frames", s.frames},
           {"streams", s.streams},
           {"tracks", s.tracks},
           {"iou_only_late", s.iou_only_late},
           {"iou_only_overflow", s.iou_only_overflow},
           {"invalid_frames", s.invalid_frames},
+          {"class_table_mismatches", s.class_table_mismatches},
           {"invalid_embeddings", s.invalid_embeddings},
           {"stale_embeddings", s.stale_embeddings},
           {"mismatched_embeddings", s.mismatched_embeddings},
@@ -33,6 +37,7 @@ void printSummary(const TrackerNodeSummary& s, bool remote_groups, std::FILE* ou
   line("iou_only_late", s.iou_only_late);
   line("iou_only_overflow", s.iou_only_overflow);
   line("invalid_frames", s.invalid_frames);
+  line("class_table_mismatches", s.class_table_mismatches);
   line("invalid_embeddings", s.invalid_embeddings);
   line("stale_embeddings", s.stale_embeddings + s.mismatched_embeddings);
   line("dropped", s.dropped + s.publish_failures);

@@ -1,7 +1,8 @@
 #pragma once
 // How cort-tracker reports a TrackerNodeSummary: "key value" lines on stdout for people (and
 // tools/demo.sh), and the --stats JSON that tests and tools/bench-pipeline.sh read. The JSON has
-// every field of the summary under its own name; the lines merge a few (see printSummary).
+// every field of the summary under its own name (config_fingerprint as 16 hex digits); the lines
+// merge a few and leave the fingerprint to the start-up line (see printSummary).
 
 #include <cstdio>
 
@@ -13,7 +14,8 @@ namespace cort::service {
 
 nlohmann::json toJson(const TrackerNodeSummary& summary);
 
-// frames, streams, tracks, iou_only_late, iou_only_overflow, invalid_frames, invalid_embeddings,
+// frames, streams, tracks, iou_only_late, iou_only_overflow, invalid_frames,
+// class_table_mismatches, invalid_embeddings,
 // stale_embeddings (stale + mismatched), dropped (dropped + publish failures), lost,
 // step_mean_us, step_p99_us and, with remote groups, remote_frames, failovers, handbacks.
 void printSummary(const TrackerNodeSummary& summary, bool remote_groups, std::FILE* out);
