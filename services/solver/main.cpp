@@ -1,6 +1,7 @@
 // cort-solver: solves one class group of cort-tracker's streams in its own process. The work is
 // SolverNode's (solver_node.hpp); main parses, builds, runs and prints. See README.md.
 
+#include <chrono>
 #include <iostream>
 #include <string>
 
@@ -13,6 +14,7 @@
 #include "cort/app/stats_file.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/shutdown_signal.hpp"
+#include "cort/dds/tracker_configuration.hpp"
 #include "solver_node.hpp"
 
 using namespace cort;
@@ -21,23 +23,37 @@ namespace {
 
 constexpr const char* kDescription = R"(cort-solver: one class group of CORT, solved in its own process.
 
-Builds the tracker configuration exactly as cort-tracker does (--config, --set, --groups,
---mode; without --config the preset kitti), finds the class group --group NAME, and serves it: every cort/group/<NAME>/frames
-message (one frame of one stream: the group's detections, their frame-level indices and
-embeddings) is solved by that stream's cort::ClassSolver, and the tracks (local ids, detection
-indices mapped back to the frame) are published on cort/group/<NAME>/tracks. The tracks are
-identical to those of the tracker's own local solver.
+Runs the configuration of the cort-tracker it serves, and solves its class group --group NAME:
+every cort/group/<NAME>/frames message (one frame of one stream: the group's detections, their
+frame-level indices and embeddings) is solved by that stream's cort::ClassSolver, and the tracks
+(local ids, detection indices mapped back to the frame) are published on cort/group/<NAME>/tracks.
+The tracks are identical to those of the tracker's own local solver.
 
-A cort/solver_status message announces the solver (solver_id "<host>:<pid>:<group>"; active
-false at start, true once a tracker is matched both ways) with AUTOMATIC liveliness (0.5 s
-lease), so a tracker sees it disappear. Run
+Configuration. Without -c, --set, --groups and --mode (the usual way) the solver adopts the
+tracker's: it waits, up to --wait-config seconds (0: no limit; Ctrl-C stops it), for the first
+configuration a cort-tracker publishes on cort/tracker_config (TRANSIENT_LOCAL, so the tracker may
+have started first), checks that its fingerprint is its YAML's, finds --group NAME in it (an
+unknown name is an error listing the groups, exit 1) and serves. With several trackers on the
+domain it serves the configuration it adopted first; a tracker with another configuration is
+refused as below. Restart the solver to adopt another.
+With -c/--set/--groups/--mode it builds its own configuration as cort-tracker does (without -c
+the preset kitti) and serves at once. A tracker whose configuration differs is refused loudly:
+one error line per configuration names both fingerprints and the first differing key, and
+GroupFrames that carry another configuration's fingerprint are not solved (counted). The tracker
+sees the solver's fingerprint on cort/solver_status and solves the group itself.
+
+A cort/solver_status message announces the solver (solver_id "<host>:<pid>:<group>", the
+configuration's fingerprint; active false at start, true once a tracker is matched both ways)
+with AUTOMATIC liveliness (0.5 s lease), so a tracker sees it disappear. Run
 cort-tracker --remote-groups NAME to use it; services/solver/README.md describes failover.
 
 Stops on SIGINT/SIGTERM and prints "solved N frames, skipped M invalid"; --stats FILE writes
-the summary as JSON (group, solver_id, solved, invalid, publish_failures, streams, activated).
+the summary as JSON (group, solver_id, config_fingerprint, config_source, solved, invalid,
+refused_frames, refused_configurations, publish_failures, streams, activated).
 
 Exit status: 0 on success (also --help, --version), 1 on bad configuration (an unknown
---group included) or a DDS failure, 2 on bad command-line options.)";
+--group included), no configuration within --wait-config, or a DDS failure, 2 on bad
+command-line options.)";
 
 }  // namespace
 
@@ -47,22 +63,35 @@ int main(int argc, char** argv) {
   app::CommonOptions common;
   service::SolverNodeOptions options;
   app.add_option("--group", options.group, "The class group to solve (a name from the configuration's groups)")->required();
+  double wait_config = 60.0;
   app::addCommonOptions(app, common,
                         app::kConfig | app::kSet | app::kGroups | app::kMode | app::kPrintConfig | app::kDomain |
                             app::kBusyPoll | app::kQuiet | app::kStats);
-  app.get_option("--config")->description("YAML file or preset name (default: kitti); must match cort-tracker's");
+  app.get_option("--config")->description(
+      "YAML file or preset name; must give cort-tracker's configuration (default: adopt the tracker's)");
   app.get_option("--groups")->description("Class groups, as cort-tracker --groups (must match the tracker's)");
+  app.get_option("--print-config")->description("Print the configuration -c/--set/--groups/--mode give, and exit");
+  app.add_option("--wait-config", wait_config,
+                 "Without -c: longest wait for a tracker's configuration, seconds (0 = no limit)")
+      ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
   app.get_option("--busy-poll")->description("Poll for frames instead of sleeping: lower latency, one core kept busy");
   app.get_option("--quiet")->description("No start-up line and no summary (errors still go to stderr)");
 
   return app::runMain(app, argc, argv, [&] {
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
-    const app::EffectiveConfig config = app::effectiveConfig(common);
-    if (common.print_config) {
-      std::cout << config::toYaml(config.printable());
-      return 0;
+    const bool own = !common.config.empty() || !common.overrides.empty() || !common.groups.empty() || !common.mode.empty();
+    if (own) {
+      const app::EffectiveConfig config = app::effectiveConfig(common);
+      if (common.print_config) {
+        std::cout << config::toYaml(config.printable());
+        return 0;
+      }
+      options.config = cort::dds::pipelineConfig(config.tracker(), config.modes.front());
+    } else if (common.print_config) {
+      throw app::UsageError("--print-config needs -c, --set, --groups or --mode: without them cort-solver adopts the "
+                            "configuration a cort-tracker publishes");
     }
-    options.config = config.tracker();
+    options.wait_config = std::chrono::milliseconds(static_cast<long long>(wait_config * 1000.0));
     options.busy_poll = common.busy_poll;
     options.progress = !common.quiet;
     app::StatsFile stats(common.stats_path, "cort-solver");

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <iostream>
 #include <numeric>
 #include <stdexcept>
@@ -12,6 +13,7 @@
 #include "cort/dds/convert.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/shutdown_signal.hpp"
+#include "cort/dds/tracker_configuration.hpp"
 #include "cort/tracker/class_names.hpp"
 
 namespace cort::service {
@@ -34,32 +36,125 @@ ClassGroup findGroup(const TrackerConfig& config, const std::string& name) {
   }
 }
 
+std::string seconds(std::chrono::milliseconds ms) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", static_cast<double>(ms.count()) / 1000.0);
+  return text;
+}
+
 }  // namespace
+
+SolverNode::Configuration SolverNode::makeConfiguration(const config::CortConfig& config, const std::string& group) {
+  Configuration c;
+  c.tracker = config.tracker;
+  applyMode(c.tracker, config.mode);
+  validate(c.tracker);
+  c.fingerprint = config::configFingerprint(config);
+  c.yaml = config::toYaml(config);
+  c.group = findGroup(c.tracker, group);
+  return c;
+}
 
 SolverNode::SolverNode(SolverNodeOptions options)
     : options_(std::move(options)),
       log_(options_.log ? *options_.log : std::cerr),
-      group_(findGroup(options_.config, options_.group)),
+      configuration_(options_.config ? std::optional<Configuration>(makeConfiguration(*options_.config, options_.group))
+                                     : std::nullopt),
       participant_("cort-solver", options_.domain) {
-  tracks_ = std::make_unique<TracksWriter>(participant_, dds::topic::groupTracks(group_.name), dds::groupQos());
-  status_writer_ = std::make_unique<StatusWriter>(participant_, dds::topic::kSolverStatus, dds::solverStatusQos());
-  frames_ = std::make_unique<FramesReader>(participant_, dds::topic::groupFrames(group_.name), dds::groupQos(), 1024);
-  if (options_.busy_poll) frames_->setWaitMode(dds::WaitMode::Spin);
-
   const std::string host = hostName();
-  status_.solver_id(host + ":" + std::to_string(::getpid()) + ":" + group_.name);
-  status_.group(group_.name);
+  status_.solver_id(host + ":" + std::to_string(::getpid()) + ":" + options_.group);
+  status_.group(options_.group);
   status_.host(host);
   status_.frames_solved(0);
-  summary_.group = group_.name;
+  summary_.group = options_.group;
   summary_.solver_id = status_.solver_id();
   summary_.domain = participant_.domainId();
+  // Always read the trackers' configurations: to adopt one, or to say loudly which differ.
+  configs_ = std::make_unique<ConfigReader>(participant_, dds::topic::kTrackerConfig, dds::trackerConfigQos(), 64);
+  if (configuration_) {
+    summary_.config_source = "own";
+    startServing();
+  }
+}
+
+SolverNode::~SolverNode() = default;
+
+void SolverNode::startServing() {
+  const ClassGroup& group = configuration_->group;
+  status_.config_fingerprint(configuration_->fingerprint);
+  summary_.config_fingerprint = config::formatFingerprint(configuration_->fingerprint);
+  tracks_ = std::make_unique<TracksWriter>(participant_, dds::topic::groupTracks(group.name), dds::groupQos());
+  status_writer_ = std::make_unique<StatusWriter>(participant_, dds::topic::kSolverStatus, dds::solverStatusQos());
+  frames_ = std::make_unique<FramesReader>(participant_, dds::topic::groupFrames(group.name), dds::groupQos(), 1024);
+  if (options_.busy_poll) frames_->setWaitMode(dds::WaitMode::Spin);
   // active=false until this solver is matched both ways (a tracker's group-frames writer and
   // group-tracks reader): a tracker hands a group back to a solver only once it is active.
   announce(false);
 }
 
-SolverNode::~SolverNode() = default;
+bool SolverNode::adopt() {
+  const auto start = std::chrono::steady_clock::now();
+  const bool bounded = options_.wait_config.count() > 0;
+  if (options_.progress) {
+    log_ << "cort-solver: waiting for a cort-tracker's configuration on " << dds::topic::kTrackerConfig << " (domain "
+         << summary_.domain << ", group " << options_.group << ", "
+         << (bounded ? "up to " + seconds(options_.wait_config) + " s" : std::string("no time limit"))
+         << "; Ctrl-C stops)\n";
+    log_.flush();
+  }
+  while (!stopping()) {
+    if (bounded && std::chrono::steady_clock::now() - start >= options_.wait_config)
+      throw std::runtime_error("no cort-tracker published its configuration on " +
+                               std::string(dds::topic::kTrackerConfig) + " within " + seconds(options_.wait_config) +
+                               " s (domain " + std::to_string(summary_.domain) +
+                               "): start cort-tracker, or give cort-solver its configuration with -c");
+    auto message = configs_->take(std::chrono::milliseconds(100));
+    if (!message) continue;
+    dds::AdoptedConfiguration adopted;
+    try {
+      adopted = dds::fromConfigurationMessage(*message);
+    } catch (const std::invalid_argument& e) {
+      log_ << "cort-solver: error: " << e.what() << "; not adopted\n";
+      continue;
+    }
+    // A tracker's configuration without this group: an error naming the groups it has.
+    configuration_ = makeConfiguration(adopted.config, options_.group);
+    summary_.config_source = "adopted from cort-tracker " + adopted.tracker_id;
+    if (options_.progress)
+      log_ << "cort-solver: adopted configuration " << config::formatFingerprint(adopted.fingerprint)
+           << " of cort-tracker " << adopted.tracker_id << "\n";
+    startServing();
+    return true;
+  }
+  return false;
+}
+
+void SolverNode::check(const msg::TrackerConfiguration& message) {
+  if (message.fingerprint() == configuration_->fingerprint) return;
+  if (!refused_configs_.insert(message.fingerprint()).second) return;
+  ++summary_.refused_configurations;
+  const dds::ConfigDifference d = dds::firstDifference(message.yaml(), configuration_->yaml);
+  log_ << "cort-solver: error: cort-tracker " << message.tracker() << " runs configuration "
+       << config::formatFingerprint(message.fingerprint()) << ", this solver "
+       << config::formatFingerprint(configuration_->fingerprint)
+       << (d.key.empty() ? std::string() : " (first difference: " + d.describe("tracker", "solver") + ")")
+       << "; its frames are refused: start cort-solver without -c/--set/-g/-m to adopt the tracker's configuration\n";
+  log_.flush();
+}
+
+bool SolverNode::accepts(const msg::GroupFrame& message) {
+  if (message.config_fingerprint() == configuration_->fingerprint) return true;
+  ++summary_.refused_frames;
+  if (refused_frames_.insert(message.config_fingerprint()).second) {
+    log_ << "cort-solver: error: " << dds::topic::groupFrames(configuration_->group.name) << " stream '"
+         << message.stream() << "' frame " << message.frame() << ": made with configuration "
+         << config::formatFingerprint(message.config_fingerprint()) << ", this solver runs "
+         << config::formatFingerprint(configuration_->fingerprint)
+         << "; refused, with every frame of that configuration (counted as refused_frames)\n";
+    log_.flush();
+  }
+  return false;
+}
 
 bool SolverNode::stopping() const { return stop_ || dds::shutdownRequested(); }
 
@@ -70,11 +165,13 @@ void SolverNode::announce(bool active) {
 }
 
 void SolverNode::run() {
+  if (!configuration_ && !adopt()) return;
   if (options_.progress)
-    log_ << "cort-solver: domain " << summary_.domain << ", group " << group_.name << ", solver_id "
-         << summary_.solver_id << "\n";
+    log_ << "cort-solver: domain " << summary_.domain << ", group " << configuration_->group.name << ", solver_id "
+         << summary_.solver_id << ", configuration " << summary_.config_fingerprint << "\n";
   bool active = false;
   while (!stopping()) {
+    while (auto config = configs_->take(std::chrono::nanoseconds(0))) check(*config);
     if (!active && frames_->matchedWriters() > 0 && tracks_->matchedReaders() > 0) {
       active = true;
       summary_.activated = true;
@@ -89,10 +186,12 @@ void SolverNode::run() {
 }
 
 void SolverNode::solve(const msg::GroupFrame& message) {
+  if (!accepts(message)) return;
+  const ClassGroup& group = configuration_->group;
   Frame frame;
   try {
-    if (message.group() != group_.name)
-      throw std::invalid_argument(dds::topic::groupFrames(group_.name) + " frame " + std::to_string(message.frame()) +
+    if (message.group() != group.name)
+      throw std::invalid_argument(dds::topic::groupFrames(group.name) + " frame " + std::to_string(message.frame()) +
                                   ": group is '" + message.group() + "'");
     frame = dds::toGroupFrame(message, &index_);
   } catch (const std::invalid_argument& e) {
@@ -100,14 +199,14 @@ void SolverNode::solve(const msg::GroupFrame& message) {
     return;
   }
   auto& solver = solvers_[message.stream()];
-  if (!solver) solver = std::make_unique<ClassSolver>(group_, groupConfig(options_.config, group_));
+  if (!solver) solver = std::make_unique<ClassSolver>(group, groupConfig(configuration_->tracker, group));
   local_.resize(frame.detections.size());
   std::iota(local_.begin(), local_.end(), 0);
   std::vector<TrackReport> reports = solver->step(frame, local_);
   for (TrackReport& r : reports)
     if (r.detection_index >= 0) r.detection_index = index_[static_cast<std::size_t>(r.detection_index)];
   if (!tracks_->write(
-          dds::toGroupTracksMessage(reports, solver->timings(), message.stream(), group_.name, message.frame()))) {
+          dds::toGroupTracksMessage(reports, solver->timings(), message.stream(), group.name, message.frame()))) {
     ++summary_.publish_failures;
     log_ << "cort-solver: warning: cannot publish tracks of frame " << message.frame() << "\n";
   }
@@ -118,8 +217,12 @@ nlohmann::json toJson(const SolverSummary& summary) {
   return {{"group", summary.group},
           {"solver_id", summary.solver_id},
           {"domain", summary.domain},
+          {"config_fingerprint", summary.config_fingerprint},
+          {"config_source", summary.config_source},
           {"solved", summary.solved},
           {"invalid", summary.invalid},
+          {"refused_frames", summary.refused_frames},
+          {"refused_configurations", summary.refused_configurations},
           {"publish_failures", summary.publish_failures},
           {"streams", summary.streams},
           {"activated", summary.activated}};

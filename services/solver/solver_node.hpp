@@ -2,20 +2,33 @@
 // SolverNode: cort-solver's process, one class group of cort-tracker's streams solved in its own
 // process. Subscribes cort/group/<group>/frames, runs one cort::ClassSolver per stream exactly as
 // the tracker's local solver would, and publishes cort/group/<group>/tracks. It announces itself
-// on cort/solver_status (active once a tracker is matched both ways). See README.md.
+// on cort/solver_status (active once a tracker is matched both ways, with the fingerprint of the
+// configuration it runs). See README.md.
 //
-// run() serves until stop() (any thread) or SIGINT/SIGTERM (cort::dds::shutdownRequested()),
-// then waits briefly for the tracker to acknowledge the last tracks.
+// The configuration is the tracker's (tracker_configuration.hpp). Without one of its own the
+// node adopts the first valid one a cort-tracker publishes on cort/tracker_config, and only then
+// creates the group's endpoints. With one of its own (-c, --set, -g, -m) it serves at once and
+// refuses loudly what differs: a tracker's configuration with another fingerprint gets one error
+// line (both fingerprints, the first differing key), and a GroupFrame whose config_fingerprint is
+// not the solver's is not solved (counted, one line per fingerprint).
+//
+// run() adopts (when it must), then serves until stop() (any thread) or SIGINT/SIGTERM
+// (cort::dds::shutdownRequested()), then waits briefly for the tracker to acknowledge the last
+// tracks.
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <iosfwd>
 #include <map>
 #include <memory>
+#include <optional>
+#include <set>
 #include <string>
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "cort/config/tracker_config_yaml.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/topic_io.hpp"
 #include "cort/tracker/class_groups.hpp"
@@ -26,9 +39,13 @@
 namespace cort::service {
 
 struct SolverNodeOptions {
-  TrackerConfig config;  // the tracker's (mode applied)
+  // The configuration to run (dds::pipelineConfig of -c, --set, -g, -m); none: adopt the
+  // tracker's from cort/tracker_config.
+  std::optional<config::CortConfig> config;
   std::string group;     // the class group to solve, by name
   int domain = -1;
+  // Adopting: the longest wait for a cort/tracker_config sample; zero: no limit.
+  std::chrono::milliseconds wait_config{60000};
   bool busy_poll = false;
   bool progress = true;  // start-up and "active" lines on the log
   std::ostream* log = nullptr;  // nullptr = std::cerr
@@ -38,8 +55,12 @@ struct SolverSummary {
   std::string group;
   std::string solver_id;  // "<host>:<pid>:<group>"
   int domain = 0;
+  std::string config_fingerprint;  // of the configuration it runs (16 hex digits; empty: none adopted)
+  std::string config_source;       // "own" or "adopted from cort-tracker <host>:<pid>"
   std::uint64_t solved = 0;   // frames solved and published
   std::uint64_t invalid = 0;  // frames skipped (did not convert, or another group's)
+  std::uint64_t refused_frames = 0;          // GroupFrames of another configuration, not solved
+  std::uint64_t refused_configurations = 0;  // trackers' configurations seen that differ from its own
   std::uint64_t publish_failures = 0;
   std::size_t streams = 0;
   bool activated = false;  // a tracker was matched both ways at some point
@@ -47,14 +68,18 @@ struct SolverSummary {
 
 class SolverNode {
  public:
-  // Finds the group and creates the participant, writers and reader, and announces the solver
-  // (active false). Throws std::invalid_argument naming the groups when `group` is not one,
-  // std::runtime_error when DDS entities cannot be created.
+  // With a configuration: finds the group (before any DDS entity), creates the participant, the
+  // group's writers and reader, and announces the solver (active false). Without: creates the
+  // participant and the cort/tracker_config reader; run() adopts. Throws std::invalid_argument
+  // naming the groups when `group` is not one, std::runtime_error when DDS entities cannot be
+  // created.
   explicit SolverNode(SolverNodeOptions options);
   ~SolverNode();
   SolverNode(const SolverNode&) = delete;
   SolverNode& operator=(const SolverNode&) = delete;
 
+  // Throws std::invalid_argument when the adopted configuration has no such group, and
+  // std::runtime_error when no configuration came within wait_config.
   void run();
   void stop() { stop_ = true; }
   const SolverSummary& summary() const { return summary_; }
@@ -63,16 +88,37 @@ class SolverNode {
   using TracksWriter = dds::Writer<msg::GroupTracks, msg::GroupTracksPubSubType>;
   using StatusWriter = dds::Writer<msg::SolverStatus, msg::SolverStatusPubSubType>;
   using FramesReader = dds::Reader<msg::GroupFrame, msg::GroupFramePubSubType>;
+  using ConfigReader = dds::Reader<msg::TrackerConfiguration, msg::TrackerConfigurationPubSubType>;
+
+  // The configuration served and its group.
+  struct Configuration {
+    TrackerConfig tracker;  // mode applied
+    std::uint64_t fingerprint = 0;
+    std::string yaml;       // canonical: what a differing tracker's is compared with
+    ClassGroup group;
+  };
+  static Configuration makeConfiguration(const config::CortConfig& config, const std::string& group);
 
   bool stopping() const;
+  // Waits (bounded by wait_config) for a valid cort/tracker_config sample and adopts it.
+  // False when stopped first.
+  bool adopt();
+  // The group's endpoints and the first (inactive) announcement, once the configuration is known.
+  void startServing();
+  // A tracker's configuration while serving: one error line per differing fingerprint.
+  void check(const msg::TrackerConfiguration& message);
+  // True when the frame was made with the served configuration; else counted (one line per fingerprint).
+  bool accepts(const msg::GroupFrame& message);
   void announce(bool active);
   void solve(const msg::GroupFrame& message);
 
   SolverNodeOptions options_;
   std::ostream& log_;
   std::atomic<bool> stop_{false};
-  ClassGroup group_;
+  std::optional<Configuration> configuration_;  // none until adopted
   dds::Participant participant_;
+  std::unique_ptr<ConfigReader> configs_;
+  std::set<std::uint64_t> refused_configs_, refused_frames_;  // fingerprints reported
   std::unique_ptr<TracksWriter> tracks_;
   std::unique_ptr<StatusWriter> status_writer_;
   std::unique_ptr<FramesReader> frames_;
