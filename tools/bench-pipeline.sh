@@ -162,13 +162,13 @@ run_pipeline() {  # mode(threads|remote) pace_name replay_pace_args frames
   local emb_replay=() emb_tracker=() remote=()
   if (( embeddings )); then emb_replay=(-e "$input/embeddings.csv"); emb_tracker=(--embeddings --join-wait-ms 50); fi
   pids=()
-  "$record" -o "$dir/live" -c "$config" --latency --expect-frames "$n" --domain "$domain" --idle-timeout 30 \
+  "$record" -o "$dir/live" --latency --expect-frames "$n" --domain "$domain" --idle-timeout 30 \
     --stats "$dir/record.json" -q "${busy[@]}" >"$dir/record.log" 2>&1 &
   local rec=$!
   pids+=("$rec")
   if [[ "$mode" == remote ]]; then
     for g in "${groups[@]}"; do
-      "$solver" --group "$g" -c "$config" --domain "$domain" "${busy[@]}" >"$dir/solver-$g.log" 2>&1 &
+      "$solver" --group "$g" --domain "$domain" "${busy[@]}" >"$dir/solver-$g.log" 2>&1 &
       pids+=($!)
     done
     remote=(--remote-groups all --wait-solvers 30 --solver-timeout-ms 2000)

@@ -20,7 +20,7 @@ frames=$(awk '{print $1}' "$sample/detections.txt" | sort -n | tail -1)
 frames=$((frames + 1))
 rm -rf "$out" && mkdir -p "$out"
 
-"$build/tools/cort-record/cort-record" -o "$out/live" -c synthetic --latency --expect-frames "$frames" \
+"$build/tools/cort-record/cort-record" -o "$out/live" --latency --expect-frames "$frames" \
   --domain "$domain" --stats "$out/latency.json" >"$out/record.log" 2>&1 &
 record=$!
 # The start-up chain: the tracker subscribes to detections only once the recorder listens to its

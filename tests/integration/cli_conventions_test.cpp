@@ -65,8 +65,7 @@ std::vector<Binary> binaries() {
   const std::vector<Binary> dds = {
       {"cort-replay", CORT_REPLAY_BIN, scene, scene + " --speed 0", "/nonexistent/dets.txt --wait-subscribers 0",
        scene + " -c synthetic --wait-subscribers 0"},
-      {"cort-record", CORT_RECORD_BIN, "-o " + out, "-o " + out + " --format csv",
-       "-o " + out + " -c /nonexistent/config.yaml", "-o " + out},
+      {"cort-record", CORT_RECORD_BIN, "-o " + out, "-o " + out + " --format csv", "", "-o " + out},
       {"cort-tracker", CORT_TRACKER_BIN, "", "--domain 300", "-c /nonexistent/config.yaml", "-c synthetic"},
       {"cort-solver", CORT_SOLVER_BIN, "--group Car", "--group Car --domain 300", "--group Car -c /nonexistent/config.yaml",
        "--group Car -c synthetic"},

@@ -189,7 +189,7 @@ TEST_F(CycloneInterop, CyclonePublisherIsTrackedAndRecordedAsCortTrack) {
   ASSERT_EQ(track.exit_code, 0) << track.output;
 
   const std::string frames = std::to_string(kSampleFrames);
-  ChildProcess record(std::string(CORT_RECORD_BIN) + " -o " + (dir / "out").string() + " -c synthetic --expect-frames " +
+  ChildProcess record(std::string(CORT_RECORD_BIN) + " -o " + (dir / "out").string() + " --expect-frames " +
                           frames + domainArg(kDomain),
                       dir / "record.log");
   ChildProcess tracker(std::string(CORT_TRACKER_BIN) + " -c synthetic --lossless --wait-subscribers 1 --wait-timeout 30 "

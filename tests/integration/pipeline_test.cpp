@@ -52,7 +52,7 @@ TEST(Pipeline, ReplayTrackerRecordEqualsCortTrack) {
     const int domain = 113 + threads;  // 114, 115
     const std::string n = std::to_string(threads);
     const fs::path out = dir / ("out" + n);
-    Child record(std::string(CORT_RECORD_BIN) + " -q -o " + out.string() + " -c synthetic --expect-frames " + frames +
+    Child record(std::string(CORT_RECORD_BIN) + " -q -o " + out.string() + " --expect-frames " + frames +
                      domainArg(domain) + statsArg(dir / ("record" + n + ".json")),
                  dir / ("record" + n + ".log"));
     Child tracker(std::string(CORT_TRACKER_BIN) + " -q -c synthetic --embeddings --join-wait-ms 2000 --threads " + n +
@@ -167,7 +167,7 @@ TEST(Pipeline, KittiDevSplitOverDdsEqualsCortTrack) {
                                 " --set offline.backfill_tentative=false --set offline.max_interpolation_gap=0"
                                 " --set offline.min_track_hits=0");
   ASSERT_EQ(track.exit_code, 0) << track.output;
-  Child record(std::string(CORT_RECORD_BIN) + " -q -o " + (dir / "live").string() + " -c kitti --expect-frames 4100" +
+  Child record(std::string(CORT_RECORD_BIN) + " -q -o " + (dir / "live").string() + " --expect-frames 4100" +
                    domainArg(kDomain) + statsArg(dir / "record.json"),
                dir / "record.log");
   Child tracker(std::string(CORT_TRACKER_BIN) + " -c kitti --lossless --wait-subscribers 1 --frames 4100" +

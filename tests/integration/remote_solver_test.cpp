@@ -72,7 +72,7 @@ TEST(Pipeline, RemoteSolversGiveTheSameTracks) {
             dir / "car.log");
   Child pedestrian(std::string(CORT_SOLVER_BIN) + " --group Pedestrian -c synthetic" + domainArg(kDomain),
                    dir / "pedestrian.log");
-  Child record(std::string(CORT_RECORD_BIN) + " -q -o " + (dir / "out").string() + " -c synthetic --expect-frames " +
+  Child record(std::string(CORT_RECORD_BIN) + " -q -o " + (dir / "out").string() + " --expect-frames " +
                    frames + domainArg(kDomain),
                dir / "record.log");
   Child tracker(std::string(CORT_TRACKER_BIN) + " -c synthetic --embeddings --join-wait-ms 2000 --remote-groups Car,Pedestrian"
@@ -116,7 +116,7 @@ TEST(Pipeline, KillingARemoteSolverLosesNoFrame) {
   Child pedestrian(std::string(CORT_SOLVER_BIN) + " --group Pedestrian -c synthetic" + domainArg(kDomain),
                    dir / "pedestrian.log");
   Child record(std::string(CORT_RECORD_BIN) + " -q --echo -o " + (dir / "out").string() +
-                   " -c synthetic --expect-frames " + frames + domainArg(kDomain),
+                   " --expect-frames " + frames + domainArg(kDomain),
                dir / "record.log");
   Child tracker(std::string(CORT_TRACKER_BIN) + " -c synthetic --embeddings --join-wait-ms 2000 --remote-groups Car,Pedestrian"
                     " --solver-timeout-ms 500 --wait-solvers 20 --wait-subscribers 1 --wait-timeout 30 --frames " +
@@ -156,7 +156,7 @@ TEST(Pipeline, ASolverThatComesBackGetsItsGroupBack) {
 
   auto car = std::make_unique<Child>(solver, dir / "car1.log");
   Child record(std::string(CORT_RECORD_BIN) + " -q --echo -o " + (dir / "out").string() +
-                   " -c synthetic --expect-frames " + frames + domainArg(kDomain),
+                   " --expect-frames " + frames + domainArg(kDomain),
                dir / "record.log");
   Child tracker(std::string(CORT_TRACKER_BIN) + " -c synthetic --embeddings --join-wait-ms 2000 --remote-groups Car"
                     " --solver-timeout-ms 500 --wait-solvers 20 --wait-subscribers 1 --wait-timeout 20 --frames " +

@@ -2,8 +2,10 @@
 // the other end of the DDS link (no tracker process in between; pipeline_test.cpp has those):
 //  - cort-replay --max-speed delivers every frame of a synthetic scene, in order, complete (no
 //    loss on RELIABLE), with its embeddings;
-//  - cort-record writes, from Tracks published here by an in-process cort::Tracker, the result
-//    file cort-track writes for the same scene (up to the float boxes on the wire);
+//  - cort-replay's frames carry its class table (DetectionFrame.class_names);
+//  - cort-record writes, from Tracks (and the configuration, as cort-tracker publishes it)
+//    published here by an in-process cort::Tracker, the result file cort-track writes for the
+//    same scene;
 //  - cort-ping measures one hop; the example subscriber receives tracks.
 // Figures are read from each process's --stats JSON.
 //
@@ -27,6 +29,7 @@
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/topic_io.hpp"
+#include "cort/dds/tracker_configuration.hpp"
 #include "cort/io/formats.hpp"
 #include "cort/tracker/tracker.hpp"
 #include "cortPubSubTypes.h"
@@ -69,7 +72,10 @@ TEST(ReplayRecordCli, HelpAndExitCodes) {
   EXPECT_NE(missing.output.find("/nonexistent/dets.txt"), std::string::npos) << missing.output;
   EXPECT_EQ(runCommand(std::string(CORT_RECORD_BIN)).exit_code, 2);  // -o is required
   EXPECT_EQ(runCommand(std::string(CORT_RECORD_BIN) + " -o /tmp/x --format csv").exit_code, 2);
-  EXPECT_EQ(runCommand(std::string(CORT_RECORD_BIN) + " -o /tmp/x -c no-such-preset").exit_code, 1);
+  // The recorder takes the tracker's configuration: -c is refused, naming where it comes from.
+  const auto configured = runCommand(std::string(CORT_RECORD_BIN) + " -o /tmp/x -c synthetic");
+  EXPECT_EQ(configured.exit_code, 2);
+  EXPECT_NE(configured.output.find("cort/tracker_config"), std::string::npos) << configured.output;
 }
 
 TEST(ReplayRecord, ReplayMaxSpeedDeliversEveryFrameInOrder) {
@@ -98,6 +104,7 @@ TEST(ReplayRecord, ReplayMaxSpeedDeliversEveryFrameInOrder) {
     const cort::Frame& frame = seq.frames[i];
     ASSERT_EQ(d->frame(), frame.number);
     ASSERT_EQ(d->stream(), "cam0");
+    EXPECT_EQ(d->class_names(), syntheticClasses().names());
     EXPECT_EQ(d->width(), 640u);
     EXPECT_EQ(d->height(), 480u);
     EXPECT_GT(d->stamp_ns(), 0);
@@ -130,7 +137,7 @@ TEST(ReplayRecord, RecordWritesWhatCortTrackWrites) {
       runCommand(std::string(CORT_TRACK_BIN) + " " + sceneArgs(dir / "scene") + " -q -o " + (dir / "track.txt").string());
   ASSERT_EQ(track.exit_code, 0) << track.output;
 
-  Child record(std::string(CORT_RECORD_BIN) + " -o " + (dir / "out").string() + " -c synthetic --expect-frames " +
+  Child record(std::string(CORT_RECORD_BIN) + " -o " + (dir / "out").string() + " --expect-frames " +
                    std::to_string(seq.frames.size()) + " --latency --stats " + (dir / "stats.json").string() +
                    domainArg(kDomain),
                dir / "record.log");
@@ -142,14 +149,20 @@ TEST(ReplayRecord, RecordWritesWhatCortTrackWrites) {
   std::ostringstream direct, wire;
   {
     cort::dds::Participant participant("replay_record_test", kDomain);
+    // The configuration, as cort-tracker publishes it: the recorder's class names.
+    const auto published = cort::dds::pipelineConfig(config.tracker, config.mode);
+    cort::dds::Writer<cort::msg::TrackerConfiguration, cort::msg::TrackerConfigurationPubSubType> configuration(
+        participant, cort::dds::topic::kTrackerConfig, cort::dds::trackerConfigQos());
+    ASSERT_TRUE(configuration.write(cort::dds::toConfigurationMessage(published, "replay_record_test")));
     cort::dds::Writer<cort::msg::TrackFrame, cort::msg::TrackFramePubSubType> writer(participant, cort::dds::topic::kTracks,
                                                                             cort::dds::tracksQos());
     ASSERT_TRUE(writer.waitForReaders(1, 20s)) << "cort-record never matched\n" << record.log();
     for (const cort::Frame& frame : seq.frames) {
       const cort::FrameResult& result = tracker.step(frame);
       const auto stamp = std::chrono::steady_clock::now().time_since_epoch();
-      const auto message = cort::dds::toTracksMessage(
+      auto message = cort::dds::toTracksMessage(
           result, "scene", std::chrono::duration_cast<std::chrono::nanoseconds>(stamp).count(), false, config.tracker.output);
+      message.config_fingerprint(cort::config::configFingerprint(published));
       ASSERT_TRUE(writer.write(message));
       std::vector<cort::TrackReport> rows, wire_rows;
       for (const auto& t : result.tracks)

@@ -10,7 +10,6 @@
 #include <nlohmann/json.hpp>
 
 #include "cort/app/common_options.hpp"
-#include "cort/app/effective_config.hpp"
 #include "cort/app/run_main.hpp"
 #include "cort/app/stats_file.hpp"
 #include "cort/dds/participant.hpp"
@@ -25,25 +24,30 @@ constexpr const char* kDescription = R"(cort-record: write the tracks published 
 
 Subscribes to cort/tracks (cort::msg::TrackFrame, RELIABLE) and writes OUT/<stream>.txt per stream
 ('/' and other unsafe characters in stream names become '_'), in KITTI tracking (default) or
-MOTChallenge results format. The rows are the tracks cort-track would write: chosen with the
-configuration's `output` section (default: effective and matched tracks only).
+MOTChallenge results format. The rows are the tracks cort-track would write with the tracker's
+configuration: those the tracker marks reported (Track.reported, its `output` policy).
 
 Frames are written in frame order per stream: a frame arriving ahead of a missing one is held
 until the gap fills (or at exit); a repeated frame is ignored with a warning.
 
-Class names (KITTI needs them) and the output section come from --config (a YAML file or a
-preset: default, kitti, mot, synthetic) and --set; without --config the preset kitti.
+The recorder takes no configuration: it records the tracker's. KITTI class names come from the
+tracker's cort/tracker_config (RELIABLE, TRANSIENT_LOCAL: also when the recorder starts later),
+found by the fingerprint each TrackFrame carries. A frame whose configuration has not arrived
+waits for it, at most 1024 frames (then the oldest is given up) and at most 1 s at exit; frames
+given up are not written, are counted (unconfigured) and get a warning. MOT rows need no class
+names and never wait. -c, --set, --groups and --mode are refused (exit 2).
 
 Stops on SIGINT/SIGTERM (exit 0, files flushed), after --count messages, once --expect-frames
 frames were received, or after --idle-timeout seconds without messages (once one arrived).
 --latency measures now - stamp_ns (the steady clock, as cort-replay stamps; same host only) per
 message and prints p50/p99/max in microseconds at exit. --stats FILE writes the summary as JSON:
-messages, frames, invalid, repeated, tracks, per stream frames/rows/tracks/output, arrival_fps,
-dropped, lost and, with --latency, latency_us (p50, p99, max, mean, count).
+messages, frames, invalid, unconfigured, configurations, repeated, tracks, per stream
+frames/rows/tracks/output, arrival_fps, dropped, lost and, with --latency, latency_us (p50, p99,
+max, mean, count).
 
 Domain: --domain, else the CORT_DOMAIN_ID environment variable, else 0.
-Exit status: 0 on success (also --help, --version), 1 on bad configuration, unwritable output
-or a DDS failure, 2 on bad command-line options.)";
+Exit status: 0 on success (also --help, --version), 1 on unwritable output or a DDS failure, 2 on
+bad command-line options.)";
 
 }  // namespace
 
@@ -55,8 +59,11 @@ int main(int argc, char** argv) {
   std::string format = "kitti";
   app.add_option("-o,--output", options.output, "Output folder (OUT/<stream>.txt)")->required();
   app.add_option("--format", format, "Result format: kitti or mot")->capture_default_str()->check(CLI::IsMember({"kitti", "mot"}));
-  app::addCommonOptions(app, common, app::kConfig | app::kSet | app::kDomain | app::kBusyPoll | app::kQuiet | app::kStats);
-  app.get_option("--config")->description("YAML file or preset name: class names and `output` (default: kitti)");
+  app::addCommonOptions(app, common, app::kDomain | app::kBusyPoll | app::kQuiet | app::kStats);
+  // Accepted only to say why they are refused: the configuration is the tracker's.
+  std::vector<std::string> configuration;
+  for (const char* name : {"-c,--config", "--set", "-g,--groups", "-m,--mode"})
+    app.add_option(name, configuration)->group("")->allow_extra_args(false)->expected(1);
   app.get_option("--busy-poll")->description("Poll for tracks instead of sleeping: lower latency, one core kept busy");
   app.get_option("--quiet")->description("Only the summary line");
   app.add_flag("--echo", options.echo, "Print each Tracks message: stream frame ntracks total_us");
@@ -67,12 +74,14 @@ int main(int argc, char** argv) {
   app.add_flag("--latency", options.latency, "Measure now - stamp_ns per message; print p50/p99/max (us) at exit");
 
   return app::runMain(app, argc, argv, [&] {
+    if (!configuration.empty())
+      throw app::UsageError(
+          "cort-record takes no configuration (-c, --set, --groups, --mode): it records the tracker's, "
+          "published on cort/tracker_config (class names) and in every cort/tracks message (which tracks are rows); "
+          "give these options to cort-tracker");
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
     cort::dds::installShutdownHandlers();
-    const app::EffectiveConfig config = app::effectiveConfig(common);
     options.format = app::parseResultFormat(format);
-    options.classes = ClassNames(config.config.tracker.classes);
-    options.output_params = config.config.tracker.output;
     options.busy_poll = common.busy_poll;
     options.progress = !common.quiet;
     app::StatsFile stats(common.stats_path, "cort-record");
@@ -85,9 +94,10 @@ int main(int argc, char** argv) {
         std::printf("%s: %llu frames, %llu rows, %llu tracks -> %s\n", f.stream.c_str(),
                     static_cast<unsigned long long>(f.frames), static_cast<unsigned long long>(f.rows),
                     static_cast<unsigned long long>(f.tracks), f.output.c_str());
-    std::printf("recorded %llu messages, %zu streams, %llu tracks%s\n", static_cast<unsigned long long>(s.messages),
+    std::printf("recorded %llu messages, %zu streams, %llu tracks%s%s\n", static_cast<unsigned long long>(s.messages),
                 s.streams.size(), static_cast<unsigned long long>(s.tracks),
-                s.invalid ? (", " + std::to_string(s.invalid) + " invalid skipped").c_str() : "");
+                s.invalid ? (", " + std::to_string(s.invalid) + " invalid skipped").c_str() : "",
+                s.unconfigured ? (", " + std::to_string(s.unconfigured) + " without configuration").c_str() : "");
     if (s.latency_measured)
       std::printf("latency us: p50 %.1f p99 %.1f max %.1f (%llu messages, %.0f messages/s)\n", s.latency_p50_us,
                   s.latency_p99_us, s.latency_max_us, static_cast<unsigned long long>(s.latency_count), s.arrival_fps);

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cort/config/tracker_config_yaml.hpp"
 #include "cort/dds/convert.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/shutdown_signal.hpp"
@@ -30,8 +31,11 @@ const std::string& createdFolder(const std::string& folder) {
 RecordNode::RecordNode(RecordNodeOptions options)
     : options_(std::move(options)),
       log_(options_.log ? *options_.log : std::cerr),
-      writer_(createdFolder(options_.output), options_.format, options_.classes, options_.output_params),
+      // No class table nor output policy of its own: each frame's come from its tracker.
+      writer_(createdFolder(options_.output), options_.format, ClassNames(), OutputParams()),
       participant_("cort-record", options_.domain) {
+  // The configurations first: TRANSIENT_LOCAL brings those of trackers already running.
+  configs_ = std::make_unique<ConfigReader>(participant_, dds::topic::kTrackerConfig, dds::trackerConfigQos(), 64);
   // A deep queue: the listener never blocks, and a recorder must not drop what DDS delivered.
   reader_ = std::make_unique<TracksReader>(participant_, dds::topic::kTracks, dds::tracksQos(), 1u << 16);
   if (options_.busy_poll) reader_->setWaitMode(dds::WaitMode::Spin);
@@ -50,6 +54,7 @@ void RecordNode::run() {
     log_ << "cort-record: domain " << summary_.domain << ", recording cort/tracks to " << options_.output << "/\n";
   auto last = Clock::now();
   while (!finished()) {
+    takeConfigurations();
     auto message = reader_->take(100ms);
     const auto now = Clock::now();
     if (!message) {
@@ -76,15 +81,95 @@ void RecordNode::onMessage(const msg::TrackFrame& message, Clock::time_point now
                 message.tracks().size(), static_cast<double>(message.timings().total_us()));
     std::fflush(stdout);
   }
-  FrameResult result;
+  // A stream's frames stay in arrival order: behind a waiting frame, the next ones wait too.
+  if (waiting_.count(message.stream()) == 0) {
+    if (auto classes = classesOf(message)) {
+      record(message, std::move(classes));
+      return;
+    }
+  }
+  await(message);
+}
+
+std::shared_ptr<const ClassNames> RecordNode::classesOf(const msg::TrackFrame& message) const {
+  if (options_.format == app::ResultFormat::Mot) return no_classes_;
+  const auto it = tables_.find(message.config_fingerprint());
+  if (it != tables_.end()) return it->second;
+  // No row, no class name needed (e.g. a frame before any track is confirmed).
+  for (const msg::Track& t : message.tracks())
+    if (t.reported()) return nullptr;
+  return no_classes_;
+}
+
+void RecordNode::takeConfigurations(std::chrono::milliseconds timeout) {
+  bool added = false;
+  for (auto m = configs_->take(timeout); m; m = configs_->take(std::chrono::nanoseconds(0))) {
+    if (tables_.count(m->fingerprint()) != 0) continue;
+    tables_.emplace(m->fingerprint(), std::make_shared<const ClassNames>(m->class_names()));
+    table_order_.push_back(m->fingerprint());
+    ++summary_.configurations;
+    added = true;
+    if (table_order_.size() > kMaxConfigurations) {
+      tables_.erase(table_order_.front());
+      table_order_.pop_front();
+    }
+  }
+  if (!added || unconfigured_.empty()) return;
+  // In arrival order; those still without a configuration, and every later frame of their
+  // stream, keep waiting.
+  std::deque<msg::TrackFrame> waiting;
+  waiting.swap(unconfigured_);
+  std::set<std::string> blocked;
+  for (msg::TrackFrame& m : waiting) {
+    std::shared_ptr<const ClassNames> classes;
+    if (blocked.count(m.stream()) == 0) classes = classesOf(m);
+    if (classes) {
+      unwait(m.stream());
+      record(m, std::move(classes));
+    } else {
+      blocked.insert(m.stream());
+      unconfigured_.push_back(std::move(m));
+    }
+  }
+}
+
+void RecordNode::await(const msg::TrackFrame& message) {
+  unconfigured_.push_back(message);
+  ++waiting_[message.stream()];
+  if (unconfigured_.size() <= kMaxUnconfigured) return;
+  giveUp(unconfigured_.front(), std::to_string(kMaxUnconfigured) + " frames waited for theirs");
+  unwait(unconfigured_.front().stream());
+  unconfigured_.pop_front();
+}
+
+void RecordNode::unwait(const std::string& stream) {
+  const auto it = waiting_.find(stream);
+  if (it != waiting_.end() && --it->second == 0) waiting_.erase(it);
+}
+
+void RecordNode::giveUp(const msg::TrackFrame& message, const std::string& when) {
+  ++summary_.unconfigured;
+  // One line per configuration (the count is in the summary), from a bounded set.
+  if (given_up_.size() < kMaxConfigurations && given_up_.insert(message.config_fingerprint()).second)
+    log_ << "cort-record: warning: " << message.stream() << " frame " << message.frame() << ": no "
+         << dds::topic::kTrackerConfig << " with fingerprint " << config::formatFingerprint(message.config_fingerprint())
+         << " arrived (" << when << "), so its class names are unknown: not written, counted as unconfigured"
+            " (is its cort-tracker on this domain?)\n";
+}
+
+void RecordNode::record(const msg::TrackFrame& message, std::shared_ptr<const ClassNames> classes) {
+  FrameRows rows;
   try {
-    result = dds::toFrameResult(message);
-    writer_.check(result.tracks);
+    rows.tracks = dds::toFrameResult(message).tracks;
+    rows.reported.reserve(message.tracks().size());
+    for (const msg::Track& t : message.tracks()) rows.reported.push_back(t.reported());
+    writer_.check(rows.tracks, rows.reported, *classes);
   } catch (const std::exception& e) {
     ++summary_.invalid;
     log_ << "cort-record: warning: skipping message (" << message.stream() << "): " << e.what() << "\n";
     return;
   }
+  rows.classes = std::move(classes);
   StreamOrder& s = streams_[message.stream()];
   if (s.file == nullptr) s.file = &writer_.file(message.stream());
   const std::int64_t frame = message.frame();
@@ -96,17 +181,17 @@ void RecordNode::onMessage(const msg::TrackFrame& message, Clock::time_point now
   ++summary_.frames;
   if (!s.started || frame == s.next) {
     s.started = true;
-    write(s, frame, result.tracks);
+    write(s, frame, rows);
   } else {
-    s.held.emplace(frame, std::move(result.tracks));
+    s.held.emplace(frame, std::move(rows));
   }
   drain(s, false);
 }
 
 // Frames are written, and their tracks counted, in frame order: a track's Deleted report then
 // always follows its last reported frame, which keeps the id count bounded.
-void RecordNode::write(StreamOrder& s, std::int64_t frame, const std::vector<TrackReport>& tracks) {
-  s.file->writeFrame(frame, tracks);
+void RecordNode::write(StreamOrder& s, std::int64_t frame, const FrameRows& rows) {
+  s.file->writeFrame(frame, rows.tracks, rows.reported, *rows.classes);
   s.next = frame + 1;
 }
 
@@ -118,6 +203,12 @@ void RecordNode::drain(StreamOrder& s, bool all) {
 }
 
 void RecordNode::finish() {
+  // Frames still waiting for their configuration get a last, bounded chance.
+  for (auto deadline = Clock::now() + kConfigurationGrace; !unconfigured_.empty() && Clock::now() < deadline;)
+    takeConfigurations(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()));
+  for (const msg::TrackFrame& m : unconfigured_) giveUp(m, "by the end of the recording");
+  unconfigured_.clear();
+  waiting_.clear();
   for (auto& [name, s] : streams_) drain(s, true);
   writer_.close();
   for (const auto& [name, f] : writer_.files()) {
@@ -138,6 +229,9 @@ void RecordNode::finish() {
   summary_.latency_mean_us = latencies_.mean();
   summary_.latency_count = latencies_.count();
   if (summary_.dropped > 0) log_ << "cort-record: warning: " << summary_.dropped << " messages dropped\n";
+  if (summary_.unconfigured > 0)
+    log_ << "cort-record: warning: " << summary_.unconfigured << " frames not written: their tracker's "
+         << dds::topic::kTrackerConfig << " never arrived\n";
   if (summary_.lost > 0)
     log_ << "cort-record: warning: " << summary_.lost
          << " messages lost before they reached the recorder (it fell a whole history behind the tracker;"
@@ -149,6 +243,8 @@ nlohmann::json toJson(const RecordSummary& summary) {
                    {"messages", summary.messages},
                    {"frames", summary.frames},
                    {"invalid", summary.invalid},
+                   {"unconfigured", summary.unconfigured},
+                   {"configurations", summary.configurations},
                    {"repeated", summary.repeated},
                    {"tracks", summary.tracks},
                    {"stream_count", summary.streams.size()},
