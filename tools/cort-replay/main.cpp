@@ -39,7 +39,9 @@ INPUT layouts (--format auto tells them apart):
 
 Class names come from --config (a YAML file or preset: default, kitti, mot, synthetic) and
 --set; without --config the preset matching the input: mot for MOT input, else kitti (the
-rule every CORT tool follows).
+rule every CORT tool follows). Every DetectionFrame carries that class table (class_names), and
+cort-tracker refuses frames whose table is not its own, naming both: track MOT input with
+cort-tracker -c mot.
 
 Rate: --rate HZ, default the recorded rate (MOT seqinfo.ini frameRate, else 10 Hz as KITTI),
 times --speed. --max-speed publishes as fast as RELIABLE flow control allows, without loss.

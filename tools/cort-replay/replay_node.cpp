@@ -130,7 +130,10 @@ void ReplayNode::publish(const app::SequenceInput& input, std::size_t index, app
     // Embeddings first: the tracker joins them to the detections of the same frame.
     if (embeddings_ && !embeddings_->write(dds::toEmbeddingsMessage(frame, stream, "recorded")))
       throw std::runtime_error("cort/embeddings: write failed at " + stream + " frame " + std::to_string(frame.number));
-    if (!detections_->write(dds::toDetectionsMessage(frame, info)))
+    msg::DetectionFrame detections = dds::toDetectionsMessage(frame, info);
+    // The table the class ids index: the tracker refuses frames whose table is not its own.
+    detections.class_names(options_.classes.names());
+    if (!detections_->write(detections))
       throw std::runtime_error("cort/detections: write failed at " + stream + " frame " + std::to_string(frame.number));
     ++s.frames;
     s.detections += frame.detections.size();

@@ -34,7 +34,7 @@ namespace cort::tools {
 
 struct ReplayNodeOptions {
   std::vector<app::SequenceInput> sequences;
-  ClassNames classes;       // the class table the detections are read with
+  ClassNames classes;       // the class table the detections are read with (DetectionFrame.class_names)
   std::string stream;       // renames the stream of a single sequence; empty: the sequence name
   double rate = 0.0;        // frames per second; 0: the recorded rate (seqinfo frameRate, else 10)
   double speed = 1.0;       // multiple of the rate
