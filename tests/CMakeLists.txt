@@ -101,7 +101,9 @@ if(TARGET cort_dds)
   # cort-ping (125) in replay_record_test; the whole replay -> tracker -> record pipeline (114,
   # 115, 120, 126, 127) in pipeline_test; with remote cort-solvers (116, 117, 119) in
   # remote_solver_test.
-  foreach(test replay_record_test pipeline_test remote_solver_test)
+  # The configuration carried by the pipeline (cort/tracker_config): recorder, solvers and class
+  # tables in pipeline_config_test (domains 180-185) and class_table_test (186, 187).
+  foreach(test replay_record_test pipeline_test remote_solver_test pipeline_config_test class_table_test)
     cort_add_test(${test} integration/${test}.cpp)
     target_link_libraries(${test} PRIVATE cort_dds)
     target_compile_definitions(${test} PRIVATE
