@@ -117,6 +117,17 @@ if(TARGET cort_dds)
   target_compile_definitions(tracker_service_test PRIVATE CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
                                                           CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>")
   add_dependencies(tracker_service_test cort-tracker cort-solver)
+  # Writer teardown while a matched reader never acknowledges (a stopped cort-solver, domain 199).
+  foreach(test writer_teardown_test)
+    cort_add_test(${test} integration/${test}.cpp)
+    target_link_libraries(${test} PRIVATE cort_dds)
+    target_compile_definitions(${test} PRIVATE
+      CORT_REPLAY_BIN="$<TARGET_FILE:cort-replay>"
+      CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"
+      CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
+      CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>")
+    add_dependencies(${test} cort-replay cort-record cort-tracker cort-solver cort-track cort-synth)
+  endforeach()
   # Another vendor's DDS: cort-cyclone-peer (Eclipse Cyclone DDS) against cort-replay, cort-tracker
   # and cort-record (domains 170-173).
   if(TARGET cort-cyclone-peer)

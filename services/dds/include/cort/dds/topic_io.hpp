@@ -94,6 +94,14 @@ class Writer {
   }
 
   ~Writer() {
+    // Empty the history first. Fast DDS 2.9.1 deletes a writer's samples one by one outside the
+    // writer's lock, and a periodic heartbeat that fires in between (the writer heartbeats while
+    // a matched reader has not acknowledged everything: a killed process's reader stays matched
+    // until its lease expires) walks the half-released history and never returns, holding the
+    // lock the deletion then waits for (fixed in Fast DDS 2.10.3, eProsima/Fast-DDS#4076).
+    // clear_history removes them under the lock; what it drops, deleting the writer would drop.
+    std::size_t removed = 0;
+    (void)writer_->clear_history(&removed);
     // The writer first: the listener must not be called once it is gone.
     publisher_->delete_datawriter(writer_);
     participant_.get().delete_publisher(publisher_);
