@@ -63,7 +63,7 @@ add_subdirectory(metrics)
 # cort_app: what every command-line tool and process shares, above the core and below the
 # middleware (no DDS here): the common options, the effective configuration, input discovery,
 # the result writer, --stats JSON, the exit-status convention, the version, the progress bar,
-# latency and track counters.
+# latency and track counters, the runs of streams that come and go.
 configure_file(app/src/version.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/version.cpp" @ONLY)
 add_library(cort_app
   app/src/common_options.cpp
@@ -76,6 +76,7 @@ add_library(cort_app
   app/src/progress_bar.cpp
   app/src/latency_histogram.cpp
   app/src/reported_track_count.cpp
+  app/src/stream_runs.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/version.cpp"
 )
 target_include_directories(cort_app PUBLIC app/include)

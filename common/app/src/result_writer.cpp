@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <stdexcept>
+#include <utility>
 
 #include "cort/io/formats.hpp"
 #include "cort/tracker/tracker.hpp"
@@ -84,6 +85,15 @@ void ResultWriter::check(const std::vector<TrackReport>& tracks) const {
 
 void ResultWriter::close() {
   for (auto& [name, f] : files_) f.close();
+}
+
+ResultFile ResultWriter::release(const std::string& name) {
+  const auto it = files_.find(name);
+  if (it == files_.end()) throw std::out_of_range("no result file '" + name + "'");
+  ResultFile file = std::move(it->second);
+  files_.erase(it);
+  file.close();
+  return file;
 }
 
 }  // namespace cort::app

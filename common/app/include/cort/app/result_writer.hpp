@@ -77,6 +77,10 @@ class ResultWriter {
   // table in KITTI format. Checked before a message is accepted, so a bad one is skipped whole.
   void check(const std::vector<TrackReport>& tracks) const;
   void close();  // every file; throws as ResultFile::close
+  // Closes `name`'s file and forgets it, handing it back for its counts: a stream that ended
+  // (cort-record), so that the writer holds only the open files however many streams come and
+  // go. Throws as ResultFile::close; std::out_of_range when there is no such file.
+  ResultFile release(const std::string& name);
 
   ResultFormat format() const { return format_; }
   const std::map<std::string, ResultFile>& files() const { return files_; }
