@@ -2,7 +2,7 @@
 # Everything here is optional: without Fast DDS and fastddsgen the rest of the project (core,
 # tools, tests) still builds, so a machine without the middleware can still develop the tracker.
 # cort_service: the tracker service's middleware-free logic, testable without DDS.
-add_library(cort_service tracker/stream_joiner.cpp tracker/failover_log.cpp)
+add_library(cort_service tracker/stream_joiner.cpp tracker/tracking_clock.cpp tracker/failover_log.cpp)
 target_include_directories(cort_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cort_service PUBLIC cort_core)
 

@@ -59,6 +59,8 @@ target_link_libraries(metrics_test PRIVATE cort_metrics)
 target_link_libraries(metrics_reference_test PRIVATE cort_metrics)
 cort_add_test(stream_joiner_test unit/stream_joiner_test.cpp)
 target_link_libraries(stream_joiner_test PRIVATE cort_service)
+cort_add_test(stream_runs_unit_test unit/stream_runs_unit_test.cpp)
+target_link_libraries(stream_runs_unit_test PRIVATE cort_service)
 cort_add_test(cort_config_cli_test integration/cort_config_cli_test.cpp)
 target_compile_definitions(cort_config_cli_test PRIVATE CORT_CONFIG_BIN="$<TARGET_FILE:cort-config>")
 add_dependencies(cort_config_cli_test cort-config)
@@ -117,8 +119,11 @@ if(TARGET cort_dds)
   target_compile_definitions(tracker_service_test PRIVATE CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
                                                           CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>")
   add_dependencies(tracker_service_test cort-tracker cort-solver)
+  # Time and runs: stamps with a frame rate count missing frames (stream_time_test, domains 190,
+  # 191); restarts and end of stream in cort-tracker and its remote solvers (stream_runs_test,
+  # 192-194).
   # Writer teardown while a matched reader never acknowledges (a stopped cort-solver, domain 199).
-  foreach(test writer_teardown_test)
+  foreach(test stream_time_test stream_runs_test writer_teardown_test)
     cort_add_test(${test} integration/${test}.cpp)
     target_link_libraries(${test} PRIVATE cort_dds)
     target_compile_definitions(${test} PRIVATE

@@ -26,7 +26,9 @@ Builds the tracker configuration exactly as cort-tracker does (--config, --set, 
 message (one frame of one stream: the group's detections, their frame-level indices and
 embeddings) is solved by that stream's cort::ClassSolver, and the tracks (local ids, detection
 indices mapped back to the frame) are published on cort/group/<NAME>/tracks. The tracks are
-identical to those of the tracker's own local solver.
+identical to those of the tracker's own local solver. A stream's solver is dropped when the
+tracker ends the stream's run (a GroupFrame with end_of_stream), and replaced by a fresh one
+when a frame of another run (GroupFrame.run) comes.
 
 A cort/solver_status message announces the solver (solver_id "<host>:<pid>:<group>"; active
 false at start, true once a tracker is matched both ways) with AUTOMATIC liveliness (0.5 s
@@ -34,7 +36,8 @@ lease), so a tracker sees it disappear. Run
 cort-tracker --remote-groups NAME to use it; services/solver/README.md describes failover.
 
 Stops on SIGINT/SIGTERM and prints "solved N frames, skipped M invalid"; --stats FILE writes
-the summary as JSON (group, solver_id, solved, invalid, publish_failures, streams, activated).
+the summary as JSON (group, solver_id, solved, invalid, publish_failures, streams, runs_ended,
+runs_replaced, activated).
 
 Exit status: 0 on success (also --help, --version), 1 on bad configuration (an unknown
 --group included) or a DDS failure, 2 on bad command-line options.)";

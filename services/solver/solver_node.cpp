@@ -89,6 +89,10 @@ void SolverNode::run() {
 }
 
 void SolverNode::solve(const msg::GroupFrame& message) {
+  if (message.end_of_stream()) {
+    endStream(message);
+    return;
+  }
   Frame frame;
   try {
     if (message.group() != group_.name)
@@ -99,19 +103,35 @@ void SolverNode::solve(const msg::GroupFrame& message) {
     if (++summary_.invalid <= 100) log_ << "cort-solver: skipped: " << e.what() << "\n";
     return;
   }
-  auto& solver = solvers_[message.stream()];
-  if (!solver) solver = std::make_unique<ClassSolver>(group_, groupConfig(options_.config, group_));
+  ClassSolver& solver = solverOf(message);
   local_.resize(frame.detections.size());
   std::iota(local_.begin(), local_.end(), 0);
-  std::vector<TrackReport> reports = solver->step(frame, local_);
+  std::vector<TrackReport> reports = solver.step(frame, local_);
   for (TrackReport& r : reports)
     if (r.detection_index >= 0) r.detection_index = index_[static_cast<std::size_t>(r.detection_index)];
-  if (!tracks_->write(
-          dds::toGroupTracksMessage(reports, solver->timings(), message.stream(), group_.name, message.frame()))) {
+  msg::GroupTracks answer =
+      dds::toGroupTracksMessage(reports, solver.timings(), message.stream(), group_.name, message.frame());
+  answer.run(message.run());
+  if (!tracks_->write(answer)) {
     ++summary_.publish_failures;
     log_ << "cort-solver: warning: cannot publish tracks of frame " << message.frame() << "\n";
   }
   ++summary_.solved;
+}
+
+ClassSolver& SolverNode::solverOf(const msg::GroupFrame& message) {
+  StreamSolver& s = solvers_[message.stream()];
+  if (!s.solver || s.run != message.run()) {
+    // A new run of the stream whose end we did not see (or a restarted tracker): start afresh.
+    if (s.solver) ++summary_.runs_replaced;
+    s.solver = std::make_unique<ClassSolver>(group_, groupConfig(options_.config, group_));
+    s.run = message.run();
+  }
+  return *s.solver;
+}
+
+void SolverNode::endStream(const msg::GroupFrame& message) {
+  if (solvers_.erase(message.stream()) > 0) ++summary_.runs_ended;
 }
 
 nlohmann::json toJson(const SolverSummary& summary) {
@@ -122,6 +142,8 @@ nlohmann::json toJson(const SolverSummary& summary) {
           {"invalid", summary.invalid},
           {"publish_failures", summary.publish_failures},
           {"streams", summary.streams},
+          {"runs_ended", summary.runs_ended},
+          {"runs_replaced", summary.runs_replaced},
           {"activated", summary.activated}};
 }
 

@@ -4,6 +4,10 @@
 // the tracker's local solver would, and publishes cort/group/<group>/tracks. It announces itself
 // on cort/solver_status (active once a tracker is matched both ways). See README.md.
 //
+// Runs: a GroupFrame with end_of_stream true drops the stream's ClassSolver (memory is bounded
+// by the streams running), and a GroupFrame whose run differs from the stream's solver's starts
+// a fresh one (its answers carry the run).
+//
 // run() serves until stop() (any thread) or SIGINT/SIGTERM (cort::dds::shutdownRequested()),
 // then waits briefly for the tracker to acknowledge the last tracks.
 
@@ -41,7 +45,9 @@ struct SolverSummary {
   std::uint64_t solved = 0;   // frames solved and published
   std::uint64_t invalid = 0;  // frames skipped (did not convert, or another group's)
   std::uint64_t publish_failures = 0;
-  std::size_t streams = 0;
+  std::size_t streams = 0;    // streams with a solver at the end
+  std::uint64_t runs_ended = 0;    // streams dropped by an end_of_stream GroupFrame
+  std::uint64_t runs_replaced = 0;  // a frame of another run replaced a stream's solver (no end_of_stream seen)
   bool activated = false;  // a tracker was matched both ways at some point
 };
 
@@ -67,6 +73,10 @@ class SolverNode {
   bool stopping() const;
   void announce(bool active);
   void solve(const msg::GroupFrame& message);
+  // The stream's solver for the message's run: a fresh one for a new stream or a new run.
+  ClassSolver& solverOf(const msg::GroupFrame& message);
+  // A GroupFrame with end_of_stream: forgets the stream.
+  void endStream(const msg::GroupFrame& message);
 
   SolverNodeOptions options_;
   std::ostream& log_;
@@ -77,7 +87,11 @@ class SolverNode {
   std::unique_ptr<StatusWriter> status_writer_;
   std::unique_ptr<FramesReader> frames_;
   msg::SolverStatus status_;
-  std::map<std::string, std::unique_ptr<ClassSolver>> solvers_;  // per stream
+  struct StreamSolver {
+    std::uint32_t run = 0;
+    std::unique_ptr<ClassSolver> solver;
+  };
+  std::map<std::string, StreamSolver> solvers_;  // per stream
   std::vector<int> index_, local_;                                // reused per frame
   SolverSummary summary_;
 };

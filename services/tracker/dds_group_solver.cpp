@@ -117,7 +117,22 @@ void GroupLink::deliver(msg::GroupTracks&& message) {
   while (box->second.size() > kMailboxCapacity) box->second.pop_front();
 }
 
-std::optional<msg::GroupTracks> GroupLink::await(const std::string& stream, std::int64_t frame,
+void GroupLink::endStream(const std::string& stream, std::uint32_t run, std::int64_t frame) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    mailboxes_.erase(stream);
+  }
+  msg::GroupFrame end;
+  end.stream(stream);
+  end.run(run);
+  end.group(group_);
+  end.frame(frame);
+  end.end_of_stream(true);
+  // Best effort: a solver that misses it starts afresh on the next run's first frame anyway.
+  if (frames_.matchedReaders() > 0) (void)frames_.write(end);
+}
+
+std::optional<msg::GroupTracks> GroupLink::await(const std::string& stream, std::uint32_t run, std::int64_t frame,
                                                  std::chrono::steady_clock::time_point deadline) {
   std::unique_lock<std::mutex> lock(mutex_);
   std::deque<msg::GroupTracks>& box = mailboxes_[stream];
@@ -125,8 +140,8 @@ std::optional<msg::GroupTracks> GroupLink::await(const std::string& stream, std:
     while (!box.empty()) {
       msg::GroupTracks m = std::move(box.front());
       box.pop_front();
-      if (m.frame() == frame) return m;
-      // A late answer to a frame that was already solved locally: drop it.
+      if (m.frame() == frame && m.run() == run) return m;
+      // A late answer to a frame that was already solved locally (or of an earlier run): drop it.
     }
     const auto now = std::chrono::steady_clock::now();
     if (now >= deadline) return std::nullopt;
@@ -155,8 +170,8 @@ std::optional<msg::GroupTracks> GroupLink::await(const std::string& stream, std:
 
 // --- DdsGroupSolver ------------------------------------------------------------------------------
 
-DdsGroupSolver::DdsGroupSolver(GroupLink& link, std::string stream, std::chrono::milliseconds timeout)
-    : link_(link), stream_(std::move(stream)), timeout_(timeout) {}
+DdsGroupSolver::DdsGroupSolver(GroupLink& link, std::string stream, std::uint32_t run, std::chrono::milliseconds timeout)
+    : link_(link), stream_(std::move(stream)), run_(run), timeout_(timeout) {}
 
 void DdsGroupSolver::fail(const std::string& reason) {
   submitted_frame_.reset();
@@ -181,15 +196,16 @@ bool DdsGroupSolver::ready() {
 void DdsGroupSolver::submit(const Frame& frame, const std::vector<int>& detections) {
   submitted_frame_.reset();
   if (!link_.alive()) fail("the remote solver is gone (liveliness lost or unmatched)");
-  if (!link_.send(dds::toGroupFrameMessage(frame, detections, stream_, link_.group())))
-    fail("cannot publish " + dds::topic::groupFrames(link_.group()));
+  msg::GroupFrame message = dds::toGroupFrameMessage(frame, detections, stream_, link_.group());
+  message.run(run_);
+  if (!link_.send(message)) fail("cannot publish " + dds::topic::groupFrames(link_.group()));
   submitted_frame_ = frame.number;
 }
 
 const std::vector<TrackReport>& DdsGroupSolver::step(const Frame& frame, const std::vector<int>& detections) {
   if (submitted_frame_ != frame.number) submit(frame, detections);
   submitted_frame_.reset();
-  auto answer = link_.await(stream_, frame.number, std::chrono::steady_clock::now() + timeout_);
+  auto answer = link_.await(stream_, run_, frame.number, std::chrono::steady_clock::now() + timeout_);
   if (!answer) fail("no answer within " + std::to_string(timeout_.count()) + " ms");
   StageTimings timings;
   try {

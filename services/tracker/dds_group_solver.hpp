@@ -13,7 +13,9 @@
 // and seen so for kHandBackDelay (so that its answers reach us).
 //
 // Streams are tracked in parallel, so several streams' requests for one group can be
-// outstanding: GroupLink routes the answers to per-stream mailboxes.
+// outstanding: GroupLink routes the answers to per-stream mailboxes. Each DdsGroupSolver serves
+// one run of one stream (GroupFrame.run): answers of another run are dropped, and when the run
+// ends GroupLink::endStream tells the solver (GroupFrame.end_of_stream) and drops the mailbox.
 
 #include <chrono>
 #include <condition_variable>
@@ -79,12 +81,16 @@ class GroupLink {
   std::int32_t writerGeneration() const;
   // Publishes a request; from now on answers for its stream are kept for await().
   bool send(const msg::GroupFrame& message);
-  // The answer for (stream, frame), or nothing by `deadline`. Safe from several threads at once
-  // (one per stream): whichever waits takes the answers off the reader and routes each to its
-  // stream's mailbox. Answers for another frame of the stream (late ones, for frames already
-  // solved locally) are dropped.
-  std::optional<msg::GroupTracks> await(const std::string& stream, std::int64_t frame,
+  // The answer for (stream, run, frame), or nothing by `deadline`. Safe from several threads at
+  // once (one per stream): whichever waits takes the answers off the reader and routes each to
+  // its stream's mailbox. Answers for another frame or run of the stream (late ones, for frames
+  // already solved locally) are dropped.
+  std::optional<msg::GroupTracks> await(const std::string& stream, std::uint32_t run, std::int64_t frame,
                                         std::chrono::steady_clock::time_point deadline);
+  // The stream's run ended (no request of the stream outstanding): tells the solver with a
+  // GroupFrame whose end_of_stream is true (`frame`: the run's last, on the tracking clock) and
+  // forgets the stream's mailbox.
+  void endStream(const std::string& stream, std::uint32_t run, std::int64_t frame);
 
  private:
   void deliver(msg::GroupTracks&& message);  // under mutex_
@@ -103,7 +109,7 @@ class GroupLink {
 
 class DdsGroupSolver final : public RemoteGroupSolver {
  public:
-  DdsGroupSolver(GroupLink& link, std::string stream, std::chrono::milliseconds timeout);
+  DdsGroupSolver(GroupLink& link, std::string stream, std::uint32_t run, std::chrono::milliseconds timeout);
 
   // Publishes the GroupFrame. Throws SolverUnavailable when the solver is gone or the frame
   // cannot be published.
@@ -121,6 +127,7 @@ class DdsGroupSolver final : public RemoteGroupSolver {
 
   GroupLink& link_;
   std::string stream_;
+  std::uint32_t run_;
   std::chrono::milliseconds timeout_;
   std::optional<std::int64_t> submitted_frame_;  // sent, answer not yet awaited
   std::int32_t generation_at_failure_ = 0;

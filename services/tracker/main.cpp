@@ -34,6 +34,19 @@ stream's first frame, and publishes one cort/tracks message per frame: every tra
 the frame plus those deleted in it, the per-stage timings, and the stamp_ns of the Detections
 message, so subscribers can measure end-to-end latency. The tracking is exactly cort-track's.
 
+Time: a stream's frame numbers count its frames: a jump from 9 to 20 is 10 frames predicted
+across, as if they had come empty. When a DetectionFrame gives frame_rate > 0 and its stamp_ns
+is later than the previous frame's, the frames elapsed are counted from the stamps instead:
+max(1, round((stamp_ns - previous stamp_ns) * frame_rate / 1e9)) (for drivers that number
+messages, not frames). The published TrackFrame keeps the DetectionFrame's number.
+
+Runs: a DetectionFrame with end_of_stream true, or a frame number not greater than the stream's
+last one (the publisher restarted), ends the stream's run: its frames still waiting for
+embeddings are tracked (IoU-only if need be), one TrackFrame with end_of_stream true (run, the
+last tracked frame, the stamp of the message that ended it) lists every live track as Deleted,
+remote solvers are told, and the stream is forgotten. The next frame starts TrackFrame.run + 1
+with a fresh tracker: track ids start again at 1 (cort-record writes each run to its own file).
+
 Embeddings: with --embeddings a frame waits at most --join-wait-ms for its Embeddings message
 (same stream and frame); a frame whose embeddings are late or missing is tracked IoU-only
 (stage 2 skipped, TrackFrame.iou_only true) and counted. Without --embeddings every frame is
@@ -77,7 +90,8 @@ sleeping until a message arrives. It saves a thread wake-up per frame (about 0.3
 
 Stops on SIGINT/SIGTERM, after --frames frames or --idle-timeout seconds without input, waits
 for the tracks subscribers to acknowledge what was published, and prints: frames, streams,
-tracks, IoU-only (late) frames, invalid frames, dropped and lost input, and the mean and p99
+runs and the runs ended (by end_of_stream, by a restart), tracks, IoU-only (late) frames,
+invalid frames, dropped and lost input, and the mean and p99
 Tracker::step time (and the remote groups' frames, failovers and hand-backs). --stats FILE
 writes every figure of the summary as JSON.
 

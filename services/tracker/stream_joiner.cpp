@@ -11,17 +11,23 @@ StreamJoiner::StreamJoiner(bool expect_embeddings, std::chrono::microseconds max
 void StreamJoiner::addDetections(const std::string& stream, Frame frame, Clock::time_point now) {
   StreamState& s = streams_[stream];
   Pending p{std::move(frame), now + max_wait_, false};
-  const auto early = s.early.find(p.frame.number);
-  if (early != s.early.end()) {
-    if (static_cast<std::size_t>(early->second.rows()) == p.frame.detections.size()) {
-      p.frame.embeddings = std::move(early->second);
-      p.has_embeddings = true;
-    } else {
-      ++stats_.mismatched_embeddings;
-    }
-    s.early.erase(early);
-  }
+  joinEarly(s, p);
   s.frames.push_back(std::move(p));
+}
+
+void StreamJoiner::joinEarly(StreamState& s, Pending& p) {
+  const auto early = s.early.find(p.frame.number);
+  if (early == s.early.end()) return;
+  const bool adopted = s.adopted.erase(p.frame.number) > 0;
+  if (static_cast<std::size_t>(early->second.rows()) == p.frame.detections.size()) {
+    p.frame.embeddings = std::move(early->second);
+    p.has_embeddings = true;
+    // Counted stale when it came, before the restart showed it belonged to the new run.
+    if (adopted) --stats_.stale_embeddings;
+  } else {
+    ++stats_.mismatched_embeddings;
+  }
+  s.early.erase(early);
 }
 
 void StreamJoiner::addEmbeddings(const std::string& stream, std::int64_t frame, EmbeddingMatrix embeddings,
@@ -29,6 +35,8 @@ void StreamJoiner::addEmbeddings(const std::string& stream, std::int64_t frame, 
   StreamState& s = streams_[stream];
   if (frame <= s.last_released) {
     ++stats_.stale_embeddings;
+    s.behind.emplace_back(frame, std::move(embeddings));
+    while (s.behind.size() > kMaxBehind) s.behind.pop_front();
     return;
   }
   for (Pending& p : s.frames) {
@@ -42,8 +50,12 @@ void StreamJoiner::addEmbeddings(const std::string& stream, std::int64_t frame, 
     return;
   }
   // Before its frame: keep it, boundedly (the oldest goes first).
+  s.adopted.erase(frame);  // a kept one of the same frame is replaced (it was counted stale)
   s.early[frame] = std::move(embeddings);
-  while (s.early.size() > max_pending_) s.early.erase(s.early.begin());
+  while (s.early.size() > max_pending_) {
+    s.adopted.erase(s.early.begin()->first);
+    s.early.erase(s.early.begin());
+  }
 }
 
 std::vector<JoinedFrame> StreamJoiner::release(Clock::time_point now) {
@@ -69,9 +81,40 @@ std::vector<JoinedFrame> StreamJoiner::release(Clock::time_point now) {
     }
     // Early embeddings for frames already released can never be used.
     while (!s.early.empty() && s.early.begin()->first <= s.last_released) {
+      s.adopted.erase(s.early.begin()->first);
       s.early.erase(s.early.begin());
       ++stats_.stale_embeddings;
     }
+  }
+  return out;
+}
+
+std::vector<JoinedFrame> StreamJoiner::endStream(const std::string& stream, bool restarting) {
+  std::vector<JoinedFrame> out;
+  const auto it = streams_.find(stream);
+  if (it == streams_.end()) return out;
+  StreamState& s = it->second;
+  for (Pending& p : s.frames) {
+    JoinedFrame j{stream, std::move(p.frame), expect_embeddings_ && !p.has_embeddings};
+    if (j.iou_only) {
+      j.frame.embeddings.resize(0, 0);
+      ++stats_.run_end;
+    } else if (expect_embeddings_) {
+      ++stats_.joined;
+    }
+    out.push_back(std::move(j));
+  }
+  // Embeddings still waiting for their frame never get it (this run is over).
+  stats_.stale_embeddings += s.early.size() - s.adopted.size();
+  if (restarting && !s.behind.empty()) {
+    StreamState next;
+    for (auto& [frame, embeddings] : s.behind) {  // arrival order: the last of a frame wins
+      next.early[frame] = std::move(embeddings);
+      next.adopted.insert(frame);
+    }
+    s = std::move(next);
+  } else {
+    streams_.erase(it);
   }
   return out;
 }

@@ -7,6 +7,12 @@
 // and the event is counted. Embeddings that arrive after their frame was released are counted and
 // dropped. Everything is bounded: at most `max_pending` frames wait per stream.
 //
+// A stream's run can end (an end-of-stream message, or a frame number going back: the
+// publisher restarted): endStream() hands out the frames still waiting and forgets the stream.
+// A restarted publisher's first embeddings can arrive before the detections that show the
+// restart, and then look stale (their frame number was released already): the last few such
+// embeddings are kept, and endStream(..., restarting = true) offers them to the new run.
+//
 // No DDS in here: the service feeds it from its readers, and the tests feed it directly with
 // a fake clock.
 
@@ -14,7 +20,9 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cort/tracker/detection.hpp"
@@ -33,6 +41,7 @@ struct JoinStats {
   std::uint64_t overflow = 0;        // frames released IoU-only because max_pending was reached
   std::uint64_t stale_embeddings = 0;  // embeddings for a frame already released (dropped)
   std::uint64_t mismatched_embeddings = 0;  // row count differs from the detection count (dropped)
+  std::uint64_t run_end = 0;         // frames released IoU-only because their stream's run ended first
 };
 
 class StreamJoiner {
@@ -53,6 +62,14 @@ class StreamJoiner {
   // When the next waiting frame times out (Clock::time_point::max() when none waits).
   Clock::time_point nextDeadline() const;
 
+  // The run of `stream` ends: its waiting frames, in arrival order, ready or not (IoU-only, and
+  // counted in run_end, when their embeddings have not come), and the stream is forgotten. With
+  // `restarting`, a new run of the stream follows at once: the embeddings that came for frame
+  // numbers already released are kept for it (those it uses are no longer counted stale).
+  std::vector<JoinedFrame> endStream(const std::string& stream, bool restarting);
+  // Streams the joiner holds state for (bounded by the streams that are running).
+  std::size_t streams() const { return streams_.size(); }
+
   const JoinStats& stats() const { return stats_; }
 
  private:
@@ -65,7 +82,16 @@ class StreamJoiner {
     std::deque<Pending> frames;
     std::map<std::int64_t, EmbeddingMatrix> early;  // embeddings that came before their frame
     std::int64_t last_released = INT64_MIN;
+    // Embeddings that came for a frame number already released (counted stale), the last
+    // kMaxBehind to come: a restart may show they were the next run's. Those in `early` that
+    // came from here are in `adopted`.
+    std::deque<std::pair<std::int64_t, EmbeddingMatrix>> behind;
+    std::set<std::int64_t> adopted;
   };
+  static constexpr std::size_t kMaxBehind = 8;
+
+  // Moves p.frame's embeddings from s.early when they are there; false when there are none.
+  void joinEarly(StreamState& s, Pending& p);
 
   bool expect_embeddings_;
   std::chrono::microseconds max_wait_;

@@ -147,6 +147,16 @@ void TrackerNode::error(std::uint64_t& counter, const std::string& message) {
 }
 
 void TrackerNode::onDetections(const msg::DetectionFrame& message, Clock::time_point now) {
+  if (message.end_of_stream()) {
+    // No detections needed (any are not tracked): the run ends.
+    if (message.stream().empty()) {
+      error(invalid_frames_, std::string(dds::topic::kDetections) + " frame " + std::to_string(message.frame()) +
+                                 ": end_of_stream with an empty stream");
+      return;
+    }
+    endRun(message.stream(), message.stamp_ns(), RunEnd::EndOfStream);
+    return;
+  }
   Frame frame;
   try {
     frame = dds::toFrame(message);  // validates
@@ -154,9 +164,79 @@ void TrackerNode::onDetections(const msg::DetectionFrame& message, Clock::time_p
     error(invalid_frames_, std::string(e.what()) + " (stream '" + message.stream() + "')");
     return;
   }
-  StreamState& s = streams_[message.stream()];
-  s.stamps.emplace_back(message.frame(), message.stamp_ns());
+  StreamState& s = runOf(message);
+  s.stamps.push_back({message.frame(), message.stamp_ns(),
+                      s.clock.advance(message.frame(), message.stamp_ns(), message.frame_rate())});
   joiner_.addDetections(message.stream(), std::move(frame), now);
+}
+
+TrackerNode::StreamState& TrackerNode::streamState(const std::string& stream) {
+  auto it = streams_.find(stream);
+  if (it == streams_.end()) {
+    it = streams_.try_emplace(stream).first;
+    it->second.run = ended_runs_.start(stream);
+  }
+  return it->second;
+}
+
+TrackerNode::StreamState& TrackerNode::runOf(const msg::DetectionFrame& message) {
+  const auto it = streams_.find(message.stream());
+  if (it != streams_.end() && it->second.clock.restarts(message.frame()))
+    endRun(message.stream(), message.stamp_ns(), RunEnd::Restart);
+  return streamState(message.stream());
+}
+
+void TrackerNode::drainEmbeddings() {
+  for (std::size_t i = 0; embeddings_ && i < kQueueCapacity; ++i) {
+    auto m = embeddings_->take(std::chrono::nanoseconds(0));
+    if (!m) break;
+    onEmbeddings(*m, Clock::now());
+  }
+}
+
+void TrackerNode::endRun(const std::string& stream, std::int64_t stamp_ns, RunEnd why) {
+  // After --frames nothing more is tracked or published.
+  if (finished() || streams_.count(stream) == 0) return;
+  // Embeddings the readers queued already may be the waiting frames' (a publisher sends its
+  // last frame and its end right after): join them first.
+  drainEmbeddings();
+  std::vector<JoinedFrame> waiting = joiner_.endStream(stream, why == RunEnd::Restart);
+  if (!waiting.empty()) track(waiting);
+  const auto it = streams_.find(stream);
+  StreamState& s = it->second;
+  if (s.last != nullptr) {
+    publishRunEnd(stream, s, stamp_ns);
+    ++(why == RunEnd::EndOfStream ? runs_ended_end_of_stream_ : runs_ended_restart_);
+    // Remote solvers forget the stream too (they would start afresh on the next run's frames
+    // anyway: GroupFrame.run changes).
+    for (auto& [g, link] : links_) link->endStream(stream, s.run, s.clock.now());
+  }
+  ended_tracks_ += s.reported.count();
+  // A run that published nothing keeps its number for the next one.
+  ended_runs_.ended(stream, s.last != nullptr ? s.run + 1 : s.run);
+  streams_.erase(it);
+}
+
+void TrackerNode::forgetRemoteStreams() {
+  // The runs do not end (no TrackFrame says so), but remote solvers outlive this process: a
+  // tracker started later must not continue these tracks.
+  for (const auto& [name, s] : streams_)
+    if (s.last != nullptr)
+      for (auto& [g, link] : links_) link->endStream(name, s.run, s.clock.now());
+}
+
+void TrackerNode::publishRunEnd(const std::string& stream, const StreamState& s, std::int64_t stamp_ns) {
+  FrameResult end;
+  end.frame = s.last_tracked;
+  for (const TrackReport& t : s.last->tracks) {
+    if (t.state == TrackState::Deleted) continue;  // reported already, in the frame it ended
+    end.tracks.push_back(t);
+    end.tracks.back().state = TrackState::Deleted;
+  }
+  msg::TrackFrame message = dds::toTracksMessage(end, stream, stamp_ns, false, options_.config.output);
+  message.run(s.run);
+  message.end_of_stream(true);
+  publish(message);
 }
 
 void TrackerNode::onEmbeddings(const msg::EmbeddingFrame& message, Clock::time_point now) {
@@ -169,7 +249,7 @@ void TrackerNode::onEmbeddings(const msg::EmbeddingFrame& message, Clock::time_p
   // Dimension 0 means "no embeddings for this frame": the frame is released IoU-only when its
   // wait expires.
   if (message.dimension() == 0) return;
-  StreamState& s = streams_[message.stream()];
+  StreamState& s = streamState(message.stream());
   if (s.embedding_dimension == 0) s.embedding_dimension = message.dimension();
   if (message.dimension() != s.embedding_dimension) {
     // Vectors of another size (another model) cannot be compared with the tracks' history.
@@ -217,13 +297,13 @@ bool TrackerNode::ingest(Clock::time_point until) {
   return any;
 }
 
-std::unique_ptr<Tracker> TrackerNode::makeTracker(const std::string& stream) {
+std::unique_ptr<Tracker> TrackerNode::makeTracker(const std::string& stream, std::uint32_t run) {
   auto tracker = std::make_unique<Tracker>(options_.config, pool_);
   Tracker* t = tracker.get();
   for (auto& [g, link] : links_) {
     const std::size_t group = g;
     tracker->replaceGroupSolver(
-        g, std::make_unique<FailoverSolver>(std::make_unique<DdsGroupSolver>(*link, stream, options_.solver_timeout),
+        g, std::make_unique<FailoverSolver>(std::make_unique<DdsGroupSolver>(*link, stream, run, options_.solver_timeout),
                                             [t, group] { return t->makeLocalSolver(group); },
                                             std::make_unique<FailoverLog>(*remote_stats_, link->group(), stream)));
   }
@@ -238,18 +318,26 @@ void TrackerNode::solve(FrameJob& job) {
     // Per-stream state only: this stream's task is the only one touching it.
     job.stream->reported.add(result.tracks, options_.config.output);
     job.message = dds::toTracksMessage(result, joined.stream, job.stamp_ns, joined.iou_only, options_.config.output);
+    // The Tracker counted on the tracking clock; subscribers see the DetectionFrame's number.
+    job.message.frame(job.number);
+    job.message.run(job.stream->run);
+    job.stream->last = &result;
+    job.stream->last_tracked = job.number;
   } catch (const std::invalid_argument& e) {
     // Tracker::step validates before it changes any state, so the stream continues unharmed.
     job.error = std::string(dds::topic::kDetections) + " stream '" + joined.stream + "': " + e.what();
+    if (joined.frame.number != job.number)
+      job.error += " (frame " + std::to_string(joined.frame.number) + " on the stream's tracking clock is frame " +
+                   std::to_string(job.number) + ")";
   }
 }
 
-void TrackerNode::publish(const FrameJob& job) {
+void TrackerNode::publish(const msg::TrackFrame& message) {
   // A KEEP_ALL writer's write() gives up after the reliability max_blocking_time (100 ms) while a
   // reader is a whole history behind; --lossless means waiting as long as it takes.
-  bool written = tracks_->write(job.message);
+  bool written = tracks_->write(message);
   while (!written && options_.lossless && !dds::shutdownRequested() && tracks_->matchedReaders() > 0)
-    written = tracks_->write(job.message);
+    written = tracks_->write(message);
   if (!written) ++publish_failures_;
 }
 
@@ -290,11 +378,17 @@ void TrackerNode::track(std::vector<JoinedFrame>& released) {
     for (std::size_t i = begin; i < end; ++i) {
       FrameJob& job = jobs_[i];
       StreamState& s = *job.stream;
-      if (!s.tracker) s.tracker = makeTracker(job.joined->stream);
+      if (!s.tracker) {
+        s.tracker = makeTracker(job.joined->stream, s.run);
+        ++runs_started_;
+        if (s.run == 0) ++streams_started_;
+      }
       job.stamp_ns = 0;
+      job.number = job.joined->frame.number;
       if (!s.stamps.empty()) {
         // The joiner releases a stream's frames in arrival order, so the front is this frame.
-        job.stamp_ns = s.stamps.front().second;
+        job.stamp_ns = s.stamps.front().stamp_ns;
+        job.joined->frame.number = s.stamps.front().clock;  // what the Tracker steps (tracking_clock.hpp)
         s.stamps.pop_front();
       }
     }
@@ -306,7 +400,7 @@ void TrackerNode::track(std::vector<JoinedFrame>& released) {
         continue;
       }
       step_us_.add(job.step_us);
-      publish(job);
+      publish(job.message);
       ++frames_;
     }
     begin = end;
@@ -359,6 +453,7 @@ void TrackerNode::run(std::chrono::milliseconds ack_timeout) {
     if (!released.empty()) track(released);
     if (options_.idle_timeout_s > 0 && had_input && Clock::now() - last_input > idle) break;
   }
+  forgetRemoteStreams();
   if (tracks_->matchedReaders() > 0 && !tracks_->waitForAcknowledgments(ack_timeout))
     log_ << "cort-tracker: warning: not every " << dds::topic::kTracks << " reader acknowledged within "
          << ack_timeout.count() << " ms\n";
@@ -367,13 +462,16 @@ void TrackerNode::run(std::chrono::milliseconds ack_timeout) {
 TrackerNodeSummary TrackerNode::summary() const {
   TrackerNodeSummary s;
   s.frames = frames_;
-  for (const auto& [name, stream] : streams_) {
-    if (stream.tracker) ++s.streams;
-    s.tracks += stream.reported.count();
-  }
+  s.streams = streams_started_;
+  s.runs = runs_started_;
+  s.runs_ended_end_of_stream = runs_ended_end_of_stream_;
+  s.runs_ended_restart = runs_ended_restart_;
+  s.tracks = ended_tracks_;
+  for (const auto& [name, stream] : streams_) s.tracks += stream.reported.count();
   const JoinStats& j = joiner_.stats();
   s.iou_only_late = j.late;
   s.iou_only_overflow = j.overflow;
+  s.iou_only_run_end = j.run_end;
   s.stale_embeddings = j.stale_embeddings;
   s.mismatched_embeddings = j.mismatched_embeddings;
   s.invalid_frames = invalid_frames_;

@@ -22,6 +22,16 @@
 // switches. Ingest and publish are untouched and the merge, with the global ids, stays in the
 // Tracker.
 //
+// Time and runs (tracking_clock.hpp): each stream's Tracker is stepped on its tracking clock,
+// the DetectionFrame's number unless frame_rate and stamp_ns count the frames in between;
+// published TrackFrames carry the DetectionFrame's own number. A stream's run ends with an
+// end_of_stream DetectionFrame or a frame number that goes back (the publisher restarted): its
+// frames still waiting for embeddings are tracked (IoU-only if need be), one TrackFrame with
+// end_of_stream true lists its live tracks as Deleted, remote solvers are told (a GroupFrame
+// with end_of_stream), and the stream is forgotten; the next frame starts run + 1 with a fresh
+// Tracker (ids start again). Memory is bounded by the streams running, not those ever seen
+// (app::StreamRuns remembers only the run numbers of a bounded number of ended streams).
+//
 // Invalid input never stops the service: a message that fails cort::dds::validate or that
 // Tracker::step rejects (std::invalid_argument, e.g. an unknown class id) is reported on the log
 // stream with its topic, stream, frame and field, counted, and skipped.
@@ -41,6 +51,7 @@
 #include "cort/dds/topic_io.hpp"
 #include "cort/app/latency_histogram.hpp"
 #include "cort/app/reported_track_count.hpp"
+#include "cort/app/stream_runs.hpp"
 #include "cort/tracker/tracker.hpp"
 #include "cort/tracker/tracker_config.hpp"
 #include "cort/tracker/worker_pool.hpp"
@@ -48,6 +59,7 @@
 #include "tracker/dds_group_solver.hpp"
 #include "tracker/failover_log.hpp"
 #include "tracker/stream_joiner.hpp"
+#include "tracker/tracking_clock.hpp"
 
 namespace cort::service {
 
@@ -78,10 +90,14 @@ struct TrackerNodeOptions {
 
 struct TrackerNodeSummary {
   std::uint64_t frames = 0;             // tracked and published
-  std::size_t streams = 0;
-  std::uint64_t tracks = 0;             // distinct reported track ids, summed over streams
+  std::size_t streams = 0;              // streams tracked (a stream's first run)
+  std::uint64_t runs = 0;               // runs tracked: a stream that restarts counts once per run
+  std::uint64_t runs_ended_end_of_stream = 0;  // by an end_of_stream DetectionFrame
+  std::uint64_t runs_ended_restart = 0;        // by a frame number not greater than the run's last
+  std::uint64_t tracks = 0;             // distinct reported track ids, summed over streams and runs
   std::uint64_t iou_only_late = 0;      // embeddings expected, not there within --join-wait-ms
   std::uint64_t iou_only_overflow = 0;  // released early because too many frames waited
+  std::uint64_t iou_only_run_end = 0;   // the stream's run ended before their embeddings came
   std::uint64_t invalid_frames = 0;     // detections rejected by validation or Tracker::step
   std::uint64_t invalid_embeddings = 0;
   std::uint64_t stale_embeddings = 0;   // arrived after their frame was tracked
@@ -129,14 +145,25 @@ class TrackerNode {
   int threads() const { return pool_.threads(); }
 
  private:
-  // One camera: its tracker (created on its first frame), the stamps of its frames waiting in the
+  // A frame waiting in the joiner: its stamp and its number on the stream's tracking clock.
+  struct Waiting {
+    std::int64_t frame = 0;
+    std::int64_t stamp_ns = 0;
+    std::int64_t clock = 0;
+  };
+  // One camera's current run: its tracker (created on its first frame), the frames waiting in the
   // joiner (same order: the joiner releases each stream in arrival order) and its counters.
   struct StreamState {
     std::unique_ptr<Tracker> tracker;
-    std::deque<std::pair<std::int64_t, std::int64_t>> stamps;  // (frame, stamp_ns) waiting in the joiner
+    std::deque<Waiting> stamps;                                // waiting in the joiner
     std::uint32_t embedding_dimension = 0;                     // fixed by the first embeddings message
     app::ReportedTrackCount reported;                               // distinct ids published
+    std::uint32_t run = 0;                                     // TrackFrame.run
+    TrackingClock clock;                                       // of the frames accepted (arrival order)
+    const FrameResult* last = nullptr;  // the Tracker's result for the last tracked frame (its live tracks)
+    std::int64_t last_tracked = 0;      // that frame's DetectionFrame number
   };
+  enum class RunEnd { EndOfStream, Restart };
 
   void announceSolvers();
   // The start-up waits, then the input readers (cort/detections, cort/embeddings).
@@ -145,10 +172,25 @@ class TrackerNode {
   bool ingest(Clock::time_point until);
   void onDetections(const msg::DetectionFrame& message, Clock::time_point now);
   void onEmbeddings(const msg::EmbeddingFrame& message, Clock::time_point now);
+  // The stream's state, created (with its next run number) when it has none.
+  StreamState& streamState(const std::string& stream);
+  // The state `message` (a valid frame) belongs to: its stream's run, or a new run when the frame
+  // number goes back.
+  StreamState& runOf(const msg::DetectionFrame& message);
+  // Ends the stream's run (see the header comment) and forgets the stream. `stamp_ns`: of the
+  // message that ended it. Nothing to do for a stream without state.
+  void endRun(const std::string& stream, std::int64_t stamp_ns, RunEnd why);
+  // The run's last message: every live track of the last tracked frame, as Deleted.
+  void publishRunEnd(const std::string& stream, const StreamState& s, std::int64_t stamp_ns);
+  // At exit: remote solvers forget the streams (GroupLink::endStream).
+  void forgetRemoteStreams();
+  // Takes every embeddings message already queued (a run's last frames may be waiting for them).
+  void drainEmbeddings();
   // One released frame between solve and publish.
   struct FrameJob {
-    JoinedFrame* joined = nullptr;
+    JoinedFrame* joined = nullptr;  // its frame.number: the tracking clock's
     StreamState* stream = nullptr;
+    std::int64_t number = 0;        // the DetectionFrame's frame number
     std::int64_t stamp_ns = 0;
     msg::TrackFrame message;  // what publish() sends
     double step_us = 0.0;
@@ -160,11 +202,11 @@ class TrackerNode {
   void track(std::vector<JoinedFrame>& released);
   // jobs_[begin, end): one task per stream on the pool.
   void solveInParallel(std::size_t begin, std::size_t end);
-  std::unique_ptr<Tracker> makeTracker(const std::string& stream);
+  std::unique_ptr<Tracker> makeTracker(const std::string& stream, std::uint32_t run);
   // The tracking itself: Tracker::step (remote groups through their FailoverSolver), on a pool
   // thread. Fills job.message, or job.error when the frame is rejected.
   void solve(FrameJob& job);
-  void publish(const FrameJob& job);
+  void publish(const msg::TrackFrame& message);
   void error(std::uint64_t& counter, const std::string& message);
   bool finished() const { return options_.max_frames > 0 && frames_ >= options_.max_frames; }
 
@@ -178,6 +220,7 @@ class TrackerNode {
   std::unique_ptr<StatusWriter> status_;
   StreamJoiner joiner_;
   std::map<std::string, StreamState> streams_;
+  app::StreamRuns ended_runs_;  // run numbers of ended streams
   std::vector<std::string> solver_ids_;
   // Remote groups: group index -> its link (with the status monitor they share).
   std::unique_ptr<SolverMonitor> monitor_;
@@ -191,6 +234,9 @@ class TrackerNode {
   std::uint64_t invalid_frames_ = 0;
   std::uint64_t invalid_embeddings_ = 0;
   std::uint64_t publish_failures_ = 0;
+  std::uint64_t streams_started_ = 0, runs_started_ = 0;
+  std::uint64_t runs_ended_end_of_stream_ = 0, runs_ended_restart_ = 0;
+  std::uint64_t ended_tracks_ = 0;  // distinct reported ids of the runs that ended
   std::uint64_t logged_ = 0;
   app::LatencyHistogram step_us_;
 };

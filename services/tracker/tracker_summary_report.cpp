@@ -7,9 +7,13 @@ namespace cort::service {
 nlohmann::json toJson(const TrackerNodeSummary& s) {
   return {{"frames", s.frames},
           {"streams", s.streams},
+          {"runs", s.runs},
+          {"runs_ended_end_of_stream", s.runs_ended_end_of_stream},
+          {"runs_ended_restart", s.runs_ended_restart},
           {"tracks", s.tracks},
           {"iou_only_late", s.iou_only_late},
           {"iou_only_overflow", s.iou_only_overflow},
+          {"iou_only_run_end", s.iou_only_run_end},
           {"invalid_frames", s.invalid_frames},
           {"invalid_embeddings", s.invalid_embeddings},
           {"stale_embeddings", s.stale_embeddings},
@@ -29,6 +33,9 @@ void printSummary(const TrackerNodeSummary& s, bool remote_groups, std::FILE* ou
   const auto line = [out](const char* key, unsigned long long value) { std::fprintf(out, "%s %llu\n", key, value); };
   line("frames", s.frames);
   line("streams", s.streams);
+  line("runs", s.runs);
+  line("runs_ended_end_of_stream", s.runs_ended_end_of_stream);
+  line("runs_ended_restart", s.runs_ended_restart);
   line("tracks", s.tracks);
   line("iou_only_late", s.iou_only_late);
   line("iou_only_overflow", s.iou_only_overflow);

@@ -114,6 +114,10 @@ bool TrackSubscriber::record(const cort_msg_TrackFrame& frame) {
     std::cerr << "cort-cyclone-peer: " << stream << " restarted (run " << frame.run << " after run " << run_
               << "): the result file ends with run " << run_ << "\n";
     return false;
+  } else if (frame.end_of_stream) {
+    // The run's last message (numbered as its last frame): its tracks are all Deleted, no rows.
+    summary_.end_of_stream = true;
+    return false;
   } else if (frame.frame <= last_frame_) {
     std::cerr << "cort-cyclone-peer: warning: " << stream << " frame " << frame.frame << " after frame "
               << last_frame_ << ", ignored\n";
