@@ -121,9 +121,9 @@ if(TARGET cort_dds)
   add_dependencies(tracker_service_test cort-tracker cort-solver)
   # Time and runs: stamps with a frame rate count missing frames (stream_time_test, domains 190,
   # 191); restarts and end of stream in cort-tracker and its remote solvers (stream_runs_test,
-  # 192-194).
+  # 192-194) and in cort-record, with cort-replay's end of stream (record_runs_test, 195-197).
   # Writer teardown while a matched reader never acknowledges (a stopped cort-solver, domain 199).
-  foreach(test stream_time_test stream_runs_test writer_teardown_test)
+  foreach(test stream_time_test stream_runs_test record_runs_test writer_teardown_test)
     cort_add_test(${test} integration/${test}.cpp)
     target_link_libraries(${test} PRIVATE cort_dds)
     target_compile_definitions(${test} PRIVATE

@@ -1,7 +1,7 @@
 // cort-replay and cort-record as separate processes, each checked against this test process as
 // the other end of the DDS link (no tracker process in between; pipeline_test.cpp has those):
 //  - cort-replay --max-speed delivers every frame of a synthetic scene, in order, complete (no
-//    loss on RELIABLE), with its embeddings;
+//    loss on RELIABLE), with its embeddings, then the stream's end_of_stream message;
 //  - cort-record writes, from Tracks published here by an in-process cort::Tracker, the result
 //    file cort-track writes for the same scene (up to the float boxes on the wire);
 //  - cort-ping measures one hop; the example subscriber receives tracks.
@@ -111,12 +111,19 @@ TEST(ReplayRecord, ReplayMaxSpeedDeliversEveryFrameInOrder) {
       EXPECT_NEAR(back.detections[k].box.x1, frame.detections[k].box.x1, 1e-3);
     }
   }
+  // After the sequence, its end (no detections): the tracker ends the stream's run.
+  const auto end = detections.take(20s);
+  ASSERT_TRUE(end) << "no end_of_stream message\n" << replay.log();
+  EXPECT_TRUE(end->end_of_stream());
+  EXPECT_EQ(end->stream(), "cam0");
+  EXPECT_TRUE(end->detections().empty());
   EXPECT_FALSE(detections.take(200ms)) << "more frames than the scene has";
   EXPECT_EQ(detections.dropped(), 0u);
   ASSERT_EQ(replay.wait(30s), 0) << replay.log();
   const auto stats = readStats(dir / "replay.json");
   EXPECT_EQ(stats["tool"], "cort-replay");
   EXPECT_EQ(count(stats, "frames"), 600u);
+  EXPECT_EQ(count(stats, "ends"), 1u);
   EXPECT_FALSE(stats["interrupted"].get<bool>());
   ASSERT_EQ(stats["streams"].size(), 1u);
   EXPECT_EQ(stats["streams"][0]["stream"], "cam0");

@@ -28,8 +28,16 @@ Subscribes to cort/tracks (cort::msg::TrackFrame, RELIABLE) and writes OUT/<stre
 MOTChallenge results format. The rows are the tracks cort-track would write: chosen with the
 configuration's `output` section (default: effective and matched tracks only).
 
-Frames are written in frame order per stream: a frame arriving ahead of a missing one is held
-until the gap fills (or at exit); a repeated frame is ignored with a warning.
+Frames are written as they arrive (DDS delivers a stream's frames in the order the tracker
+published them): a gap in the frame numbers is written as a gap and counted (the summary names
+the largest); a frame number that comes twice in a row is ignored with a warning and counted.
+
+Runs: each run of a stream goes to its own file. A TrackFrame with end_of_stream true (the
+tracker ended the stream's run: its publisher sent end_of_stream, or its frame numbers went
+back) closes the stream's file, flushed; the next run (a new TrackFrame.run, or frame numbers
+going back: a restarted tracker) starts a new file. The first file of stream S is OUT/S.txt,
+later ones OUT/S+2.txt, OUT/S+3.txt, ...: '+' never appears in a stream's own file name, so
+they cannot collide with another stream's. Track ids start again in each run.
 
 Class names (KITTI needs them) and the output section come from --config (a YAML file or a
 preset: default, kitti, mot, synthetic) and --set; without --config the preset kitti.
@@ -38,8 +46,11 @@ Stops on SIGINT/SIGTERM (exit 0, files flushed), after --count messages, once --
 frames were received, or after --idle-timeout seconds without messages (once one arrived).
 --latency measures now - stamp_ns (the steady clock, as cort-replay stamps; same host only) per
 message and prints p50/p99/max in microseconds at exit. --stats FILE writes the summary as JSON:
-messages, frames, invalid, repeated, tracks, per stream frames/rows/tracks/output, arrival_fps,
-dropped, lost and, with --latency, latency_us (p50, p99, max, mean, count).
+messages, frames, invalid, repeated, gaps, missing_frames, largest_gap (stream, first, last: the
+first and last missing frame; when gaps > 0), closed_end_of_stream, closed_restart, closed_exit,
+tracks, per file ("streams", by file name without .txt: S, S+2, ...) frames/rows/tracks/output/
+stream/run/closed/gaps/missing_frames (at most 1024 files; files_not_listed counts the rest),
+arrival_fps, dropped, lost and, with --latency, latency_us (p50, p99, max, mean, count).
 
 Domain: --domain, else the CORT_DOMAIN_ID environment variable, else 0.
 Exit status: 0 on success (also --help, --version), 1 on bad configuration, unwritable output
@@ -53,7 +64,7 @@ int main(int argc, char** argv) {
   app::CommonOptions common;
   tools::RecordNodeOptions options;
   std::string format = "kitti";
-  app.add_option("-o,--output", options.output, "Output folder (OUT/<stream>.txt)")->required();
+  app.add_option("-o,--output", options.output, "Output folder (OUT/<stream>.txt; later runs OUT/<stream>+2.txt...)")->required();
   app.add_option("--format", format, "Result format: kitti or mot")->capture_default_str()->check(CLI::IsMember({"kitti", "mot"}));
   app::addCommonOptions(app, common, app::kConfig | app::kSet | app::kDomain | app::kBusyPoll | app::kQuiet | app::kStats);
   app.get_option("--config")->description("YAML file or preset name: class names and `output` (default: kitti)");
@@ -61,7 +72,7 @@ int main(int argc, char** argv) {
   app.get_option("--quiet")->description("Only the summary line");
   app.add_flag("--echo", options.echo, "Print each Tracks message: stream frame ntracks total_us");
   app.add_option("--count", options.count, "Exit after N Tracks messages (0 = no limit)");
-  app.add_option("--expect-frames", options.expect_frames, "Exit once N distinct frames (over all streams) arrived (0 = no limit)");
+  app.add_option("--expect-frames", options.expect_frames, "Exit once N frames (over all streams) were written (0 = no limit)");
   app.add_option("--idle-timeout", options.idle_timeout_s, "Exit after S seconds without messages, once one arrived (0 = never)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--latency", options.latency, "Measure now - stamp_ns per message; print p50/p99/max (us) at exit");
@@ -88,6 +99,13 @@ int main(int argc, char** argv) {
     std::printf("recorded %llu messages, %zu streams, %llu tracks%s\n", static_cast<unsigned long long>(s.messages),
                 s.streams.size(), static_cast<unsigned long long>(s.tracks),
                 s.invalid ? (", " + std::to_string(s.invalid) + " invalid skipped").c_str() : "");
+    if (s.gaps > 0)
+      std::printf("%llu gaps in the frame numbers, %llu frames missing; the largest: %s frames %lld to %lld\n",
+                  static_cast<unsigned long long>(s.gaps), static_cast<unsigned long long>(s.missing_frames),
+                  s.largest_gap.stream.c_str(), static_cast<long long>(s.largest_gap.first),
+                  static_cast<long long>(s.largest_gap.last));
+    if (s.repeated > 0)
+      std::printf("%llu repeated frames ignored\n", static_cast<unsigned long long>(s.repeated));
     if (s.latency_measured)
       std::printf("latency us: p50 %.1f p99 %.1f max %.1f (%llu messages, %.0f messages/s)\n", s.latency_p50_us,
                   s.latency_p99_us, s.latency_max_us, static_cast<unsigned long long>(s.latency_count), s.arrival_fps);

@@ -25,7 +25,25 @@ const std::string& createdFolder(const std::string& folder) {
   return folder;
 }
 
+// The `index`-th file (0-based) of `stream`: OUT/S.txt, then OUT/S+2.txt, OUT/S+3.txt...
+// resultFileName turns every '+' of a stream name into '_', so "S+2.txt" is no stream's first
+// file.
+fs::path runFile(const std::string& folder, const std::string& stream, std::uint32_t index) {
+  std::string name = app::resultFileName(stream);
+  if (index > 0) name.insert(name.size() - 4, "+" + std::to_string(index + 1));  // before ".txt"
+  return fs::path(folder) / name;
+}
+
 }  // namespace
+
+const char* toString(FileEnd end) {
+  switch (end) {
+    case FileEnd::EndOfStream: return "end_of_stream";
+    case FileEnd::Restart: return "restart";
+    case FileEnd::Exit: return "exit";
+  }
+  return "exit";
+}
 
 RecordNode::RecordNode(RecordNodeOptions options)
     : options_(std::move(options)),
@@ -67,13 +85,16 @@ void RecordNode::run() {
 void RecordNode::onMessage(const msg::TrackFrame& message, Clock::time_point now) {
   if (summary_.messages++ == 0) first_arrival_ = now;
   last_arrival_ = now;
-  if (options_.latency) {
+  if (options_.latency && !message.end_of_stream()) {
     const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(now.time_since_epoch()).count();
     latencies_.add(static_cast<double>(now_ns - message.stamp_ns()) / 1000.0);
   }
   if (options_.echo) {
-    std::printf("%s %lld %zu %.1f\n", message.stream().c_str(), static_cast<long long>(message.frame()),
-                message.tracks().size(), static_cast<double>(message.timings().total_us()));
+    if (message.end_of_stream())
+      std::printf("%s %lld end_of_stream\n", message.stream().c_str(), static_cast<long long>(message.frame()));
+    else
+      std::printf("%s %lld %zu %.1f\n", message.stream().c_str(), static_cast<long long>(message.frame()),
+                  message.tracks().size(), static_cast<double>(message.timings().total_us()));
     std::fflush(stdout);
   }
   FrameResult result;
@@ -85,45 +106,75 @@ void RecordNode::onMessage(const msg::TrackFrame& message, Clock::time_point now
     log_ << "cort-record: warning: skipping message (" << message.stream() << "): " << e.what() << "\n";
     return;
   }
-  StreamOrder& s = streams_[message.stream()];
-  if (s.file == nullptr) s.file = &writer_.file(message.stream());
-  const std::int64_t frame = message.frame();
-  if ((s.started && frame < s.next) || s.held.count(frame)) {
-    ++summary_.repeated;
-    log_ << "cort-record: warning: " << message.stream() << " frame " << frame << " repeated, ignored\n";
+  if (message.end_of_stream()) {
+    // The run's last message (its tracks, all Deleted, are no rows): the file is complete.
+    const auto it = streams_.find(message.stream());
+    if (it != streams_.end()) close(it, FileEnd::EndOfStream);
     return;
   }
-  ++summary_.frames;
-  if (!s.started || frame == s.next) {
-    s.started = true;
-    write(s, frame, result.tracks);
-  } else {
-    s.held.emplace(frame, std::move(result.tracks));
-  }
-  drain(s, false);
+  if (StreamFile* s = fileFor(message)) write(*s, message.frame(), result.tracks);
 }
 
-// Frames are written, and their tracks counted, in frame order: a track's Deleted report then
-// always follows its last reported frame, which keeps the id count bounded.
-void RecordNode::write(StreamOrder& s, std::int64_t frame, const std::vector<TrackReport>& tracks) {
+RecordNode::StreamFile* RecordNode::fileFor(const msg::TrackFrame& message) {
+  const std::string& stream = message.stream();
+  auto it = streams_.find(stream);
+  if (it != streams_.end()) {
+    StreamFile& s = it->second;
+    if (s.run == message.run() && message.frame() == s.last) {
+      ++summary_.repeated;
+      log_ << "cort-record: warning: " << stream << " frame " << message.frame() << " repeated, ignored\n";
+      return nullptr;
+    }
+    if (s.run == message.run() && message.frame() > s.last) return &s;
+    close(it, FileEnd::Restart);  // a new run, or a restarted tracker
+  }
+  StreamFile s;
+  s.index = runs_.start(stream);
+  s.name = s.index == 0 ? stream : stream + "+" + std::to_string(s.index + 1);
+  const fs::path path = runFile(options_.output, stream, s.index);
+  s.key = path.string();
+  s.file = &writer_.file(s.key, path);
+  s.run = message.run();
+  s.last = message.frame();
+  return &streams_.insert_or_assign(stream, std::move(s)).first->second;
+}
+
+// Frames are written, and their tracks counted, in arrival order, which is the tracker's order:
+// a track's Deleted report follows its last reported frame, which keeps the id count bounded.
+void RecordNode::write(StreamFile& s, std::int64_t frame, const std::vector<TrackReport>& tracks) {
+  // (frame > s.last first: then s.last + 1 cannot overflow.)
+  if (s.file->frames() > 0 && frame > s.last && frame != s.last + 1) {
+    const FrameGap gap{s.name, s.last + 1, frame - 1};
+    ++s.gaps;
+    s.missing_frames += gap.size();
+    ++summary_.gaps;
+    summary_.missing_frames += gap.size();
+    if (summary_.gaps == 1 || gap.size() > summary_.largest_gap.size()) summary_.largest_gap = gap;
+  }
   s.file->writeFrame(frame, tracks);
-  s.next = frame + 1;
+  s.last = frame;
+  ++summary_.frames;
 }
 
-void RecordNode::drain(StreamOrder& s, bool all) {
-  while (!s.held.empty() && (all || s.held.begin()->first == s.next || s.held.size() > kMaxHeld)) {
-    write(s, s.held.begin()->first, s.held.begin()->second);
-    s.held.erase(s.held.begin());
+void RecordNode::close(Streams::iterator stream, FileEnd why) {
+  StreamFile& s = stream->second;
+  const app::ResultFile file = writer_.release(s.key);  // flushed and closed
+  ++(why == FileEnd::EndOfStream ? summary_.closed_end_of_stream
+                                 : why == FileEnd::Restart ? summary_.closed_restart : summary_.closed_exit);
+  summary_.tracks += file.tracks();
+  if (summary_.streams.size() < kMaxListedFiles) {
+    summary_.streams.push_back(
+        {s.name, file.frames(), file.rows(), file.tracks(), file.path(), stream->first, s.run, why, s.gaps, s.missing_frames});
+  } else {
+    ++summary_.files_not_listed;
   }
+  runs_.ended(stream->first, s.index + 1);
+  streams_.erase(stream);
 }
 
 void RecordNode::finish() {
-  for (auto& [name, s] : streams_) drain(s, true);
+  while (!streams_.empty()) close(streams_.begin(), FileEnd::Exit);
   writer_.close();
-  for (const auto& [name, f] : writer_.files()) {
-    summary_.streams.push_back({name, f.frames(), f.rows(), f.tracks(), f.path()});
-    summary_.tracks += f.tracks();
-  }
   // Arrival rate from the first to the last message: the throughput the pipeline sustained.
   summary_.arrival_span_s = std::chrono::duration<double>(last_arrival_ - first_arrival_).count();
   summary_.arrival_fps = summary_.messages > 1 && summary_.arrival_span_s > 0
@@ -150,6 +201,12 @@ nlohmann::json toJson(const RecordSummary& summary) {
                    {"frames", summary.frames},
                    {"invalid", summary.invalid},
                    {"repeated", summary.repeated},
+                   {"gaps", summary.gaps},
+                   {"missing_frames", summary.missing_frames},
+                   {"closed_end_of_stream", summary.closed_end_of_stream},
+                   {"closed_restart", summary.closed_restart},
+                   {"closed_exit", summary.closed_exit},
+                   {"files_not_listed", summary.files_not_listed},
                    {"tracks", summary.tracks},
                    {"stream_count", summary.streams.size()},
                    {"streams", nlohmann::json::object()},
@@ -157,8 +214,14 @@ nlohmann::json toJson(const RecordSummary& summary) {
                    {"arrival_fps", summary.arrival_fps},
                    {"dropped", summary.dropped},
                    {"lost", summary.lost}};
+  if (summary.gaps > 0)
+    j["largest_gap"] = {{"stream", summary.largest_gap.stream},
+                        {"first", summary.largest_gap.first},
+                        {"last", summary.largest_gap.last}};
   for (const auto& s : summary.streams)
-    j["streams"][s.stream] = {{"frames", s.frames}, {"rows", s.rows}, {"tracks", s.tracks}, {"output", s.output}};
+    j["streams"][s.stream] = {{"frames", s.frames}, {"rows", s.rows},     {"tracks", s.tracks},
+                              {"output", s.output}, {"stream", s.source}, {"run", s.run},
+                              {"closed", toString(s.closed)}, {"gaps", s.gaps}, {"missing_frames", s.missing_frames}};
   if (summary.latency_measured)
     j["latency_us"] = {{"p50", summary.latency_p50_us}, {"p99", summary.latency_p99_us},
                        {"max", summary.latency_max_us}, {"mean", summary.latency_mean_us},

@@ -1,13 +1,22 @@
 #pragma once
 // RecordNode: cort-record's process. Subscribes to cort/tracks and writes one result file per
-// stream (app::ResultWriter), frames in frame order: a frame that arrives ahead of a missing one
-// is held until the gap fills (or the run ends, or kMaxHeld frames wait); a repeated frame is
-// ignored with a warning; a message that does not convert (or names a class the KITTI table does
-// not have) is skipped and counted.
+// stream and run (app::ResultWriter), frames in arrival order: DDS delivers one writer's samples
+// of an instance (a stream) in order, so nothing is held back. A gap in the frame numbers is
+// written as a gap, and counted; an exactly repeated frame number is ignored and counted; a
+// message that does not convert (or names a class the KITTI table does not have) is skipped and
+// counted.
+//
+// Runs: a TrackFrame with end_of_stream true closes its stream's file (flushed) and forgets the
+// stream; a new TrackFrame.run, or a frame number going back (a restarted tracker), starts a new
+// file. The first file of stream S is OUT/S.txt, later ones OUT/S+2.txt, OUT/S+3.txt, ... (S
+// made safe by app::resultFileName, which never leaves a '+', so these cannot be another
+// stream's). Memory is bounded by the streams open at once: a closed file is released, the
+// summary lists at most kMaxListedFiles files, and app::StreamRuns remembers how many files a
+// bounded number of ended streams had.
 //
 // run() records until stop() (any thread), SIGINT/SIGTERM (cort::dds::shutdownRequested()),
-// `count` messages, `expect_frames` distinct frames or `idle_timeout_s` without a message, then
-// writes the held frames and closes the files.
+// `count` messages, `expect_frames` frames or `idle_timeout_s` without a message, then closes
+// the files.
 
 #include <atomic>
 #include <chrono>
@@ -22,6 +31,7 @@
 
 #include "cort/app/latency_histogram.hpp"
 #include "cort/app/result_writer.hpp"
+#include "cort/app/stream_runs.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/topic_io.hpp"
 #include "cort/tracker/class_names.hpp"
@@ -46,20 +56,43 @@ struct RecordNodeOptions {
   std::ostream* log = nullptr;      // nullptr = std::cerr
 };
 
+// Why a result file was closed.
+enum class FileEnd { EndOfStream, Restart, Exit };
+const char* toString(FileEnd end);
+
+// One result file: one run of one stream.
 struct RecordedStream {
-  std::string stream;
+  std::string stream;  // the file's name: the stream's for its first file, "S+2", "S+3"... after
   std::uint64_t frames = 0, rows = 0, tracks = 0;
   std::string output;
+  std::string source;  // the stream (TrackFrame.stream)
+  std::uint32_t run = 0;  // TrackFrame.run of its first frame
+  FileEnd closed = FileEnd::Exit;
+  std::uint64_t gaps = 0, missing_frames = 0;
+};
+
+// A run of frame numbers missing from a file.
+struct FrameGap {
+  std::string stream;
+  std::int64_t first = 0, last = 0;  // the first and last missing frame
+  std::uint64_t size() const { return static_cast<std::uint64_t>(last) - static_cast<std::uint64_t>(first) + 1; }
 };
 
 struct RecordSummary {
   int domain = 0;
   std::uint64_t messages = 0;
-  std::uint64_t frames = 0;    // distinct frames over all streams
+  std::uint64_t frames = 0;    // frames written, over all streams
   std::uint64_t invalid = 0;   // skipped: did not convert, or an unknown class
-  std::uint64_t repeated = 0;  // frames that came again, ignored
-  std::uint64_t tracks = 0;    // distinct track ids, summed over the streams
-  std::vector<RecordedStream> streams;
+  std::uint64_t repeated = 0;  // frames whose number came again in a row, ignored
+  std::uint64_t tracks = 0;    // distinct track ids, summed over the files
+  std::uint64_t gaps = 0;            // jumps in a file's frame numbers
+  std::uint64_t missing_frames = 0;  // the frame numbers they skipped
+  FrameGap largest_gap;              // meaningful when gaps > 0
+  std::uint64_t closed_end_of_stream = 0;  // files closed by an end_of_stream TrackFrame
+  std::uint64_t closed_restart = 0;        // by a new run or a frame number going back
+  std::uint64_t closed_exit = 0;           // open when the recorder stopped
+  std::uint64_t files_not_listed = 0;      // beyond kMaxListedFiles
+  std::vector<RecordedStream> streams;  // one per file, in the order they were closed
   double arrival_span_s = 0.0;  // first to last message
   double arrival_fps = 0.0;     // the rate the pipeline sustained
   std::uint64_t dropped = 0;    // reader queue overflows
@@ -83,23 +116,31 @@ class RecordNode {
   void stop() { stop_ = true; }
   const RecordSummary& summary() const { return summary_; }
 
-  // More frames than this held for one stream: a frame is missing for good, write on.
-  static constexpr std::size_t kMaxHeld = 4096;
+  // The summary lists this many files; later ones are only counted (files_not_listed).
+  static constexpr std::size_t kMaxListedFiles = 1024;
 
  private:
   using TracksReader = dds::Reader<msg::TrackFrame, msg::TrackFramePubSubType>;
-  // A stream's place in frame order.
-  struct StreamOrder {
+  // A stream's open file: one run.
+  struct StreamFile {
     app::ResultFile* file = nullptr;
-    bool started = false;
-    std::int64_t next = 0;                                  // the frame to write next
-    std::map<std::int64_t, std::vector<TrackReport>> held;  // frames that arrived early (all their tracks)
+    std::string key;          // writer_'s name for it: its path
+    std::string name;         // RecordedStream::stream
+    std::uint32_t index = 0;  // the stream's files before this one
+    std::uint32_t run = 0;
+    std::int64_t last = 0;    // the last frame written (the first to come, before it is written)
+    std::uint64_t gaps = 0, missing_frames = 0;
   };
+  using Streams = std::map<std::string, StreamFile>;
 
   bool finished() const;
   void onMessage(const msg::TrackFrame& message, std::chrono::steady_clock::time_point now);
-  void write(StreamOrder& s, std::int64_t frame, const std::vector<TrackReport>& tracks);
-  void drain(StreamOrder& s, bool all);
+  // The file `message`'s frame goes to: the stream's open one, or a new one (no file open, a new
+  // run, a frame number going back). nullptr for a frame number that came again (counted).
+  StreamFile* fileFor(const msg::TrackFrame& message);
+  void write(StreamFile& s, std::int64_t frame, const std::vector<TrackReport>& tracks);
+  // Closes and forgets the stream's file.
+  void close(Streams::iterator stream, FileEnd why);
   void finish();
 
   RecordNodeOptions options_;
@@ -108,7 +149,8 @@ class RecordNode {
   app::ResultWriter writer_;
   dds::Participant participant_;
   std::unique_ptr<TracksReader> reader_;
-  std::map<std::string, StreamOrder> streams_;
+  Streams streams_;       // open files, by stream
+  app::StreamRuns runs_;  // how many files ended streams had
   app::LatencyHistogram latencies_;  // fixed memory however long the recording runs
   std::chrono::steady_clock::time_point first_arrival_, last_arrival_;
   RecordSummary summary_;

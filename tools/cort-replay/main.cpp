@@ -28,8 +28,12 @@ Reads the detection sequences of INPUT (the layouts cort-track accepts) and publ
 as a cort::msg::DetectionFrame on cort/detections, and, with --embeddings, a cort::msg::EmbeddingFrame on
 cort/embeddings (every frame; dimension 0 when a frame has none). One DDS stream (the `stream`
 key) per sequence, named after the sequence (--stream renames a single one). Sequences are
-published one after another. DetectionFrame.stamp_ns is the steady clock at publication, so a
-subscriber on the same host can measure latency.
+published one after another; once a sequence's frames are acknowledged, an end_of_stream
+DetectionFrame (no detections) ends its stream, so the tracker ends the stream's run and frees
+it, and recorders close the stream's file as the replay goes. DetectionFrame.stamp_ns is the
+steady clock at publication, so a subscriber on the same host can measure latency; frame_rate
+is 0, so the tracker counts missing frames by frame number (the stamps follow the replay's pace,
+not the camera's).
 
 INPUT layouts (--format auto tells them apart):
   kitti      a KITTI tracking label_02-layout file (18th column = score) or a folder of them
@@ -49,7 +53,7 @@ Before publishing, waits up to --wait-timeout seconds for --wait-subscribers mat
 cort/detections (and of cort/embeddings when used); without them it warns and publishes anyway.
 At the end it waits for every RELIABLE sample to be acknowledged and prints
 "published N frames (M detections) in T s"; --stats FILE writes the figures as JSON (frames,
-detections, seconds, frames_per_second, interrupted, per stream).
+detections, seconds, frames_per_second, ends, interrupted, per stream).
 
 Domain: --domain, else the CORT_DOMAIN_ID environment variable, else 0.
 Exit status: 0 on success (also --help, --version), 1 on bad input or configuration or a DDS

@@ -126,6 +126,10 @@ void ReplayNode::publish(const app::SequenceInput& input, std::size_t index, app
     } else if (reliable && s.frames > 0 && s.frames % kAckEvery == 0) {
       if (!waitForAcknowledgments()) break;
     }
+    // stamp_ns is the publication time, for end-to-end latency, not the capture time, so
+    // frame_rate stays 0 (toDetectionsMessage): the tracker then counts the frames in between by
+    // their numbers, as cort-track does, and not by these stamps (which follow the pace, and
+    // bunch up at --max-speed).
     info.stamp_ns = nowNs();
     // Embeddings first: the tracker joins them to the detections of the same frame.
     if (embeddings_ && !embeddings_->write(dds::toEmbeddingsMessage(frame, stream, "recorded")))
@@ -136,6 +140,7 @@ void ReplayNode::publish(const app::SequenceInput& input, std::size_t index, app
     s.detections += frame.detections.size();
     if ((s.frames & 63) == 0) bar.update(index * 1000 + s.frames * 1000 / seq.frames.size(), stream);
   }
+  if (!stopping() && !seq.frames.empty()) endStream(stream, seq.frames.back().number);
   s.seconds = std::chrono::duration<double>(Clock::now() - seq_start).count();
   summary_.frames += s.frames;
   summary_.detections += s.detections;
@@ -148,12 +153,26 @@ void ReplayNode::publish(const app::SequenceInput& input, std::size_t index, app
   summary_.streams.push_back(std::move(s));
 }
 
+void ReplayNode::endStream(const std::string& stream, std::int64_t last_frame) {
+  // Wait until the sequence's frames and embeddings are acknowledged: the tracker then holds its
+  // last frame's embeddings before it sees the end and tracks the frames still waiting.
+  if (options_.reliability == dds::Reliability::Reliable && !waitForAcknowledgments()) return;
+  msg::DetectionFrame end;
+  end.stream(stream);
+  end.frame(last_frame);
+  end.stamp_ns(nowNs());
+  end.end_of_stream(true);
+  if (!detections_->write(end)) throw std::runtime_error("cort/detections: write failed at the end of " + stream);
+  ++summary_.ends;
+}
+
 nlohmann::json toJson(const ReplaySummary& summary) {
   nlohmann::json j{{"domain", summary.domain},
                    {"frames", summary.frames},
                    {"detections", summary.detections},
                    {"seconds", summary.seconds},
                    {"frames_per_second", summary.frames_per_second},
+                   {"ends", summary.ends},
                    {"subscribers_matched", summary.subscribers_matched},
                    {"interrupted", summary.interrupted},
                    {"streams", nlohmann::json::array()}};

@@ -4,6 +4,10 @@
 // another, paced at the recorded rate (or a given one, times a speed) or as fast as RELIABLE
 // flow control allows.
 //
+// After each sequence it publishes an end_of_stream DetectionFrame (no detections), once the
+// sequence's frames are acknowledged: the tracker ends the stream's run and forgets it, and
+// recorders close the stream's file as the replay goes.
+//
 // run() waits for the subscribers, publishes, and waits for every RELIABLE sample to be
 // acknowledged. stop() (any thread) or SIGINT/SIGTERM (cort::dds::shutdownRequested()) end it
 // early; summary().interrupted then says so.
@@ -61,6 +65,7 @@ struct ReplaySummary {
   std::uint64_t frames = 0, detections = 0;
   double seconds = 0.0;  // from the first frame to the last acknowledgment
   double frames_per_second = 0.0;
+  std::uint64_t ends = 0;  // end_of_stream messages published (one per sequence completed)
   bool subscribers_matched = true;  // --wait-subscribers readers matched in time
   bool interrupted = false;         // stopped before every frame was published and acknowledged
   std::vector<ReplayStreamSummary> streams;
@@ -89,6 +94,8 @@ class ReplayNode {
   bool waitForReaders(W& writer);
   bool waitForAcknowledgments();
   void publish(const app::SequenceInput& input, std::size_t index, app::ProgressBar& bar);
+  // The stream's end_of_stream message, after its frames are acknowledged (RELIABLE).
+  void endStream(const std::string& stream, std::int64_t last_frame);
 
   ReplayNodeOptions options_;
   std::ostream& log_;
