@@ -83,6 +83,7 @@ void SolverNode::run() {
     }
     auto message = frames_->take(std::chrono::milliseconds(active ? 100 : 10));
     if (message) solve(*message);
+    tracks_->unregisterAcknowledged();  // the ended streams' instances (endStream)
   }
   if (tracks_->matchedReaders() > 0) tracks_->waitForAcknowledgments(std::chrono::seconds(2));
   summary_.streams = solvers_.size();
@@ -131,7 +132,12 @@ ClassSolver& SolverNode::solverOf(const msg::GroupFrame& message) {
 }
 
 void SolverNode::endStream(const msg::GroupFrame& message) {
-  if (solvers_.erase(message.stream()) > 0) ++summary_.runs_ended;
+  if (solvers_.erase(message.stream()) == 0) return;
+  ++summary_.runs_ended;
+  // Free the stream's instance on the answers' topic (an endpoint holds kMaxStreams at once).
+  msg::GroupTracks key;
+  key.stream(message.stream());
+  tracks_->unregisterWhenAcknowledged(key);
 }
 
 nlohmann::json toJson(const SolverSummary& summary) {

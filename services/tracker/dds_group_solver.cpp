@@ -130,6 +130,7 @@ void GroupLink::endStream(const std::string& stream, std::uint32_t run, std::int
   end.end_of_stream(true);
   // Best effort: a solver that misses it starts afresh on the next run's first frame anyway.
   if (frames_.matchedReaders() > 0) (void)frames_.write(end);
+  frames_.unregisterWhenAcknowledged(end);  // free the stream's instance
 }
 
 std::optional<msg::GroupTracks> GroupLink::await(const std::string& stream, std::uint32_t run, std::int64_t frame,

@@ -91,6 +91,8 @@ class GroupLink {
   // GroupFrame whose end_of_stream is true (`frame`: the run's last, on the tracking clock) and
   // forgets the stream's mailbox.
   void endStream(const std::string& stream, std::uint32_t run, std::int64_t frame);
+  // Unregisters the ended streams' instances once everything sent is acknowledged.
+  void unregisterEndedStreams() { frames_.unregisterAcknowledged(); }
 
  private:
   void deliver(msg::GroupTracks&& message);  // under mutex_

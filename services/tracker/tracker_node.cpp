@@ -217,6 +217,11 @@ void TrackerNode::endRun(const std::string& stream, std::int64_t stamp_ns, RunEn
   streams_.erase(it);
 }
 
+void TrackerNode::unregisterEndedStreams() {
+  tracks_->unregisterAcknowledged();
+  for (auto& [g, link] : links_) link->unregisterEndedStreams();
+}
+
 void TrackerNode::forgetRemoteStreams() {
   // The runs do not end (no TrackFrame says so), but remote solvers outlive this process: a
   // tracker started later must not continue these tracks.
@@ -237,6 +242,8 @@ void TrackerNode::publishRunEnd(const std::string& stream, const StreamState& s,
   message.run(s.run);
   message.end_of_stream(true);
   publish(message);
+  // Free the stream's instance (an endpoint holds kMaxStreams at once); a later run registers it again.
+  tracks_->unregisterWhenAcknowledged(message);
 }
 
 void TrackerNode::onEmbeddings(const msg::EmbeddingFrame& message, Clock::time_point now) {
@@ -451,6 +458,7 @@ void TrackerNode::run(std::chrono::milliseconds ack_timeout) {
     }
     std::vector<JoinedFrame> released = joiner_.release(Clock::now());
     if (!released.empty()) track(released);
+    unregisterEndedStreams();
     if (options_.idle_timeout_s > 0 && had_input && Clock::now() - last_input > idle) break;
   }
   forgetRemoteStreams();

@@ -184,6 +184,9 @@ class TrackerNode {
   void publishRunEnd(const std::string& stream, const StreamState& s, std::int64_t stamp_ns);
   // At exit: remote solvers forget the streams (GroupLink::endStream).
   void forgetRemoteStreams();
+  // Unregisters the DDS instances of ended streams once their samples are acknowledged
+  // (dds::Writer::unregisterWhenAcknowledged): an endpoint holds kMaxStreams at once.
+  void unregisterEndedStreams();
   // Takes every embeddings message already queued (a run's last frames may be waiting for them).
   void drainEmbeddings();
   // One released frame between solve and publish.

@@ -3,9 +3,10 @@
 // with end_of_stream true (the run, the last tracked frame, the stamp of the message that ended
 // it) listing every live track as Deleted and unreported, forgets the stream, and tracks what
 // follows as run 1 with a fresh Tracker: it equals a fresh local cort::Tracker on that part.
-// With a remote solver the solver starts the new run afresh too.
+// With a remote solver the solver starts the new run afresh too. Streams that come and go, more
+// than an endpoint holds at once, are all tracked.
 //
-// DDS domains 192, 193, 194.
+// DDS domains 192, 193, 194, 198.
 
 #include <signal.h>
 
@@ -196,6 +197,40 @@ TEST(TrackerRuns, ARemoteSolverStartsTheNewRunAfresh) {
   EXPECT_GE(cort::testing::count(solver, "runs_ended"), 1u) << car.log();
   EXPECT_LE(cort::testing::count(solver, "runs_ended"), 2u) << car.log();
   EXPECT_EQ(cort::testing::count(solver, "runs_replaced"), 0u) << "every run change came with its end";
+}
+
+// Streams come and go: more of them over the tracker's life than a DDS endpoint holds at once
+// (kMaxStreams instances), one after another at a camera's pace (100 Hz). Each ends with
+// end_of_stream, and every one is tracked and ended: the tracker unregisters an ended stream's
+// instance on cort/tracks once its samples are acknowledged (dds::Writer), and so does this
+// publisher on cort/detections.
+TEST(TrackerRuns, ManyStreamsComeAndGo) {
+  constexpr int kStreams = cort::dds::kMaxStreams + 16;
+  constexpr int kFrames = 5;
+  const auto scene = cort::testing::syntheticScene(kFrames, 57);
+  TrackerSession session("stream-runs-churn", 198, {"-c", "synthetic"}, false);
+  ASSERT_TRUE(session.ready()) << session.log();
+  auto next = std::chrono::steady_clock::now();
+  for (int s = 0; s < kStreams; ++s) {
+    const std::string name = "cam" + std::to_string(s);
+    for (int k = 0; k < kFrames; ++k) {
+      std::this_thread::sleep_until(next);  // the camera's pace, not ordering anything
+      next += 10ms;
+      cort::Frame f = scene.detections.frames[static_cast<std::size_t>(k)];
+      f.number = k;
+      ASSERT_TRUE(session.publish(cort::dds::toDetectionsMessage(f, {name, 1, 1242, 375}))) << "stream " << s;
+    }
+    cort::msg::DetectionFrame end = endOfStream(2);
+    end.stream(name);
+    ASSERT_TRUE(session.endStream(end)) << "stream " << s;
+    ASSERT_TRUE(session.waitForTracks(static_cast<std::size_t>((s + 1) * (kFrames + 1)), 30s))
+        << "stream " << s << "\n" << session.log();
+  }
+  ASSERT_EQ(session.finish(), 0) << session.log();
+  EXPECT_EQ(session.received().size(), static_cast<std::size_t>(kStreams * (kFrames + 1)));
+  EXPECT_EQ(session.stats().value("runs_ended_end_of_stream", 0), kStreams) << session.log();
+  EXPECT_EQ(session.stats().value("streams", 0), kStreams);
+  EXPECT_EQ(session.stats().value("publish_failures", -1), 0);
 }
 
 }  // namespace

@@ -71,6 +71,14 @@ class TrackerSession {
   }
   bool publish(const msg::DetectionFrame& detections) { return detections_->write(detections); }
   bool publish(const msg::EmbeddingFrame& embeddings) { return embeddings_ && embeddings_->write(embeddings); }
+  // Publishes `end` (a stream's end_of_stream), waits for the acknowledgments, and unregisters the
+  // stream's instance (as a publisher whose streams come and go must: docs/dds-interface.md).
+  bool endStream(const msg::DetectionFrame& end) {
+    const bool written = detections_->write(end);
+    (void)detections_->waitForAcknowledgments(std::chrono::seconds(10));
+    detections_->unregisterWhenAcknowledged(end);
+    return written;
+  }
 
   // Takes TrackFrames until `n` have come (true), or `timeout` passed.
   bool waitForTracks(std::size_t n, std::chrono::milliseconds timeout) {

@@ -163,6 +163,15 @@ void ReplayNode::endStream(const std::string& stream, std::int64_t last_frame) {
   end.stamp_ns(nowNs());
   end.end_of_stream(true);
   if (!detections_->write(end)) throw std::runtime_error("cort/detections: write failed at the end of " + stream);
+  // The stream is over: free its instance on both topics (an endpoint holds 64 at once), which
+  // happens once everything is acknowledged (dds::Writer): at once after this wait.
+  if (options_.reliability == dds::Reliability::Reliable) (void)waitForAcknowledgments();
+  detections_->unregisterWhenAcknowledged(end);
+  if (embeddings_) {
+    msg::EmbeddingFrame key;
+    key.stream(stream);
+    embeddings_->unregisterWhenAcknowledged(key);
+  }
   ++summary_.ends;
 }
 

@@ -16,6 +16,8 @@
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
+#include <deque>
+#include <iterator>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
@@ -113,8 +115,39 @@ class Writer {
   // False when Fast DDS refuses the sample (e.g. a RELIABLE history stays full past
   // max_blocking_time).
   bool write(const T& sample) {
+    if (has_ended_.load(std::memory_order_acquire)) resume(sample);
     // The C API takes void*; it does not modify the sample.
     return writer_->write(const_cast<T*>(&sample));
+  }
+
+  // The stream (instance) `key` is keyed on has ended (only its key fields matter): it is
+  // unregistered once the readers have acknowledged everything written so far, by a later
+  // write() or unregisterAcknowledged(). An endpoint holds kMaxStreams instances at once and
+  // never drops one by itself, so a writer whose streams come and go must unregister them; the
+  // writer then forgets the instance, and a reader that needs the room reuses it.
+  // Why not at once: unregistered right after its last samples, instances stayed registered
+  // for good (TrackerRuns.ManyStreamsComeAndGo failed at the 78th stream). As we read Fast DDS
+  // 2.9.1, it removes an unregistered instance's samples from inside its loop over the samples
+  // just acknowledged (StatefulWriter::check_acked_status), which then misses notifications
+  // when the instance still had samples there.
+  // Once everything is acknowledged the VOLATILE history is empty, and the unregistration is its
+  // instance's only sample. Writing the instance again cancels it.
+  void unregisterWhenAcknowledged(const T& key) {
+    std::lock_guard<std::mutex> lock(ended_mutex_);
+    ended_.emplace_back(instanceOf(key), key);
+    if (ended_.size() > static_cast<std::size_t>(kMaxStreams)) ended_.pop_front();  // could not all be registered
+    has_ended_.store(true, std::memory_order_release);
+    unregisterAcknowledgedLocked();
+  }
+  // Unregisters the ended instances if everything written is acknowledged (see above).
+  void unregisterAcknowledged() {
+    std::lock_guard<std::mutex> lock(ended_mutex_);
+    unregisterAcknowledgedLocked();
+  }
+  // Ended instances not unregistered yet.
+  std::size_t endedInstances() const {
+    std::lock_guard<std::mutex> lock(ended_mutex_);
+    return ended_.size();
   }
 
   // True once at least `count` readers are matched.
@@ -122,6 +155,7 @@ class Writer {
   bool waitForReaders(int count, std::chrono::duration<Rep, Period> timeout) {
     return listener_.matches.waitFor(count, timeout);
   }
+
 
   // RELIABLE only: true once every matched reader acknowledged every sample. Call before exit,
   // or the last samples may never arrive.
@@ -139,6 +173,32 @@ class Writer {
   eprosima::fastdds::dds::DataWriter& get() const { return *writer_; }
 
  private:
+  // A write of an ended instance takes it back; the others may be unregistered by now.
+  void resume(const T& sample) {
+    const auto handle = instanceOf(sample);
+    std::lock_guard<std::mutex> lock(ended_mutex_);
+    for (auto it = ended_.begin(); it != ended_.end();)
+      it = it->first == handle ? ended_.erase(it) : std::next(it);
+    unregisterAcknowledgedLocked();
+  }
+  // The instance `sample` is keyed on (DataWriter::lookup_instance is not implemented in 2.9.1).
+  static eprosima::fastrtps::rtps::InstanceHandle_t instanceOf(const T& sample) {
+    PubSubType type;
+    eprosima::fastrtps::rtps::InstanceHandle_t handle;
+    type.getKey(const_cast<T*>(&sample), &handle, false);
+    return handle;
+  }
+  void unregisterAcknowledgedLocked() {
+    using eprosima::fastrtps::types::ReturnCode_t;
+    // Not the per-instance wait_for_acknowledgments: in 2.9.1 it reads the last sample of an
+    // instance whose samples are all gone (acknowledged, VOLATILE) from an empty vector.
+    if (ended_.empty() || writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 0)) != ReturnCode_t::RETCODE_OK)
+      return;
+    for (auto& [handle, key] : ended_) (void)writer_->unregister_instance(&key, handle);
+    ended_.clear();
+    has_ended_.store(false, std::memory_order_release);
+  }
+
   struct Listener : eprosima::fastdds::dds::DataWriterListener {
     explicit Listener(Writer& owner) : owner(owner) {}
     void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
@@ -160,6 +220,9 @@ class Writer {
   Listener listener_;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  mutable std::mutex ended_mutex_;
+  std::deque<std::pair<eprosima::fastrtps::rtps::InstanceHandle_t, T>> ended_;  // to unregister
+  std::atomic<bool> has_ended_{false};
 };
 
 template <class T, class PubSubType>
