@@ -28,9 +28,10 @@
 // end_of_stream DetectionFrame or a frame number that goes back (the publisher restarted): its
 // frames still waiting for embeddings are tracked (IoU-only if need be), one TrackFrame with
 // end_of_stream true lists its live tracks as Deleted, remote solvers are told (a GroupFrame
-// with end_of_stream), and the stream is forgotten; the next frame starts run + 1 with a fresh
-// Tracker (ids start again). Memory is bounded by the streams running, not those ever seen
-// (app::StreamRuns remembers only the run numbers of a bounded number of ended streams).
+// with end_of_stream), and the stream is forgotten (its DDS instances unregistered once
+// acknowledged); the next frame starts run + 1 with a fresh Tracker (ids start again). Memory is
+// bounded by the streams running, not those ever seen (app::StreamRuns remembers only the run
+// numbers of a bounded number of ended streams).
 //
 // Invalid input never stops the service: a message that fails cort::dds::validate or that
 // Tracker::step rejects (std::invalid_argument, e.g. an unknown class id) is reported on the log
