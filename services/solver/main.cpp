@@ -27,7 +27,9 @@ Runs the configuration of the cort-tracker it serves, and solves its class group
 every cort/group/<NAME>/frames message (one frame of one stream: the group's detections, their
 frame-level indices and embeddings) is solved by that stream's cort::ClassSolver, and the tracks
 (local ids, detection indices mapped back to the frame) are published on cort/group/<NAME>/tracks.
-The tracks are identical to those of the tracker's own local solver.
+The tracks are identical to those of the tracker's own local solver. A stream's solver is dropped
+when the tracker ends the stream's run (a GroupFrame with end_of_stream), and replaced by a fresh
+one when a frame of another run (GroupFrame.run) comes.
 
 Configuration. Without -c, --set, --groups and --mode (the usual way) the solver adopts the
 tracker's: it waits, up to --wait-config seconds (0: no limit; Ctrl-C stops it), for the first
@@ -49,7 +51,8 @@ cort-tracker --remote-groups NAME to use it; services/solver/README.md describes
 
 Stops on SIGINT/SIGTERM and prints "solved N frames, skipped M invalid"; --stats FILE writes
 the summary as JSON (group, solver_id, config_fingerprint, config_source, solved, invalid,
-refused_frames, refused_configurations, publish_failures, streams, activated).
+refused_frames, refused_configurations, publish_failures, streams, runs_ended, runs_replaced,
+activated).
 
 Exit status: 0 on success (also --help, --version), 1 on bad configuration (an unknown
 --group included), no configuration within --wait-config, or a DDS failure, 2 on bad

@@ -180,6 +180,7 @@ void SolverNode::run() {
     }
     auto message = frames_->take(std::chrono::milliseconds(active ? 100 : 10));
     if (message) solve(*message);
+    tracks_->unregisterAcknowledged();  // the ended streams' instances (endStream)
   }
   if (tracks_->matchedReaders() > 0) tracks_->waitForAcknowledgments(std::chrono::seconds(2));
   summary_.streams = solvers_.size();
@@ -187,6 +188,10 @@ void SolverNode::run() {
 
 void SolverNode::solve(const msg::GroupFrame& message) {
   if (!accepts(message)) return;
+  if (message.end_of_stream()) {
+    endStream(message);
+    return;
+  }
   const ClassGroup& group = configuration_->group;
   Frame frame;
   try {
@@ -198,19 +203,41 @@ void SolverNode::solve(const msg::GroupFrame& message) {
     if (++summary_.invalid <= 100) log_ << "cort-solver: skipped: " << e.what() << "\n";
     return;
   }
-  auto& solver = solvers_[message.stream()];
-  if (!solver) solver = std::make_unique<ClassSolver>(group, groupConfig(configuration_->tracker, group));
+  ClassSolver& solver = solverOf(message);
   local_.resize(frame.detections.size());
   std::iota(local_.begin(), local_.end(), 0);
-  std::vector<TrackReport> reports = solver->step(frame, local_);
+  std::vector<TrackReport> reports = solver.step(frame, local_);
   for (TrackReport& r : reports)
     if (r.detection_index >= 0) r.detection_index = index_[static_cast<std::size_t>(r.detection_index)];
-  if (!tracks_->write(
-          dds::toGroupTracksMessage(reports, solver->timings(), message.stream(), group.name, message.frame()))) {
+  msg::GroupTracks answer =
+      dds::toGroupTracksMessage(reports, solver.timings(), message.stream(), group.name, message.frame());
+  answer.run(message.run());
+  if (!tracks_->write(answer)) {
     ++summary_.publish_failures;
     log_ << "cort-solver: warning: cannot publish tracks of frame " << message.frame() << "\n";
   }
   ++summary_.solved;
+}
+
+ClassSolver& SolverNode::solverOf(const msg::GroupFrame& message) {
+  StreamSolver& s = solvers_[message.stream()];
+  if (!s.solver || s.run != message.run()) {
+    // A new run of the stream whose end we did not see (or a restarted tracker): start afresh.
+    if (s.solver) ++summary_.runs_replaced;
+    const ClassGroup& group = configuration_->group;
+    s.solver = std::make_unique<ClassSolver>(group, groupConfig(configuration_->tracker, group));
+    s.run = message.run();
+  }
+  return *s.solver;
+}
+
+void SolverNode::endStream(const msg::GroupFrame& message) {
+  if (solvers_.erase(message.stream()) == 0) return;
+  ++summary_.runs_ended;
+  // Free the stream's instance on the answers' topic (an endpoint holds kMaxStreams at once).
+  msg::GroupTracks key;
+  key.stream(message.stream());
+  tracks_->unregisterWhenAcknowledged(key);
 }
 
 nlohmann::json toJson(const SolverSummary& summary) {
@@ -225,6 +252,8 @@ nlohmann::json toJson(const SolverSummary& summary) {
           {"refused_configurations", summary.refused_configurations},
           {"publish_failures", summary.publish_failures},
           {"streams", summary.streams},
+          {"runs_ended", summary.runs_ended},
+          {"runs_replaced", summary.runs_replaced},
           {"activated", summary.activated}};
 }
 

@@ -86,6 +86,10 @@ class ResultWriter {
   void check(const std::vector<TrackReport>& tracks, const std::vector<bool>& reported,
              const ClassNames& classes) const;
   void close();  // every file; throws as ResultFile::close
+  // Closes `name`'s file and forgets it, handing it back for its counts: a stream that ended
+  // (cort-record), so that the writer holds only the open files however many streams come and
+  // go. Throws as ResultFile::close; std::out_of_range when there is no such file.
+  ResultFile release(const std::string& name);
 
   ResultFormat format() const { return format_; }
   const std::map<std::string, ResultFile>& files() const { return files_; }
