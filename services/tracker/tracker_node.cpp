@@ -198,7 +198,6 @@ void TrackerNode::announceSolvers() {
     status.config_fingerprint(config_fingerprint_);
     status.frames_solved(0);
     status.active(true);
-    solver_ids_.push_back(status.solver_id());
     if (!status_->write(status)) log_ << "cort-tracker: warning: cannot publish " << dds::topic::kSolverStatus << " for "
                                        << status.solver_id() << "\n";
   }
@@ -413,7 +412,7 @@ void TrackerNode::publish(const msg::TrackFrame& message) {
   // A KEEP_ALL writer's write() gives up after the reliability max_blocking_time (100 ms) while a
   // reader is a whole history behind; --lossless means waiting as long as it takes.
   bool written = tracks_->write(message);
-  while (!written && options_.lossless && !dds::shutdownRequested() && tracks_->matchedReaders() > 0)
+  while (!written && options_.lossless && !stopping() && tracks_->matchedReaders() > 0)
     written = tracks_->write(message);
   if (!written) ++publish_failures_;
 }
@@ -496,7 +495,7 @@ void TrackerNode::startUp() {
   }
   if (options_.wait_subscribers > 0) {
     const auto deadline = Clock::now() + options_.wait_subscribers_timeout;
-    while (!dds::shutdownRequested() && !tracks_->waitForReaders(options_.wait_subscribers, std::chrono::milliseconds(50)))
+    while (!stopping() && !tracks_->waitForReaders(options_.wait_subscribers, std::chrono::milliseconds(50)))
       if (Clock::now() >= deadline) {
         log_ << "cort-tracker: warning: fewer than " << options_.wait_subscribers << " " << dds::topic::kTracks
              << " subscriber(s) after " << options_.wait_subscribers_timeout.count() << " ms; starting anyway\n";
@@ -514,12 +513,14 @@ void TrackerNode::startUp() {
   }
 }
 
+bool TrackerNode::stopping() const { return stop_ || dds::shutdownRequested(); }
+
 void TrackerNode::run(std::chrono::milliseconds ack_timeout) {
   startUp();
   auto last_input = Clock::now();
   bool had_input = false;
   const auto idle = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.idle_timeout_s));
-  while (!dds::shutdownRequested() && !finished()) {
+  while (!stopping() && !finished()) {
     auto until = joiner_.nextDeadline();
     if (until == Clock::time_point::max()) until = Clock::now() + kPollSlice;
     if (ingest(until)) {

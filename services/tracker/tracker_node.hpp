@@ -43,6 +43,7 @@
 // fingerprint is not used (dds_group_solver.hpp), and a DetectionFrame whose class_names differ
 // from the configured classes is rejected: one error per stream naming both tables, then counted.
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <deque>
@@ -144,13 +145,14 @@ class TrackerNode {
   TrackerNode& operator=(const TrackerNode&) = delete;
 
   // Start-up (remote solvers, then wait_subscribers tracks readers, then the input readers), then
-  // runs until cort::dds::shutdownRequested(), max_frames or the idle timeout, then waits (up to
-  // `ack_timeout`) for every tracks reader to acknowledge what was published.
+  // runs until stop(), cort::dds::shutdownRequested(), max_frames or the idle timeout, then waits
+  // (up to `ack_timeout`) for every tracks reader to acknowledge what was published.
   void run(std::chrono::milliseconds ack_timeout = std::chrono::milliseconds(5000));
+  // Ends run() within one input poll (100 ms). Safe from any thread.
+  void stop() { stop_ = true; }
 
   TrackerNodeSummary summary() const;
   int domainId() const { return participant_.domainId(); }
-  const std::vector<std::string>& solverIds() const { return solver_ids_; }
   // Names of the groups solved remotely.
   std::vector<std::string> remoteGroups() const;
   // Threads of the pool shared by every stream's Tracker (config.threads; 0 = one per core).
@@ -235,6 +237,7 @@ class TrackerNode {
   void publish(const msg::TrackFrame& message);
   void error(std::uint64_t& counter, const std::string& message);
   bool finished() const { return options_.max_frames > 0 && frames_ >= options_.max_frames; }
+  bool stopping() const;  // stop() or SIGINT/SIGTERM
 
   TrackerNodeOptions options_;
   std::ostream& log_;
@@ -250,7 +253,7 @@ class TrackerNode {
   StreamJoiner joiner_;
   std::map<std::string, StreamState> streams_;
   app::StreamRuns ended_runs_;  // run numbers of ended streams
-  std::vector<std::string> solver_ids_;
+  std::atomic<bool> stop_{false};
   // Remote groups: group index -> its link (with the status monitor they share).
   std::unique_ptr<SolverMonitor> monitor_;
   std::map<std::size_t, std::unique_ptr<GroupLink>> links_;
