@@ -6,7 +6,7 @@
 //    same detections (IoU-only: the peer publishes no embeddings).
 //
 // Traffic stays on loopback, with or without a private network namespace: the Fast DDS processes
-// run under a UDPv4 127.0.0.1 profile with unicast discovery (written below) and Cyclone under
+// run under deploy/dds/loopback.xml (UDPv4 on 127.0.0.1, unicast discovery) and Cyclone under
 // services/examples/cyclone_peer/cyclonedds-loopback.xml; both sides find each other at the RTPS
 // well-known ports (docs/dds-interface.md, "Talking to CORT from another DDS").
 // Start-up is ordered by matching, never by sleeping: cort-tracker --wait-subscribers 1 waits for
@@ -23,13 +23,16 @@
 #include <gtest/gtest.h>
 
 #include "integration/child_process.hpp"
+#include "integration/dds_pipeline.hpp"
 #include "integration/run_command.hpp"
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using cort::testing::ChildProcess;
+using cort::testing::domainArg;
 using cort::testing::readFile;
 using cort::testing::runCommand;
+using cort::testing::waitForLog;
 
 namespace {
 
@@ -37,62 +40,18 @@ constexpr int kSampleFrames = 200;  // deploy/samples/synthetic
 const std::string kClasses = "Car,Pedestrian,Cyclist";  // the synthetic preset's classes, in order
 
 fs::path sample() { return fs::path(CORT_SOURCE_DIR) / "deploy" / "samples" / "synthetic"; }
-std::string domainArg(int domain) { return " --domain " + std::to_string(domain); }
 std::string peer() { return std::string(CORT_CYCLONE_PEER_BIN) + " --classes " + kClasses; }
 
-// A Fast DDS profile that keeps CORT's processes on 127.0.0.1 and discovers peers there by
-// unicast: UDPv4 only, bound to 127.0.0.1; the metatraffic locator without a port takes the
-// well-known port of the participant; initial peers 127.0.0.1 probe the well-known ports of
-// participant indices 0..9 (Cyclone's index among them).
-constexpr const char* kFastDdsLoopbackProfile = R"(<?xml version="1.0" encoding="UTF-8"?>
-<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
-  <transport_descriptors>
-    <transport_descriptor>
-      <transport_id>loopback_udp</transport_id>
-      <type>UDPv4</type>
-      <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
-      <maxInitialPeersRange>10</maxInitialPeersRange>
-    </transport_descriptor>
-  </transport_descriptors>
-  <participant profile_name="loopback_unicast" is_default_profile="true">
-    <rtps>
-      <userTransports><transport_id>loopback_udp</transport_id></userTransports>
-      <useBuiltinTransports>false</useBuiltinTransports>
-      <builtin>
-        <metatrafficUnicastLocatorList>
-          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
-        </metatrafficUnicastLocatorList>
-        <initialPeersList>
-          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
-        </initialPeersList>
-      </builtin>
-    </rtps>
-  </participant>
-</profiles>
-)";
-
-// Every process this test starts inherits the loopback configuration of both vendors.
+// Every process this test starts inherits the loopback configuration of both vendors: Fast DDS's
+// is deploy/dds/loopback.xml (FASTRTPS_DEFAULT_PROFILES_FILE, set for every test by CMake).
 class CycloneInterop : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    const fs::path dir = cort::testing::scratchDir("cyclone-config");
-    cort::testing::writeFile(dir / "fastdds-loopback.xml", kFastDdsLoopbackProfile);
-    ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", (dir / "fastdds-loopback.xml").c_str(), 1);
+    ASSERT_NE(std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"), nullptr) << "run under ctest (deploy/dds/loopback.xml)";
     const fs::path cyclone = fs::path(CORT_SOURCE_DIR) / "services/examples/cyclone_peer/cyclonedds-loopback.xml";
     ::setenv("CYCLONEDDS_URI", ("file://" + cyclone.string()).c_str(), 1);
   }
 };
-
-// Waits until `child`'s log contains `text`; false if the child exits or `timeout` passes first.
-bool waitForLog(ChildProcess& child, const std::string& text, std::chrono::seconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (child.log().find(text) != std::string::npos) return true;
-    if (!child.running()) return child.log().find(text) != std::string::npos;
-    std::this_thread::sleep_for(20ms);
-  }
-  return false;
-}
 
 // (a) for one input: the sample's detections, with its embeddings when `embeddings`, and
 // `settings` (--set ...) given to cort-track and cort-tracker alike, never to the peer.

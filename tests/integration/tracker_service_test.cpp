@@ -39,6 +39,7 @@
 #include "cortPubSubTypes.h"
 #include "integration/child_process.hpp"
 #include "integration/run_command.hpp"
+#include "integration/tracker_session.hpp"
 
 namespace {
 
@@ -168,23 +169,7 @@ ServiceRun runService(const std::string& name, int domain, std::vector<std::stri
 // The service's answer for one frame equals the local tracker's exactly (boxes are doubles).
 void expectSameTracks(const cort::FrameResult& local, const cort::msg::TrackFrame& got) {
   ASSERT_EQ(got.frame(), local.frame);
-  ASSERT_EQ(got.tracks().size(), local.tracks.size()) << "frame " << local.frame;
-  for (std::size_t i = 0; i < local.tracks.size(); ++i) {
-    const cort::TrackReport& l = local.tracks[i];
-    const cort::msg::Track& g = got.tracks()[i];
-    SCOPED_TRACE("frame " + std::to_string(local.frame) + " track " + std::to_string(i));
-    EXPECT_EQ(g.id(), l.id);
-    EXPECT_EQ(g.class_id(), l.class_id);
-    EXPECT_EQ(static_cast<int>(g.state()), static_cast<int>(l.state));
-    EXPECT_EQ(g.box().x1(), l.box.x1);
-    EXPECT_EQ(g.box().y1(), l.box.y1);
-    EXPECT_EQ(g.box().x2(), l.box.x2);
-    EXPECT_EQ(g.box().y2(), l.box.y2);
-    EXPECT_EQ(g.hits(), l.hits);
-    EXPECT_EQ(g.misses(), l.misses);
-    EXPECT_EQ(g.detection_index(), l.detection_index);
-    EXPECT_EQ(static_cast<int>(g.stage()), static_cast<int>(l.stage));
-  }
+  cort::testing::expectSameTracks(local, got);
 }
 
 // Tracks `frames` (valid ones only) locally and compares with the service's messages for `stream`.

@@ -97,5 +97,57 @@ TEST(StreamJoiner, BoundedPendingAndNoWaitWithoutEmbeddings) {
   EXPECT_FALSE(p[0].iou_only);
 }
 
+TEST(StreamJoinerRuns, EndingARunHandsOutTheWaitingFramesAndForgetsTheStream) {
+  StreamJoiner j(true, 1h);
+  const auto t0 = StreamJoiner::Clock::time_point{};
+  j.addDetections("cam0", frameOf(1, 2), t0);
+  j.addEmbeddings("cam0", 1, rows(2), t0);
+  j.addDetections("cam0", frameOf(2, 1), t0);  // its embeddings never come
+  j.addEmbeddings("cam0", 9, rows(1), t0);      // for a frame that never comes
+  j.addDetections("cam1", frameOf(1, 1), t0);
+  const auto out = j.endStream("cam0", false);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].frame.number, 1);
+  EXPECT_FALSE(out[0].iou_only);
+  EXPECT_EQ(out[1].frame.number, 2);
+  EXPECT_TRUE(out[1].iou_only);
+  EXPECT_EQ(j.stats().run_end, 1u);
+  EXPECT_EQ(j.stats().stale_embeddings, 1u);
+  EXPECT_EQ(j.streams(), 1u);  // cam1 only
+  EXPECT_TRUE(j.endStream("cam9", false).empty());
+  // The stream comes back: frame numbers from 1 again, nothing of the old run left.
+  j.addDetections("cam0", frameOf(1, 1), t0);
+  j.addEmbeddings("cam0", 1, rows(1), t0);
+  const auto again = j.release(t0);
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_EQ(again[0].stream, "cam0");
+  EXPECT_FALSE(again[0].iou_only);
+}
+
+TEST(StreamJoinerRuns, ARestartKeepsTheNewRunsEmbeddingsThatCameFirst) {
+  StreamJoiner j(true, 1h);
+  const auto t0 = StreamJoiner::Clock::time_point{};
+  for (int f = 0; f < 5; ++f) {
+    j.addEmbeddings("cam0", f, rows(1), t0);
+    j.addDetections("cam0", frameOf(f, 1), t0);
+  }
+  EXPECT_EQ(j.release(t0).size(), 5u);
+  // The publisher restarts: frame 0's embeddings come before the detections that show it.
+  j.addEmbeddings("cam0", 0, rows(2), t0);
+  EXPECT_EQ(j.stats().stale_embeddings, 1u);  // as far as anyone can tell yet
+  EXPECT_TRUE(j.endStream("cam0", true).empty());
+  j.addDetections("cam0", frameOf(0, 2), t0);
+  const auto out = j.release(t0);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_FALSE(out[0].iou_only);
+  EXPECT_EQ(out[0].frame.embeddings.rows(), 2);
+  EXPECT_EQ(j.stats().stale_embeddings, 0u);  // it was the new run's
+  // Without a restart they go with the stream.
+  j.addEmbeddings("cam0", 0, rows(2), t0);
+  EXPECT_TRUE(j.endStream("cam0", false).empty());
+  EXPECT_EQ(j.streams(), 0u);
+  EXPECT_EQ(j.stats().stale_embeddings, 1u);
+}
+
 }  // namespace
 }  // namespace cort::service
