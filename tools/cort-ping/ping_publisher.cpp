@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "cort/dds/shutdown_signal.hpp"
+#include "cort/dds/stamp.hpp"
 
 namespace cort::tools {
 
@@ -13,10 +14,6 @@ namespace {
 
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
-
-std::int64_t nowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
-}
 
 }  // namespace
 
@@ -61,7 +58,7 @@ void PingPublisher::run() {
       writer_->waitForAcknowledgments(10s);
     }
     m.frame(static_cast<std::int64_t>(i));
-    m.stamp_ns(nowNs());
+    m.stamp_ns(dds::stampNs());
     if (!writer_->write(m)) throw std::runtime_error("write failed at message " + std::to_string(i));
     ++summary_.sent;
   }

@@ -2,6 +2,7 @@
 
 #include "cort/app/latency_histogram.hpp"
 #include "cort/dds/shutdown_signal.hpp"
+#include "cort/dds/stamp.hpp"
 
 namespace cort::tools {
 
@@ -30,8 +31,7 @@ void PingSubscriber::run() {
       continue;
     }
     waited_since = now;
-    const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(now.time_since_epoch()).count();
-    latency.add(static_cast<double>(now_ns - m->stamp_ns()) / 1000.0);
+    latency.add(dds::latencyUs(m->stamp_ns(), now));
     if (r.received++ == 0) first = now;
     last = now;
   }

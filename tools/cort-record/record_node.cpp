@@ -11,6 +11,7 @@
 #include "cort/dds/convert.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/shutdown_signal.hpp"
+#include "cort/dds/stamp.hpp"
 
 namespace fs = std::filesystem;
 
@@ -91,8 +92,7 @@ void RecordNode::onMessage(const msg::TrackFrame& message, Clock::time_point now
   if (summary_.messages++ == 0) first_arrival_ = now;
   last_arrival_ = now;
   if (options_.latency && !message.end_of_stream()) {
-    const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(now.time_since_epoch()).count();
-    latencies_.add(static_cast<double>(now_ns - message.stamp_ns()) / 1000.0);
+    latencies_.add(dds::latencyUs(message.stamp_ns(), now));
   }
   if (options_.echo) {
     if (message.end_of_stream())

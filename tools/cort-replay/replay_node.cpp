@@ -12,6 +12,7 @@
 #include "cort/app/run_main.hpp"
 #include "cort/dds/convert.hpp"
 #include "cort/dds/shutdown_signal.hpp"
+#include "cort/dds/stamp.hpp"
 #include "cort/io/formats.hpp"
 
 namespace cort::tools {
@@ -20,10 +21,6 @@ namespace {
 
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
-
-std::int64_t nowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
-}
 
 // Checked before any DDS entity exists.
 ReplayNodeOptions checked(ReplayNodeOptions options) {
@@ -130,7 +127,7 @@ void ReplayNode::publish(const app::SequenceInput& input, std::size_t index, app
     // frame_rate stays 0 (toDetectionsMessage): the tracker then counts the frames in between by
     // their numbers, as cort-track does, and not by these stamps (which follow the pace, and
     // bunch up at --max-speed).
-    info.stamp_ns = nowNs();
+    info.stamp_ns = dds::stampNs();
     // Embeddings first: the tracker joins them to the detections of the same frame.
     if (embeddings_ && !embeddings_->write(dds::toEmbeddingsMessage(frame, stream, "recorded")))
       throw std::runtime_error("cort/embeddings: write failed at " + stream + " frame " + std::to_string(frame.number));
@@ -163,7 +160,7 @@ void ReplayNode::endStream(const std::string& stream, std::int64_t last_frame) {
   msg::DetectionFrame end;
   end.stream(stream);
   end.frame(last_frame);
-  end.stamp_ns(nowNs());
+  end.stamp_ns(dds::stampNs());
   end.end_of_stream(true);
   if (!detections_->write(end)) throw std::runtime_error("cort/detections: write failed at the end of " + stream);
   // The stream is over: free its instance on both topics (an endpoint holds 64 at once), which
