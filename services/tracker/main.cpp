@@ -141,6 +141,54 @@ void describe(const service::TrackerNode& node, const app::EffectiveConfig& effe
     std::cerr << "cort-tracker: note: stage2 is disabled; embeddings are joined but unused\n";
 }
 
+// cort-tracker's own options: those that fill TrackerNodeOptions directly, and those kept here
+// in command-line units (milliseconds, seconds, names) until apply().
+struct TrackerCli {
+  std::string reliability = "reliable", remote_groups;
+  int join_wait_ms = 20, solver_timeout_ms = 500;
+  double wait_solvers = 10.0, wait_timeout = 10.0;
+
+  void add(CLI::App& app, service::TrackerNodeOptions& options) {
+    app.get_option("--threads")->description("Worker threads per stream; 0 = one per core (default: config `threads`)");
+    app.get_option("--config")->description("YAML file or preset name (default: kitti)");
+    app.get_option("--quiet")->description("No start-up line and no summary (errors still go to stderr)");
+    app.add_flag("-e,--embeddings", options.expect_embeddings, "Subscribe cort/embeddings and join them with the detections");
+    app.add_option("--join-wait-ms", join_wait_ms, "Longest wait for a frame's embeddings before tracking it IoU-only")
+        ->capture_default_str()->check(CLI::Range(0, 60000));
+    app.add_option("--reliability", reliability, "QoS of cort/detections and cort/embeddings: reliable or best-effort")
+        ->capture_default_str()->check(CLI::IsMember({"reliable", "best-effort"}));
+    app.add_option("--frames", options.max_frames, "Exit after N frames tracked (tests, benchmarks); 0 = run until stopped")
+        ->capture_default_str();
+    app.add_option("--idle-timeout", options.idle_timeout_s, "Exit S seconds after the last input, once some came; 0 = never")
+        ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
+    app.add_option("--remote-groups", remote_groups,
+                   "Class groups solved by cort-solver processes: all or NAME,NAME (default: none, all local)");
+    app.add_option("--solver-timeout-ms", solver_timeout_ms, "Longest wait for a remote solver's answer before failover")
+        ->capture_default_str()->check(CLI::Range(1, 600000));
+    app.add_option("--wait-solvers", wait_solvers, "Start-up wait for every remote group's solver, seconds")
+        ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
+    app.add_option("--wait-subscribers", options.wait_subscribers,
+                   "Subscribe to the input only once N cort/tracks readers are matched (0 = at once)")
+        ->capture_default_str()->check(CLI::Range(0, 1000));
+    app.add_option("--wait-timeout", wait_timeout, "Longest --wait-subscribers wait, seconds; then start anyway")
+        ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
+    app.add_flag("--lossless", options.lossless,
+                 "cort/tracks waits for the slowest reader instead of letting it lose frames (recording a replay)");
+  }
+
+  void apply(service::TrackerNodeOptions& options) const {
+    options.join_wait = std::chrono::milliseconds(join_wait_ms);
+    options.reliability =
+        reliability == "best-effort" ? cort::dds::Reliability::BestEffort : cort::dds::Reliability::Reliable;
+    std::stringstream list(remote_groups);
+    for (std::string name; std::getline(list, name, ',');)
+      if (!name.empty()) options.remote_groups.push_back(name);
+    options.solver_timeout = std::chrono::milliseconds(solver_timeout_ms);
+    options.wait_solvers = seconds(wait_solvers);
+    options.wait_subscribers_timeout = seconds(wait_timeout);
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -148,35 +196,9 @@ int main(int argc, char** argv) {
   app.get_formatter()->column_width(34);
   app::CommonOptions common;
   service::TrackerNodeOptions options;
-  std::string reliability = "reliable", remote_groups;
-  int join_wait_ms = 20, solver_timeout_ms = 500;
-  double wait_solvers = 10.0, wait_timeout = 10.0;
+  TrackerCli cli;
   app::addCommonOptions(app, common, app::kTrackerConfig | app::kDomain | app::kBusyPoll | app::kQuiet | app::kStats);
-  app.get_option("--threads")->description("Worker threads per stream; 0 = one per core (default: config `threads`)");
-  app.get_option("--config")->description("YAML file or preset name (default: kitti)");
-  app.get_option("--quiet")->description("No start-up line and no summary (errors still go to stderr)");
-  app.add_flag("-e,--embeddings", options.expect_embeddings, "Subscribe cort/embeddings and join them with the detections");
-  app.add_option("--join-wait-ms", join_wait_ms, "Longest wait for a frame's embeddings before tracking it IoU-only")
-      ->capture_default_str()->check(CLI::Range(0, 60000));
-  app.add_option("--reliability", reliability, "QoS of cort/detections and cort/embeddings: reliable or best-effort")
-      ->capture_default_str()->check(CLI::IsMember({"reliable", "best-effort"}));
-  app.add_option("--frames", options.max_frames, "Exit after N frames tracked (tests, benchmarks); 0 = run until stopped")
-      ->capture_default_str();
-  app.add_option("--idle-timeout", options.idle_timeout_s, "Exit S seconds after the last input, once some came; 0 = never")
-      ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
-  app.add_option("--remote-groups", remote_groups,
-                 "Class groups solved by cort-solver processes: all or NAME,NAME (default: none, all local)");
-  app.add_option("--solver-timeout-ms", solver_timeout_ms, "Longest wait for a remote solver's answer before failover")
-      ->capture_default_str()->check(CLI::Range(1, 600000));
-  app.add_option("--wait-solvers", wait_solvers, "Start-up wait for every remote group's solver, seconds")
-      ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
-  app.add_option("--wait-subscribers", options.wait_subscribers,
-                 "Subscribe to the input only once N cort/tracks readers are matched (0 = at once)")
-      ->capture_default_str()->check(CLI::Range(0, 1000));
-  app.add_option("--wait-timeout", wait_timeout, "Longest --wait-subscribers wait, seconds; then start anyway")
-      ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
-  app.add_flag("--lossless", options.lossless,
-               "cort/tracks waits for the slowest reader instead of letting it lose frames (recording a replay)");
+  cli.add(app, options);
 
   return app::runMain(app, argc, argv, [&] {
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
@@ -187,20 +209,13 @@ int main(int argc, char** argv) {
     }
     options.config = config.tracker();
     options.mode = config.modes.front();
-    options.join_wait = std::chrono::milliseconds(join_wait_ms);
-    options.reliability = reliability == "best-effort" ? cort::dds::Reliability::BestEffort : cort::dds::Reliability::Reliable;
-    std::stringstream list(remote_groups);
-    for (std::string name; std::getline(list, name, ',');)
-      if (!name.empty()) options.remote_groups.push_back(name);
-    options.solver_timeout = std::chrono::milliseconds(solver_timeout_ms);
-    options.wait_solvers = seconds(wait_solvers);
-    options.wait_subscribers_timeout = seconds(wait_timeout);
     options.wait_mode = common.busy_poll ? cort::dds::WaitMode::Spin : cort::dds::WaitMode::Block;
+    cli.apply(options);
     app::StatsFile stats(common.stats_path, "cort-tracker");
 
     cort::dds::installShutdownHandlers();
     service::TrackerNode node(options);
-    if (!common.quiet) describe(node, config, options, reliability);
+    if (!common.quiet) describe(node, config, options, cli.reliability);
     node.run();
     const service::TrackerNodeSummary s = node.summary();
     if (!common.quiet) service::printSummary(s, !options.remote_groups.empty(), stdout);

@@ -100,26 +100,7 @@ int main(int argc, char** argv) {
     tools::RecordNode node(std::move(options));
     node.run();
     const tools::RecordSummary& s = node.summary();
-    for (const auto& f : s.streams)
-      if (!common.quiet)
-        std::printf("%s: %llu frames, %llu rows, %llu tracks -> %s\n", f.stream.c_str(),
-                    static_cast<unsigned long long>(f.frames), static_cast<unsigned long long>(f.rows),
-                    static_cast<unsigned long long>(f.tracks), f.output.c_str());
-    std::printf("recorded %llu messages, %zu streams, %llu tracks%s%s\n", static_cast<unsigned long long>(s.messages),
-                s.streams.size(), static_cast<unsigned long long>(s.tracks),
-                s.invalid ? (", " + std::to_string(s.invalid) + " invalid skipped").c_str() : "",
-                s.unconfigured ? (", " + std::to_string(s.unconfigured) + " without configuration").c_str() : "");
-    if (s.gaps > 0)
-      std::printf("%llu gaps in the frame numbers, %llu frames missing; the largest: %s frames %lld to %lld\n",
-                  static_cast<unsigned long long>(s.gaps), static_cast<unsigned long long>(s.missing_frames),
-                  s.largest_gap.stream.c_str(), static_cast<long long>(s.largest_gap.first),
-                  static_cast<long long>(s.largest_gap.last));
-    if (s.repeated > 0)
-      std::printf("%llu repeated frames ignored\n", static_cast<unsigned long long>(s.repeated));
-    if (s.latency_measured)
-      std::printf("latency us: p50 %.1f p99 %.1f max %.1f (%llu messages, %.0f messages/s)\n", s.latency_p50_us,
-                  s.latency_p99_us, s.latency_max_us, static_cast<unsigned long long>(s.latency_count), s.arrival_fps);
-    std::fflush(stdout);
+    tools::printSummary(s, common.quiet, stdout);
     stats.write(tools::toJson(s));
     return 0;
   });

@@ -289,6 +289,28 @@ void RecordNode::finish() {
             " run cort-tracker --lossless to make the tracker wait)\n";
 }
 
+void printSummary(const RecordSummary& s, bool quiet, std::FILE* out) {
+  for (const auto& f : s.streams)
+    if (!quiet)
+      std::fprintf(out, "%s: %llu frames, %llu rows, %llu tracks -> %s\n", f.stream.c_str(),
+                   static_cast<unsigned long long>(f.frames), static_cast<unsigned long long>(f.rows),
+                   static_cast<unsigned long long>(f.tracks), f.output.c_str());
+  std::fprintf(out, "recorded %llu messages, %zu streams, %llu tracks%s%s\n",
+               static_cast<unsigned long long>(s.messages), s.streams.size(), static_cast<unsigned long long>(s.tracks),
+               s.invalid ? (", " + std::to_string(s.invalid) + " invalid skipped").c_str() : "",
+               s.unconfigured ? (", " + std::to_string(s.unconfigured) + " without configuration").c_str() : "");
+  if (s.gaps > 0)
+    std::fprintf(out, "%llu gaps in the frame numbers, %llu frames missing; the largest: %s frames %lld to %lld\n",
+                 static_cast<unsigned long long>(s.gaps), static_cast<unsigned long long>(s.missing_frames),
+                 s.largest_gap.stream.c_str(), static_cast<long long>(s.largest_gap.first),
+                 static_cast<long long>(s.largest_gap.last));
+  if (s.repeated > 0) std::fprintf(out, "%llu repeated frames ignored\n", static_cast<unsigned long long>(s.repeated));
+  if (s.latency_measured)
+    std::fprintf(out, "latency us: p50 %.1f p99 %.1f max %.1f (%llu messages, %.0f messages/s)\n", s.latency_p50_us,
+                 s.latency_p99_us, s.latency_max_us, static_cast<unsigned long long>(s.latency_count), s.arrival_fps);
+  std::fflush(out);
+}
+
 nlohmann::json toJson(const RecordSummary& summary) {
   nlohmann::json j{{"domain", summary.domain},
                    {"messages", summary.messages},

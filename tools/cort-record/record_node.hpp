@@ -30,6 +30,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <cstdio>
 #include <deque>
 #include <iosfwd>
 #include <map>
@@ -201,6 +202,8 @@ class RecordNode {
   RecordSummary summary_;
 };
 
+// The summary's lines (one per file unless `quiet`, then the totals, gaps, repeats, latency).
+void printSummary(const RecordSummary& summary, bool quiet, std::FILE* out);
 nlohmann::json toJson(const RecordSummary& summary);
 
 }  // namespace cort::tools
