@@ -104,7 +104,7 @@ if(TARGET cort_dds)
   # 115, 120, 126, 127) in pipeline_test; with remote cort-solvers (116, 117, 119) in
   # remote_solver_test.
   # The configuration carried by the pipeline (cort/tracker_config): recorder, solvers and class
-  # tables in pipeline_config_test (domains 180-185) and class_table_test (186, 187).
+  # tables in pipeline_config_test (domains 180-185, 188, 200) and class_table_test (186, 187).
   foreach(test replay_record_test pipeline_test remote_solver_test pipeline_config_test class_table_test)
     cort_add_test(${test} integration/${test}.cpp)
     target_link_libraries(${test} PRIVATE cort_dds)

@@ -167,6 +167,25 @@ TEST(BlockingQueue, BothWaitModesDeliverInOrderAndTimeOut) {
   }
 }
 
+// A zero timeout polls: what is queued comes out, in order, and an empty queue answers at once
+// in either wait mode (no wait on the condition variable: cort-record polls a second topic per
+// message). Zero of any duration type, and a negative one, are the same.
+TEST(BlockingQueue, AZeroTimeoutPolls) {
+  for (auto mode : {cort::dds::WaitMode::Block, cort::dds::WaitMode::Spin}) {
+    cort::dds::BlockingQueue<int> queue(4);
+    queue.setWaitMode(mode);
+    EXPECT_FALSE(queue.pop(0ns).has_value());
+    EXPECT_FALSE(queue.pop(std::chrono::milliseconds(0)).has_value());
+    EXPECT_FALSE(queue.pop(-1s).has_value());
+    queue.push(7);
+    queue.push(8);
+    EXPECT_EQ(queue.pop(0ns), std::optional<int>(7));
+    EXPECT_EQ(queue.pop(std::chrono::seconds(0)), std::optional<int>(8));
+    EXPECT_FALSE(queue.pop(0ns).has_value());
+    EXPECT_EQ(queue.size(), 0u);
+  }
+}
+
 TEST(DdsSmoke, EmbeddingsRoundTrip) {
   cort::Frame frame = makeFrame(5);
   frame.embeddings.resize(5, 3);

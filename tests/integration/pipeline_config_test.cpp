@@ -9,11 +9,11 @@
 //  - a cort-solver given no configuration adopts the tracker's and serves it, with no failover;
 //    without a tracker it gives up after --wait-config;
 //  - tracks that arrive before their configuration wait for it; frames whose configuration never
-//    comes are counted, not silently dropped.
+//    comes are counted, not silently dropped, and at most 1024 wait at once.
 // Figures come from the processes' --stats JSON; the refusals are also checked as the error lines
 // they are. Start-up order comes from the processes' own waits, never from sleeps.
 //
-// Domains 180-185, 188.
+// Domains 180-185, 188, 200.
 
 #include <signal.h>
 
@@ -179,6 +179,53 @@ TEST(PipelineConfig, RecordWaitsForALateConfigurationAndCountsFramesWithoutOne) 
   EXPECT_EQ(stats["streams"]["orphan"]["rows"], 0);
   EXPECT_NE(record.log().find("no cort/tracker_config with fingerprint 000000000000dead"), std::string::npos)
       << record.log();
+}
+
+// The waiting is bounded: frames of 14 streams whose configuration never comes, more than
+// kMaxUnconfigured (1024) in all. Beyond the bound the oldest is given up at once (the warning
+// says the bound was reached) and every one is counted; the frames without a row are written.
+TEST(PipelineConfig, RecordWaitsForAtMost1024FramesWithoutAConfiguration) {
+  constexpr int kDomain = 200;
+  constexpr std::size_t kStreams = 14;
+  const fs::path dir = scratchDir("pipeline-config-bound");
+  const auto seq = makeScene(dir / "scene", 80, 5);
+  auto config = cort::config::parseConfig(*cort::config::presetYaml("synthetic"), "preset synthetic");
+  cort::applyMode(config.tracker, config.mode);
+  cort::Tracker tracker(config.tracker);
+  std::vector<cort::msg::TrackFrame> frames;
+  std::size_t first_row = seq.frames.size();
+  for (const cort::Frame& frame : seq.frames) {
+    frames.push_back(cort::dds::toTracksMessage(tracker.step(frame), "", 0, false, config.tracker.output));
+    frames.back().config_fingerprint(0xdead);
+    const auto& t = frames.back().tracks();
+    if (first_row == seq.frames.size() && std::any_of(t.begin(), t.end(), [](const auto& k) { return k.reported(); }))
+      first_row = frames.size() - 1;
+  }
+  const std::size_t waiting = kStreams * (frames.size() - first_row);
+  ASSERT_GT(waiting, 1024u);
+
+  Child record(std::string(CORT_RECORD_BIN) + " -o " + (dir / "out").string() + domainArg(kDomain) +
+                   statsArg(dir / "record.json"),
+               dir / "record.log");
+  {
+    cort::dds::Participant participant("pipeline_config_test", kDomain);
+    cort::dds::Writer<cort::msg::TrackFrame, cort::msg::TrackFramePubSubType> writer(participant, cort::dds::topic::kTracks,
+                                                                                cort::dds::tracksQos());
+    ASSERT_TRUE(writer.waitForReaders(1, 20s)) << record.log();
+    for (std::size_t s = 0; s < kStreams; ++s)
+      for (auto m : frames) {
+        m.stream("orphan-" + std::to_string(s));
+        ASSERT_TRUE(writer.write(m));
+      }
+    ASSERT_TRUE(writer.waitForAcknowledgments(20s));
+  }
+  record.signal(SIGINT);
+  ASSERT_EQ(record.wait(20s), 0) << record.log();
+  const auto stats = readStats(dir / "record.json");
+  EXPECT_EQ(count(stats, "unconfigured"), waiting) << stats.dump(1);
+  EXPECT_EQ(count(stats, "frames"), kStreams * first_row);
+  EXPECT_EQ(count(stats, "messages"), kStreams * frames.size());
+  EXPECT_NE(record.log().find("(1024 frames waited for theirs)"), std::string::npos) << record.log();
 }
 
 // cort-solver --set stage1.max_cost=0.5 for the Car group: the tracker sees another fingerprint on

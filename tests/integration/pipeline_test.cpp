@@ -110,7 +110,7 @@ SlowSubscriberRun runSlowSubscriber(int domain, const std::string& name, const s
     }
     last_arrival = std::chrono::steady_clock::now();
     run.received.push_back(m->frame());
-    std::this_thread::sleep_for(500us);
+    std::this_thread::sleep_for(500us);  // the slow subscriber
   }
   run.replay_exit = replay.wait(60s);
   run.tracker_exit = tracker.wait(60s);

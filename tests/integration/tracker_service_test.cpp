@@ -108,8 +108,10 @@ ServiceRun runService(const std::string& name, int domain, std::vector<std::stri
                       std::chrono::microseconds period = 5000us) {
   const auto dir = cort::testing::scratchDir(name);
   const std::string log_path = (dir / "cort-tracker.log").string();
-  args.insert(args.begin(), {CORT_TRACKER_BIN, "--domain", std::to_string(domain), "--idle-timeout", "30", "--stats",
-                             (dir / "stats.json").string()});
+  // --wait-subscribers 1: the tracker subscribes to detections only once its tracks writer has
+  // matched this process's reader, so seeing its detections reader means nothing is lost.
+  args.insert(args.begin(), {CORT_TRACKER_BIN, "--domain", std::to_string(domain), "--idle-timeout", "30",
+                             "--wait-subscribers", "1", "--wait-timeout", "30", "--stats", (dir / "stats.json").string()});
   ServiceRun run;
   {
     ChildProcess service(args, log_path);
@@ -126,9 +128,6 @@ ServiceRun runService(const std::string& name, int domain, std::vector<std::stri
                            (!embeddings || embeddings->waitForReaders(1, 30s));
       EXPECT_TRUE(matched) << "cort-tracker never matched; its log:\n" << cort::testing::readFile(log_path);
       if (matched) {
-        // Matching is seen by each side separately; give the service's tracks writer time to see
-        // our reader too (VOLATILE: it would not send to a reader it does not know yet).
-        std::this_thread::sleep_for(300ms);
         std::atomic<bool> stop{false};
         std::thread receiver([&] {
           const auto end = std::chrono::steady_clock::now() + 60s;
