@@ -536,6 +536,11 @@ void TrackerNode::run(std::chrono::milliseconds ack_timeout) {
   if (tracks_->matchedReaders() > 0 && !tracks_->waitForAcknowledgments(ack_timeout))
     log_ << "cort-tracker: warning: not every " << dds::topic::kTracks << " reader acknowledged within "
          << ack_timeout.count() << " ms\n";
+  // A recorder names classes from the configuration: it must have it before this writer goes
+  // (TRANSIENT_LOCAL only helps while the tracker runs).
+  if (config_writer_->matchedReaders() > 0 && !config_writer_->waitForAcknowledgments(ack_timeout))
+    log_ << "cort-tracker: warning: not every " << dds::topic::kTrackerConfig << " reader acknowledged within "
+         << ack_timeout.count() << " ms\n";
 }
 
 TrackerNodeSummary TrackerNode::summary() const {

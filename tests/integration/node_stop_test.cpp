@@ -5,7 +5,8 @@
 // run() (its endpoints matched by this process, or its first log line), then calls stop() and
 // expects run() to return (30 s is a hang guard, not a timing claim: run() polls every 100 ms).
 //
-// DDS domain 189.
+// DDS domains 189 and 201-204: one per test, as ctest runs the cases in parallel (an adopting
+// solver would adopt another case's tracker configuration).
 
 #include <chrono>
 #include <filesystem>
@@ -34,8 +35,6 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
 namespace {
-
-constexpr int kDomain = 189;
 
 cort::config::CortConfig syntheticConfig() {
   auto c = cort::config::parseConfig(*cort::config::presetYaml("synthetic"), "preset synthetic");
@@ -92,6 +91,7 @@ class SharedLog : public std::streambuf {
 };
 
 TEST(NodeStop, TrackerNodeWaitingForInput) {
+  constexpr int kDomain = 189;
   const cort::testing::ShmCleanup cleanup(kDomain);
   SharedLog log;
   cort::service::TrackerNodeOptions options;
@@ -110,6 +110,7 @@ TEST(NodeStop, TrackerNodeWaitingForInput) {
 }
 
 TEST(NodeStop, RecordNodeRecording) {
+  constexpr int kDomain = 201;
   const cort::testing::ShmCleanup cleanup(kDomain);
   const fs::path dir = cort::testing::scratchDir("node-stop-record");
   SharedLog log;
@@ -123,6 +124,7 @@ TEST(NodeStop, RecordNodeRecording) {
 }
 
 TEST(NodeStop, SolverNodeServingItsOwnConfiguration) {
+  constexpr int kDomain = 202;
   const cort::testing::ShmCleanup cleanup(kDomain);
   SharedLog log;
   cort::service::SolverNodeOptions options;
@@ -137,6 +139,7 @@ TEST(NodeStop, SolverNodeServingItsOwnConfiguration) {
 }
 
 TEST(NodeStop, SolverNodeAdoptingAConfiguration) {
+  constexpr int kDomain = 203;
   const cort::testing::ShmCleanup cleanup(kDomain);
   SharedLog log;
   cort::service::SolverNodeOptions options;
@@ -150,6 +153,7 @@ TEST(NodeStop, SolverNodeAdoptingAConfiguration) {
 }
 
 TEST(NodeStop, ReplayNodeWaitingForSubscribers) {
+  constexpr int kDomain = 204;
   const cort::testing::ShmCleanup cleanup(kDomain);
   const fs::path dir = cort::testing::scratchDir("node-stop-replay");
   cort::testing::makeScene(dir / "scene", 20, 5);

@@ -168,6 +168,9 @@ TEST(RecordRuns, GapsAreWrittenAsGapsRepeatsIgnoredAndARestartedTrackerStartsAFi
     end_message.config_fingerprint(fingerprint);
     ASSERT_TRUE(writer.write(end_message));
     ASSERT_TRUE(writer.waitForAcknowledgments(30s));
+    // The configuration too, before its writer goes: the recorder may not have matched it yet.
+    ASSERT_TRUE(configuration.waitForReaders(1, 30s));
+    ASSERT_TRUE(configuration.waitForAcknowledgments(30s));
   }
   const auto stats = stopRecorder(record, dir);
   EXPECT_EQ(readFile(dir / "out" / "cam0.txt"), first.str());
