@@ -104,29 +104,28 @@ void RecordNode::onMessage(const msg::TrackFrame& message, Clock::time_point now
   }
   // A stream's frames stay in arrival order: behind a waiting frame, the next ones wait too.
   if (waiting_.count(message.stream()) == 0) {
-    if (auto classes = classesOf(message)) {
-      record(message, std::move(classes));
+    if (const ClassNames* classes = classesOf(message)) {
+      record(message, *classes);
       return;
     }
   }
   await(message);
 }
 
-std::shared_ptr<const ClassNames> RecordNode::classesOf(const msg::TrackFrame& message) const {
-  if (options_.format == app::ResultFormat::Mot) return no_classes_;
+const ClassNames* RecordNode::classesOf(const msg::TrackFrame& message) const {
+  if (options_.format == app::ResultFormat::Mot) return &no_classes_;
   const auto it = tables_.find(message.config_fingerprint());
-  if (it != tables_.end()) return it->second;
+  if (it != tables_.end()) return &it->second;
   // No row, no class name needed (e.g. a frame before any track is confirmed).
   for (const msg::Track& t : message.tracks())
     if (t.reported()) return nullptr;
-  return no_classes_;
+  return &no_classes_;
 }
 
 void RecordNode::takeConfigurations(std::chrono::milliseconds timeout) {
   bool added = false;
   for (auto m = configs_->take(timeout); m; m = configs_->take(std::chrono::nanoseconds(0))) {
-    if (tables_.count(m->fingerprint()) != 0) continue;
-    tables_.emplace(m->fingerprint(), std::make_shared<const ClassNames>(m->class_names()));
+    if (!tables_.try_emplace(m->fingerprint(), m->class_names()).second) continue;
     table_order_.push_back(m->fingerprint());
     ++summary_.configurations;
     added = true;
@@ -142,11 +141,10 @@ void RecordNode::takeConfigurations(std::chrono::milliseconds timeout) {
   waiting.swap(unconfigured_);
   std::set<std::string> blocked;
   for (msg::TrackFrame& m : waiting) {
-    std::shared_ptr<const ClassNames> classes;
-    if (blocked.count(m.stream()) == 0) classes = classesOf(m);
+    const ClassNames* classes = blocked.count(m.stream()) == 0 ? classesOf(m) : nullptr;
     if (classes) {
       unwait(m.stream());
-      record(m, std::move(classes));
+      record(m, *classes);
     } else {
       blocked.insert(m.stream());
       unconfigured_.push_back(std::move(m));
@@ -178,26 +176,24 @@ void RecordNode::giveUp(const msg::TrackFrame& message, const std::string& when)
             " (is its cort-tracker on this domain?)\n";
 }
 
-void RecordNode::record(const msg::TrackFrame& message, std::shared_ptr<const ClassNames> classes) {
-  FrameRows rows;
+void RecordNode::record(const msg::TrackFrame& message, const ClassNames& classes) {
   try {
-    rows.tracks = dds::toFrameResult(message).tracks;
-    rows.reported.reserve(message.tracks().size());
-    for (const msg::Track& t : message.tracks()) rows.reported.push_back(t.reported());
-    writer_.check(rows.tracks, rows.reported, *classes);
+    tracks_ = dds::toFrameResult(message).tracks;
+    reported_.clear();
+    for (const msg::Track& t : message.tracks()) reported_.push_back(t.reported());
+    writer_.check(tracks_, reported_, classes);
   } catch (const std::exception& e) {
     ++summary_.invalid;
     log_ << "cort-record: warning: skipping message (" << message.stream() << "): " << e.what() << "\n";
     return;
   }
-  rows.classes = std::move(classes);
   if (message.end_of_stream()) {
     // The run's last message (its tracks, all Deleted, are no rows): the file is complete.
     const auto it = streams_.find(message.stream());
     if (it != streams_.end()) close(it, FileEnd::EndOfStream);
     return;
   }
-  if (StreamFile* s = fileFor(message)) write(*s, message.frame(), rows);
+  if (StreamFile* s = fileFor(message)) write(*s, message.frame(), classes);
 }
 
 RecordNode::StreamFile* RecordNode::fileFor(const msg::TrackFrame& message) {
@@ -226,7 +222,7 @@ RecordNode::StreamFile* RecordNode::fileFor(const msg::TrackFrame& message) {
 
 // Frames are written, and their tracks counted, in arrival order, which is the tracker's order:
 // a track's Deleted report follows its last reported frame, which keeps the id count bounded.
-void RecordNode::write(StreamFile& s, std::int64_t frame, const FrameRows& rows) {
+void RecordNode::write(StreamFile& s, std::int64_t frame, const ClassNames& classes) {
   // (frame > s.last first: then s.last + 1 cannot overflow.)
   if (s.file->frames() > 0 && frame > s.last && frame != s.last + 1) {
     const FrameGap gap{s.name, s.last + 1, frame - 1};
@@ -236,7 +232,7 @@ void RecordNode::write(StreamFile& s, std::int64_t frame, const FrameRows& rows)
     summary_.missing_frames += gap.size();
     if (summary_.gaps == 1 || gap.size() > summary_.largest_gap.size()) summary_.largest_gap = gap;
   }
-  s.file->writeFrame(frame, rows.tracks, rows.reported, *rows.classes);
+  s.file->writeFrame(frame, tracks_, reported_, classes);
   s.last = frame;
   ++summary_.frames;
 }

@@ -150,12 +150,6 @@ class RecordNode {
     std::uint64_t gaps = 0, missing_frames = 0;
   };
   using Streams = std::map<std::string, StreamFile>;
-  // One frame's tracks, which of them are rows (Track.reported) and its class names.
-  struct FrameRows {
-    std::vector<TrackReport> tracks;
-    std::vector<bool> reported;
-    std::shared_ptr<const ClassNames> classes;
-  };
 
   bool finished() const;
   void onMessage(const msg::TrackFrame& message, std::chrono::steady_clock::time_point now);
@@ -166,18 +160,19 @@ class RecordNode {
   void takeConfigurations(std::chrono::milliseconds timeout = std::chrono::milliseconds(0));
   // The class table of the frame's configuration; null when it has not arrived (KITTI only) and
   // the frame has a row to name.
-  std::shared_ptr<const ClassNames> classesOf(const msg::TrackFrame& message) const;
+  const ClassNames* classesOf(const msg::TrackFrame& message) const;
   void await(const msg::TrackFrame& message);
   void unwait(const std::string& stream);  // one frame of `stream` waits no more
   void giveUp(const msg::TrackFrame& message, const std::string& when);
 
   // The file side:
   // A frame whose class names are known: converted, checked, and written or closing its file.
-  void record(const msg::TrackFrame& message, std::shared_ptr<const ClassNames> classes);
+  void record(const msg::TrackFrame& message, const ClassNames& classes);
   // The file `message`'s frame goes to: the stream's open one, or a new one (no file open, a new
   // run, a frame number going back). nullptr for a frame number that came again (counted).
   StreamFile* fileFor(const msg::TrackFrame& message);
-  void write(StreamFile& s, std::int64_t frame, const FrameRows& rows);
+  // Writes record()'s tracks_ and reported_.
+  void write(StreamFile& s, std::int64_t frame, const ClassNames& classes);
   // Closes and forgets the stream's file.
   void close(Streams::iterator stream, FileEnd why);
   void finish();
@@ -189,12 +184,15 @@ class RecordNode {
   dds::Participant participant_;
   std::unique_ptr<ConfigReader> configs_;
   std::unique_ptr<TracksReader> reader_;
-  std::map<std::uint64_t, std::shared_ptr<const ClassNames>> tables_;  // class names by configuration fingerprint
+  std::map<std::uint64_t, ClassNames> tables_;  // class names by configuration fingerprint
   std::deque<std::uint64_t> table_order_;       // fingerprints, oldest first (kMaxConfigurations)
   std::deque<msg::TrackFrame> unconfigured_;    // KITTI frames waiting for their configuration
   std::map<std::string, std::size_t> waiting_;  // per stream: how many of them
   std::set<std::uint64_t> given_up_;            // fingerprints whose frames were given up (reported once)
-  const std::shared_ptr<const ClassNames> no_classes_ = std::make_shared<const ClassNames>();  // MOT
+  const ClassNames no_classes_;                 // MOT rows, and frames without a row
+  // The frame being recorded: its tracks and which are rows (Track.reported); reused.
+  std::vector<TrackReport> tracks_;
+  std::vector<bool> reported_;
   Streams streams_;       // open files, by stream
   app::StreamRuns runs_;  // how many files ended streams had
   app::LatencyHistogram latencies_;  // fixed memory however long the recording runs
