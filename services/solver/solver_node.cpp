@@ -20,12 +20,6 @@ namespace cort::service {
 
 namespace {
 
-std::string hostName() {
-  char name[256] = {};
-  if (::gethostname(name, sizeof(name) - 1) != 0) return "unknown";
-  return name;
-}
-
 // The group named `name` of the configuration; checked before any DDS entity exists.
 ClassGroup findGroup(const TrackerConfig& config, const std::string& name) {
   const ClassNames classes(config.classes);
@@ -61,10 +55,9 @@ SolverNode::SolverNode(SolverNodeOptions options)
       configuration_(options_.config ? std::optional<Configuration>(makeConfiguration(*options_.config, options_.group))
                                      : std::nullopt),
       participant_("cort-solver", options_.domain) {
-  const std::string host = hostName();
-  status_.solver_id(host + ":" + std::to_string(::getpid()) + ":" + options_.group);
+  status_.solver_id(dds::processId() + ":" + options_.group);
   status_.group(options_.group);
-  status_.host(host);
+  status_.host(dds::hostName());
   status_.frames_solved(0);
   summary_.group = options_.group;
   summary_.solver_id = status_.solver_id();

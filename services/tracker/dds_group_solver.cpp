@@ -259,25 +259,29 @@ const std::vector<TrackReport>& DdsGroupSolver::step(const Frame& frame, const s
   auto answer = link_.await(stream_, run_, frame.number, std::chrono::steady_clock::now() + timeout_);
   if (!answer) fail("no answer within " + std::to_string(timeout_.count()) + " ms");
   StageTimings timings;
+  std::vector<TrackReport> checked;
   try {
-    answer_ = dds::toGroupReports(*answer, &timings);
-    const std::string where = dds::topic::groupTracks(link_.group()) + " frame " + std::to_string(frame.number) + ": ";
-    for (std::size_t i = 0; i < answer_.size(); ++i) {
-      const TrackReport& r = answer_[i];
+    checked = dds::toGroupReports(*answer, &timings);
+    // Built only for an error: this runs for every group of every frame.
+    const auto where = [&] {
+      return dds::topic::groupTracks(link_.group()) + " frame " + std::to_string(frame.number) + ": ";
+    };
+    for (std::size_t i = 0; i < checked.size(); ++i) {
+      const TrackReport& r = checked[i];
       // The Tracker's merge relies on ascending local ids.
-      if (i > 0 && r.id <= answer_[i - 1].id)
-        throw std::invalid_argument(where + "track ids are not ascending (" + std::to_string(answer_[i - 1].id) +
+      if (i > 0 && r.id <= checked[i - 1].id)
+        throw std::invalid_argument(where() + "track ids are not ascending (" + std::to_string(checked[i - 1].id) +
                                     " then " + std::to_string(r.id) + ")");
       if (r.detection_index >= 0 &&
           !std::binary_search(detections.begin(), detections.end(), static_cast<int>(r.detection_index)))
-        throw std::invalid_argument(where + "detection_index " + std::to_string(r.detection_index) +
+        throw std::invalid_argument(where() + "detection_index " + std::to_string(r.detection_index) +
                                     " is not one of the group's detections");
     }
   } catch (const std::invalid_argument& e) {
     fail(std::string("invalid answer: ") + e.what());
   }
   // Only a valid answer replaces the last one (a failure leaves it for the FailoverSolver).
-  reports_.swap(answer_);
+  reports_ = std::move(checked);
   timings_ = timings;
   live_ = 0;
   for (const TrackReport& r : reports_)

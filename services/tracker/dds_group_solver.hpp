@@ -168,7 +168,7 @@ class DdsGroupSolver final : public RemoteGroupSolver {
   std::int32_t generation_at_failure_ = 0;
   std::int32_t writer_generation_at_failure_ = 0;
   std::optional<std::chrono::steady_clock::time_point> back_since_;  // when a new solver was first seen
-  std::vector<TrackReport> reports_, answer_;  // the last answer; the one being checked
+  std::vector<TrackReport> reports_;  // the last valid answer
   std::size_t live_ = 0;
   StageTimings timings_;
 };

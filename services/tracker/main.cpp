@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -124,7 +123,7 @@ void describe(const service::TrackerNode& node, const app::EffectiveConfig& effe
   std::cerr << "cort-tracker: domain " << node.domainId() << ", " << effective.source
             << (effective.default_config ? " (no --config)" : "") << ", mode " << toString(effective.modes.front())
             << ", groups " << makeClassGroups(config, ClassNames(config.classes)).describe() << ", threads "
-            << resolveThreadCount(config.threads) << " per stream, "
+            << node.threads() << " (one pool for every stream), "
             << (embeddings ? "embeddings (join wait " + std::to_string(join_wait_ms) + " ms)"
                            : std::string("IoU-only (no --embeddings)"))
             << ", " << reliability << ", configuration " << config::formatFingerprint(node.configFingerprint())
@@ -149,7 +148,7 @@ struct TrackerCli {
   double wait_solvers = 10.0, wait_timeout = 10.0;
 
   void add(CLI::App& app, service::TrackerNodeOptions& options) {
-    app.get_option("--threads")->description("Worker threads per stream; 0 = one per core (default: config `threads`)");
+    app.get_option("--threads")->description("Worker threads, one pool shared by every stream; 0 = one per core (default: config `threads`)");
     app.get_option("--config")->description("YAML file or preset name (default: kitti)");
     app.get_option("--quiet")->description("No start-up line and no summary (errors still go to stderr)");
     app.add_flag("-e,--embeddings", options.expect_embeddings, "Subscribe cort/embeddings and join them with the detections");
@@ -180,9 +179,7 @@ struct TrackerCli {
     options.join_wait = std::chrono::milliseconds(join_wait_ms);
     options.reliability =
         reliability == "best-effort" ? cort::dds::Reliability::BestEffort : cort::dds::Reliability::Reliable;
-    std::stringstream list(remote_groups);
-    for (std::string name; std::getline(list, name, ',');)
-      if (!name.empty()) options.remote_groups.push_back(name);
+    options.remote_groups = app::splitList(remote_groups);
     options.solver_timeout = std::chrono::milliseconds(solver_timeout_ms);
     options.wait_solvers = seconds(wait_solvers);
     options.wait_subscribers_timeout = seconds(wait_timeout);

@@ -90,7 +90,7 @@ class StreamJoiner {
   };
   static constexpr std::size_t kMaxBehind = 8;
 
-  // Moves p.frame's embeddings from s.early when they are there; false when there are none.
+  // Moves p.frame's embeddings from s.early when they are there.
   void joinEarly(StreamState& s, Pending& p);
 
   bool expect_embeddings_;

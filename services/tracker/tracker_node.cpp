@@ -1,6 +1,5 @@
 #include "tracker_node.hpp"
 
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -27,12 +26,6 @@ constexpr auto kJoinSlice = std::chrono::milliseconds(2);
 // Messages taken from one queue per loop iteration before the joiner gets to release frames.
 constexpr int kDrainBatch = 64;
 constexpr std::size_t kQueueCapacity = 1024;
-
-std::string hostName() {
-  char name[256] = {};
-  if (::gethostname(name, sizeof(name) - 1) != 0) return "unknown";
-  return name;
-}
 
 // The checks cort::dds::validate(Embeddings, Detections) makes that need no detections: the
 // joiner checks the row count against the frame when both are there.
@@ -105,8 +98,7 @@ TrackerNode::TrackerNode(TrackerNodeOptions options)
   status_ = std::make_unique<StatusWriter>(participant_, dds::topic::kSolverStatus, dds::solverStatusQos());
   publishConfiguration();
   if (!options_.remote_groups.empty()) {
-    const ClassNames classes(options_.config.classes);
-    const ClassGroups groups = makeClassGroups(options_.config, classes);
+    const ClassGroups groups = makeClassGroups(options_.config, classes_);
     std::string names;
     for (const ClassGroup& g : groups.groups()) names += (names.empty() ? "" : ", ") + g.name;
     remote_stats_ = std::make_unique<RemoteStats>();
@@ -184,10 +176,9 @@ bool TrackerNode::checkClassTable(StreamState& s, const msg::DetectionFrame& mes
 
 void TrackerNode::announceSolvers() {
   // Threads mode: every group is solved in this process. solver_id "<host>:<pid>:<group>".
-  const ClassNames classes(options_.config.classes);
-  const ClassGroups groups = makeClassGroups(options_.config, classes);
-  const std::string host = hostName();
-  const std::string prefix = host + ":" + std::to_string(::getpid()) + ":";
+  const ClassGroups groups = makeClassGroups(options_.config, classes_);
+  const std::string host = dds::hostName();
+  const std::string prefix = dds::processId() + ":";
   for (std::size_t i = 0; i < groups.size(); ++i) {
     const ClassGroup& g = groups.groups()[i];
     if (links_.count(i) != 0) continue;  // announced by its cort-solver
@@ -238,18 +229,16 @@ void TrackerNode::onDetections(const msg::DetectionFrame& message, Clock::time_p
 }
 
 TrackerNode::StreamState& TrackerNode::streamState(const std::string& stream) {
-  auto it = streams_.find(stream);
-  if (it == streams_.end()) {
-    it = streams_.try_emplace(stream).first;
-    it->second.run = ended_runs_.start(stream);
-  }
+  const auto [it, inserted] = streams_.try_emplace(stream);
+  if (inserted) it->second.run = ended_runs_.start(stream);
   return it->second;
 }
 
 TrackerNode::StreamState& TrackerNode::runOf(const msg::DetectionFrame& message) {
   const auto it = streams_.find(message.stream());
-  if (it != streams_.end() && it->second.clock.restarts(message.frame()))
-    endRun(message.stream(), message.stamp_ns(), RunEnd::Restart);
+  if (it == streams_.end()) return streamState(message.stream());
+  if (!it->second.clock.restarts(message.frame())) return it->second;
+  endRun(message.stream(), message.stamp_ns(), RunEnd::Restart);
   return streamState(message.stream());
 }
 
@@ -311,7 +300,9 @@ void TrackerNode::publishRunEnd(const std::string& stream, const StreamState& s,
   message.config_fingerprint(config_fingerprint_);
   publish(message);
   // Free the stream's instance (an endpoint holds kMaxStreams at once); a later run registers it again.
-  tracks_->unregisterWhenAcknowledged(message);
+  msg::TrackFrame key;
+  key.stream(stream);
+  tracks_->unregisterWhenAcknowledged(key);
 }
 
 void TrackerNode::onEmbeddings(const msg::EmbeddingFrame& message, Clock::time_point now) {

@@ -14,7 +14,7 @@ namespace cort::service {
 
 nlohmann::json toJson(const TrackerNodeSummary& summary);
 
-// frames, streams, tracks, iou_only_late, iou_only_overflow, invalid_frames,
+// frames, streams, runs, runs_ended_end_of_stream, runs_ended_restart, tracks, iou_only_late, iou_only_overflow, invalid_frames,
 // class_table_mismatches, invalid_embeddings,
 // stale_embeddings (stale + mismatched), dropped (dropped + publish failures), lost,
 // step_mean_us, step_p99_us and, with remote groups, remote_frames, failovers, handbacks.

@@ -30,16 +30,16 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using cort::testing::ChildProcess;
 using cort::testing::domainArg;
+using cort::testing::kSampleFrames;
 using cort::testing::readFile;
 using cort::testing::runCommand;
+using cort::testing::sample;
 using cort::testing::waitForLog;
 
 namespace {
 
-constexpr int kSampleFrames = 200;  // deploy/samples/synthetic
 const std::string kClasses = "Car,Pedestrian,Cyclist";  // the synthetic preset's classes, in order
 
-fs::path sample() { return fs::path(CORT_SOURCE_DIR) / "deploy" / "samples" / "synthetic"; }
 std::string peer() { return std::string(CORT_CYCLONE_PEER_BIN) + " --classes " + kClasses; }
 
 // Every process this test starts inherits the loopback configuration of both vendors: Fast DDS's

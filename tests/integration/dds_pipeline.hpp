@@ -14,6 +14,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cort/config/presets.hpp"
+#include "cort/config/tracker_config_yaml.hpp"
 #include "cort/io/formats.hpp"
 #include "cort/tracker/class_names.hpp"
 #include "integration/child_process.hpp"
@@ -25,6 +27,19 @@ inline const ClassNames& syntheticClasses() {
   static const ClassNames classes({"Car", "Pedestrian", "Cyclist"});
   return classes;
 }
+
+// The synthetic preset with its mode applied: what cort-tracker -c synthetic runs.
+inline config::CortConfig syntheticTrackerConfig() {
+  config::CortConfig c = config::parseConfig(*config::presetYaml("synthetic"), "preset synthetic");
+  applyMode(c.tracker, c.mode);
+  return c;
+}
+
+// deploy/samples/synthetic: the 200-frame demo input with embeddings.
+inline std::filesystem::path sample() {
+  return std::filesystem::path(CORT_SOURCE_DIR) / "deploy" / "samples" / "synthetic";
+}
+inline constexpr int kSampleFrames = 200;
 
 // A synthetic KITTI-layout scene with embeddings: dir/detections.txt, dir/embeddings.csv.
 inline io::DetectionSequence makeScene(const std::filesystem::path& dir, int frames, int seed) {

@@ -5,6 +5,8 @@
 // Domain 101 is this test's alone: tests sharing a domain (and a topic) see each other's samples
 // and, started together over SHM, sometimes never match.
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -168,8 +170,8 @@ TEST(BlockingQueue, BothWaitModesDeliverInOrderAndTimeOut) {
 }
 
 // A zero timeout polls: what is queued comes out, in order, and an empty queue answers at once
-// in either wait mode (no wait on the condition variable: cort-record polls a second topic per
-// message). Zero of any duration type, and a negative one, are the same.
+// in either wait mode, without a context switch (cort-record polls a second topic per message).
+// Zero of any duration type, and a negative one, are the same.
 TEST(BlockingQueue, AZeroTimeoutPolls) {
   for (auto mode : {cort::dds::WaitMode::Block, cort::dds::WaitMode::Spin}) {
     cort::dds::BlockingQueue<int> queue(4);
@@ -183,6 +185,13 @@ TEST(BlockingQueue, AZeroTimeoutPolls) {
     EXPECT_EQ(queue.pop(std::chrono::seconds(0)), std::optional<int>(8));
     EXPECT_FALSE(queue.pop(0ns).has_value());
     EXPECT_EQ(queue.size(), 0u);
+    // Without entering the kernel to wait: a condition variable's wait_for(0) on an empty queue
+    // is one voluntary context switch per call (9,999 for 10,000 here); a poll is none.
+    rusage before{}, after{};
+    ::getrusage(RUSAGE_THREAD, &before);
+    for (int i = 0; i < 10000; ++i) (void)queue.pop(0ns);
+    ::getrusage(RUSAGE_THREAD, &after);
+    EXPECT_LT(after.ru_nvcsw - before.ru_nvcsw, 100);
   }
 }
 

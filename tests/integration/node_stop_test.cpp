@@ -36,12 +36,6 @@ using namespace std::chrono_literals;
 
 namespace {
 
-cort::config::CortConfig syntheticConfig() {
-  auto c = cort::config::parseConfig(*cort::config::presetYaml("synthetic"), "preset synthetic");
-  cort::applyMode(c.tracker, c.mode);
-  return c;
-}
-
 // Runs node.run() on a thread, calls `inside` (which returns once run() is under way), then
 // stop(), and expects run() to return.
 template <class Node, class Inside>
@@ -95,7 +89,7 @@ TEST(NodeStop, TrackerNodeWaitingForInput) {
   const cort::testing::ShmCleanup cleanup(kDomain);
   SharedLog log;
   cort::service::TrackerNodeOptions options;
-  const auto config = syntheticConfig();
+  const auto config = cort::testing::syntheticTrackerConfig();
   options.config = config.tracker;
   options.mode = config.mode;
   options.domain = kDomain;
@@ -128,7 +122,7 @@ TEST(NodeStop, SolverNodeServingItsOwnConfiguration) {
   const cort::testing::ShmCleanup cleanup(kDomain);
   SharedLog log;
   cort::service::SolverNodeOptions options;
-  const auto config = syntheticConfig();
+  const auto config = cort::testing::syntheticTrackerConfig();
   options.config = cort::dds::pipelineConfig(config.tracker, config.mode);
   options.group = "Car";  // synthetic: per-class groups
   options.domain = kDomain;

@@ -48,12 +48,7 @@ namespace {
 
 using Child = cort::testing::ChildProcess;
 
-// deploy/samples/synthetic: the 200-frame demo input with embeddings.
-fs::path sample() { return fs::path(CORT_SOURCE_DIR) / "deploy" / "samples" / "synthetic"; }
-constexpr int kSampleFrames = 200;
-std::string sampleArgs() {
-  return (sample() / "detections.txt").string() + " -e " + (sample() / "embeddings.csv").string() + " -c synthetic";
-}
+std::string sampleArgs() { return sceneArgs(sample()); }
 
 std::size_t lines(const std::string& text) { return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')); }
 
@@ -128,8 +123,7 @@ TEST(PipelineConfig, RecordWaitsForALateConfigurationAndCountsFramesWithoutOne) 
   const auto track = runCommand(std::string(CORT_TRACK_BIN) + " " + sceneArgs(dir / "scene") + " -q -o " +
                                 (dir / "track.txt").string());
   ASSERT_EQ(track.exit_code, 0) << track.output;
-  auto config = cort::config::parseConfig(*cort::config::presetYaml("synthetic"), "preset synthetic");
-  cort::applyMode(config.tracker, config.mode);
+  const auto config = syntheticTrackerConfig();
   const auto published = cort::dds::pipelineConfig(config.tracker, config.mode);
   const std::uint64_t fingerprint = cort::config::configFingerprint(published);
 
@@ -189,8 +183,7 @@ TEST(PipelineConfig, RecordWaitsForAtMost1024FramesWithoutAConfiguration) {
   constexpr std::size_t kStreams = 14;
   const fs::path dir = scratchDir("pipeline-config-bound");
   const auto seq = makeScene(dir / "scene", 80, 5);
-  auto config = cort::config::parseConfig(*cort::config::presetYaml("synthetic"), "preset synthetic");
-  cort::applyMode(config.tracker, config.mode);
+  const auto config = syntheticTrackerConfig();
   cort::Tracker tracker(config.tracker);
   std::vector<cort::msg::TrackFrame> frames;
   std::size_t first_row = seq.frames.size();
@@ -287,8 +280,7 @@ TEST(PipelineConfig, ASolverRefusesGroupFramesOfAnotherConfiguration) {
   constexpr int kDomain = 183;
   constexpr int kFrames = 20;
   const fs::path dir = scratchDir("pipeline-config-group-frames");
-  auto synthetic = cort::config::parseConfig(*cort::config::presetYaml("synthetic"), "preset synthetic");
-  cort::applyMode(synthetic.tracker, synthetic.mode);
+  const auto synthetic = syntheticTrackerConfig();
   const std::uint64_t fingerprint = cort::dds::pipelineFingerprint(synthetic.tracker, synthetic.mode);
   Child car(std::string(CORT_SOLVER_BIN) + " --group Car -c synthetic" + domainArg(kDomain) + statsArg(dir / "car.json"),
             dir / "car.log");

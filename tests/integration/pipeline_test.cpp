@@ -137,7 +137,7 @@ TEST(Pipeline, LosslessTracksWaitForASlowSubscriber) {
   EXPECT_EQ(count(run.tracker_stats, "lost"), 0u) << run.tracker_log;
 }
 
-// The real-time default: the tracker never waits for a subscriber, so a slow one loses frames,
+// The real-time default: the tracker never waits for a subscriber, so a slow one may lose frames,
 // but never silently: every frame is either received or counted lost, and what arrives is in order.
 TEST(Pipeline, ASlowSubscriberWithoutLosslessCountsWhatItLoses) {
   const SlowSubscriberRun run = runSlowSubscriber(126, "pipeline-lossy", "");

@@ -119,11 +119,7 @@ TEST(RecordRuns, GapsAreWrittenAsGapsRepeatsIgnoredAndARestartedTrackerStartsAFi
   const fs::path dir = scratchDir("record-runs-gaps");
   const auto seq = makeScene(dir / "scene", 60, 63);
   Child record(recordCommand(dir, kDomain), dir / "record.log");
-  const auto config = [] {
-    auto c = cort::config::parseConfig(*cort::config::presetYaml("synthetic"), "preset synthetic");
-    cort::applyMode(c.tracker, c.mode);
-    return c;
-  }();
+  const auto config = syntheticTrackerConfig();
   std::ostringstream first, second;  // the rows each file must hold
   {
     cort::dds::Participant participant("record_runs_test", kDomain);

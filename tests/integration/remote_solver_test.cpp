@@ -143,7 +143,7 @@ TEST(Pipeline, KillingARemoteSolverLosesNoFrame) {
 
 // Kill the Car solver, then start a new one: the tracker fails over to a local solver, hands the
 // group back to the new solver once it is matched both ways, and still outputs every frame with
-// unique ids (the group's tracks restart with new ids at each switch, never reusing one).
+// unique ids in each frame (the group's tracks restart with new ids at each switch).
 TEST(Pipeline, ASolverThatComesBackGetsItsGroupBack) {
   constexpr int kDomain = 119;
   const ShmCleanup cleanup(kDomain);

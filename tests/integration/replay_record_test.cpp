@@ -5,7 +5,7 @@
 //  - cort-replay's frames carry its class table (DetectionFrame.class_names);
 //  - cort-record writes, from Tracks (and the configuration, as cort-tracker publishes it)
 //    published here by an in-process cort::Tracker, the result file cort-track writes for the
-//    same scene (up to the float boxes on the wire);
+//    same scene, byte for byte;
 //  - cort-ping measures one hop; the example subscriber receives tracks.
 // Figures are read from each process's --stats JSON.
 //
@@ -149,8 +149,7 @@ TEST(ReplayRecord, RecordWritesWhatCortTrackWrites) {
                    domainArg(kDomain),
                dir / "record.log");
 
-  auto config = cort::config::parseConfig(*cort::config::presetYaml("synthetic"), "preset synthetic");
-  cort::applyMode(config.tracker, config.mode);
+  const auto config = cort::testing::syntheticTrackerConfig();
   cort::Tracker tracker(config.tracker);
   // What the in-process tracker writes directly, and after the trip through msg::TrackFrame.
   std::ostringstream direct, wire;

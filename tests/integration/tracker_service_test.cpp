@@ -50,22 +50,9 @@ using TracksReader = cort::dds::Reader<cort::msg::TrackFrame, cort::msg::TrackFr
 
 using cort::testing::ChildProcess;
 
-cort::config::CortConfig syntheticConfig() {
-  const auto yaml = cort::config::presetYaml("synthetic");
-  if (!yaml) throw std::runtime_error("no synthetic preset");
-  cort::config::CortConfig c = cort::config::parseConfig(*yaml, "preset synthetic");
-  cort::applyMode(c.tracker, c.mode);
-  return c;
-}
-
-cort::synth::Scene makeScene(int frames, std::uint32_t seed) {
-  cort::synth::SceneSpec spec;
-  spec.objects_per_class = {5, 4, 2};
-  spec.frames = frames;
-  spec.embedding_dim = 16;
-  spec.seed = seed;
-  return cort::synth::generateScene(spec, cort::ClassNames({"Car", "Pedestrian", "Cyclist"}));
-}
+// The shared synthetic configuration and scene (tracker_session.hpp).
+cort::config::CortConfig syntheticConfig() { return cort::testing::syntheticTrackerConfig(); }
+cort::synth::Scene makeScene(int frames, std::uint32_t seed) { return cort::testing::syntheticScene(frames, seed); }
 
 // One frame to publish, and whether the service must accept it.
 struct Outgoing {
@@ -337,8 +324,8 @@ TEST(TrackerService, FrameGapsArePredictedAcross) {
 }
 
 // Three streams on remote Car and Pedestrian solvers: the streams are tracked in parallel, so
-// several streams' requests for a group are outstanding at once, and each answer must reach its
-// stream. Every stream still equals its local run, with no failover.
+// several streams' requests for a group can be outstanding at once, and each answer must reach
+// its stream. Every stream still equals its local run, with no failover.
 TEST(TrackerService, RemoteSolversServeStreamsTrackedInParallel) {
   constexpr int kDomain = 141;
   constexpr int kFrames = 80;
@@ -365,8 +352,8 @@ TEST(TrackerService, RemoteSolversServeStreamsTrackedInParallel) {
     SCOPED_TRACE(streams[s]);
     expectMatchesLocalRun(per_stream[s], ofStream(run, streams[s]), streams[s]);
   }
-  EXPECT_NE(run.log.find("failovers 0\n"), std::string::npos) << run.log;
-  EXPECT_EQ(run.log.find("remote_frames 0\n"), std::string::npos) << run.log;
+  EXPECT_EQ(run.stats.value("failovers", -1), 0) << run.log;
+  EXPECT_GT(run.stats.value("remote_frames", 0), 0) << run.log;  // the solvers answered
 }
 
 }  // namespace

@@ -25,15 +25,10 @@
 #include "cort/tracker/tracker.hpp"
 #include "cortPubSubTypes.h"
 #include "integration/child_process.hpp"
+#include "integration/dds_pipeline.hpp"
 #include "integration/run_command.hpp"
 
 namespace cort::testing {
-
-inline config::CortConfig syntheticTrackerConfig() {
-  config::CortConfig c = config::parseConfig(*config::presetYaml("synthetic"), "preset synthetic");
-  applyMode(c.tracker, c.mode);
-  return c;
-}
 
 // A synthetic scene (cort-synth's generator) with embeddings.
 inline synth::Scene syntheticScene(int frames, std::uint32_t seed) {
@@ -42,7 +37,7 @@ inline synth::Scene syntheticScene(int frames, std::uint32_t seed) {
   spec.frames = frames;
   spec.embedding_dim = 16;
   spec.seed = seed;
-  return synth::generateScene(spec, ClassNames({"Car", "Pedestrian", "Cyclist"}));
+  return synth::generateScene(spec, syntheticClasses());
 }
 
 class TrackerSession {

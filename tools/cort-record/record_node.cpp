@@ -71,18 +71,16 @@ bool RecordNode::finished() const {
 void RecordNode::run() {
   if (options_.progress)
     log_ << "cort-record: domain " << summary_.domain << ", recording cort/tracks to " << options_.output << "/\n";
-  auto last = Clock::now();
   while (!finished()) {
     takeConfigurations();
     auto message = reader_->take(100ms);
     const auto now = Clock::now();
     if (!message) {
       if (options_.idle_timeout_s > 0 && summary_.messages > 0 &&
-          std::chrono::duration<double>(now - last).count() >= options_.idle_timeout_s)
+          std::chrono::duration<double>(now - last_arrival_).count() >= options_.idle_timeout_s)
         break;
       continue;
     }
-    last = now;
     onMessage(*message, now);
   }
   finish();
@@ -178,9 +176,13 @@ void RecordNode::giveUp(const msg::TrackFrame& message, const std::string& when)
 
 void RecordNode::record(const msg::TrackFrame& message, const ClassNames& classes) {
   try {
-    tracks_ = dds::toFrameResult(message).tracks;
+    dds::validate(message);  // what toFrameResult checks, without its FrameResult
+    tracks_.clear();
     reported_.clear();
-    for (const msg::Track& t : message.tracks()) reported_.push_back(t.reported());
+    for (const msg::Track& t : message.tracks()) {
+      tracks_.push_back(dds::toTrackReport(t));
+      reported_.push_back(t.reported());
+    }
     writer_.check(tracks_, reported_, classes);
   } catch (const std::exception& e) {
     ++summary_.invalid;

@@ -132,9 +132,12 @@ void ReplayNode::publish(const app::SequenceInput& input, std::size_t index, app
     if (embeddings_ && !embeddings_->write(dds::toEmbeddingsMessage(frame, stream, "recorded")))
       throw std::runtime_error("cort/embeddings: write failed at " + stream + " frame " + std::to_string(frame.number));
     msg::DetectionFrame detections = dds::toDetectionsMessage(frame, info);
-    // The table the class ids index: the tracker refuses frames whose table is not its own.
-    detections.class_names(options_.classes.names());
-    if (!detections_->write(detections))
+    // The table the class ids index: the tracker refuses frames whose table is not its own. Lent
+    // to each frame and taken back, not copied per frame.
+    detections.class_names(std::move(class_names_));
+    const bool written = detections_->write(detections);
+    class_names_ = std::move(detections.class_names());
+    if (!written)
       throw std::runtime_error("cort/detections: write failed at " + stream + " frame " + std::to_string(frame.number));
     ++s.frames;
     s.detections += frame.detections.size();

@@ -103,6 +103,7 @@ class ReplayNode {
   dds::Participant participant_;
   std::unique_ptr<DetectionsWriter> detections_;
   std::unique_ptr<EmbeddingsWriter> embeddings_;
+  std::vector<std::string> class_names_ = options_.classes.names();  // DetectionFrame.class_names
   ReplaySummary summary_;
 };
 

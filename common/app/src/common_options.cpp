@@ -1,5 +1,7 @@
 #include "cort/app/common_options.hpp"
 
+#include <sstream>
+
 #include <CLI/CLI.hpp>
 
 #include "cort/app/version.hpp"
@@ -37,6 +39,14 @@ void addCommonOptions(CLI::App& app, CommonOptions& options, unsigned which) {
     app.add_option("--stats", options.stats_path, "Write the summary as JSON to this file (with the tool and version)")
         ->type_name("FILE");
   if (which & kQuiet) app.add_flag("-q,--quiet", options.quiet, "Fewer lines on the terminal");
+}
+
+std::vector<std::string> splitList(const std::string& list) {
+  std::vector<std::string> items;
+  std::stringstream in(list);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) items.push_back(item);
+  return items;
 }
 
 }  // namespace cort::app

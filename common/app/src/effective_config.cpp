@@ -1,7 +1,6 @@
 #include "cort/app/effective_config.hpp"
 
 #include <filesystem>
-#include <sstream>
 
 #include "cort/app/run_main.hpp"
 #include "cort/tracker/class_groups.hpp"
@@ -50,9 +49,7 @@ EffectiveConfig effectiveConfig(const CommonOptions& options, InputFormat input,
 
   const bool mode_given = !options.mode.empty();
   if (mode_given) {
-    std::stringstream list(options.mode);
-    for (std::string m; std::getline(list, m, ',');)
-      if (!m.empty()) e.mode_names.push_back(m);
+    e.mode_names = splitList(options.mode);
     if (e.mode_names.empty()) throw UsageError("--mode needs at least one mode");
     if (e.mode_names.size() > 1 && !mode_list) throw UsageError("--mode takes one mode here (got '" + options.mode + "')");
     for (const auto& m : e.mode_names) checkOptions([&] { e.modes.push_back(parseTrackerMode(m)); });

@@ -1,8 +1,8 @@
 #include "cort/app/input_options.hpp"
 
-#include <sstream>
-
 #include <CLI/CLI.hpp>
+
+#include "cort/app/common_options.hpp"
 
 namespace cort::app {
 
@@ -16,11 +16,8 @@ void addInputOptions(CLI::App& app, InputOptions& options) {
 }
 
 std::vector<SequenceInput> discoverInputs(const InputOptions& options, std::vector<std::string>& notes) {
-  std::vector<std::string> only;
-  std::stringstream list(options.sequences);
-  for (std::string item; std::getline(list, item, ',');)
-    if (!item.empty()) only.push_back(item);
-  return discoverSequences(options.path, parseInputFormat(options.format), only, options.embeddings, notes);
+  return discoverSequences(options.path, parseInputFormat(options.format), splitList(options.sequences),
+                           options.embeddings, notes);
 }
 
 }  // namespace cort::app

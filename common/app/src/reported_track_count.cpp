@@ -5,24 +5,11 @@
 namespace cort::app {
 
 void ReportedTrackCount::add(const std::vector<TrackReport>& frame_tracks, const OutputParams& output) {
-  for (const TrackReport& t : frame_tracks) {
-    if (t.state == TrackState::Deleted) {
-      reported_live_.erase(t.id);  // its last appearance: the id is never seen again
-    } else if (isReported(t, output) && reported_live_.insert(t.id).second) {
-      ++count_;
-    }
-  }
+  for (const TrackReport& t : frame_tracks) add(t, isReported(t, output));
 }
 
 void ReportedTrackCount::add(const std::vector<TrackReport>& frame_tracks, const std::vector<bool>& reported) {
-  for (std::size_t i = 0; i < frame_tracks.size(); ++i) {
-    const TrackReport& t = frame_tracks[i];
-    if (t.state == TrackState::Deleted) {
-      reported_live_.erase(t.id);
-    } else if (reported[i] && reported_live_.insert(t.id).second) {
-      ++count_;
-    }
-  }
+  for (std::size_t i = 0; i < frame_tracks.size(); ++i) add(frame_tracks[i], reported[i]);
 }
 
 }  // namespace cort::app

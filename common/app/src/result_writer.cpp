@@ -37,19 +37,22 @@ ResultFile::ResultFile(fs::path path, ResultFormat format, ClassNames classes, c
 }
 
 void ResultFile::writeFrame(std::int64_t frame, const std::vector<TrackReport>& tracks) {
-  reported_.add(tracks, output_);
   chosen_.clear();
-  for (const TrackReport& t : tracks)
-    if (isReported(t, output_)) chosen_.push_back(t);
+  for (const TrackReport& t : tracks) {
+    const bool row = isReported(t, output_);
+    reported_.add(t, row);
+    if (row) chosen_.push_back(t);
+  }
   write(frame, chosen_, classes_);
 }
 
 void ResultFile::writeFrame(std::int64_t frame, const std::vector<TrackReport>& tracks, const std::vector<bool>& reported,
                             const ClassNames& classes) {
-  reported_.add(tracks, reported);
   chosen_.clear();
-  for (std::size_t i = 0; i < tracks.size(); ++i)
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    reported_.add(tracks[i], reported[i]);
     if (reported[i] && tracks[i].state != TrackState::Deleted) chosen_.push_back(tracks[i]);
+  }
   write(frame, chosen_, classes);
 }
 

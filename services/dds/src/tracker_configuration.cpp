@@ -22,11 +22,13 @@ config::CortConfig pipelineConfig(const TrackerConfig& tracker, TrackerMode mode
   return c;
 }
 
-std::string processId() {
+std::string hostName() {
   char name[256] = {};
-  if (::gethostname(name, sizeof(name) - 1) != 0) return "unknown:" + std::to_string(::getpid());
-  return std::string(name) + ":" + std::to_string(::getpid());
+  if (::gethostname(name, sizeof(name) - 1) != 0) return "unknown";
+  return name;
 }
+
+std::string processId() { return hostName() + ":" + std::to_string(::getpid()); }
 
 msg::TrackerConfiguration toConfigurationMessage(const config::CortConfig& config, const std::string& tracker) {
   msg::TrackerConfiguration m;

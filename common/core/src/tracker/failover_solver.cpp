@@ -25,12 +25,7 @@ void FailoverSolver::retireBackend() {
   replaced_ = true;
   if (last_ != nullptr) {
     for (const TrackReport& r : *last_) {
-      if (r.state == TrackState::Deleted) continue;
-      TrackReport gone = r;
-      gone.state = TrackState::Deleted;
-      gone.detection_index = -1;
-      gone.stage = MatchStage::None;
-      ended_.push_back(gone);
+      if (r.state != TrackState::Deleted) ended_.push_back(ended(r));
     }
   }
   last_ = nullptr;

@@ -83,14 +83,11 @@ void Tracker::replaceGroupSolver(std::size_t g, std::unique_ptr<GroupSolver> sol
 
 void Tracker::retire(std::size_t g, const std::vector<TrackReport>& ended) {
   const auto& ids = ids_[g];
-  for (TrackReport r : ended) {
+  for (const TrackReport& r : ended) {
     const auto it = std::lower_bound(ids.begin(), ids.end(), std::make_pair(r.id, std::uint64_t{0}));
     if (it == ids.end() || it->first != r.id) continue;  // never reported: nothing to end
-    r.id = it->second;
-    r.state = TrackState::Deleted;
-    r.detection_index = -1;
-    r.stage = MatchStage::None;
-    result_.tracks.push_back(r);
+    result_.tracks.push_back(cort::ended(r));
+    result_.tracks.back().id = it->second;
   }
   ids_[g].clear();  // the next backend's local ids are new tracks, whatever their values
 }

@@ -60,4 +60,7 @@ void addCommonOptions(CLI::App& app, CommonOptions& options, unsigned which);
 // --version alone: prints "<tool> <version>" and exits 0. For tools without common options.
 void addVersionFlag(CLI::App& app);
 
+// The items of a comma list ("a,b,,c": a, b, c), as --mode, --sequences and --remote-groups take.
+std::vector<std::string> splitList(const std::string& list);
+
 }  // namespace cort::app

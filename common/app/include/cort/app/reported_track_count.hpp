@@ -22,6 +22,14 @@ class ReportedTrackCount {
   // The same with the choice made already: frame_tracks[i] is reported when reported[i] (the
   // tracker's Track.reported, as cort/tracks carries it). Same size as frame_tracks.
   void add(const std::vector<TrackReport>& frame_tracks, const std::vector<bool>& reported);
+  // One track of a frame: counted the first frame it is reported, forgotten when Deleted.
+  void add(const TrackReport& track, bool reported) {
+    if (track.state == TrackState::Deleted) {
+      reported_live_.erase(track.id);  // its last appearance: the id is never seen again
+    } else if (reported && reported_live_.insert(track.id).second) {
+      ++count_;
+    }
+  }
   std::uint64_t count() const { return count_; }
   // Ids reported and not yet deleted: what the memory is proportional to.
   std::size_t live() const { return reported_live_.size(); }

@@ -91,7 +91,6 @@ class ResultWriter {
   // go. Throws as ResultFile::close; std::out_of_range when there is no such file.
   ResultFile release(const std::string& name);
 
-  ResultFormat format() const { return format_; }
   const std::map<std::string, ResultFile>& files() const { return files_; }
 
  private:

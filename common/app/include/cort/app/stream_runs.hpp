@@ -30,7 +30,6 @@ class StreamRuns {
   void ended(const std::string& stream, std::uint32_t runs);
 
   std::size_t size() const { return index_.size(); }
-  std::size_t capacity() const { return capacity_; }
 
  private:
   using Entry = std::pair<std::string, std::uint32_t>;

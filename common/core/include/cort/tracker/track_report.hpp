@@ -25,4 +25,13 @@ struct TrackReport {
   float score = 0.0f;  // score of the matched detection, or of the last one when dead-reckoning
 };
 
+// `r` as the report of its end when its solver goes (failover, a replaced backend): Deleted,
+// matched to nothing, the rest as last reported.
+inline TrackReport ended(TrackReport r) {
+  r.state = TrackState::Deleted;
+  r.detection_index = -1;
+  r.stage = MatchStage::None;
+  return r;
+}
+
 }  // namespace cort

@@ -144,11 +144,6 @@ class Writer {
     std::lock_guard<std::mutex> lock(ended_mutex_);
     unregisterAcknowledgedLocked();
   }
-  // Ended instances not unregistered yet.
-  std::size_t endedInstances() const {
-    std::lock_guard<std::mutex> lock(ended_mutex_);
-    return ended_.size();
-  }
 
   // True once at least `count` readers are matched.
   template <class Rep, class Period>

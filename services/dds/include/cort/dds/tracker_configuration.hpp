@@ -27,7 +27,10 @@ inline std::uint64_t pipelineFingerprint(const TrackerConfig& tracker, TrackerMo
   return config::configFingerprint(pipelineConfig(tracker, mode));
 }
 
-// "<host>:<pid>" of this process: the key of its TrackerConfiguration.
+// This host's name ("unknown" when it has none).
+std::string hostName();
+// "<host>:<pid>" of this process: the key of its TrackerConfiguration, and the prefix of the
+// solver ids it announces.
 std::string processId();
 
 // The message for `config` (a pipelineConfig()): fingerprint, YAML, class names, group names and
