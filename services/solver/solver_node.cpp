@@ -199,11 +199,12 @@ void SolverNode::solve(const msg::GroupFrame& message) {
   ClassSolver& solver = solverOf(message);
   local_.resize(frame.detections.size());
   std::iota(local_.begin(), local_.end(), 0);
-  std::vector<TrackReport> reports = solver.step(frame, local_);
-  for (TrackReport& r : reports)
+  const std::vector<TrackReport>& solved = solver.step(frame, local_);
+  reports_.assign(solved.begin(), solved.end());  // remapped below; the solver keeps its own
+  for (TrackReport& r : reports_)
     if (r.detection_index >= 0) r.detection_index = index_[static_cast<std::size_t>(r.detection_index)];
   msg::GroupTracks answer =
-      dds::toGroupTracksMessage(reports, solver.timings(), message.stream(), group.name, message.frame());
+      dds::toGroupTracksMessage(reports_, solver.timings(), message.stream(), group.name, message.frame());
   answer.run(message.run());
   if (!tracks_->write(answer)) {
     ++summary_.publish_failures;

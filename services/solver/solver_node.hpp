@@ -139,6 +139,7 @@ class SolverNode {
   };
   std::map<std::string, StreamSolver> solvers_;  // per stream
   std::vector<int> index_, local_;                                // reused per frame
+  std::vector<TrackReport> reports_;                              // the answer's tracks, reused
   SolverSummary summary_;
 };
 
