@@ -186,7 +186,7 @@ TEST(BlockingQueue, AZeroTimeoutPolls) {
     EXPECT_FALSE(queue.pop(0ns).has_value());
     EXPECT_EQ(queue.size(), 0u);
     // Without entering the kernel to wait: a condition variable's wait_for(0) on an empty queue
-    // is one voluntary context switch per call (9,999 for 10,000 here); a poll is none.
+    // is one voluntary context switch per call; a poll is none.
     rusage before{}, after{};
     ::getrusage(RUSAGE_THREAD, &before);
     for (int i = 0; i < 10000; ++i) (void)queue.pop(0ns);
