@@ -3,7 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <map>
+#include <set>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "cort/io/formats.hpp"
@@ -114,9 +118,8 @@ TEST(ResultFile, AnUnwritablePathIsAnErrorNamingIt) {
 TEST(ResultWriter, OneFilePerNameWithSafeFileNames) {
   EXPECT_EQ(cort::app::resultFileName("0000"), "0000.txt");
   EXPECT_EQ(cort::app::resultFileName("TUD-Campus"), "TUD-Campus.txt");
-  EXPECT_EQ(cort::app::resultFileName("site/cam 1"), "site_cam_1.txt");
-  EXPECT_EQ(cort::app::resultFileName(""), "_.txt");
-  EXPECT_EQ(cort::app::resultFileName(".."), "_...txt");
+  EXPECT_EQ(cort::app::resultFileName("MOT17-02-FRCNN"), "MOT17-02-FRCNN.txt");
+  EXPECT_EQ(cort::app::resultFileName("site/cam 1"), "site%2Fcam%201.txt");
 
   const fs::path dir = cort::testing::scratchDir("result-writer");
   ResultWriter writer(dir, ResultFormat::Kitti, classes(), OutputParams{});
@@ -126,9 +129,96 @@ TEST(ResultWriter, OneFilePerNameWithSafeFileNames) {
   ResultFile& single = writer.file("one", dir / "elsewhere.txt");
   EXPECT_EQ(single.path(), (dir / "elsewhere.txt").string());
   writer.close();
-  EXPECT_TRUE(fs::exists(dir / "cam_0.txt"));
+  EXPECT_TRUE(fs::exists(dir / "cam%2F0.txt"));
   EXPECT_EQ(writer.files().size(), 3u);
   EXPECT_EQ(writer.files().at("cam1").rows(), 1u);
+}
+
+// E(name), the injective encoding of names in file names (result_writer.hpp), decoded back.
+std::string decode(const std::string& stem) {
+  std::string name;
+  for (std::size_t i = 0; i < stem.size(); ++i) {
+    if (stem[i] != '%') {
+      name += stem[i];
+      continue;
+    }
+    EXPECT_LE(i + 2, stem.size() - 1) << stem;
+    name += static_cast<char>(std::stoi(stem.substr(i + 1, 2), nullptr, 16));
+    i += 2;
+  }
+  return name;
+}
+
+// What a file name must never hold, whatever the name.
+void expectSafe(const std::string& file, const std::string& name) {
+  SCOPED_TRACE("name of " + std::to_string(name.size()) + " bytes: " + file);
+  EXPECT_LE(file.size(), 255u);  // NAME_MAX
+  EXPECT_NE(file.front(), '.');  // not hidden, not "." or ".."
+  for (char c : file) {
+    EXPECT_NE(c, '/');
+    EXPECT_NE(c, '\0');
+    EXPECT_GE(static_cast<unsigned char>(c), 0x20);
+    EXPECT_LT(static_cast<unsigned char>(c), 0x7f);
+  }
+}
+
+TEST(ResultFileName, KeepsPlainNamesAndEscapesEveryOtherByte) {
+  using cort::app::resultFileName;
+  using cort::app::resultFileStem;
+  EXPECT_EQ(resultFileName("cam0"), "cam0.txt");
+  EXPECT_EQ(resultFileName("a.b_c-D9"), "a.b_c-D9.txt");
+  EXPECT_EQ(resultFileName("../etc/passwd"), "%2E.%2Fetc%2Fpasswd.txt");
+  EXPECT_EQ(resultFileName(".."), "%2E..txt");
+  EXPECT_EQ(resultFileName("."), "%2E.txt");
+  EXPECT_EQ(resultFileName("a%b"), "a%25b.txt");
+  EXPECT_EQ(resultFileName("a+2"), "a%2B2.txt");
+  EXPECT_EQ(resultFileName(std::string("tab\there\n")), "tab%09here%0A.txt");
+  EXPECT_EQ(resultFileName("Stra\xc3\x9f" "e"), "Stra%C3%9Fe.txt");
+  // Later runs: "+<n>", which no name's first file has (E escapes '+').
+  EXPECT_EQ(resultFileName("a", 1), "a+2.txt");
+  EXPECT_EQ(resultFileStem("a", 2), "a+3");
+  EXPECT_NE(resultFileName("a", 1), resultFileName("a+2"));
+  EXPECT_EQ(resultFileStem("a", 0xffffffffu), "a+4294967296");
+  EXPECT_THROW(resultFileName(""), std::invalid_argument);
+}
+
+TEST(ResultFileName, IsInjectiveAndSafe) {
+  using cort::app::resultFileStem;
+  // Every name of up to two bytes, and longer ones mixing plain and escaped bytes.
+  std::set<std::string> names;
+  for (int a = 0; a < 256; ++a) {
+    names.emplace(1, static_cast<char>(a));
+    for (int b = 0; b < 256; ++b) names.insert(std::string{static_cast<char>(a), static_cast<char>(b)});
+  }
+  for (const char* n : {"a%2Fb", "a/b", "a%252Fb", "%25", "x+2", "x%2B2", "..a", ".%2E", "%2E."}) names.emplace(n);
+  std::map<std::string, std::string> seen;  // file name -> name
+  for (const std::string& name : names) {
+    const std::string stem = resultFileStem(name);
+    EXPECT_EQ(decode(stem), name) << stem;
+    const auto [it, inserted] = seen.emplace(stem, name);
+    EXPECT_TRUE(inserted) << "'" << name << "' and '" << it->second << "' share " << stem;
+    EXPECT_EQ(stem.find('+'), std::string::npos) << stem;
+    expectSafe(cort::app::resultFileName(name, 0xffffffffu), name);
+  }
+}
+
+TEST(ResultFileName, EveryStreamNameTheIdlAllowsFitsAndLongerOnesAreRefused) {
+  using cort::app::resultFileName;
+  // 80 bytes (the IDL's bound on stream names), each escaped: 240, and the longest run suffix.
+  const std::string worst(80, '\x01');
+  EXPECT_EQ(cort::app::resultFileStem(worst).size(), cort::app::kMaxEncodedName);
+  EXPECT_EQ(resultFileName(worst, 0xffffffffu).size(), 255u);
+  expectSafe(resultFileName(worst, 0xffffffffu), worst);
+  EXPECT_EQ(resultFileName(std::string(240, 'a')).size(), 244u);
+  for (const std::string& name : {std::string(241, 'a'), std::string(81, '/'), std::string(300, 'x')}) {
+    try {
+      (void)resultFileName(name);
+      FAIL() << name.size() << " bytes accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("longer than the limit of 240"), std::string::npos) << e.what();
+      EXPECT_LT(std::string(e.what()).size(), 200u) << "the name is shown shortened";
+    }
+  }
 }
 
 TEST(ResultWriter, KittiNeedsEveryClassInTheTable) {

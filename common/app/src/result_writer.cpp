@@ -19,14 +19,36 @@ ResultFormat parseResultFormat(const std::string& name) {
 
 const char* toString(ResultFormat format) { return format == ResultFormat::Mot ? "mot" : "kitti"; }
 
-std::string resultFileName(const std::string& name) {
-  std::string out = name;
-  for (char& c : out) {
-    const bool ok = std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
-    if (!ok) c = '_';
+std::string resultFileStem(const std::string& name, std::uint32_t index) {
+  if (name.empty()) throw std::invalid_argument("an empty name has no result file");
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  std::string out;
+  out.reserve(name.size());
+  for (std::size_t i = 0; i < name.size(); ++i) {
+    const auto byte = static_cast<unsigned char>(name[i]);
+    const bool kept = std::isalnum(byte) != 0 || byte == '-' || byte == '_' || (byte == '.' && i > 0);
+    if (kept && byte < 0x80) {  // isalnum is ASCII-only in the C locale; say so for any locale
+      out += static_cast<char>(byte);
+    } else {
+      out += '%';
+      out += kHex[byte >> 4];
+      out += kHex[byte & 0xF];
+    }
   }
-  if (out.empty() || out == "." || out == "..") out = "_" + out;
-  return out + ".txt";
+  if (out.size() > kMaxEncodedName) {
+    std::string shown = name.substr(0, 32);
+    for (char& c : shown)
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+    throw std::invalid_argument("'" + shown + (name.size() > 32 ? "...'" : "'") + " (" + std::to_string(name.size()) +
+                                " bytes) makes a " + std::to_string(out.size()) +
+                                "-byte file name, longer than the limit of " + std::to_string(kMaxEncodedName));
+  }
+  if (index > 0) out += "+" + std::to_string(std::uint64_t{index} + 1);
+  return out;
+}
+
+std::string resultFileName(const std::string& name, std::uint32_t index) {
+  return resultFileStem(name, index) + ".txt";
 }
 
 ResultFile::ResultFile(fs::path path, ResultFormat format, ClassNames classes, const OutputParams& output)

@@ -28,9 +28,22 @@ enum class ResultFormat { Mot, Kitti };
 ResultFormat parseResultFormat(const std::string& name);  // "mot" | "kitti"; else std::invalid_argument
 const char* toString(ResultFormat format);
 
-// "<name>.txt" with '/' and every character other than letters, digits, '-', '_' and '.' made
-// '_' (stream names come from publishers; sequence names from file names).
-std::string resultFileName(const std::string& name);
+// Result file names. Names come from publishers (stream names) and from file names (sequences),
+// so the file's name is an encoding E of the name: letters, digits, '-', '_' and '.' stay, every
+// other byte (and a leading '.') becomes %XX, its value in two uppercase hex digits. E is
+// injective (decoding %XX gives the name back: two names never share a file), and E(name) has
+// no '/', no control character, no '+' and no leading '.' (no path leaves the folder, no file is
+// hidden, and "S+2" is no name's first file). A name whose E is longer than kMaxEncodedName
+// bytes is refused: with the longest run suffix, "+4294967296.txt" (15 bytes), every result
+// file name then fits NAME_MAX (255). tools/cort-record/README.md documents it for streams.
+inline constexpr std::size_t kMaxEncodedName = 240;
+
+// The file of `name`'s run `index` (0-based) without ".txt": E(name), then "+<index + 1>" for
+// index > 0 ("cam0", "cam0+2", "cam%2F1+3"). Throws std::invalid_argument naming the name when
+// it is empty or E(name) is longer than kMaxEncodedName bytes.
+std::string resultFileStem(const std::string& name, std::uint32_t index = 0);
+// resultFileStem(name, index) + ".txt".
+std::string resultFileName(const std::string& name, std::uint32_t index = 0);
 
 // One sequence's or stream's file. Frames are written in the order given.
 class ResultFile {
@@ -78,6 +91,7 @@ class ResultWriter {
   ResultWriter(std::filesystem::path folder, ResultFormat format, ClassNames classes, OutputParams output);
 
   // folder/resultFileName(name), or `path` when one is given (a single sequence written to -o FILE).
+  // Throws as resultFileName and ResultFile's constructor.
   ResultFile& file(const std::string& name, const std::filesystem::path& path = {});
   // Throws std::invalid_argument when a track cannot be written: a class id outside the class
   // table in KITTI format. Checked before a message is accepted, so a bad one is skipped whole.
