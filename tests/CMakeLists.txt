@@ -98,6 +98,36 @@ if(TARGET cort_dds)
   # The cort/tracker_config message and its checks, without DDS traffic.
   cort_add_test(tracker_configuration_test unit/tracker_configuration_test.cpp)
   target_link_libraries(tracker_configuration_test PRIVATE cort_dds)
+  # cort_unbounded_idl: idl/cort.idl without its string bounds, in module cort_unbounded
+  # (support/unbounded_idl.cmake): what a hostile or broken peer can put on the wire.
+  set(CORT_UNBOUNDED_DIR ${CMAKE_CURRENT_BINARY_DIR}/unbounded_idl)
+  add_custom_command(
+    OUTPUT ${CORT_UNBOUNDED_DIR}/cort_unbounded.cxx ${CORT_UNBOUNDED_DIR}/cort_unboundedPubSubTypes.cxx
+           ${CORT_UNBOUNDED_DIR}/cort_unbounded.h ${CORT_UNBOUNDED_DIR}/cort_unboundedPubSubTypes.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CORT_UNBOUNDED_DIR}
+    COMMAND ${CMAKE_COMMAND} -DIN=${PROJECT_SOURCE_DIR}/idl/cort.idl -DOUT=${CORT_UNBOUNDED_DIR}/cort_unbounded.idl
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/support/unbounded_idl.cmake
+    COMMAND ${FASTDDSGEN} -replace -d ${CORT_UNBOUNDED_DIR} ${CORT_UNBOUNDED_DIR}/cort_unbounded.idl
+    DEPENDS ${PROJECT_SOURCE_DIR}/idl/cort.idl ${CMAKE_CURRENT_SOURCE_DIR}/support/unbounded_idl.cmake
+    COMMENT "fastddsgen cort_unbounded.idl (tests)"
+    VERBATIM)
+  add_library(cort_unbounded_idl STATIC ${CORT_UNBOUNDED_DIR}/cort_unbounded.cxx
+                                        ${CORT_UNBOUNDED_DIR}/cort_unboundedPubSubTypes.cxx)
+  target_include_directories(cort_unbounded_idl PUBLIC ${CORT_UNBOUNDED_DIR})
+  target_link_libraries(cort_unbounded_idl PUBLIC fastrtps fastcdr)
+  target_compile_options(cort_unbounded_idl PRIVATE -w)
+  # GuardedType, refusal reports, key and name bounds, without DDS traffic.
+  cort_add_test(dds_bounds_test unit/dds_bounds_test.cpp)
+  target_link_libraries(dds_bounds_test PRIVATE cort_dds cort_unbounded_idl)
+  # Over-long keys from a peer writing the unbounded types: cort-tracker and cort-record refuse
+  # and count them and the good stream beside them equals cort-track (domains 210-212).
+  cort_add_test(hostile_key_test integration/hostile_key_test.cpp)
+  target_link_libraries(hostile_key_test PRIVATE cort_dds cort_unbounded_idl)
+  target_compile_definitions(hostile_key_test PRIVATE
+    CORT_REPLAY_BIN="$<TARGET_FILE:cort-replay>"
+    CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"
+    CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>")
+  add_dependencies(hostile_key_test cort-replay cort-record cort-tracker cort-track cort-synth)
   # The DDS processes as child processes (integration/dds_pipeline.hpp): cort-replay and
   # cort-record against this test process (domains 111-113), the example subscriber (118) and
   # cort-ping (125) in replay_record_test; the whole replay -> tracker -> record pipeline (114,

@@ -5,6 +5,9 @@ add_library(cort_dds
   src/qos.cpp
   src/incompatible_qos.cpp
   src/convert.cpp
+  src/guarded_type.cpp
+  src/message_keys.cpp
+  src/sample_refusal.cpp
   src/shutdown_signal.cpp
   src/tracker_configuration.cpp
 )

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cort/dds/convert.hpp"
+#include "cort/dds/message_keys.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/shutdown_signal.hpp"
 #include "cort/dds/tracker_configuration.hpp"
@@ -55,12 +56,13 @@ SolverNode::SolverNode(SolverNodeOptions options)
       configuration_(options_.config ? std::optional<Configuration>(makeConfiguration(*options_.config, options_.group))
                                      : std::nullopt),
       participant_("cort-solver", options_.domain) {
+  dds::checkProcessKey(dds::processId() + ":" + options_.group, "solver_id");  // not truncated by the bounded key
   status_.solver_id(dds::processId() + ":" + options_.group);
   status_.group(options_.group);
   status_.host(dds::hostName());
   status_.frames_solved(0);
   summary_.group = options_.group;
-  summary_.solver_id = status_.solver_id();
+  summary_.solver_id = status_.solver_id().to_string();
   summary_.domain = participant_.domainId();
   // Always read the trackers' configurations: to adopt one, or to say loudly which differ.
   configs_ = std::make_unique<ConfigReader>(participant_, dds::topic::kTrackerConfig, dds::trackerConfigQos(), 64);
@@ -204,7 +206,7 @@ void SolverNode::solve(const msg::GroupFrame& message) {
   for (TrackReport& r : reports_)
     if (r.detection_index >= 0) r.detection_index = index_[static_cast<std::size_t>(r.detection_index)];
   msg::GroupTracks answer =
-      dds::toGroupTracksMessage(reports_, solver.timings(), message.stream(), group.name, message.frame());
+      dds::toGroupTracksMessage(reports_, solver.timings(), message.stream().to_string(), group.name, message.frame());
   answer.run(message.run());
   if (!tracks_->write(answer)) {
     ++summary_.publish_failures;
@@ -214,7 +216,7 @@ void SolverNode::solve(const msg::GroupFrame& message) {
 }
 
 ClassSolver& SolverNode::solverOf(const msg::GroupFrame& message) {
-  StreamSolver& s = solvers_[message.stream()];
+  StreamSolver& s = solvers_[message.stream().to_string()];
   if (!s.solver || s.run != message.run()) {
     // A new run of the stream whose end we did not see (or a restarted tracker): start afresh.
     if (s.solver) ++summary_.runs_replaced;
@@ -226,7 +228,7 @@ ClassSolver& SolverNode::solverOf(const msg::GroupFrame& message) {
 }
 
 void SolverNode::endStream(const msg::GroupFrame& message) {
-  if (solvers_.erase(message.stream()) == 0) return;
+  if (solvers_.erase(message.stream().to_string()) == 0) return;
   ++summary_.runs_ended;
   // Free the stream's instance on the answers' topic (an endpoint holds kMaxStreams at once).
   msg::GroupTracks key;

@@ -31,6 +31,7 @@ SolverMonitor::SolverMonitor(dds::Participant& participant, std::uint64_t finger
     : fingerprint_(fingerprint), participant_(participant) {
   listener_.fingerprint = fingerprint;
   listener_.report = std::move(report);
+  listener_.participant = &participant_;
   fdds::Topic& topic = participant_.topic<msg::SolverStatusPubSubType>(dds::topic::kSolverStatus);
   subscriber_ = participant_.get().create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (subscriber_ == nullptr) throw std::runtime_error("cannot create subscriber for cort/solver_status");
@@ -71,9 +72,19 @@ bool SolverMonitor::waitForAnnouncement(const std::string& group, std::chrono::s
 void SolverMonitor::Listener::on_data_available(fdds::DataReader* reader) {
   fdds::SampleInfo info;
   msg::SolverStatus sample;
+  dds::detail::RefusalSink refused_here;  // what GuardedType refuses in these takes
+  dds::detail::RefusalSink* const outer = std::exchange(dds::detail::refusal_sink, &refused_here);
   while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
     std::string line;
+    try {
+      dds::validate(sample);
+    } catch (const std::invalid_argument& e) {
+      const std::uint64_t n = ++invalid;
+      if ((n & (n - 1)) == 0 && report)
+        report("cort-tracker: warning: ignored: " + std::string(e.what()) + " (" + std::to_string(n) + " so far)");
+      continue;
+    }
     {
       std::lock_guard<std::mutex> lock(mutex);
       const bool matches = sample.config_fingerprint() == fingerprint;
@@ -85,10 +96,11 @@ void SolverMonitor::Listener::on_data_available(fdds::DataReader* reader) {
         const std::string theirs = sample.config_fingerprint() == 0
                                        ? std::string("no configuration (fingerprint 0)")
                                        : "configuration " + config::formatFingerprint(sample.config_fingerprint());
-        refused[sample.group()] = "solver " + sample.solver_id() + " runs " + theirs + ", not this tracker's " +
+        const std::string id = sample.solver_id().to_string();
+        refused[sample.group()] = "solver " + id + " runs " + theirs + ", not this tracker's " +
                                   config::formatFingerprint(fingerprint);
-        if (reported.insert(sample.solver_id()).second)
-          line = "cort-tracker: error: cort-solver " + sample.solver_id() + " (group " + sample.group() + ") runs " +
+        if (reported.insert(id).second)
+          line = "cort-tracker: error: cort-solver " + id + " (group " + sample.group() + ") runs " +
                  theirs + ", not this tracker's configuration " + config::formatFingerprint(fingerprint) +
                  "; it is not used and group " + sample.group() +
                  " is solved here: start cort-solver without -c to adopt the tracker's configuration";
@@ -97,6 +109,9 @@ void SolverMonitor::Listener::on_data_available(fdds::DataReader* reader) {
     changed.notify_all();
     if (!line.empty() && report) report(line);
   }
+  dds::detail::refusal_sink = outer;
+  if (auto r = refusals.add(refused_here.count, std::move(refused_here.reason), dds::topic::kSolverStatus))
+    participant->reportSampleRefusal(*r);
 }
 
 void SolverMonitor::Listener::on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) {
@@ -154,13 +169,13 @@ bool GroupLink::send(msg::GroupFrame& message) {
   message.config_fingerprint(monitor_.fingerprint());
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    mailboxes_.try_emplace(message.stream());  // before the answer can come
+    mailboxes_.try_emplace(message.stream().to_string());  // before the answer can come
   }
   return frames_.write(message);
 }
 
 void GroupLink::deliver(msg::GroupTracks&& message) {
-  const auto box = mailboxes_.find(message.stream());
+  const auto box = mailboxes_.find(message.stream().to_string());
   if (box == mailboxes_.end()) return;  // a stream this tracker never asked about
   box->second.push_back(std::move(message));
   while (box->second.size() > kMailboxCapacity) box->second.pop_front();

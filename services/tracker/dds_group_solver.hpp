@@ -24,6 +24,7 @@
 // had it), and the SolverMonitor reports it once, naming the solver, both fingerprints and the
 // fix. Every GroupFrame carries the tracker's fingerprint, so a solver can refuse it as well.
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -68,6 +69,10 @@ class SolverMonitor {
   std::string unusableReason(const std::string& group) const;
   // Waits until `group` has a usable solver or one was refused; false at `deadline`.
   bool waitForAnnouncement(const std::string& group, std::chrono::steady_clock::time_point deadline) const;
+  // Announcements that did not deserialize or fit their type (guarded_type.hpp), and those that
+  // failed dds::validate (ignored; the 1st, 2nd, 4th... reported).
+  std::uint64_t refused() const { return listener_.refusals.count(); }
+  std::uint64_t invalid() const { return listener_.invalid.load(); }
 
  private:
   struct Announced {
@@ -86,6 +91,9 @@ class SolverMonitor {
     std::map<std::string, std::set<eprosima::fastrtps::rtps::InstanceHandle_t>> alive;  // group -> usable, live writers
     std::map<std::string, std::string> refused;  // group -> why its last refused solver is not used
     std::set<std::string> reported;             // solver ids refused (and logged) already
+    dds::detail::SampleRefusalCounter refusals;
+    std::atomic<std::uint64_t> invalid{0};
+    dds::Participant* participant = nullptr;  // where refusals are reported
   };
   std::uint64_t fingerprint_;
   dds::Participant& participant_;
@@ -126,6 +134,8 @@ class GroupLink {
   void endStream(const std::string& stream, std::uint32_t run, std::int64_t frame);
   // Unregisters the ended streams' instances once everything sent is acknowledged.
   void unregisterEndedStreams() { frames_.unregisterAcknowledged(); }
+  // Answers refused by their type support (dds::Reader::refused).
+  std::uint64_t refused() const { return tracks_.refused(); }
 
  private:
   void deliver(msg::GroupTracks&& message);  // under mutex_

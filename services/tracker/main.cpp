@@ -105,8 +105,10 @@ sleeping until a message arrives. It saves a thread wake-up per frame (about 0.3
 Stops on SIGINT/SIGTERM, after --frames frames or --idle-timeout seconds without input, waits
 for the tracks subscribers to acknowledge what was published, and prints: frames, streams,
 runs and the runs ended (by end_of_stream, by a restart), tracks, IoU-only (late) frames,
-invalid frames (class_table_mismatches among them), dropped and lost input, and the mean and
-p99 Tracker::step time (and the remote groups' frames, failovers and hand-backs). --stats FILE
+invalid frames (class_table_mismatches among them), dropped and lost input, refused samples
+(input that did not deserialize or fit its type, e.g. a stream name longer than 80 bytes: each
+one also counted, the 1st, 2nd, 4th... on stderr), and the mean and p99 Tracker::step time (and
+the remote groups' frames, failovers, hand-backs and invalid solver announcements). --stats FILE
 writes every figure of the summary as JSON.
 
 Exit status: 0 on success (also --help, --version), 1 on bad configuration or DDS failure,

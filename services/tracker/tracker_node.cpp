@@ -11,6 +11,7 @@
 
 #include "cort/config/presets.hpp"
 #include "cort/dds/convert.hpp"
+#include "cort/dds/message_keys.hpp"
 #include "cort/dds/shutdown_signal.hpp"
 #include "cort/dds/tracker_configuration.hpp"
 
@@ -27,35 +28,12 @@ constexpr auto kJoinSlice = std::chrono::milliseconds(2);
 constexpr int kDrainBatch = 64;
 constexpr std::size_t kQueueCapacity = 1024;
 
-// The checks cort::dds::validate(Embeddings, Detections) makes that need no detections: the
-// joiner checks the row count against the frame when both are there.
-void validateEmbeddings(const msg::EmbeddingFrame& m) {
-  const std::string prefix = std::string(dds::topic::kEmbeddings) + " frame " + std::to_string(m.frame()) + ": ";
-  if (m.stream().empty()) throw std::invalid_argument(prefix + "stream is empty");
-  const std::uint32_t dimension = m.dimension();
-  if (dimension > dds::kMaxEmbeddingDimension)
-    throw std::invalid_argument(prefix + "dimension " + std::to_string(dimension) + " is above the limit of " +
-                                std::to_string(dds::kMaxEmbeddingDimension));
-  const auto& values = m.values();
-  if (dimension == 0) {
-    if (!values.empty()) throw std::invalid_argument(prefix + "dimension is 0 but values is not empty");
-    return;
-  }
-  if (values.size() % dimension != 0)
-    throw std::invalid_argument(prefix + "values has " + std::to_string(values.size()) +
-                                " elements, not a multiple of dimension " + std::to_string(dimension));
-  if (values.size() / dimension > dds::kMaxDetections)
-    throw std::invalid_argument(prefix + "more than " + std::to_string(dds::kMaxDetections) + " rows");
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    if (std::isnan(values[i])) throw std::invalid_argument(prefix + "values[" + std::to_string(i) + "] is NaN");
-    if (std::isinf(values[i])) throw std::invalid_argument(prefix + "values[" + std::to_string(i) + "] is infinite");
-  }
-}
-
-// A class table as "[a, b, c]".
+// A class table as "[a, b, c]" (the first 16 names).
 std::string tableText(const std::vector<std::string>& names) {
+  constexpr std::size_t kShown = 16;  // a received table may hold 4096 names: the line stays short
   std::string text = "[";
-  for (const std::string& n : names) text += (text.size() > 1 ? ", " : "") + n;
+  for (std::size_t i = 0; i < names.size() && i < kShown; ++i) text += (i > 0 ? ", " : "") + names[i];
+  if (names.size() > kShown) text += ", ... (" + std::to_string(names.size()) + " names)";
   return text + "]";
 }
 
@@ -183,6 +161,7 @@ void TrackerNode::announceSolvers() {
     const ClassGroup& g = groups.groups()[i];
     if (links_.count(i) != 0) continue;  // announced by its cort-solver
     msg::SolverStatus status;
+    dds::checkProcessKey(prefix + g.name, "solver_id");  // a key longer than its bound would be truncated
     status.solver_id(prefix + g.name);
     status.group(g.name);
     status.host(host);
@@ -206,26 +185,26 @@ void TrackerNode::error(std::uint64_t& counter, const std::string& message) {
 void TrackerNode::onDetections(const msg::DetectionFrame& message, Clock::time_point now) {
   if (message.end_of_stream()) {
     // No detections needed (any are not tracked): the run ends.
-    if (message.stream().empty()) {
+    if (message.stream().size() == 0) {
       error(invalid_frames_, std::string(dds::topic::kDetections) + " frame " + std::to_string(message.frame()) +
                                  ": end_of_stream with an empty stream");
       return;
     }
-    endRun(message.stream(), message.stamp_ns(), RunEnd::EndOfStream);
+    endRun(message.stream().to_string(), message.stamp_ns(), RunEnd::EndOfStream);
     return;
   }
   Frame frame;
   try {
     frame = dds::toFrame(message);  // validates
   } catch (const std::invalid_argument& e) {
-    error(invalid_frames_, std::string(e.what()) + " (stream '" + message.stream() + "')");
+    error(invalid_frames_, std::string(e.what()) + " (stream '" + dds::printable(message.stream().c_str()) + "')");
     return;
   }
   StreamState& s = runOf(message);
   if (!checkClassTable(s, message)) return;
   s.stamps.push_back({message.frame(), message.stamp_ns(),
                       s.clock.advance(message.frame(), message.stamp_ns(), message.frame_rate())});
-  joiner_.addDetections(message.stream(), std::move(frame), now);
+  joiner_.addDetections(message.stream().to_string(), std::move(frame), now);
 }
 
 TrackerNode::StreamState& TrackerNode::streamState(const std::string& stream) {
@@ -235,11 +214,11 @@ TrackerNode::StreamState& TrackerNode::streamState(const std::string& stream) {
 }
 
 TrackerNode::StreamState& TrackerNode::runOf(const msg::DetectionFrame& message) {
-  const auto it = streams_.find(message.stream());
-  if (it == streams_.end()) return streamState(message.stream());
+  const auto it = streams_.find(message.stream().to_string());
+  if (it == streams_.end()) return streamState(message.stream().to_string());
   if (!it->second.clock.restarts(message.frame())) return it->second;
-  endRun(message.stream(), message.stamp_ns(), RunEnd::Restart);
-  return streamState(message.stream());
+  endRun(message.stream().to_string(), message.stamp_ns(), RunEnd::Restart);
+  return streamState(message.stream().to_string());
 }
 
 void TrackerNode::drainEmbeddings() {
@@ -307,27 +286,27 @@ void TrackerNode::publishRunEnd(const std::string& stream, const StreamState& s,
 
 void TrackerNode::onEmbeddings(const msg::EmbeddingFrame& message, Clock::time_point now) {
   try {
-    validateEmbeddings(message);
+    dds::validate(message);  // what needs no detections: the joiner checks the rows against the frame
   } catch (const std::invalid_argument& e) {
-    error(invalid_embeddings_, std::string(e.what()) + " (stream '" + message.stream() + "')");
+    error(invalid_embeddings_, std::string(e.what()) + " (stream '" + dds::printable(message.stream().c_str()) + "')");
     return;
   }
   // Dimension 0 means "no embeddings for this frame": the frame is released IoU-only when its
   // wait expires.
   if (message.dimension() == 0) return;
-  StreamState& s = streamState(message.stream());
+  StreamState& s = streamState(message.stream().to_string());
   if (s.embedding_dimension == 0) s.embedding_dimension = message.dimension();
   if (message.dimension() != s.embedding_dimension) {
     // Vectors of another size (another model) cannot be compared with the tracks' history.
     error(invalid_embeddings_, std::string(dds::topic::kEmbeddings) + " frame " + std::to_string(message.frame()) +
                                    ": dimension " + std::to_string(message.dimension()) + " differs from the stream's " +
-                                   std::to_string(s.embedding_dimension) + " (stream '" + message.stream() + "')");
+                                   std::to_string(s.embedding_dimension) + " (stream '" + message.stream().to_string() + "')");
     return;
   }
   const auto rows = static_cast<Eigen::Index>(message.values().size() / message.dimension());
   EmbeddingMatrix matrix = Eigen::Map<const EmbeddingMatrix>(message.values().data(), rows,
                                                              static_cast<Eigen::Index>(message.dimension()));
-  joiner_.addEmbeddings(message.stream(), message.frame(), std::move(matrix), now);
+  joiner_.addEmbeddings(message.stream().to_string(), message.frame(), std::move(matrix), now);
 }
 
 bool TrackerNode::ingest(Clock::time_point until) {
@@ -555,6 +534,10 @@ TrackerNodeSummary TrackerNode::summary() const {
   s.invalid_embeddings = invalid_embeddings_;
   s.dropped = (detections_ ? detections_->dropped() : 0) + (embeddings_ ? embeddings_->dropped() : 0);
   s.lost = (detections_ ? detections_->lost() : 0) + (embeddings_ ? embeddings_->lost() : 0);
+  s.refused_samples = (detections_ ? detections_->refused() : 0) + (embeddings_ ? embeddings_->refused() : 0) +
+                      (monitor_ ? monitor_->refused() : 0);
+  for (const auto& [g, link] : links_) s.refused_samples += link ? link->refused() : 0;
+  s.invalid_statuses = monitor_ ? monitor_->invalid() : 0;
   s.publish_failures = publish_failures_;
   s.step_mean_us = step_us_.mean();
   s.step_p99_us = step_us_.percentile(99.0);

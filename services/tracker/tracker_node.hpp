@@ -116,6 +116,10 @@ struct TrackerNodeSummary {
   std::uint64_t mismatched_embeddings = 0;
   std::uint64_t dropped = 0;            // reader queue overflows (the service fell behind)
   std::uint64_t lost = 0;               // input samples DDS reported lost before they reached us
+  // Samples that did not deserialize or did not fit their type (a key longer than its bound...:
+  // cort/dds/guarded_type.hpp), on any of the tracker's readers: refused before the queue.
+  std::uint64_t refused_samples = 0;
+  std::uint64_t invalid_statuses = 0;   // cort/solver_status announcements that failed validation, ignored
   std::uint64_t publish_failures = 0;
   double step_mean_us = 0.0;            // Tracker::step (FrameResult::total_us)
   double step_p99_us = 0.0;

@@ -24,6 +24,8 @@ nlohmann::json toJson(const TrackerNodeSummary& s) {
           {"mismatched_embeddings", s.mismatched_embeddings},
           {"dropped", s.dropped},
           {"lost", s.lost},
+          {"refused_samples", s.refused_samples},
+          {"invalid_statuses", s.invalid_statuses},
           {"publish_failures", s.publish_failures},
           {"step_mean_us", s.step_mean_us},
           {"step_p99_us", s.step_p99_us},
@@ -49,11 +51,13 @@ void printSummary(const TrackerNodeSummary& s, bool remote_groups, std::FILE* ou
   line("stale_embeddings", s.stale_embeddings + s.mismatched_embeddings);
   line("dropped", s.dropped + s.publish_failures);
   line("lost", s.lost);
+  line("refused_samples", s.refused_samples);
   std::fprintf(out, "step_mean_us %.2f\nstep_p99_us %.2f\n", s.step_mean_us, s.step_p99_us);
   if (remote_groups) {
     line("remote_frames", s.remote_frames);
     line("failovers", s.failovers);
     line("handbacks", s.handbacks);
+    line("invalid_statuses", s.invalid_statuses);
   }
   std::fflush(out);
 }

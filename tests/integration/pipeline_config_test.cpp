@@ -188,7 +188,7 @@ TEST(PipelineConfig, RecordWaitsForAtMost1024FramesWithoutAConfiguration) {
   std::vector<cort::msg::TrackFrame> frames;
   std::size_t first_row = seq.frames.size();
   for (const cort::Frame& frame : seq.frames) {
-    frames.push_back(cort::dds::toTracksMessage(tracker.step(frame), "", 0, false, config.tracker.output));
+    frames.push_back(cort::dds::toTracksMessage(tracker.step(frame), "orphan", 0, false, config.tracker.output));
     frames.back().config_fingerprint(0xdead);
     const auto& t = frames.back().tracks();
     if (first_row == seq.frames.size() && std::any_of(t.begin(), t.end(), [](const auto& k) { return k.reported(); }))

@@ -35,8 +35,12 @@ Runs: each run of a stream goes to its own file. A TrackFrame with end_of_stream
 tracker ended the stream's run: its publisher sent end_of_stream, or its frame numbers went
 back) closes the stream's file, flushed; the next run (a new TrackFrame.run, or frame numbers
 going back: a restarted tracker) starts a new file. The first file of stream S is OUT/S.txt,
-later ones OUT/S+2.txt, OUT/S+3.txt, ...: '+' never appears in a stream's own file name, so
-they cannot collide with another stream's. Track ids start again in each run.
+later ones OUT/S+2.txt, OUT/S+3.txt, ..., with S written injectively: letters, digits, '-', '_'
+and '.' as they are, every other byte (and a leading '.') as %XX ("site/cam 1" ->
+site%2Fcam%201.txt), so two streams never share a file, none lands outside OUT/, and '+' never
+appears in a stream's own file name. A stream whose file cannot be made is not written, counted
+(unrecordable) and reported; the other streams keep recording. Track ids start again in each
+run.
 
 The recorder takes no configuration: it records the tracker's. KITTI class names come from the
 tracker's cort/tracker_config (RELIABLE, TRANSIENT_LOCAL: also when the recorder starts later),
@@ -53,7 +57,9 @@ messages, frames, invalid, unconfigured, configurations, repeated, gaps, missing
 largest_gap (stream, first, last: the first and last missing frame; when gaps > 0),
 closed_end_of_stream, closed_restart, closed_exit, tracks, per file ("streams", by file name
 without .txt: S, S+2, ...) frames/rows/tracks/output/stream/run/closed/gaps/missing_frames (at
-most 1024 files; files_not_listed counts the rest), arrival_fps, dropped, lost and, with
+most 1024 files; files_not_listed counts the rest), arrival_fps, dropped, lost, refused (samples
+that did not deserialize or fit their type, e.g. a stream longer than 80 bytes: refused before
+the queue, the 1st, 2nd, 4th... on stderr), unrecordable, invalid_configurations and, with
 --latency, latency_us (p50, p99, max, mean, count).
 
 Domain: --domain, else the CORT_DOMAIN_ID environment variable, else 0.

@@ -3,15 +3,18 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
 #include "cort/config/tracker_config_yaml.hpp"
 #include "cort/dds/convert.hpp"
+#include "cort/dds/message_keys.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/shutdown_signal.hpp"
 #include "cort/dds/stamp.hpp"
+#include "cort/dds/tracker_configuration.hpp"
 
 namespace fs = std::filesystem;
 
@@ -28,12 +31,10 @@ const std::string& createdFolder(const std::string& folder) {
 }
 
 // The `index`-th file (0-based) of `stream`: OUT/S.txt, then OUT/S+2.txt, OUT/S+3.txt...
-// resultFileName turns every '+' of a stream name into '_', so "S+2.txt" is no stream's first
-// file.
+// (app::resultFileName; S is the stream's injective encoding, which never holds a '+', so
+// "S+2.txt" is no stream's first file).
 fs::path runFile(const std::string& folder, const std::string& stream, std::uint32_t index) {
-  std::string name = app::resultFileName(stream);
-  if (index > 0) name.insert(name.size() - 4, "+" + std::to_string(index + 1));  // before ".txt"
-  return fs::path(folder) / name;
+  return fs::path(folder) / app::resultFileName(stream, index);
 }
 
 }  // namespace
@@ -101,7 +102,7 @@ void RecordNode::onMessage(const msg::TrackFrame& message, Clock::time_point now
     std::fflush(stdout);
   }
   // A stream's frames stay in arrival order: behind a waiting frame, the next ones wait too.
-  if (waiting_.count(message.stream()) == 0) {
+  if (waiting_.count(message.stream().to_string()) == 0) {
     if (const ClassNames* classes = classesOf(message)) {
       record(message, *classes);
       return;
@@ -123,7 +124,18 @@ const ClassNames* RecordNode::classesOf(const msg::TrackFrame& message) const {
 void RecordNode::takeConfigurations(std::chrono::milliseconds timeout) {
   bool added = false;
   for (auto m = configs_->take(timeout); m; m = configs_->take(std::chrono::nanoseconds(0))) {
-    if (!tables_.try_emplace(m->fingerprint(), m->class_names()).second) continue;
+    if (tables_.count(m->fingerprint()) != 0) continue;
+    std::optional<ClassNames> classes;
+    try {
+      dds::validate(*m);  // bounded before use: a hostile table must not stop the recorder
+      classes.emplace(m->class_names());  // throws for an empty or a repeated name
+    } catch (const std::invalid_argument& e) {
+      const std::uint64_t n = ++summary_.invalid_configurations;
+      if ((n & (n - 1)) == 0)
+        log_ << "cort-record: warning: ignored: " << e.what() << " (" << n << " so far)\n";
+      continue;
+    }
+    tables_.emplace(m->fingerprint(), std::move(*classes));
     table_order_.push_back(m->fingerprint());
     ++summary_.configurations;
     added = true;
@@ -139,12 +151,13 @@ void RecordNode::takeConfigurations(std::chrono::milliseconds timeout) {
   waiting.swap(unconfigured_);
   std::set<std::string> blocked;
   for (msg::TrackFrame& m : waiting) {
-    const ClassNames* classes = blocked.count(m.stream()) == 0 ? classesOf(m) : nullptr;
+    const std::string stream = m.stream().to_string();
+    const ClassNames* classes = blocked.count(stream) == 0 ? classesOf(m) : nullptr;
     if (classes) {
-      unwait(m.stream());
+      unwait(stream);
       record(m, *classes);
     } else {
-      blocked.insert(m.stream());
+      blocked.insert(stream);
       unconfigured_.push_back(std::move(m));
     }
   }
@@ -152,10 +165,10 @@ void RecordNode::takeConfigurations(std::chrono::milliseconds timeout) {
 
 void RecordNode::await(const msg::TrackFrame& message) {
   unconfigured_.push_back(message);
-  ++waiting_[message.stream()];
+  ++waiting_[message.stream().to_string()];
   if (unconfigured_.size() <= kMaxUnconfigured) return;
   giveUp(unconfigured_.front(), std::to_string(kMaxUnconfigured) + " frames waited for theirs");
-  unwait(unconfigured_.front().stream());
+  unwait(unconfigured_.front().stream().to_string());
   unconfigured_.pop_front();
 }
 
@@ -186,12 +199,13 @@ void RecordNode::record(const msg::TrackFrame& message, const ClassNames& classe
     writer_.check(tracks_, reported_, classes);
   } catch (const std::exception& e) {
     ++summary_.invalid;
-    log_ << "cort-record: warning: skipping message (" << message.stream() << "): " << e.what() << "\n";
+    log_ << "cort-record: warning: skipping message (" << dds::printable(message.stream().c_str()) << "): " << e.what()
+         << "\n";
     return;
   }
   if (message.end_of_stream()) {
     // The run's last message (its tracks, all Deleted, are no rows): the file is complete.
-    const auto it = streams_.find(message.stream());
+    const auto it = streams_.find(message.stream().to_string());
     if (it != streams_.end()) close(it, FileEnd::EndOfStream);
     return;
   }
@@ -199,7 +213,7 @@ void RecordNode::record(const msg::TrackFrame& message, const ClassNames& classe
 }
 
 RecordNode::StreamFile* RecordNode::fileFor(const msg::TrackFrame& message) {
-  const std::string& stream = message.stream();
+  const std::string stream = message.stream().to_string();
   auto it = streams_.find(stream);
   if (it != streams_.end()) {
     StreamFile& s = it->second;
@@ -213,10 +227,21 @@ RecordNode::StreamFile* RecordNode::fileFor(const msg::TrackFrame& message) {
   }
   StreamFile s;
   s.index = runs_.start(stream);
-  s.name = s.index == 0 ? stream : stream + "+" + std::to_string(s.index + 1);
-  const fs::path path = runFile(options_.output, stream, s.index);
-  s.key = path.string();
-  s.file = &writer_.file(s.key, path);
+  try {
+    s.name = app::resultFileStem(stream, s.index);
+    const fs::path path = runFile(options_.output, stream, s.index);
+    s.key = path.string();
+    s.file = &writer_.file(s.key, path);
+  } catch (const std::exception& e) {
+    // This stream only: the others keep recording. Its next frame tries again.
+    runs_.ended(stream, s.index);
+    const std::uint64_t n = ++summary_.unrecordable;
+    if ((n & (n - 1)) == 0)  // the 1st, 2nd, 4th...: a stream that can never be recorded fills no log
+      log_ << "cort-record: warning: " << dds::topic::kTracks << " stream '" << dds::printable(stream) << "' frame "
+           << message.frame() << ": cannot be recorded (" << e.what() << "); not written, counted as unrecordable ("
+           << n << " so far)\n";
+    return nullptr;
+  }
   s.run = message.run();
   s.last = message.frame();
   return &streams_.insert_or_assign(stream, std::move(s)).first->second;
@@ -271,6 +296,7 @@ void RecordNode::finish() {
                              : 0.0;
   summary_.dropped = reader_->dropped();
   summary_.lost = reader_->lost();
+  summary_.refused = reader_->refused() + configs_->refused();
   summary_.latency_measured = options_.latency;
   summary_.latency_p50_us = latencies_.percentile(50);
   summary_.latency_p99_us = latencies_.percentile(99);
@@ -278,6 +304,12 @@ void RecordNode::finish() {
   summary_.latency_mean_us = latencies_.mean();
   summary_.latency_count = latencies_.count();
   if (summary_.dropped > 0) log_ << "cort-record: warning: " << summary_.dropped << " messages dropped\n";
+  if (summary_.refused > 0)
+    log_ << "cort-record: warning: " << summary_.refused
+         << " samples refused: they did not deserialize or did not fit their type (e.g. a stream name longer than "
+         << dds::kMaxStreamName << " bytes)\n";
+  if (summary_.unrecordable > 0)
+    log_ << "cort-record: warning: " << summary_.unrecordable << " frames not written: their stream's file cannot be made\n";
   if (summary_.unconfigured > 0)
     log_ << "cort-record: warning: " << summary_.unconfigured << " frames not written: their tracker's "
          << dds::topic::kTrackerConfig << " never arrived\n";
@@ -293,10 +325,12 @@ void printSummary(const RecordSummary& s, bool quiet, std::FILE* out) {
       std::fprintf(out, "%s: %llu frames, %llu rows, %llu tracks -> %s\n", f.stream.c_str(),
                    static_cast<unsigned long long>(f.frames), static_cast<unsigned long long>(f.rows),
                    static_cast<unsigned long long>(f.tracks), f.output.c_str());
-  std::fprintf(out, "recorded %llu messages, %zu streams, %llu tracks%s%s\n",
+  std::fprintf(out, "recorded %llu messages, %zu streams, %llu tracks%s%s%s%s\n",
                static_cast<unsigned long long>(s.messages), s.streams.size(), static_cast<unsigned long long>(s.tracks),
                s.invalid ? (", " + std::to_string(s.invalid) + " invalid skipped").c_str() : "",
-               s.unconfigured ? (", " + std::to_string(s.unconfigured) + " without configuration").c_str() : "");
+               s.unconfigured ? (", " + std::to_string(s.unconfigured) + " without configuration").c_str() : "",
+               s.refused ? (", " + std::to_string(s.refused) + " refused samples").c_str() : "",
+               s.unrecordable ? (", " + std::to_string(s.unrecordable) + " unrecordable").c_str() : "");
   if (s.gaps > 0)
     std::fprintf(out, "%llu gaps in the frame numbers, %llu frames missing; the largest: %s frames %lld to %lld\n",
                  static_cast<unsigned long long>(s.gaps), static_cast<unsigned long long>(s.missing_frames),
@@ -329,7 +363,10 @@ nlohmann::json toJson(const RecordSummary& summary) {
                    {"arrival_span_s", summary.arrival_span_s},
                    {"arrival_fps", summary.arrival_fps},
                    {"dropped", summary.dropped},
-                   {"lost", summary.lost}};
+                   {"lost", summary.lost},
+                   {"refused", summary.refused},
+                   {"unrecordable", summary.unrecordable},
+                   {"invalid_configurations", summary.invalid_configurations}};
   if (summary.gaps > 0)
     j["largest_gap"] = {{"stream", summary.largest_gap.stream},
                         {"first", summary.largest_gap.first},

@@ -18,8 +18,10 @@
 // Runs: a TrackFrame with end_of_stream true closes its stream's file (flushed) and forgets the
 // stream; a new TrackFrame.run, or a frame number going back (a restarted tracker), starts a new
 // file. The first file of stream S is OUT/S.txt, later ones OUT/S+2.txt, OUT/S+3.txt, ... (S
-// made safe by app::resultFileName, which never leaves a '+', so these cannot be another
-// stream's). Memory is bounded by the streams open at once: a closed file is released, the
+// encoded by app::resultFileName: injective, never leaves a '+', so these cannot be another
+// stream's). A stream whose file cannot be made (app::resultFileName refuses its name, or the
+// file cannot be created) is not written, counted (`unrecordable`) and reported; the other
+// streams keep recording. Memory is bounded by the streams open at once: a closed file is released, the
 // summary lists at most kMaxListedFiles files, and app::StreamRuns remembers how many files a
 // bounded number of ended streams had.
 //
@@ -71,7 +73,7 @@ const char* toString(FileEnd end);
 
 // One result file: one run of one stream.
 struct RecordedStream {
-  std::string stream;  // the file's name: the stream's for its first file, "S+2", "S+3"... after
+  std::string stream;  // the file's name without .txt (app::resultFileStem): "S", then "S+2", "S+3"...
   std::uint64_t frames = 0, rows = 0, tracks = 0;
   std::string output;
   std::string source;  // the stream (TrackFrame.stream)
@@ -108,6 +110,11 @@ struct RecordSummary {
   double arrival_fps = 0.0;     // the rate the pipeline sustained
   std::uint64_t dropped = 0;    // reader queue overflows
   std::uint64_t lost = 0;       // samples DDS reported lost before they reached the recorder
+  // Samples that did not deserialize or did not fit their type (a stream name longer than
+  // kMaxStreamName...: cort/dds/guarded_type.hpp), refused before the queue.
+  std::uint64_t refused = 0;
+  std::uint64_t unrecordable = 0;            // frames not written: their stream's file could not be made
+  std::uint64_t invalid_configurations = 0;  // cort/tracker_config samples that failed validation, ignored
   bool latency_measured = false;
   double latency_p50_us = 0.0, latency_p99_us = 0.0, latency_max_us = 0.0, latency_mean_us = 0.0;
   std::uint64_t latency_count = 0;

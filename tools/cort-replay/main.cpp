@@ -84,7 +84,9 @@ int main(int argc, char** argv) {
   app.get_option("--config")->description("YAML file or preset name for the class names (default: kitti, or mot for MOT input)");
   app.get_option("--embeddings")->description("Embeddings CSV, or a folder of <sequence>.csv; also publishes cort/embeddings");
   app.get_option("--quiet")->description("No progress and no per-sequence lines (the summary still prints)");
-  app.add_option("--stream", options.stream, "Stream name for a single sequence (default: the sequence name)");
+  app.add_option("--stream", options.stream,
+                 "Stream name for a single sequence (default: the sequence name; at most 80 bytes, no control "
+                 "characters)");
   app.add_option("--rate", options.rate, "Frames per second (default: the recorded rate: seqinfo frameRate, else 10)")
       ->check(CLI::PositiveNumber);
   app.add_option("--speed", options.speed, "Multiple of the rate, e.g. 2 = twice as fast")

@@ -11,6 +11,7 @@
 #include "cort/app/progress_bar.hpp"
 #include "cort/app/run_main.hpp"
 #include "cort/dds/convert.hpp"
+#include "cort/dds/message_keys.hpp"
 #include "cort/dds/shutdown_signal.hpp"
 #include "cort/dds/stamp.hpp"
 #include "cort/io/formats.hpp"
@@ -27,6 +28,15 @@ ReplayNodeOptions checked(ReplayNodeOptions options) {
   if (!options.stream.empty() && options.sequences.size() != 1)
     throw app::UsageError("--stream needs a single sequence (input has " + std::to_string(options.sequences.size()) +
                           ")");
+  // Stream names are bounded keys (message_keys.hpp): a longer one would be truncated, and two
+  // sequences could become one stream.
+  if (!options.stream.empty()) {
+    if (const std::string problem = dds::streamNameProblem(options.stream); !problem.empty())
+      throw app::UsageError("--stream '" + dds::printable(options.stream) + "' " + problem);
+  } else {
+    for (const app::SequenceInput& input : options.sequences)
+      dds::checkStreamName(input.name, "sequence name (the stream name; rename it with --stream)");
+  }
   return options;
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "cort/dds/message_keys.hpp"
 #include "cort/dds/qos.hpp"
 
 namespace cort::dds {
@@ -41,6 +42,29 @@ void checkSize(const std::string& prefix, const char* array, std::size_t size, s
                                 std::to_string(limit));
 }
 
+// The key of every stream-scoped message.
+template <class Key>
+void checkStream(const std::string& prefix, const Key& stream) {
+  const std::string problem = streamNameProblem(std::string_view(stream.c_str(), stream.size()));
+  if (!problem.empty()) throw std::invalid_argument(prefix + "stream " + problem);
+}
+
+void checkName(const std::string& prefix, const std::string& field, const std::string& name) {
+  const std::string problem = nameProblem(name);
+  if (!problem.empty()) throw std::invalid_argument(prefix + field + " " + problem);
+}
+
+void checkNames(const std::string& prefix, const char* array, const std::vector<std::string>& names) {
+  checkSize(prefix, array, names.size(), kMaxClassNames);
+  for (std::size_t i = 0; i < names.size(); ++i) checkName(prefix, element(array, i), names[i]);
+}
+
+// "cort/group/<group>/<kind>" for the prefix of a group message's errors, with a group that may
+// not be a name shown in a few bytes.
+std::string groupTopic(const std::string& group, std::string (*topic_of)(const std::string&)) {
+  return topic_of(nameProblem(group).empty() ? group : printable(group, 32));
+}
+
 void checkDetectionElements(const std::string& prefix, const std::vector<msg::Detection>& detections) {
   for (std::size_t i = 0; i < detections.size(); ++i) {
     if (const char* problem = nonFinite(detections[i].score()))
@@ -74,7 +98,18 @@ Box toBox(const msg::BoundingBox& m) { return {m.x1(), m.y1(), m.x2(), m.y2()}; 
 
 }  // namespace
 
+std::string nameProblem(const std::string& name) {
+  if (name.size() > kMaxName)
+    return "is " + std::to_string(name.size()) + " bytes, longer than the limit of " + std::to_string(kMaxName);
+  for (std::size_t i = 0; i < name.size(); ++i) {
+    const auto byte = static_cast<unsigned char>(name[i]);
+    if (byte < 0x20 || byte == 0x7f) return "holds a control character at " + std::to_string(i);
+  }
+  return {};
+}
+
 msg::DetectionFrame toDetectionsMessage(const Frame& frame, const StreamInfo& info) {
+  checkStreamName(info.stream);
   msg::DetectionFrame m;
   m.stream(info.stream);
   m.frame(frame.number);
@@ -93,6 +128,7 @@ msg::DetectionFrame toDetectionsMessage(const Frame& frame, const StreamInfo& in
 }
 
 msg::EmbeddingFrame toEmbeddingsMessage(const Frame& frame, const std::string& stream, const std::string& model) {
+  checkStreamName(stream);
   msg::EmbeddingFrame m;
   m.stream(stream);
   m.frame(frame.number);
@@ -107,16 +143,42 @@ msg::EmbeddingFrame toEmbeddingsMessage(const Frame& frame, const std::string& s
 
 void validate(const msg::DetectionFrame& message) {
   const std::string prefix = where(topic::kDetections, message.frame());
-  if (message.stream().empty()) throw std::invalid_argument(prefix + "stream is empty");
+  checkStream(prefix, message.stream());
+  checkNames(prefix, "class_names", message.class_names());
   checkSize(prefix, "detections", message.detections().size(), kMaxDetections);
   checkDetectionElements(prefix, message.detections());
 }
 
+void validate(const msg::EmbeddingFrame& m) {
+  const std::string prefix = where(topic::kEmbeddings, m.frame());
+  checkStream(prefix, m.stream());
+  checkName(prefix, "model", m.model());
+  const std::uint32_t dimension = m.dimension();
+  if (dimension > kMaxEmbeddingDimension)
+    throw std::invalid_argument(prefix + "dimension " + std::to_string(dimension) + " is above the limit of " +
+                                std::to_string(kMaxEmbeddingDimension));
+  const auto& values = m.values();
+  if (dimension == 0) {
+    if (!values.empty()) throw std::invalid_argument(prefix + "dimension is 0 but values is not empty");
+    return;
+  }
+  if (values.size() % dimension != 0)
+    throw std::invalid_argument(prefix + "values has " + std::to_string(values.size()) +
+                                " elements, not a multiple of dimension " + std::to_string(dimension));
+  if (values.size() / dimension > kMaxDetections)
+    throw std::invalid_argument(prefix + "more than " + std::to_string(kMaxDetections) + " rows");
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (const char* problem = nonFinite(values[i]))
+      throw std::invalid_argument(prefix + "values[" + std::to_string(i) + "]" + problem);
+}
+
 void validate(const msg::EmbeddingFrame& embeddings, const msg::DetectionFrame& detections) {
   const std::string prefix = where(topic::kEmbeddings, embeddings.frame());
+  checkStream(prefix, embeddings.stream());
+  checkName(prefix, "model", embeddings.model());
   if (embeddings.stream() != detections.stream())
-    throw std::invalid_argument(prefix + "stream '" + embeddings.stream() + "' differs from the detections' '" +
-                                detections.stream() + "'");
+    throw std::invalid_argument(prefix + "stream '" + embeddings.stream().to_string() + "' differs from the detections' '" +
+                                detections.stream().to_string() + "'");
   if (embeddings.frame() != detections.frame())
     throw std::invalid_argument(prefix + "frame differs from the detections' frame " +
                                 std::to_string(detections.frame()));
@@ -202,6 +264,7 @@ TrackReport toTrackReport(const msg::Track& m) {
 
 msg::TrackFrame toTracksMessage(const FrameResult& result, const std::string& stream, std::int64_t stamp_ns,
                                 bool iou_only, const OutputParams& output) {
+  checkStreamName(stream);
   msg::TrackFrame m;
   m.stream(stream);
   m.frame(result.frame);
@@ -221,7 +284,7 @@ msg::TrackFrame toTracksMessage(const FrameResult& result, const std::string& st
 
 void validate(const msg::TrackFrame& message) {
   const std::string prefix = where(topic::kTracks, message.frame());
-  if (message.stream().empty()) throw std::invalid_argument(prefix + "stream is empty");
+  checkStream(prefix, message.stream());
   checkSize(prefix, "tracks", message.tracks().size(), kMaxTracks);
   checkTrackElements(prefix, message.tracks());
 }
@@ -246,6 +309,7 @@ FrameResult toFrameResult(const msg::TrackFrame& message) {
 
 msg::GroupFrame toGroupFrameMessage(const Frame& frame, const std::vector<int>& detections, const std::string& stream,
                                     const std::string& group) {
+  checkStreamName(stream);
   msg::GroupFrame m;
   m.stream(stream);
   m.group(group);
@@ -273,10 +337,11 @@ msg::GroupFrame toGroupFrameMessage(const Frame& frame, const std::vector<int>& 
 }
 
 void validate(const msg::GroupFrame& message) {
-  const std::string topic_name = topic::groupFrames(message.group());
+  const std::string topic_name = groupTopic(message.group(), topic::groupFrames);
   const std::string prefix = where(topic_name.c_str(), message.frame());
-  if (message.stream().empty()) throw std::invalid_argument(prefix + "stream is empty");
+  checkStream(prefix, message.stream());
   if (message.group().empty()) throw std::invalid_argument(prefix + "group is empty");
+  checkName(prefix, "group", message.group());
   const auto& dets = message.detections();
   checkSize(prefix, "detections", dets.size(), kMaxDetections);
   const auto& index = message.detection_index();
@@ -327,6 +392,7 @@ Frame toGroupFrame(const msg::GroupFrame& message, std::vector<int>* detection_i
 
 msg::GroupTracks toGroupTracksMessage(const std::vector<TrackReport>& reports, const StageTimings& timings,
                                       const std::string& stream, const std::string& group, std::int64_t frame) {
+  checkStreamName(stream);
   msg::GroupTracks m;
   m.stream(stream);
   m.group(group);
@@ -344,10 +410,11 @@ msg::GroupTracks toGroupTracksMessage(const std::vector<TrackReport>& reports, c
 }
 
 void validate(const msg::GroupTracks& message) {
-  const std::string topic_name = topic::groupTracks(message.group());
+  const std::string topic_name = groupTopic(message.group(), topic::groupTracks);
   const std::string prefix = where(topic_name.c_str(), message.frame());
-  if (message.stream().empty()) throw std::invalid_argument(prefix + "stream is empty");
+  checkStream(prefix, message.stream());
   if (message.group().empty()) throw std::invalid_argument(prefix + "group is empty");
+  checkName(prefix, "group", message.group());
   const auto& tracks = message.tracks();
   checkSize(prefix, "tracks", tracks.size(), kMaxTracks);
   checkTrackElements(prefix, tracks);
@@ -371,6 +438,18 @@ std::vector<TrackReport> toGroupReports(const msg::GroupTracks& message, StageTi
   reports.reserve(message.tracks().size());
   for (const msg::Track& t : message.tracks()) reports.push_back(toTrackReport(t));
   return reports;
+}
+
+void validate(const msg::SolverStatus& message) {
+  const auto& id = message.solver_id();
+  const std::string id_problem = processKeyProblem(std::string_view(id.c_str(), id.size()));
+  if (!id_problem.empty())
+    throw std::invalid_argument(std::string(topic::kSolverStatus) + ": solver_id '" + printable(id.c_str()) + "' " +
+                                id_problem);
+  const std::string prefix = std::string(topic::kSolverStatus) + " of solver " + id.to_string() + ": ";
+  if (message.group().empty()) throw std::invalid_argument(prefix + "group is empty");
+  checkName(prefix, "group", message.group());
+  checkName(prefix, "host", message.host());
 }
 
 }  // namespace cort::dds

@@ -15,6 +15,7 @@
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include "cort/dds/incompatible_qos.hpp"
+#include "cort/dds/sample_refusal.hpp"
 
 namespace cort::dds {
 
@@ -112,6 +113,20 @@ void Participant::reportIncompatibleQos(const IncompatibleQos& report) {
   std::lock_guard<std::mutex> lock(handler_mutex_);
   if (incompatible_qos_handler_) {
     incompatible_qos_handler_(report);
+  } else {
+    std::cerr << name_ << ": warning: " << report.message() << std::endl;
+  }
+}
+
+void Participant::setSampleRefusalHandler(std::function<void(const SampleRefusal&)> handler) {
+  std::lock_guard<std::mutex> lock(handler_mutex_);
+  sample_refusal_handler_ = std::move(handler);
+}
+
+void Participant::reportSampleRefusal(const SampleRefusal& report) {
+  std::lock_guard<std::mutex> lock(handler_mutex_);
+  if (sample_refusal_handler_) {
+    sample_refusal_handler_(report);
   } else {
     std::cerr << name_ << ": warning: " << report.message() << std::endl;
   }

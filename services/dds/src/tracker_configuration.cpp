@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cort/dds/convert.hpp"
+#include "cort/dds/message_keys.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/tracker/class_groups.hpp"
 #include "cort/tracker/class_names.hpp"
@@ -31,6 +33,7 @@ std::string hostName() {
 std::string processId() { return hostName() + ":" + std::to_string(::getpid()); }
 
 msg::TrackerConfiguration toConfigurationMessage(const config::CortConfig& config, const std::string& tracker) {
+  checkProcessKey(tracker, "tracker");
   msg::TrackerConfiguration m;
   m.tracker(tracker);
   m.yaml(config::toYaml(config));
@@ -46,10 +49,46 @@ msg::TrackerConfiguration toConfigurationMessage(const config::CortConfig& confi
   return m;
 }
 
+namespace {
+
+// Why `names` are not a table of names (at most kMaxClassNames, each a nameProblem() name and not
+// empty), or "".
+std::string namesProblem(const char* field, const std::vector<std::string>& names) {
+  if (names.size() > kMaxClassNames)
+    return std::string(field) + " has " + std::to_string(names.size()) + " elements, more than the limit of " +
+           std::to_string(kMaxClassNames);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const std::string at = std::string(field) + "[" + std::to_string(i) + "] ";
+    if (names[i].empty()) return at + "is empty";
+    if (std::string problem = nameProblem(names[i]); !problem.empty()) return at + problem;
+  }
+  return {};
+}
+
+}  // namespace
+
+void validate(const msg::TrackerConfiguration& message) {
+  const auto& id = message.tracker();
+  const std::string id_problem = processKeyProblem(std::string_view(id.c_str(), id.size()));
+  if (!id_problem.empty())
+    throw std::invalid_argument(std::string(topic::kTrackerConfig) + ": tracker '" + printable(id.c_str()) + "' " +
+                                id_problem);
+  const std::string where = std::string(topic::kTrackerConfig) + " of tracker '" + id.to_string() + "': ";
+  if (message.yaml().size() > kMaxConfigurationYaml)
+    throw std::invalid_argument(where + "yaml is " + std::to_string(message.yaml().size()) +
+                                " bytes, longer than the limit of " + std::to_string(kMaxConfigurationYaml));
+  for (const auto& [field, names] : {std::pair<const char*, const std::vector<std::string>*>{"class_names", &message.class_names()},
+                                     {"groups", &message.groups()}}) {
+    const std::string problem = namesProblem(field, *names);
+    if (!problem.empty()) throw std::invalid_argument(where + problem);
+  }
+}
+
 AdoptedConfiguration fromConfigurationMessage(const msg::TrackerConfiguration& message) {
-  const std::string where = std::string(topic::kTrackerConfig) + " of tracker '" + message.tracker() + "'";
+  validate(message);
+  const std::string where = std::string(topic::kTrackerConfig) + " of tracker '" + message.tracker().to_string() + "'";
   AdoptedConfiguration a;
-  a.tracker_id = message.tracker();
+  a.tracker_id = message.tracker().to_string();
   try {
     a.config = config::parseConfig(message.yaml(), where);
   } catch (const config::ConfigError& e) {

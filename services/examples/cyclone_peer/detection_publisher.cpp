@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <iostream>
+#include <stdexcept>
 #include <thread>
 
 #include "cort.h"
@@ -27,10 +28,20 @@ std::int64_t nowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
 }
 
+// DetectionFrame.stream is a bounded string (idl/cort.idl: string<80>, a char array in C).
+constexpr std::size_t kMaxStream = sizeof(cort_msg_DetectionFrame::stream) - 1;
+
+DetectionPublisherOptions checked(DetectionPublisherOptions options) {
+  if (options.stream.size() > kMaxStream)
+    throw std::invalid_argument("--stream is " + std::to_string(options.stream.size()) +
+                                " bytes, longer than DetectionFrame.stream's bound of " + std::to_string(kMaxStream));
+  return options;
+}
+
 }  // namespace
 
 DetectionPublisher::DetectionPublisher(DetectionPublisherOptions options)
-    : options_(std::move(options)),
+    : options_(checked(std::move(options))),
       sequence_(io::readKittiDetections(options_.input, ClassNames(options_.classes))),
       participant_(dds_create_participant(static_cast<dds_domainid_t>(options_.domain), nullptr, nullptr),
                    "cannot join DDS domain " + std::to_string(options_.domain)),
@@ -77,7 +88,7 @@ void DetectionPublisher::publish(const Frame& frame) {
   // The message borrows its strings and sequences (_release false): dds_write serializes them
   // before it returns.
   cort_msg_DetectionFrame message{};
-  message.stream = options_.stream.data();
+  options_.stream.copy(message.stream, kMaxStream);  // fits (checked): the array's NUL stays
   message.frame = frame.number;
   message.stamp_ns = nowNs();
   message.frame_rate = 0.0f;  // stamp_ns is the publication time, not a camera's: no rate to derive gaps from

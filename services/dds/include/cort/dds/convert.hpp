@@ -17,10 +17,22 @@
 namespace cort::dds {
 
 // Limits on incoming messages, so a corrupt or hostile message cannot make us allocate without
-// bound or track a frame for seconds.
+// bound, track a frame for seconds or write a log line of megabytes. Keys have their own bounds
+// (message_keys.hpp: stream names at most kMaxStreamName bytes, no control characters).
 inline constexpr std::size_t kMaxDetections = 100000;
 inline constexpr std::uint32_t kMaxEmbeddingDimension = 4096;
 inline constexpr std::size_t kMaxTracks = 100000;
+// Names: EmbeddingFrame.model, class names, group names, SolverStatus.group and host. At most
+// this many bytes and no control characters (they are printed in log lines).
+inline constexpr std::size_t kMaxName = 255;
+// Class names in a table (DetectionFrame.class_names, TrackerConfiguration.class_names), and
+// groups in a TrackerConfiguration.
+inline constexpr std::size_t kMaxClassNames = 4096;
+
+// Why `name` is not a name (at most kMaxName bytes, no control characters: bytes 0-31 and 127),
+// e.g. "is 300 bytes, longer than the limit of 255"; "" when it is. Empty is for the caller to
+// judge.
+std::string nameProblem(const std::string& name);
 
 // Where a sensor frame came from, carried beside the Frame (which knows only its number).
 struct StreamInfo {
@@ -30,15 +42,25 @@ struct StreamInfo {
   std::uint32_t height = 0;
 };
 
+// Every to*Message below that takes a stream name throws std::invalid_argument when it is not
+// one (checkStreamName: empty, longer than kMaxStreamName, a control character) rather than
+// let the bounded key truncate it.
+
 // --- cort::Frame <-> msg::DetectionFrame (+ msg::EmbeddingFrame) --------------------------------------
 // Boxes travel as doubles, exactly as the tracker computes them.
 msg::DetectionFrame toDetectionsMessage(const Frame& frame, const StreamInfo& info);
 // Empty values (dimension 0) when the frame has no embeddings.
 msg::EmbeddingFrame toEmbeddingsMessage(const Frame& frame, const std::string& stream, const std::string& model);
 
-// Throws std::invalid_argument (see the header comment) for an empty stream, more than
-// kMaxDetections detections, or a non-finite or negative-size box or non-finite score.
+// Throws std::invalid_argument (see the header comment) for a stream that is not a stream name,
+// more than kMaxDetections detections, a class_names table of more than kMaxClassNames names or
+// with a name that is not one (kMaxName), or a non-finite or negative-size box or non-finite
+// score.
 void validate(const msg::DetectionFrame& message);
+// What needs no detections: the stream, the model (kMaxName), the dimension (at most
+// kMaxEmbeddingDimension), values a whole number of rows (at most kMaxDetections) of finite
+// values.
+void validate(const msg::EmbeddingFrame& embeddings);
 // Also checks that `embeddings` belongs to `detections` (stream and frame) and holds exactly
 // count x dimension finite values.
 void validate(const msg::EmbeddingFrame& embeddings, const msg::DetectionFrame& detections);
@@ -67,7 +89,7 @@ FrameResult toFrameResult(const msg::TrackFrame& message);
 msg::GroupFrame toGroupFrameMessage(const Frame& frame, const std::vector<int>& detections, const std::string& stream,
                                     const std::string& group);
 // Throws std::invalid_argument naming topic cort/group/<group>/frames, the frame and the field:
-// empty stream or group, more than kMaxDetections detections, detection_index not the same size
+// a stream or group that is not one (kMaxName for groups), more than kMaxDetections detections, detection_index not the same size
 // as detections or not ascending and >= 0, embeddings not count x dimension finite values,
 // non-finite or negative-size boxes, non-finite scores.
 void validate(const msg::GroupFrame& message);
@@ -79,9 +101,14 @@ Frame toGroupFrame(const msg::GroupFrame& message, std::vector<int>* detection_i
 msg::GroupTracks toGroupTracksMessage(const std::vector<TrackReport>& reports, const StageTimings& timings,
                                       const std::string& stream, const std::string& group, std::int64_t frame);
 // Throws std::invalid_argument naming topic cort/group/<group>/tracks, the frame and the field:
-// empty stream, more than kMaxTracks tracks, non-finite boxes, bad state/stage, detection_index < -1.
+// a stream or group that is not one, more than kMaxTracks tracks, non-finite boxes, bad state/stage, detection_index < -1.
 void validate(const msg::GroupTracks& message);
 // Validates, then converts. `timings` (optional) receives the stage times (counters come back 0).
 std::vector<TrackReport> toGroupReports(const msg::GroupTracks& message, StageTimings* timings = nullptr);
+
+// --- cort/solver_status ----------------------------------------------------------------------
+// Throws std::invalid_argument naming topic cort/solver_status and the field: a solver_id that is
+// not a process key, a group or host that is not a name (kMaxName).
+void validate(const msg::SolverStatus& message);
 
 }  // namespace cort::dds

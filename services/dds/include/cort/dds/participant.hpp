@@ -19,6 +19,8 @@
 
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "cort/dds/guarded_type.hpp"
+
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
 class Topic;
@@ -27,6 +29,7 @@ class Topic;
 namespace cort::dds {
 
 struct IncompatibleQos;
+struct SampleRefusal;
 
 // Loads the Fast DDS XML profiles once per process (Participant's constructor calls it; a
 // program that creates its participants with plain Fast DDS may call it first). Throws
@@ -59,9 +62,11 @@ class Participant {
   // use. Fast DDS allows one Topic object per name per participant, so a writer and a reader of
   // the same topic in one process must share it; the participant owns topics and deletes them
   // in its destructor. Throws std::runtime_error when the name is already used with another type.
+  // The type registered is GuardedType<PubSubType> (guarded_type.hpp): what comes from the network
+  // never throws into Fast DDS, and a sample that does not fit is refused.
   template <class PubSubType>
   eprosima::fastdds::dds::Topic& topic(const std::string& name) {
-    return topic(name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
+    return topic(name, eprosima::fastdds::dds::TypeSupport(new GuardedType<PubSubType>()));
   }
   eprosima::fastdds::dds::Topic& topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
   const std::string& name() const { return name_; }
@@ -72,6 +77,11 @@ class Participant {
   void setIncompatibleQosHandler(std::function<void(const IncompatibleQos&)> handler);
   // Called by the endpoints.
   void reportIncompatibleQos(const IncompatibleQos& report);
+  // Where the readers' reports of refused samples go (sample_refusal.hpp): by default one line on
+  // stderr, "<name>: warning: <report.message()>". Called on a Fast DDS thread or a reader's
+  // take(), for the 1st, 2nd, 4th... refusal of each reader. Set it before creating endpoints.
+  void setSampleRefusalHandler(std::function<void(const SampleRefusal&)> handler);
+  void reportSampleRefusal(const SampleRefusal& report);
 
  private:
   std::string name_;
@@ -81,6 +91,7 @@ class Participant {
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
   std::mutex handler_mutex_;
   std::function<void(const IncompatibleQos&)> incompatible_qos_handler_;
+  std::function<void(const SampleRefusal&)> sample_refusal_handler_;
 };
 
 }  // namespace cort::dds

@@ -10,6 +10,9 @@
 // Incompatible QoS (a remote endpoint of the topic that cannot match this one): the first is
 // reported through the Participant (one line naming topic, side and policy), every one is
 // counted (incompatibleQos()).
+// Refused samples (a Reader's: they did not deserialize or did not fit their type,
+// guarded_type.hpp): every one is counted (refused()), the 1st, 2nd, 4th... reported through the
+// Participant (sample_refusal.hpp).
 
 #include <atomic>
 #include <chrono>
@@ -20,6 +23,7 @@
 #include <iterator>
 #include <mutex>
 #include <optional>
+#include <utility>
 #include <stdexcept>
 #include <string>
 
@@ -34,9 +38,11 @@
 #include <fastdds/dds/topic/Topic.hpp>
 
 #include "cort/dds/blocking_queue.hpp"
+#include "cort/dds/guarded_type.hpp"
 #include "cort/dds/incompatible_qos.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
+#include "cort/dds/sample_refusal.hpp"
 
 namespace cort::dds {
 
@@ -279,6 +285,10 @@ class Reader {
   // Remote writers of this topic found incompatible with this reader so far (the first was
   // reported through the Participant); such a writer's samples never arrive.
   std::uint64_t incompatibleQos() const { return listener_.incompatible.count(); }
+  // Samples refused because they did not deserialize or did not fit their type (an over-long
+  // key, a bad boolean, a truncated payload: guarded_type.hpp). Fast DDS dropped them; the
+  // 1st, 2nd, 4th... were reported through the Participant.
+  std::uint64_t refused() const { return refusals_.count(); }
   bool backPressure() const { return back_pressure_; }
   // How take() waits (blocking_queue.hpp): Block (default) or Spin. Set before taking.
   void setWaitMode(WaitMode mode) { listener_.queue.setWaitMode(mode); }
@@ -293,6 +303,10 @@ class Reader {
   // other never blocks on it (a Fast DDS thread must not wait for us while we wait inside
   // take_next_sample for a DDS lock): it raises `pending_` and the one draining goes round again.
   void pull(eprosima::fastdds::dds::DataReader& reader) {
+    // GuardedType reports what it refuses during these takes here (and nothing else on this
+    // thread: Fast DDS's own key computation happens before or after).
+    detail::RefusalSink refused;
+    detail::RefusalSink* const outer = std::exchange(detail::refusal_sink, &refused);
     pending_.store(true);
     while (pending_.load() && pull_mutex_.try_lock()) {
       pending_.store(false);
@@ -307,6 +321,9 @@ class Reader {
       backlog_.store(full);  // stopped for room, not for lack of samples: take() comes back
       pull_mutex_.unlock();
     }
+    detail::refusal_sink = outer;
+    if (auto report = refusals_.add(refused.count, std::move(refused.reason), topic_name_))
+      participant_.reportSampleRefusal(*report);
   }
 
   // Runs on a Fast DDS thread: it only moves samples into the queue, so a slow consumer never
@@ -340,6 +357,7 @@ class Reader {
   std::mutex pull_mutex_;
   std::atomic<bool> pending_{false};
   std::atomic<bool> backlog_{false};  // back-pressure held samples in the DDS history
+  detail::SampleRefusalCounter refusals_;
   Listener listener_;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;

@@ -33,12 +33,22 @@ std::string hostName();
 // solver ids it announces.
 std::string processId();
 
+// The longest YAML a TrackerConfiguration may carry (a canonical configuration takes a few KB).
+inline constexpr std::size_t kMaxConfigurationYaml = std::size_t{1} << 20;
+
 // The message for `config` (a pipelineConfig()): fingerprint, YAML, class names, group names and
-// output policy.
+// output policy. Throws std::invalid_argument when `tracker` is not a process key
+// (checkProcessKey).
 msg::TrackerConfiguration toConfigurationMessage(const config::CortConfig& config, const std::string& tracker);
 
-// A received configuration, checked: its YAML parses and validates, and its fingerprint is the
-// YAML's. Throws std::invalid_argument "cort/tracker_config of tracker '<id>': <what>" otherwise.
+// The bounds of a received configuration, checked before any of it is used: the tracker key (no
+// control characters), the YAML (at most kMaxConfigurationYaml bytes), class_names and groups (at
+// most kMaxClassNames, each a name: convert.hpp's kMaxName bytes, no control characters, class
+// names not empty). Throws std::invalid_argument "cort/tracker_config of tracker '<id>': <what>".
+void validate(const msg::TrackerConfiguration& message);
+
+// A received configuration, checked: validate(), its YAML parses and validates, and its
+// fingerprint is the YAML's. Throws std::invalid_argument "cort/tracker_config of tracker '<id>': <what>" otherwise.
 struct AdoptedConfiguration {
   config::CortConfig config;  // as published
   TrackerConfig tracker;      // config.tracker with config.mode applied: what a solver runs
