@@ -59,7 +59,9 @@ std::vector<std::pair<std::int64_t, std::vector<TrackReport>>> OfflineTrackBuffe
             filled.box = lerp(a.box, r->box, static_cast<double>(k - last_match) / span);
             auto& rows = out[life[k].first].second;
             // Replace a dead-reckoned row already written for this frame, or add one.
-            const auto it = std::find_if(rows.begin(), rows.end(), [&](const TrackReport& t) { return t.id == id; });
+            // A copy of `id`: C++17 lambdas cannot capture a structured binding (clang rejects it).
+            const auto it = std::find_if(rows.begin(), rows.end(),
+                                         [track_id = id](const TrackReport& t) { return t.id == track_id; });
             if (it != rows.end()) {
               *it = filled;
             } else {
