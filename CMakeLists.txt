@@ -13,6 +13,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(CORT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CORT_BUILD_BENCHMARKS "Build cort-bench (Google Benchmark)" ON)
+# libFuzzer targets (tests/fuzz), clang only: the whole build is then instrumented and
+# sanitized, so it goes in a build folder of its own (tools/fuzz.sh).
+option(CORT_BUILD_FUZZERS "Build the libFuzzer targets (tests/fuzz; clang only)" OFF)
 
 # Real evaluation data used by the data-driven tests and benchmarks; tests skip when absent.
 set(CORT_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
@@ -40,6 +43,9 @@ find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(CORT_BUILD_FUZZERS)
+  include(tests/fuzz/sanitizers.cmake)
+endif()
 
 add_subdirectory(common)
 # services/ first: tools/ builds cort-replay and cort-record only when cort_dds exists.
@@ -49,4 +55,7 @@ add_subdirectory(tools)
 if(CORT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(CORT_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()

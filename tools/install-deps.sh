@@ -16,6 +16,7 @@ PACKAGES=(
   libbenchmark-dev               # cort-bench
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools   # DDS service (services/, idl/)
   cyclonedds-dev cyclonedds-tools   # another vendor's DDS: cort-cyclone-peer and its interop test
+  clang libclang-rt-14-dev       # fuzz targets (tools/fuzz.sh): clang, libFuzzer, ASan and UBSan runtimes
 )
 
 missing=()

@@ -1,0 +1,18 @@
+// readMotTracks: MOTChallenge gt.txt and tracker results (cort-eval, the tests).
+
+#include <cstddef>
+#include <cstdint>
+
+#include "cort/io/formats.hpp"
+#include "fuzz_input.hpp"
+#include "postconditions.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static cort::fuzz::InputFile file;
+  const std::string& path = file.write({reinterpret_cast<const char*>(data), size});
+  try {
+    cort::fuzz::checkTrackedBoxes(cort::io::readMotTracks(path), 1, /*allow_inverted=*/false);
+  } catch (const cort::io::ParseError&) {
+  }
+  return 0;
+}
