@@ -373,6 +373,8 @@ void applyOverride(YAML::Node& root, const std::string& override_text, const std
     fail("the value is not valid YAML (" + e.msg + ")");
   }
   if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  // A file that is a scalar or a list: yaml-cpp's operator[] below would throw its own exception.
+  if (!root.IsMap()) Reader(source).fail(root.Mark(), "the configuration must be a mapping");
   std::vector<std::string> keys;
   for (std::size_t start = 0;;) {
     const auto end = path.find('.', start);
