@@ -40,11 +40,11 @@ inline void checkSequence(const io::DetectionSequence& sequence, const ClassName
   }
 }
 
-// Rows of a gt or result file: frames from `first_frame` on, finite coordinates and scores
+// Rows of a gt or result file: the first kMaxFrames frames from `first_frame`, finite coordinates and scores
 // (inverted boxes are allowed in KITTI files, see readKittiTracks).
 inline void checkTrackedBoxes(const std::vector<io::TrackedBox>& rows, std::int64_t first_frame, bool allow_inverted) {
   for (const io::TrackedBox& row : rows) {
-    expect(row.frame >= first_frame, "row frame not before the first frame");
+    expect(row.frame >= first_frame && row.frame - first_frame < io::kMaxFrames, "row frame in the first kMaxFrames");
     expect(finiteBox(row.box), "row box finite");
     expect(allow_inverted || (row.box.x2 >= row.box.x1 && row.box.y2 >= row.box.y1), "row box not inverted");
     expect(std::isfinite(row.score) && std::isfinite(row.visibility), "row score and visibility finite");

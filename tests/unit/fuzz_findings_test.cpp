@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include "cort/config/tracker_config_yaml.hpp"
+#include "cort/io/formats.hpp"
+#include "io_test_support.hpp"
 
 namespace cort {
 namespace {
@@ -26,6 +28,25 @@ TEST(FuzzFindings, SetOnAFileThatIsNoMappingIsAConfigError) {
   EXPECT_EQ(configErrorOf("x", {"classes=[a]"}), "f.yaml:1: the configuration must be a mapping");
   EXPECT_EQ(configErrorOf("\n- a\n", {"track.in_patience=2"}), "f.yaml:2: the configuration must be a mapping");
   EXPECT_EQ(configErrorOf("x", {}), "f.yaml:1: the configuration must be a mapping");
+}
+
+// A frame number near INT64_MAX in a KITTI gt or result file was read as it was, and cort-eval
+// (no seqmap: the length is the last frame + 1) overflowed adding 1 (UBSan: signed integer
+// overflow in kittiFramesInFile). The gt and result readers now reject frames beyond kMaxFrames,
+// as the detection readers do.
+TEST(FuzzFindings, TrackFilesRejectFramesBeyondTheSupportedMaximum) {
+  const io::testing::TempDir dir;
+  const std::string tail = " 1 Car 0 0 -10 1 1 10 10 -1 -1 -1 -1000 -1000 -1000 -10\n";
+  const std::string kitti = dir.write("kitti.txt", "0" + tail + "9223372036854775807" + tail);
+  EXPECT_TRUE(io::testing::throwsParseError([&] { io::readKittiTracks(kitti); }, kitti, 2,
+                                            "exceeds the supported maximum of 10000000 frames"));
+  EXPECT_EQ(io::readKittiTracks(dir.write("last.txt", "9999999" + tail)).size(), 1u);
+  EXPECT_THROW(io::readKittiTracks(dir.write("first-beyond.txt", "10000000" + tail)), io::ParseError);
+
+  const std::string mot = dir.write("mot.txt", "9223372036854775807,1,1,1,10,10,1,-1,-1,-1\n");
+  EXPECT_TRUE(io::testing::throwsParseError([&] { io::readMotTracks(mot); }, mot, 1,
+                                            "exceeds the supported maximum of 10000000 frames"));
+  EXPECT_EQ(io::readMotTracks(dir.write("mot-last.txt", "10000000,1,1,1,10,10,1,-1,-1,-1\n")).size(), 1u);
 }
 
 }  // namespace

@@ -107,6 +107,7 @@ std::vector<TrackedBox> readKittiTracks(const std::string& path) {
       row.failColumn(kFrameColumn, "frame",
                      "frame " + std::to_string(tracked.frame) + " is negative");
     }
+    text::checkFrameLimit(row, kFrameColumn, tracked.frame, 0);
     tracked.id = row.integer(kIdColumn, "id");
     tracked.type = std::string(row.field(kTypeColumn));
     tracked.truncated = level(row, kTruncatedColumn, "truncated");

@@ -166,6 +166,7 @@ std::vector<TrackedBox> readMotTracks(const std::string& path) {
                      "frame " + std::to_string(tracked.frame) +
                          " is before the first frame 1 (frames are 1-based)");
     }
+    text::checkFrameLimit(row, kFrameColumn, tracked.frame, 1);
     tracked.id = row.integer(kIdColumn, "id");
     tracked.box = xywhBox(row);
     if (row.size() > kScoreColumn) tracked.score = row.finite(kScoreColumn, "score");

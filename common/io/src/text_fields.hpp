@@ -318,6 +318,16 @@ inline ClassId findClass(const Row& row, const ClassNames& classes, std::string_
   return *id;
 }
 
+// Frame `number` (from `column` of `row`, frames counted from `first_frame`) must be one of the
+// first kMaxFrames: what no sequence exceeds, and what keeps frame arithmetic downstream
+// (a length of last frame + 1) from overflowing.
+inline void checkFrameLimit(const Row& row, std::size_t column, std::int64_t number, std::int64_t first_frame) {
+  if (number - first_frame < kMaxFrames) return;
+  row.failColumn(column, "frame",
+                 "frame " + std::to_string(number) + " exceeds the supported maximum of " +
+                     std::to_string(kMaxFrames) + " frames");
+}
+
 // Collects detections into the consecutive frames a DetectionSequence promises, checking every
 // frame number against the sequence bounds. Rows may come in any frame order; within a frame
 // detections keep the order they were added in.

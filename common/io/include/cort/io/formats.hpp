@@ -19,7 +19,7 @@ namespace cort::io {
 
 // Readers pad a DetectionSequence to its last frame, so a corrupt frame number would allocate
 // every frame before it; numbers that far beyond first_frame are rejected instead (10^7 frames
-// is four days of 30 fps video).
+// is four days of 30 fps video), by the gt and result readers too.
 inline constexpr std::int64_t kMaxFrames = 10'000'000;
 
 // ---- MOTChallenge -----------------------------------------------------------------------------
