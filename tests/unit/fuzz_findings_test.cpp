@@ -49,5 +49,21 @@ TEST(FuzzFindings, TrackFilesRejectFramesBeyondTheSupportedMaximum) {
   EXPECT_EQ(io::readMotTracks(dir.write("mot-last.txt", "10000000,1,1,1,10,10,1,-1,-1,-1\n")).size(), 1u);
 }
 
+// A MOT box whose finite x and w add up to infinity (1e308 + 1e308) was returned with x2 = inf
+// (postcondition "detection box finite" / "row box finite"); the tracker would then compute NaN
+// costs. Now it is an error at its row and column.
+TEST(FuzzFindings, MotBoxWhoseCornerOverflowsIsAnError) {
+  const io::testing::TempDir dir;
+  const std::string wide = dir.write("wide.txt", "1,-1,1,1,10,10,1\n1,-1,1e308,0,1e308,10,1\n");
+  EXPECT_TRUE(io::testing::throwsParseError([&] { io::readMotDetections(wide, 0); }, wide, 2,
+                                            "column 5 (w): x + w is not finite"));
+  EXPECT_TRUE(io::testing::throwsParseError([&] { io::readMotTracks(wide); }, wide, 2,
+                                            "column 5 (w): x + w is not finite"));
+  const std::string tall = dir.write("tall.txt", "1,-1,0,1.5e308,10,1e308,1\n");
+  EXPECT_TRUE(io::testing::throwsParseError([&] { io::readMotDetections(tall, 0); }, tall, 1,
+                                            "column 6 (h): y + h is not finite"));
+  EXPECT_EQ(io::readMotDetections(dir.write("big.txt", "1,-1,1e307,0,1e307,10,1\n"), 0).frames.size(), 1u);
+}
+
 }  // namespace
 }  // namespace cort

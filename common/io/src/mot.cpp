@@ -41,7 +41,11 @@ Box xywhBox(const Row& row) {
     row.failColumn(kBoxColumn + 3, "h",
                    "negative box height " + std::string(row.field(kBoxColumn + 3)));
   }
-  return Box::fromXywh(x, y, w, h);
+  const Box box = Box::fromXywh(x, y, w, h);
+  // Finite x and w can still add up to infinity (1e308 + 1e308): the corners must be finite too.
+  if (!std::isfinite(box.x2)) row.failColumn(kBoxColumn + 2, "w", "x + w is not finite");
+  if (!std::isfinite(box.y2)) row.failColumn(kBoxColumn + 3, "h", "y + h is not finite");
+  return box;
 }
 
 // Columns a reader does not keep are still checked to be numbers: a shifted or garbled row
