@@ -1,0 +1,69 @@
+// Inputs the fuzz targets (tests/fuzz) found mishandled, each with the behaviour it gets now:
+// a clear error naming the file and line, never another exception, a crash or a broken value.
+
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cort/config/tracker_config_yaml.hpp"
+#include "cort/io/formats.hpp"
+#include "io_test_support.hpp"
+
+namespace cort {
+namespace {
+
+std::string configErrorOf(const std::string& yaml, const std::vector<std::string>& overrides) {
+  try {
+    config::parseConfig(yaml, "f.yaml", overrides);
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// config_fuzz: a --set on a file that is a scalar or a list escaped as YAML::BadSubscript
+// ("operator[] call on a scalar"), naming neither the file nor the line.
+TEST(FuzzFindings, SetOnAFileThatIsNoMappingIsAConfigError) {
+  EXPECT_EQ(configErrorOf("x", {"classes=[a]"}), "f.yaml:1: the configuration must be a mapping");
+  EXPECT_EQ(configErrorOf("\n- a\n", {"track.in_patience=2"}), "f.yaml:2: the configuration must be a mapping");
+  EXPECT_EQ(configErrorOf("x", {}), "f.yaml:1: the configuration must be a mapping");
+}
+
+// A frame number near INT64_MAX in a KITTI gt or result file was read as it was, and cort-eval
+// (no seqmap: the length is the last frame + 1) overflowed adding 1 (UBSan: signed integer
+// overflow in kittiFramesInFile). The gt and result readers now reject frames beyond kMaxFrames,
+// as the detection readers do.
+TEST(FuzzFindings, TrackFilesRejectFramesBeyondTheSupportedMaximum) {
+  const io::testing::TempDir dir;
+  const std::string tail = " 1 Car 0 0 -10 1 1 10 10 -1 -1 -1 -1000 -1000 -1000 -10\n";
+  const std::string kitti = dir.write("kitti.txt", "0" + tail + "9223372036854775807" + tail);
+  EXPECT_TRUE(io::testing::throwsParseError([&] { io::readKittiTracks(kitti); }, kitti, 2,
+                                            "exceeds the supported maximum of 10000000 frames"));
+  EXPECT_EQ(io::readKittiTracks(dir.write("last.txt", "9999999" + tail)).size(), 1u);
+  EXPECT_THROW(io::readKittiTracks(dir.write("first-beyond.txt", "10000000" + tail)), io::ParseError);
+
+  const std::string mot = dir.write("mot.txt", "9223372036854775807,1,1,1,10,10,1,-1,-1,-1\n");
+  EXPECT_TRUE(io::testing::throwsParseError([&] { io::readMotTracks(mot); }, mot, 1,
+                                            "exceeds the supported maximum of 10000000 frames"));
+  EXPECT_EQ(io::readMotTracks(dir.write("mot-last.txt", "10000000,1,1,1,10,10,1,-1,-1,-1\n")).size(), 1u);
+}
+
+// A MOT box whose finite x and w add up to infinity (1e308 + 1e308) was returned with x2 = inf
+// (postcondition "detection box finite" / "row box finite"); the tracker would then compute NaN
+// costs. Now it is an error at its row and column.
+TEST(FuzzFindings, MotBoxWhoseCornerOverflowsIsAnError) {
+  const io::testing::TempDir dir;
+  const std::string wide = dir.write("wide.txt", "1,-1,1,1,10,10,1\n1,-1,1e308,0,1e308,10,1\n");
+  EXPECT_TRUE(io::testing::throwsParseError([&] { io::readMotDetections(wide, 0); }, wide, 2,
+                                            "column 5 (w): x + w is not finite"));
+  EXPECT_TRUE(io::testing::throwsParseError([&] { io::readMotTracks(wide); }, wide, 2,
+                                            "column 5 (w): x + w is not finite"));
+  const std::string tall = dir.write("tall.txt", "1,-1,0,1.5e308,10,1e308,1\n");
+  EXPECT_TRUE(io::testing::throwsParseError([&] { io::readMotDetections(tall, 0); }, tall, 1,
+                                            "column 6 (h): y + h is not finite"));
+  EXPECT_EQ(io::readMotDetections(dir.write("big.txt", "1,-1,1e307,0,1e307,10,1\n"), 0).frames.size(), 1u);
+}
+
+}  // namespace
+}  // namespace cort
