@@ -1,5 +1,8 @@
 #include "cort/dds/qos.hpp"
 
+#include <algorithm>
+#include <limits>
+
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 
@@ -22,16 +25,18 @@ bool isInfinite(const eprosima::fastrtps::Duration_t& d) {
 
 // The policies both sides share. Resource limits must be widened with the depth: Fast DDS's
 // default max_samples_per_instance (400) is below KEEP_LAST 1024 and would make endpoint
-// creation fail as inconsistent.
+// creation fail as inconsistent. `instances`: the endpoint's max_instances (qos.hpp).
 template <class Qos>
-void applyCommon(const EndpointQos& table, fdds::HistoryQosPolicyKind history, Qos& qos) {
+void applyCommon(const EndpointQos& table, fdds::HistoryQosPolicyKind history, std::int32_t instances, Qos& qos) {
   qos.reliability().kind = kindOf(table.reliability);
   qos.durability().kind = table.durability;
   qos.history().kind = history;
   qos.history().depth = table.depth;
-  qos.resource_limits().max_instances = kMaxStreams;
+  qos.resource_limits().max_instances = instances;
   qos.resource_limits().max_samples_per_instance = table.depth;
-  qos.resource_limits().max_samples = table.depth * kMaxStreams;
+  // Fast DDS refuses less (max_samples >= max_instances x max_samples_per_instance): saturate.
+  qos.resource_limits().max_samples = static_cast<std::int32_t>(
+      std::min<std::int64_t>(std::int64_t{table.depth} * instances, std::numeric_limits<std::int32_t>::max()));
   // Memory grows on demand; preallocating depth x streams samples of unbounded types is wasteful.
   qos.resource_limits().allocated_samples = table.depth < 100 ? table.depth : 100;
   // AUTOMATIC: the participant asserts liveliness, so a crashed process goes not-alive within
@@ -55,8 +60,14 @@ EndpointQos sensorQos(Reliability reliability) {
 
 }  // namespace
 
+EndpointQos EndpointQos::withMaxStreams(std::int32_t streams) const {
+  EndpointQos copy = *this;
+  copy.max_streams = std::max<std::int32_t>(1, streams);
+  return copy;
+}
+
 void EndpointQos::applyTo(fdds::DataWriterQos& qos) const {
-  applyCommon(*this, writer_history, qos);
+  applyCommon(*this, writer_history, max_streams, qos);
   // Announce at half the lease so one lost announcement is tolerated.
   qos.liveliness().announcement_period =
       isInfinite(liveliness_lease) ? liveliness_lease
@@ -66,7 +77,12 @@ void EndpointQos::applyTo(fdds::DataWriterQos& qos) const {
         eprosima::fastrtps::Duration_t(0, static_cast<std::uint32_t>(heartbeat_period_ms) * 1000000u);
 }
 
-void EndpointQos::applyTo(fdds::DataReaderQos& qos) const { applyCommon(*this, reader_history, qos); }
+std::int32_t EndpointQos::readerInstances() const {
+  const std::int64_t instances = std::int64_t{max_streams} * kReaderInstancesPerStream;
+  return static_cast<std::int32_t>(std::min<std::int64_t>(instances, std::numeric_limits<std::int32_t>::max()));
+}
+
+void EndpointQos::applyTo(fdds::DataReaderQos& qos) const { applyCommon(*this, reader_history, readerInstances(), qos); }
 
 bool EndpointQos::readerBackPressure() const {
   return reliability == Reliability::Reliable && reader_history == fdds::KEEP_ALL_HISTORY_QOS;

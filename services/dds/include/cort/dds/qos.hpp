@@ -48,8 +48,23 @@ inline constexpr std::int32_t kImagesDepth = 4;        // large; only the newest
 inline constexpr std::int32_t kGroupDepth = 256;
 inline constexpr std::int32_t kSolverStatusDepth = 1;
 inline constexpr std::int32_t kTrackerConfigDepth = 1;  // only a tracker's current configuration matters
-// Streams (instances) a reader or writer keeps at once.
-inline constexpr std::int32_t kMaxStreams = 64;
+// Streams (instances of a keyed topic) an endpoint holds at once, unless its process is given
+// another limit (--max-streams; EndpointQos::max_streams). A writer holds that many instances: a
+// write that would register one more fails (Writer::failureOf says so). A reader's DDS instance
+// table holds kReaderInstancesPerStream times as many: Fast DDS 2.9.1 frees a reader's instance
+// only once it is NOT_ALIVE (every writer of it unregistered or disposed it, or lost liveliness:
+// DataReaderHistory::find_key and check_and_remove_instance), so instances that live writers
+// keep without ever unregistering them stay, and the slack keeps them from locking out new
+// streams; the process's own limit (cort-tracker, cort-record, cort-solver) is what refuses a
+// stream, by name. When the table is full all the same, Fast DDS drops the samples of new
+// instances without a retry (StatefulReader: REJECTED_BY_INSTANCES_LIMIT is made irrelevant, so
+// the writer sees them acknowledged): Reader::rejectedByInstanceLimit() counts them.
+// Memory: a history holds at most depth samples per instance, so max_instances x depth in all
+// (Fast DDS 2.9.1 requires max_samples >= max_instances x max_samples_per_instance). Samples
+// pile up there only while a reader falls behind (KEEP_ALL back-pressure) or does not
+// acknowledge (a KEEP_LAST writer keeps the last depth per stream); --max-streams bounds it.
+inline constexpr std::int32_t kDefaultMaxStreams = 256;
+inline constexpr std::int32_t kReaderInstancesPerStream = 4;
 // RELIABLE writers of the per-frame topics (detections, embeddings, tracks, group frames and
 // tracks) and of cort/tracker_config send a heartbeat this often instead of Fast DDS's 3 s: waitForAcknowledgments (the
 // replay's flow control, a clean exit) returns only after the readers answered one, and a sample
@@ -60,8 +75,8 @@ inline constexpr double kSolverLeaseSeconds = 0.5;
 
 // The policies CORT forces on the writers and readers of one topic, always chosen together.
 // applyTo() sets every one of them, whatever the profile said:
-//   reliability kind, durability kind, history kind and depth, resource limits (max_instances,
-//   max_samples_per_instance, max_samples, allocated_samples), liveliness (kind, lease and the
+//   reliability kind, durability kind, history kind and depth, resource limits (max_instances from
+//   max_streams, max_samples_per_instance, max_samples, allocated_samples), liveliness (kind, lease and the
 //   writer's announcement period), and the writer's heartbeat period where `heartbeat` is set.
 // The rest of the QoS is left as it came (from the profile).
 struct EndpointQos {
@@ -77,6 +92,14 @@ struct EndpointQos {
   // AUTOMATIC liveliness with this lease on both sides (a writer must offer a lease no longer
   // than the reader requests, so both use the same); the writer announces at half the lease.
   eprosima::fastrtps::Duration_t liveliness_lease{TIME_T_INFINITE_SECONDS, TIME_T_INFINITE_NANOSECONDS};
+  // Instances: a writer's max_instances; a reader's is kReaderInstancesPerStream times it (see
+  // kDefaultMaxStreams). Not a matched policy: processes may differ.
+  std::int32_t max_streams = kDefaultMaxStreams;
+
+  // A copy with another stream limit (>= 1).
+  EndpointQos withMaxStreams(std::int32_t streams) const;
+  // A reader's max_instances: kReaderInstancesPerStream x max_streams, saturating.
+  std::int32_t readerInstances() const;
 
   void applyTo(eprosima::fastdds::dds::DataWriterQos& qos) const;
   void applyTo(eprosima::fastdds::dds::DataReaderQos& qos) const;

@@ -83,7 +83,7 @@ class Writer {
  public:
   // Throws std::runtime_error if an entity cannot be created (e.g. inconsistent QoS).
   Writer(Participant& participant, const std::string& topic_name, const EndpointQos& qos)
-      : participant_(participant), topic_name_(topic_name), listener_(*this) {
+      : participant_(participant), topic_name_(topic_name), max_streams_(qos.max_streams), listener_(*this) {
     namespace fdds = eprosima::fastdds::dds;
     fdds::Topic& topic = participant_.topic<PubSubType>(topic_name_);
     publisher_ = participant_.get().create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
@@ -112,8 +112,9 @@ class Writer {
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
-  // False when Fast DDS refuses the sample (e.g. a RELIABLE history stays full past
-  // max_blocking_time).
+  // False when Fast DDS refuses the sample: the writer holds its limit of streams (a new stream's
+  // instance cannot be registered), or a RELIABLE history stays full past max_blocking_time.
+  // failureOf() says which.
   bool write(const T& sample) {
     if (has_ended_.load(std::memory_order_acquire)) resume(sample);
     // The C API takes void*; it does not modify the sample.
@@ -122,9 +123,9 @@ class Writer {
 
   // The stream (instance) `key` is keyed on has ended (only its key fields matter): it is
   // unregistered once the readers have acknowledged everything written so far, by a later
-  // write() or unregisterAcknowledged(). An endpoint holds kMaxStreams instances at once and
-  // never drops one by itself, so a writer whose streams come and go must unregister them; the
-  // writer then forgets the instance, and a reader that needs the room reuses it.
+  // write() or unregisterAcknowledged(). A writer holds maxStreams() instances at once and never
+  // drops one by itself, so a writer whose streams come and go must unregister them; the writer
+  // then forgets the instance, and a reader frees it (qos.hpp, kDefaultMaxStreams).
   // Why not at once: unregistered right after its last samples, instances stayed registered
   // for good (TrackerRuns.ManyStreamsComeAndGo failed at the 78th stream). As we read Fast DDS
   // 2.9.1, it removes an unregistered instance's samples from inside its loop over the samples
@@ -135,7 +136,7 @@ class Writer {
   void unregisterWhenAcknowledged(const T& key) {
     std::lock_guard<std::mutex> lock(ended_mutex_);
     ended_.emplace_back(instanceOf(key), key);
-    if (ended_.size() > static_cast<std::size_t>(kMaxStreams)) ended_.pop_front();  // could not all be registered
+    if (ended_.size() > static_cast<std::size_t>(max_streams_)) ended_.pop_front();  // could not all be registered
     has_ended_.store(true, std::memory_order_release);
     unregisterAcknowledgedLocked();
   }
@@ -159,6 +160,28 @@ class Writer {
     const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout);
     return writer_->wait_for_acknowledgments(detail::toDuration(ns)) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
+
+  // Why write(sample) failed. Only on failure: it computes the sample's instance handle.
+  enum class Failure { StreamLimit, HistoryFull };
+  Failure failureOf(const T& sample) const {
+    // Fast DDS 2.9.1 returns the same code for both: an instance the history does not hold could
+    // not be registered (its max_instances), one it holds had no room for the sample.
+    T holder;
+    return writer_->get_key_value(&holder, instanceOf(sample)) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK
+               ? Failure::HistoryFull
+               : Failure::StreamLimit;
+  }
+  // failureOf() in words, for an error line: "<topic>: stream '<s>' ...".
+  std::string describeFailure(const T& sample, const std::string& stream) const {
+    if (failureOf(sample) == Failure::StreamLimit)
+      return topic_name_ + ": cannot register stream '" + stream + "': this writer holds its limit of " +
+             std::to_string(max_streams_) +
+             " streams at once (--max-streams; ended streams are released once their readers acknowledge them)";
+    return topic_name_ + ": stream '" + stream +
+           "': the history stayed full past max_blocking_time (a reader is a whole history behind)";
+  }
+  // Instances this writer may hold at once (EndpointQos::max_streams).
+  std::int32_t maxStreams() const { return max_streams_; }
 
   int matchedReaders() const { return listener_.matches.matched(); }
   // Remote readers of this topic found incompatible with this writer so far (the first was
@@ -212,12 +235,24 @@ class Writer {
 
   Participant& participant_;
   std::string topic_name_;
+  std::int32_t max_streams_;
   Listener listener_;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   mutable std::mutex ended_mutex_;
   std::deque<std::pair<eprosima::fastrtps::rtps::InstanceHandle_t, T>> ended_;  // to unregister
   std::atomic<bool> has_ended_{false};
+};
+
+// Which DataWriter a sample came from (its publication handle: the writer's GUID). A restarted
+// process is a new writer.
+using WriterId = eprosima::fastrtps::rtps::InstanceHandle_t;
+
+// A sample and the writer that wrote it (Reader::takeReceived).
+template <class T>
+struct Received {
+  T sample;
+  WriterId writer;
 };
 
 template <class T, class PubSubType>
@@ -236,6 +271,7 @@ class Reader {
       : participant_(participant),
         topic_name_(topic_name),
         back_pressure_(qos.readerBackPressure()),
+        max_instances_(qos.readerInstances()),
         listener_(*this, capacity) {
     namespace fdds = eprosima::fastdds::dds;
     fdds::Topic& topic = participant_.topic<PubSubType>(topic_name_);
@@ -260,6 +296,13 @@ class Reader {
   // The oldest received sample, or nothing after `timeout`.
   template <class Rep, class Period>
   std::optional<T> take(std::chrono::duration<Rep, Period> timeout) {
+    auto received = takeReceived(timeout);
+    if (!received) return std::nullopt;
+    return std::optional<T>(std::move(received->sample));
+  }
+  // The same with the writer it came from.
+  template <class Rep, class Period>
+  std::optional<Received<T>> takeReceived(std::chrono::duration<Rep, Period> timeout) {
     // Samples left in the DDS history while the queue was full raise no new on_data_available:
     // refill once the queue is half empty. Only then: an empty poll costs no DDS call.
     if (backlog_.load() && listener_.queue.size() < listener_.queue.capacity() / 2) pull(*reader_);
@@ -276,13 +319,18 @@ class Reader {
   // Samples DDS reported lost before this reader got them (Fast DDS's on_sample_lost): a KEEP_LAST
   // writer that replaced samples this reader had not acknowledged, or gaps on BEST_EFFORT.
   std::uint64_t lost() const { return listener_.lost.load(); }
+  // Samples of new streams Fast DDS dropped because this reader's instance table was full
+  // (REJECTED_BY_INSTANCES_LIMIT: never received again, and acknowledged to their writer as if
+  // delivered; qos.hpp, kDefaultMaxStreams). Other rejections are back-pressure: re-sent later.
+  std::uint64_t rejectedByInstanceLimit() const { return listener_.rejected_instances.load(); }
+  // Instances this reader's DDS table holds at most.
+  std::int32_t maxInstances() const { return max_instances_; }
   // Remote writers of this topic found incompatible with this reader so far (the first was
   // reported through the Participant); such a writer's samples never arrive.
   std::uint64_t incompatibleQos() const { return listener_.incompatible.count(); }
   bool backPressure() const { return back_pressure_; }
   // How take() waits (blocking_queue.hpp): Block (default) or Spin. Set before taking.
   void setWaitMode(WaitMode mode) { listener_.queue.setWaitMode(mode); }
-  BlockingQueue<T>& queue() { return listener_.queue; }
   const std::string& topicName() const { return topic_name_; }
   eprosima::fastdds::dds::DataReader& get() const { return *reader_; }
 
@@ -301,7 +349,8 @@ class Reader {
       bool full = false;
       while (!(full = back_pressure_ && listener_.queue.size() >= listener_.queue.capacity()) &&
              reader.take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-        if (info.valid_data) listener_.queue.push(std::move(sample));  // valid_data false: dispose/unregister
+        // valid_data false: dispose/unregister
+        if (info.valid_data) listener_.queue.push(Received<T>{std::move(sample), info.publication_handle});
         sample = T();
       }
       backlog_.store(full);  // stopped for room, not for lack of samples: take() comes back
@@ -322,6 +371,11 @@ class Reader {
                         const eprosima::fastdds::dds::SampleLostStatus& status) override {
       if (status.total_count_change > 0) lost += static_cast<std::uint64_t>(status.total_count_change);
     }
+    void on_sample_rejected(eprosima::fastdds::dds::DataReader*,
+                            const eprosima::fastdds::dds::SampleRejectedStatus& status) override {
+      // Called once per rejected sample, with that sample's reason.
+      if (status.last_reason == eprosima::fastdds::dds::REJECTED_BY_INSTANCES_LIMIT) ++rejected_instances;
+    }
     void on_requested_incompatible_qos(eprosima::fastdds::dds::DataReader*,
                                        const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& status) override {
       if (auto report = incompatible.update(status, owner.topic_name_, EndpointSide::Reader))
@@ -329,14 +383,16 @@ class Reader {
     }
     Reader& owner;
     std::atomic<std::uint64_t> lost{0};
+    std::atomic<std::uint64_t> rejected_instances{0};
     detail::IncompatibleQosCounter incompatible;
-    BlockingQueue<T> queue;
+    BlockingQueue<Received<T>> queue;
     detail::MatchCounter matches;
   };
 
   Participant& participant_;
   std::string topic_name_;
   bool back_pressure_ = false;
+  std::int32_t max_instances_ = 0;
   std::mutex pull_mutex_;
   std::atomic<bool> pending_{false};
   std::atomic<bool> backlog_{false};  // back-pressure held samples in the DDS history
