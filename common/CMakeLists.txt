@@ -77,6 +77,8 @@ add_library(cort_app
   app/src/latency_histogram.cpp
   app/src/reported_track_count.cpp
   app/src/stream_runs.cpp
+  app/src/rate_limited_log.cpp
+  app/src/stream_limits.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/version.cpp"
 )
 target_include_directories(cort_app PUBLIC app/include)

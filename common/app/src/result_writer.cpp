@@ -71,6 +71,11 @@ void ResultFile::write(std::int64_t frame, const std::vector<TrackReport>& rows,
   rows_ += rows.size();
 }
 
+void ResultFile::flush() {
+  out_.flush();
+  if (!out_) throw std::runtime_error(path_ + ": write failed");
+}
+
 void ResultFile::close() {
   if (!out_.is_open()) return;  // closed already
   out_.close();

@@ -50,6 +50,9 @@ class ResultFile {
   // Rows chosen already (OfflineTrackBuffer::finish()): written as given. Counting their ids keeps
   // every id: offline runs hold the whole sequence in memory anyway.
   void writeRows(std::int64_t frame, const std::vector<TrackReport>& rows);
+  // Hands what was written to the operating system (a SIGKILL then loses none of it); throws
+  // std::runtime_error naming the file when writing failed.
+  void flush();
   // Throws std::runtime_error naming the file when writing failed. Idempotent.
   void close();
 
