@@ -116,11 +116,11 @@ void SolverMonitor::Listener::on_liveliness_changed(fdds::DataReader*, const fdd
 // --- GroupLink -----------------------------------------------------------------------------------
 
 GroupLink::GroupLink(dds::Participant& participant, const std::string& group, const SolverMonitor& monitor,
-                     dds::WaitMode wait_mode)
+                     dds::WaitMode wait_mode, std::int32_t max_streams)
     : group_(group),
       monitor_(monitor),
-      frames_(participant, dds::topic::groupFrames(group), dds::groupQos()),
-      tracks_(participant, dds::topic::groupTracks(group), dds::groupQos(), 1024) {
+      frames_(participant, dds::topic::groupFrames(group), dds::groupQos().withMaxStreams(max_streams)),
+      tracks_(participant, dds::topic::groupTracks(group), dds::groupQos().withMaxStreams(max_streams), 1024) {
   tracks_.setWaitMode(wait_mode);
 }
 

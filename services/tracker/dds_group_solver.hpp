@@ -97,8 +97,9 @@ class SolverMonitor {
 // One remote group's DDS endpoints, shared by the DdsGroupSolvers of every stream.
 class GroupLink {
  public:
+  // `max_streams`: the instances its endpoints hold at once (dds::EndpointQos::max_streams).
   GroupLink(dds::Participant& participant, const std::string& group, const SolverMonitor& monitor,
-            dds::WaitMode wait_mode = dds::WaitMode::Block);
+            dds::WaitMode wait_mode = dds::WaitMode::Block, std::int32_t max_streams = dds::kDefaultMaxStreams);
   const std::string& group() const { return group_; }
   // True once a solver is matched both ways (its frames reader and its tracks writer) and
   // announced: usable, or refused for another configuration (reported by the SolverMonitor).

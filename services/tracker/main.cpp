@@ -3,6 +3,7 @@
 // The work is TrackerNode's (tracker_node.hpp); main parses, builds, runs and prints.
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -15,6 +16,7 @@
 #include "cort/app/effective_config.hpp"
 #include "cort/app/run_main.hpp"
 #include "cort/app/stats_file.hpp"
+#include "cort/app/stream_limits.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/shutdown_signal.hpp"
@@ -40,12 +42,23 @@ is later than the previous frame's, the frames elapsed are counted from the stam
 max(1, round((stamp_ns - previous stamp_ns) * frame_rate / 1e9)) (for drivers that number
 messages, not frames). The published TrackFrame keeps the DetectionFrame's number.
 
-Runs: a DetectionFrame with end_of_stream true, or a frame number not greater than the stream's
-last one (the publisher restarted), ends the stream's run: its frames still waiting for
-embeddings are tracked (IoU-only if need be), one TrackFrame with end_of_stream true (run, the
-last tracked frame, the stamp of the message that ended it) lists every live track as Deleted,
-remote solvers are told, and the stream is forgotten. The next frame starts TrackFrame.run + 1
-with a fresh tracker: track ids start again at 1 (cort-record writes each run to its own file).
+Runs: a DetectionFrame with end_of_stream true, a frame number below the stream's last one (the
+publisher restarted), a frame number more than --max-frame-gap above it (an absurd jump,
+counted as frame_jumps), or --stream-timeout seconds without a message of the stream (it
+expired) ends the stream's run: its frames still waiting for embeddings are tracked (IoU-only if
+need be), one TrackFrame with end_of_stream true (run, the last tracked frame, the stamp of the
+message that ended it) lists every live track as Deleted, remote solvers are told, and the stream
+is forgotten (its state freed, its cort/tracks instance unregistered). The next frame starts
+TrackFrame.run + 1 with a fresh tracker: track ids start again at 1 (cort-record writes each run
+to its own file). A frame number equal to the stream's last one is a duplicate: dropped and
+counted (duplicate_frames).
+
+Streams: at most --max-streams are held at once. A message of one more stream is refused: one
+line naming the stream and frame, counted (refused_frames, refused_streams), while the other
+streams are served; it is admitted once another stream ended or expired. The DDS input readers
+hold 4 x --max-streams instances: publishers should unregister the streams they stop (DDS frees
+an instance only then); samples DDS dropped because that table was full are counted
+(dds_rejected) and logged.
 
 Embeddings: with --embeddings a frame waits at most --join-wait-ms for its Embeddings message
 (same stream and frame); a frame whose embeddings are late or missing is tracked IoU-only
@@ -54,7 +67,8 @@ tracked IoU-only as soon as it arrives.
 
 Invalid input (a NaN or negative-size box, a non-finite score, an unknown class id, embeddings
 of the wrong size...) is reported on stderr with its topic, stream, frame and field, counted,
-and skipped; the service keeps running.
+and skipped; the service keeps running. Such lines are rate-limited per kind (20 at once, then
+one a second; the next printed line says how many were held back): the counts are complete.
 
 The configuration travels with the data: at start the tracker publishes it on
 cort/tracker_config (RELIABLE, TRANSIENT_LOCAL: the YAML with `threads` and
@@ -104,10 +118,10 @@ sleeping until a message arrives. It saves a thread wake-up per frame (about 0.3
 
 Stops on SIGINT/SIGTERM, after --frames frames or --idle-timeout seconds without input, waits
 for the tracks subscribers to acknowledge what was published, and prints: frames, streams,
-runs and the runs ended (by end_of_stream, by a restart), tracks, IoU-only (late) frames,
-invalid frames (class_table_mismatches among them), dropped and lost input, and the mean and
-p99 Tracker::step time (and the remote groups' frames, failovers and hand-backs). --stats FILE
-writes every figure of the summary as JSON.
+runs and the runs ended (by end_of_stream, a restart, a jump, expiry), tracks, IoU-only (late)
+frames, invalid frames (class_table_mismatches among them), refused and duplicate frames,
+dropped and lost input, and the mean and p99 Tracker::step time (and the remote groups'
+frames, failovers and hand-backs). --stats FILE writes every figure of the summary as JSON.
 
 Exit status: 0 on success (also --help, --version), 1 on bad configuration or DDS failure,
 2 on bad command-line options.)";
@@ -123,7 +137,10 @@ void describe(const service::TrackerNode& node, const app::EffectiveConfig& effe
   std::cerr << "cort-tracker: domain " << node.domainId() << ", " << effective.source
             << (effective.default_config ? " (no --config)" : "") << ", mode " << toString(effective.modes.front())
             << ", groups " << makeClassGroups(config, ClassNames(config.classes)).describe() << ", threads "
-            << node.threads() << " (one pool for every stream), "
+            << node.threads() << " (one pool for every stream), up to " << options.limits.max_streams << " streams"
+            << (options.limits.expires() ? " (idle " + app::formatSeconds(options.limits.idle_timeout_s) + " s: expired)"
+                                         : std::string(" (never expired)"))
+            << ", "
             << (embeddings ? "embeddings (join wait " + std::to_string(join_wait_ms) + " ms)"
                            : std::string("IoU-only (no --embeddings)"))
             << ", " << reliability << ", configuration " << config::formatFingerprint(node.configFingerprint())
@@ -145,6 +162,7 @@ void describe(const service::TrackerNode& node, const app::EffectiveConfig& effe
 struct TrackerCli {
   std::string reliability = "reliable", remote_groups;
   int join_wait_ms = 20, solver_timeout_ms = 500;
+  std::int64_t max_frame_gap = 1000;
   double wait_solvers = 10.0, wait_timeout = 10.0;
 
   void add(CLI::App& app, service::TrackerNodeOptions& options) {
@@ -173,6 +191,10 @@ struct TrackerCli {
         ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
     app.add_flag("--lossless", options.lossless,
                  "cort/tracks waits for the slowest reader instead of letting it lose frames (recording a replay)");
+    app::addStreamLimitOptions(app, options.limits, "its run ends as with end_of_stream and its state is freed");
+    app.add_option("--max-frame-gap", max_frame_gap,
+                   "A frame number more than N above the stream's last is an absurd jump: counted, treated as a restart")
+        ->type_name("N")->capture_default_str()->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));
   }
 
   void apply(service::TrackerNodeOptions& options) const {
@@ -183,6 +205,7 @@ struct TrackerCli {
     options.solver_timeout = std::chrono::milliseconds(solver_timeout_ms);
     options.wait_solvers = seconds(wait_solvers);
     options.wait_subscribers_timeout = seconds(wait_timeout);
+    options.max_frame_gap = max_frame_gap;
   }
 };
 

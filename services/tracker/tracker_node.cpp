@@ -86,7 +86,13 @@ TrackerNode::TrackerNode(TrackerNodeOptions options)
       log_(options_.log != nullptr ? *options_.log : std::cerr),
       pool_(resolveThreadCount(options_.config.threads)),
       participant_("cort-tracker", options_.domain),
-      joiner_(options_.expect_embeddings, options_.join_wait) {
+      joiner_(options_.expect_embeddings, options_.join_wait),
+      errors_(log_, "cort-tracker: skipped: ", options_.log_burst) {
+  static_assert(app::StreamLimits::kDefaultMaxStreams == static_cast<std::size_t>(dds::kDefaultMaxStreams),
+                "one default stream limit");
+  if (options_.limits.max_streams < 1 || options_.limits.max_streams > app::StreamLimits::kMaxMaxStreams)
+    throw std::invalid_argument("max_streams must be 1.." + std::to_string(app::StreamLimits::kMaxMaxStreams));
+  if (options_.max_frame_gap < 1) throw std::invalid_argument("max_frame_gap must be at least 1");
   validate(options_.config);
   classes_ = ClassNames(options_.config.classes);
   config_fingerprint_ = dds::pipelineFingerprint(options_.config, options_.mode);
@@ -94,7 +100,8 @@ TrackerNode::TrackerNode(TrackerNodeOptions options)
   // gets every frame.
   tracks_ = std::make_unique<TracksWriter>(
       participant_, dds::topic::kTracks,
-      dds::tracksQos(options_.lossless ? dds::SlowReader::BlocksWriter : dds::SlowReader::LosesOldest));
+      dds::tracksQos(options_.lossless ? dds::SlowReader::BlocksWriter : dds::SlowReader::LosesOldest)
+          .withMaxStreams(writerStreams()));
   status_ = std::make_unique<StatusWriter>(participant_, dds::topic::kSolverStatus, dds::solverStatusQos());
   publishConfiguration();
   if (!options_.remote_groups.empty()) {
@@ -118,7 +125,9 @@ TrackerNode::TrackerNode(TrackerNodeOptions options)
         links_[g] = nullptr;
       }
     }
-    for (auto& [g, link] : links_) link = std::make_unique<GroupLink>(participant_, groups.groups()[g].name, *monitor_, options_.wait_mode);
+    for (auto& [g, link] : links_)
+      link = std::make_unique<GroupLink>(participant_, groups.groups()[g].name, *monitor_, options_.wait_mode,
+                                         writerStreams());
   }
   announceSolvers();
 }
@@ -194,15 +203,6 @@ void TrackerNode::announceSolvers() {
   }
 }
 
-void TrackerNode::error(std::uint64_t& counter, const std::string& message) {
-  ++counter;
-  if (logged_ < options_.max_logged_errors) {
-    log_ << "cort-tracker: skipped: " << message << "\n";
-    if (++logged_ == options_.max_logged_errors) log_ << "cort-tracker: further errors are only counted\n";
-    log_.flush();
-  }
-}
-
 void TrackerNode::onDetections(const msg::DetectionFrame& message, Clock::time_point now) {
   if (message.end_of_stream()) {
     // No detections needed (any are not tracked): the run ends.
@@ -221,25 +221,103 @@ void TrackerNode::onDetections(const msg::DetectionFrame& message, Clock::time_p
     error(invalid_frames_, std::string(e.what()) + " (stream '" + message.stream() + "')");
     return;
   }
-  StreamState& s = runOf(message);
-  if (!checkClassTable(s, message)) return;
-  s.stamps.push_back({message.frame(), message.stamp_ns(),
-                      s.clock.advance(message.frame(), message.stamp_ns(), message.frame_rate())});
+  StreamState* s = runOf(message, now);
+  if (s == nullptr) return;  // dropped: counted and logged
+  s->last_input = now;
+  s->last_stamp_ns = message.stamp_ns();
+  if (!checkClassTable(*s, message)) return;
+  s->stamps.push_back({message.frame(), message.stamp_ns(),
+                       s->clock.advance(message.frame(), message.stamp_ns(), message.frame_rate())});
   joiner_.addDetections(message.stream(), std::move(frame), now);
 }
 
-TrackerNode::StreamState& TrackerNode::streamState(const std::string& stream) {
-  const auto [it, inserted] = streams_.try_emplace(stream);
-  if (inserted) it->second.run = ended_runs_.start(stream);
-  return it->second;
+TrackerNode::StreamState* TrackerNode::streamState(const std::string& stream, const char* topic, std::int64_t frame,
+                                                   Clock::time_point now) {
+  const auto it = streams_.find(stream);
+  if (it != streams_.end()) return &it->second;
+  if (streams_.size() >= options_.limits.max_streams) {
+    if (refused_names_.insert(stream)) ++refused_streams_;
+    error(refused_frames_, "refused_stream", [&] {
+      return std::string(topic) + " stream '" + stream + "' frame " + std::to_string(frame) +
+             ": refused, this tracker holds its limit of " + std::to_string(options_.limits.max_streams) +
+             " streams (--max-streams)" +
+             (options_.limits.expires()
+                  ? "; a stream expires after " + app::formatSeconds(options_.limits.idle_timeout_s) +
+                        " s without input (--stream-timeout), then this one is admitted"
+                  : std::string("; streams never expire (--stream-timeout 0)")) +
+             " (counted: refused_frames, refused_streams)";
+    });
+    return nullptr;
+  }
+  StreamState& s = streams_.try_emplace(stream).first->second;
+  s.run = ended_runs_.start(stream);
+  s.last_input = now;
+  refused_names_.erase(stream);  // refused again later: counted again
+  streams_peak_ = std::max(streams_peak_, streams_.size());
+  return &s;
 }
 
-TrackerNode::StreamState& TrackerNode::runOf(const msg::DetectionFrame& message) {
-  const auto it = streams_.find(message.stream());
-  if (it == streams_.end()) return streamState(message.stream());
-  if (!it->second.clock.restarts(message.frame())) return it->second;
-  endRun(message.stream(), message.stamp_ns(), RunEnd::Restart);
-  return streamState(message.stream());
+TrackerNode::StreamState* TrackerNode::runOf(const msg::DetectionFrame& message, Clock::time_point now) {
+  const std::string& stream = message.stream();
+  const std::int64_t frame = message.frame();
+  const auto it = streams_.find(stream);
+  if (it == streams_.end()) return streamState(stream, dds::topic::kDetections, frame, now);
+  const TrackingClock& clock = it->second.clock;
+  if (!clock.started()) return &it->second;
+  const std::int64_t last = clock.lastNumber();
+  if (frame == last) {
+    error(duplicate_frames_, "duplicate_frame", [&] {
+      return std::string(dds::topic::kDetections) + " stream '" + stream + "' frame " + std::to_string(frame) +
+             ": the run's last frame number again, dropped (counted: duplicate_frames)";
+    });
+    return nullptr;
+  }
+  if (frame < last) {
+    endRun(stream, message.stamp_ns(), RunEnd::Restart);
+  } else if (static_cast<std::uint64_t>(frame) - static_cast<std::uint64_t>(last) >
+             static_cast<std::uint64_t>(options_.max_frame_gap)) {
+    error(frame_jumps_, "frame_jump", [&] {
+      return std::string(dds::topic::kDetections) + " stream '" + stream + "' frame " + std::to_string(frame) +
+             ": " + std::to_string(static_cast<std::uint64_t>(frame) - static_cast<std::uint64_t>(last)) +
+             " frames after frame " + std::to_string(last) + ", more than --max-frame-gap " +
+             std::to_string(options_.max_frame_gap) +
+             ": treated as a restart, the run ends and this frame starts the next (counted: frame_jumps)";
+    });
+    endRun(stream, message.stamp_ns(), RunEnd::Jump);
+  } else {
+    return &it->second;
+  }
+  return streamState(stream, dds::topic::kDetections, frame, now);
+}
+
+void TrackerNode::expireIdleStreams(Clock::time_point now) {
+  if (!options_.limits.expires() || now < next_expiry_check_) return;
+  const auto timeout = options_.limits.idleTimeout();
+  // A few looks per timeout: a stream expires within 1.25 timeouts of its last message.
+  next_expiry_check_ = now + std::min<Clock::duration>(timeout / 4, kPollSlice);
+  std::vector<std::pair<std::string, std::int64_t>> idle;  // name, last stamp
+  for (const auto& [name, s] : streams_)
+    if (now - s.last_input >= timeout) idle.emplace_back(name, s.last_stamp_ns);
+  for (const auto& [name, stamp] : idle) {
+    if (streams_.count(name) == 0) continue;
+    ++expired_streams_;
+    endRun(name, stamp, RunEnd::Idle);
+  }
+}
+
+void TrackerNode::reportDdsRejections() {
+  const std::uint64_t rejected = (detections_ ? detections_->rejectedByInstanceLimit() : 0) +
+                                 (embeddings_ ? embeddings_->rejectedByInstanceLimit() : 0);
+  if (rejected == dds_rejected_reported_) return;
+  const std::uint64_t added = rejected - dds_rejected_reported_;
+  dds_rejected_reported_ = rejected;
+  std::uint64_t ignored = 0;  // counted by the readers: dds_rejected
+  error(ignored, "dds_rejected", [&] {
+    return std::to_string(added) + " input sample(s) of new streams dropped by DDS before this tracker saw them: its " +
+           dds::topic::kDetections + " reader's instance table is full (" + std::to_string(detections_->maxInstances()) +
+           " instances, held by writers that never unregister the streams they stopped; Fast DDS frees them when "
+           "those writers unregister them or leave) (counted: dds_rejected)";
+  });
 }
 
 void TrackerNode::drainEmbeddings() {
@@ -262,7 +340,12 @@ void TrackerNode::endRun(const std::string& stream, std::int64_t stamp_ns, RunEn
   StreamState& s = it->second;
   if (s.last != nullptr) {
     publishRunEnd(stream, s, stamp_ns);
-    ++(why == RunEnd::EndOfStream ? runs_ended_end_of_stream_ : runs_ended_restart_);
+    switch (why) {
+      case RunEnd::EndOfStream: ++runs_ended_end_of_stream_; break;
+      case RunEnd::Restart: ++runs_ended_restart_; break;
+      case RunEnd::Jump: ++runs_ended_jump_; break;
+      case RunEnd::Idle: ++runs_ended_idle_; break;
+    }
     // Remote solvers forget the stream too (they would start afresh on the next run's frames
     // anyway: GroupFrame.run changes).
     for (auto& [g, link] : links_) link->endStream(stream, s.run, s.clock.now());
@@ -299,7 +382,7 @@ void TrackerNode::publishRunEnd(const std::string& stream, const StreamState& s,
   message.end_of_stream(true);
   message.config_fingerprint(config_fingerprint_);
   publish(message);
-  // Free the stream's instance (an endpoint holds kMaxStreams at once); a later run registers it again.
+  // Free the stream's instance (a writer holds a bounded number at once); a later run registers it again.
   msg::TrackFrame key;
   key.stream(stream);
   tracks_->unregisterWhenAcknowledged(key);
@@ -314,8 +397,11 @@ void TrackerNode::onEmbeddings(const msg::EmbeddingFrame& message, Clock::time_p
   }
   // Dimension 0 means "no embeddings for this frame": the frame is released IoU-only when its
   // wait expires.
+  StreamState* state = streamState(message.stream(), dds::topic::kEmbeddings, message.frame(), now);
+  if (state == nullptr) return;  // refused: counted and logged
+  StreamState& s = *state;
+  s.last_input = now;
   if (message.dimension() == 0) return;
-  StreamState& s = streamState(message.stream());
   if (s.embedding_dimension == 0) s.embedding_dimension = message.dimension();
   if (message.dimension() != s.embedding_dimension) {
     // Vectors of another size (another model) cannot be compared with the tracks' history.
@@ -405,7 +491,11 @@ void TrackerNode::publish(const msg::TrackFrame& message) {
   bool written = tracks_->write(message);
   while (!written && options_.lossless && !stopping() && tracks_->matchedReaders() > 0)
     written = tracks_->write(message);
-  if (!written) ++publish_failures_;
+  if (!written)
+    error(publish_failures_, "publish_failure", [&] {
+      return "frame " + std::to_string(message.frame()) + " not published: " +
+             tracks_->describeFailure(message, message.stream()) + " (counted: publish_failures)";
+    });
 }
 
 void TrackerNode::solveInParallel(std::size_t begin, std::size_t end) {
@@ -494,12 +584,15 @@ void TrackerNode::startUp() {
       }
   }
   // The input last: a replay waiting for its subscribers starts only once everything above is up.
+  const auto streams = static_cast<std::int32_t>(options_.limits.max_streams);
   detections_ = std::make_unique<DetectionsReader>(participant_, dds::topic::kDetections,
-                                                   dds::detectionsQos(options_.reliability), kQueueCapacity);
+                                                   dds::detectionsQos(options_.reliability).withMaxStreams(streams),
+                                                   kQueueCapacity);
   detections_->setWaitMode(options_.wait_mode);
   if (options_.expect_embeddings) {
     embeddings_ = std::make_unique<EmbeddingsReader>(participant_, dds::topic::kEmbeddings,
-                                                     dds::embeddingsQos(options_.reliability), kQueueCapacity);
+                                                     dds::embeddingsQos(options_.reliability).withMaxStreams(streams),
+                                                     kQueueCapacity);
     embeddings_->setWaitMode(options_.wait_mode);
   }
 }
@@ -520,6 +613,8 @@ void TrackerNode::run(std::chrono::milliseconds ack_timeout) {
     }
     std::vector<JoinedFrame> released = joiner_.release(Clock::now());
     if (!released.empty()) track(released);
+    expireIdleStreams(Clock::now());
+    reportDdsRejections();
     unregisterEndedStreams();
     if (options_.idle_timeout_s > 0 && had_input && Clock::now() - last_input > idle) break;
   }
@@ -542,6 +637,19 @@ TrackerNodeSummary TrackerNode::summary() const {
   s.runs = runs_started_;
   s.runs_ended_end_of_stream = runs_ended_end_of_stream_;
   s.runs_ended_restart = runs_ended_restart_;
+  s.runs_ended_jump = runs_ended_jump_;
+  s.runs_ended_idle = runs_ended_idle_;
+  s.expired_streams = expired_streams_;
+  s.max_streams = options_.limits.max_streams;
+  s.streams_open = streams_.size();
+  s.streams_peak = streams_peak_;
+  s.refused_frames = refused_frames_;
+  s.refused_streams = refused_streams_;
+  s.dds_rejected = (detections_ ? detections_->rejectedByInstanceLimit() : 0) +
+                   (embeddings_ ? embeddings_->rejectedByInstanceLimit() : 0);
+  s.duplicate_frames = duplicate_frames_;
+  s.frame_jumps = frame_jumps_;
+  s.log_lines_held_back = errors_.heldBack();
   s.tracks = ended_tracks_;
   for (const auto& [name, stream] : streams_) s.tracks += stream.reported.count();
   const JoinStats& j = joiner_.stats();

@@ -33,6 +33,22 @@
 // bounded by the streams running, not those ever seen (app::StreamRuns remembers only the run
 // numbers of a bounded number of ended streams).
 //
+// Streams come and go (app::StreamLimits): at most `limits.max_streams` are held at once. A
+// message of a new stream beyond is refused (counted, logged naming the stream and frame) and the
+// others are served as before. A stream with no message for `limits.idle_timeout_s` expires: its
+// run ends as with end_of_stream (its TrackFrame end_of_stream included), which frees its
+// state, its DDS instances and its place. Instances on the input topics are the publishers' to
+// unregister (Fast DDS frees a reader's instance only then: cort/dds qos.hpp); samples DDS drops
+// for a full instance table are counted (dds_rejected) and logged.
+//
+// Frame order per stream (frame numbers of DetectionFrames): a number equal to the run's last is a
+// duplicate: dropped and counted. A number below it means the publisher restarted: the run ends
+// (the restart rule above). A number more than `max_frame_gap` above it is an absurd jump: counted
+// and treated as a restart too, so a gap is never stepped past that bound and one bogus number
+// costs one run, never the stream (its next frames start a new run). Embeddings carry no run and
+// are joined per frame number (stream_joiner.hpp). Every refusal goes through one rate-limited
+// log (app::RateLimitedLog): lines per kind are bounded, the counts are all in the summary.
+//
 // Invalid input never stops the service: a message that fails cort::dds::validate or that
 // Tracker::step rejects (std::invalid_argument, e.g. an unknown class id) is reported on the log
 // stream with its topic, stream, frame and field, counted, and skipped.
@@ -52,6 +68,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cort/dds/participant.hpp"
@@ -59,6 +76,8 @@
 #include "cort/dds/topic_io.hpp"
 #include "cort/app/latency_histogram.hpp"
 #include "cort/app/reported_track_count.hpp"
+#include "cort/app/rate_limited_log.hpp"
+#include "cort/app/stream_limits.hpp"
 #include "cort/app/stream_runs.hpp"
 #include "cort/tracker/class_names.hpp"
 #include "cort/tracker/tracker.hpp"
@@ -81,7 +100,7 @@ struct TrackerNodeOptions {
   dds::Reliability reliability = dds::Reliability::Reliable;  // cort/detections and cort/embeddings
   std::uint64_t max_frames = 0;         // stop after this many tracked frames; 0 = never
   double idle_timeout_s = 0.0;          // stop this long after the last input (once some came); 0 = never
-  std::size_t max_logged_errors = 100;  // per kind; later ones are only counted
+  std::size_t log_burst = 20;           // error lines per kind at once, then one a second (app::RateLimitedLog)
   std::ostream* log = nullptr;          // errors and warnings; nullptr = std::cerr
   // Class groups solved by cort-solver processes ({"all"} = every group); empty = all local.
   std::vector<std::string> remote_groups;
@@ -96,6 +115,12 @@ struct TrackerNodeOptions {
   // How the input and remote-answer readers wait: Block, or Spin (no wake-up latency, a busy core).
   dds::WaitMode wait_mode = dds::WaitMode::Block;
   std::chrono::milliseconds wait_subscribers_timeout{10000};
+  // Streams held at once and their idle expiry (app::StreamLimits); the DDS endpoints' instance
+  // limits follow max_streams (twice as many on the writers: ended streams wait there for their
+  // readers' acknowledgments before they are unregistered).
+  app::StreamLimits limits;
+  // A frame number more than this above the run's last is an absurd jump: a restart (see above).
+  std::int64_t max_frame_gap = 1000;
 };
 
 struct TrackerNodeSummary {
@@ -104,7 +129,19 @@ struct TrackerNodeSummary {
   std::size_t streams = 0;              // streams tracked (a stream's first run)
   std::uint64_t runs = 0;               // runs tracked: a stream that restarts counts once per run
   std::uint64_t runs_ended_end_of_stream = 0;  // by an end_of_stream DetectionFrame
-  std::uint64_t runs_ended_restart = 0;        // by a frame number not greater than the run's last
+  std::uint64_t runs_ended_restart = 0;        // by a frame number below the run's last
+  std::uint64_t runs_ended_jump = 0;           // by a frame number more than max_frame_gap above it
+  std::uint64_t runs_ended_idle = 0;           // by the stream's idle expiry
+  std::uint64_t expired_streams = 0;           // streams expired (also those that had tracked nothing)
+  std::size_t max_streams = 0;                 // the limit (limits.max_streams)
+  std::size_t streams_open = 0;                // held at the end
+  std::size_t streams_peak = 0;                // held at once, at most
+  std::uint64_t refused_frames = 0;            // messages of streams beyond max_streams (detections and embeddings)
+  std::uint64_t refused_streams = 0;           // distinct streams refused (at least: names are remembered boundedly)
+  std::uint64_t dds_rejected = 0;              // input samples DDS dropped: its instance table was full
+  std::uint64_t duplicate_frames = 0;          // a frame number equal to the run's last, dropped
+  std::uint64_t frame_jumps = 0;               // frame numbers more than max_frame_gap ahead (each ends a run)
+  std::uint64_t log_lines_held_back = 0;       // error lines not printed (rate limit); each was counted above
   std::uint64_t tracks = 0;             // distinct reported track ids, summed over streams and runs
   std::uint64_t iou_only_late = 0;      // embeddings expected, not there within --join-wait-ms
   std::uint64_t iou_only_overflow = 0;  // released early because too many frames waited
@@ -183,8 +220,10 @@ class TrackerNode {
     std::vector<std::string> class_table;
     bool class_table_matches = true;
     bool class_table_reported = false;  // its mismatch was logged (once per stream)
+    Clock::time_point last_input;       // its last message (idle expiry)
+    std::int64_t last_stamp_ns = 0;     // its last DetectionFrame's stamp
   };
-  enum class RunEnd { EndOfStream, Restart };
+  enum class RunEnd { EndOfStream, Restart, Jump, Idle };
 
   void publishConfiguration();
   void announceSolvers();
@@ -197,11 +236,18 @@ class TrackerNode {
   bool ingest(Clock::time_point until);
   void onDetections(const msg::DetectionFrame& message, Clock::time_point now);
   void onEmbeddings(const msg::EmbeddingFrame& message, Clock::time_point now);
-  // The stream's state, created (with its next run number) when it has none.
-  StreamState& streamState(const std::string& stream);
+  // The stream's state, created (with its next run number) when it has none; nullptr when a new
+  // state would be one more than limits.max_streams (then the message is refused: counted,
+  // logged). `topic` and `frame`: the message's, for the refusal.
+  StreamState* streamState(const std::string& stream, const char* topic, std::int64_t frame, Clock::time_point now);
   // The state `message` (a valid frame) belongs to: its stream's run, or a new run when the frame
-  // number goes back.
-  StreamState& runOf(const msg::DetectionFrame& message);
+  // number goes back or jumps absurdly ahead; nullptr when the frame is dropped (a duplicate, a
+  // refused stream), counted and logged.
+  StreamState* runOf(const msg::DetectionFrame& message, Clock::time_point now);
+  // Ends the runs of streams idle for limits.idle_timeout_s (checked a few times a timeout).
+  void expireIdleStreams(Clock::time_point now);
+  // Logs the input samples DDS dropped for a full instance table since the last call.
+  void reportDdsRejections();
   // Ends the stream's run (see the header comment) and forgets the stream. `stamp_ns`: of the
   // message that ended it. Nothing to do for a stream without state.
   void endRun(const std::string& stream, std::int64_t stamp_ns, RunEnd why);
@@ -210,7 +256,7 @@ class TrackerNode {
   // At exit: remote solvers forget the streams (GroupLink::endStream).
   void forgetRemoteStreams();
   // Unregisters the DDS instances of ended streams once their samples are acknowledged
-  // (dds::Writer::unregisterWhenAcknowledged): an endpoint holds kMaxStreams at once.
+  // (dds::Writer::unregisterWhenAcknowledged): a writer holds a bounded number at once.
   void unregisterEndedStreams();
   // Takes every embeddings message already queued (a run's last frames may be waiting for them).
   void drainEmbeddings();
@@ -235,8 +281,20 @@ class TrackerNode {
   // thread. Fills job.message, or job.error when the frame is rejected.
   void solve(FrameJob& job);
   void publish(const msg::TrackFrame& message);
-  void error(std::uint64_t& counter, const std::string& message);
+  // Counts and logs (rate-limited per `kind`) a skipped message; make_line builds the text after
+  // "cort-tracker: skipped: " only when it is printed.
+  template <class MakeLine>
+  void error(std::uint64_t& counter, const char* kind, MakeLine&& make_line) {
+    ++counter;
+    errors_.print(kind, std::forward<MakeLine>(make_line));
+  }
+  void error(std::uint64_t& counter, const std::string& message) {
+    error(counter, "invalid", [&] { return message; });
+  }
   bool finished() const { return options_.max_frames > 0 && frames_ >= options_.max_frames; }
+  // The writers' instance limit: the streams held, and as many ended ones waiting for their
+  // readers' acknowledgments before they are unregistered.
+  std::int32_t writerStreams() const { return static_cast<std::int32_t>(2 * options_.limits.max_streams); }
   bool stopping() const;  // stop() or SIGINT/SIGTERM
 
   TrackerNodeOptions options_;
@@ -270,7 +328,14 @@ class TrackerNode {
   std::uint64_t streams_started_ = 0, runs_started_ = 0;
   std::uint64_t runs_ended_end_of_stream_ = 0, runs_ended_restart_ = 0;
   std::uint64_t ended_tracks_ = 0;  // distinct reported ids of the runs that ended
-  std::uint64_t logged_ = 0;
+  std::uint64_t runs_ended_jump_ = 0, runs_ended_idle_ = 0, expired_streams_ = 0;
+  std::uint64_t refused_frames_ = 0, duplicate_frames_ = 0, frame_jumps_ = 0;
+  std::uint64_t dds_rejected_reported_ = 0;  // dds_rejected already logged
+  std::size_t streams_peak_ = 0;
+  app::RecentNames refused_names_;  // streams refused and not admitted since (refused_streams)
+  std::uint64_t refused_streams_ = 0;
+  Clock::time_point next_expiry_check_{};
+  app::RateLimitedLog errors_;
   app::LatencyHistogram step_us_;
 };
 

@@ -13,6 +13,18 @@ nlohmann::json toJson(const TrackerNodeSummary& s) {
           {"runs", s.runs},
           {"runs_ended_end_of_stream", s.runs_ended_end_of_stream},
           {"runs_ended_restart", s.runs_ended_restart},
+          {"runs_ended_jump", s.runs_ended_jump},
+          {"runs_ended_idle", s.runs_ended_idle},
+          {"expired_streams", s.expired_streams},
+          {"max_streams", s.max_streams},
+          {"streams_open", s.streams_open},
+          {"streams_peak", s.streams_peak},
+          {"refused_frames", s.refused_frames},
+          {"refused_streams", s.refused_streams},
+          {"dds_rejected", s.dds_rejected},
+          {"duplicate_frames", s.duplicate_frames},
+          {"frame_jumps", s.frame_jumps},
+          {"log_lines_held_back", s.log_lines_held_back},
           {"tracks", s.tracks},
           {"iou_only_late", s.iou_only_late},
           {"iou_only_overflow", s.iou_only_overflow},
@@ -40,11 +52,19 @@ void printSummary(const TrackerNodeSummary& s, bool remote_groups, std::FILE* ou
   line("runs", s.runs);
   line("runs_ended_end_of_stream", s.runs_ended_end_of_stream);
   line("runs_ended_restart", s.runs_ended_restart);
+  line("runs_ended_jump", s.runs_ended_jump);
+  line("runs_ended_idle", s.runs_ended_idle);
+  line("streams_peak", s.streams_peak);
   line("tracks", s.tracks);
   line("iou_only_late", s.iou_only_late);
   line("iou_only_overflow", s.iou_only_overflow);
   line("invalid_frames", s.invalid_frames);
   line("class_table_mismatches", s.class_table_mismatches);
+  line("refused_frames", s.refused_frames);
+  line("refused_streams", s.refused_streams);
+  line("dds_rejected", s.dds_rejected);
+  line("duplicate_frames", s.duplicate_frames);
+  line("frame_jumps", s.frame_jumps);
   line("invalid_embeddings", s.invalid_embeddings);
   line("stale_embeddings", s.stale_embeddings + s.mismatched_embeddings);
   line("dropped", s.dropped + s.publish_failures);

@@ -14,8 +14,10 @@ namespace cort::service {
 
 nlohmann::json toJson(const TrackerNodeSummary& summary);
 
-// frames, streams, runs, runs_ended_end_of_stream, runs_ended_restart, tracks, iou_only_late, iou_only_overflow, invalid_frames,
-// class_table_mismatches, invalid_embeddings,
+// frames, streams, runs, runs_ended_end_of_stream, runs_ended_restart, runs_ended_jump,
+// runs_ended_idle, streams_peak, tracks, iou_only_late, iou_only_overflow, invalid_frames,
+// class_table_mismatches, refused_frames, refused_streams, dds_rejected, duplicate_frames,
+// frame_jumps, invalid_embeddings,
 // stale_embeddings (stale + mismatched), dropped (dropped + publish failures), lost,
 // step_mean_us, step_p99_us and, with remote groups, remote_frames, failovers, handbacks.
 void printSummary(const TrackerNodeSummary& summary, bool remote_groups, std::FILE* out);

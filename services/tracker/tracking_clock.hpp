@@ -38,6 +38,7 @@ class TrackingClock {
   // The clock reading for the next frame of the run (arrival order; restarts(number) false).
   std::int64_t advance(std::int64_t number, std::int64_t stamp_ns, float frame_rate);
 
+  bool started() const { return started_; }
   std::int64_t lastNumber() const { return last_number_; }
   std::int64_t now() const { return clock_; }
 

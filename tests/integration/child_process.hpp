@@ -75,6 +75,8 @@ class ChildProcess {
   }
   std::string log() const { return readFile(log_); }
   const std::filesystem::path& logPath() const { return log_; }
+  // The process id while it runs (for /proc/PID), else -1.
+  pid_t pid() const { return pid_; }
 
  private:
   // True once the process has exited (and was reaped).

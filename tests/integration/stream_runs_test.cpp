@@ -199,16 +199,17 @@ TEST(TrackerRuns, ARemoteSolverStartsTheNewRunAfresh) {
   EXPECT_EQ(cort::testing::count(solver, "runs_replaced"), 0u) << "every run change came with its end";
 }
 
-// Streams come and go: more of them over the tracker's life than a DDS endpoint holds at once
-// (kMaxStreams instances), one after another at a camera's pace (100 Hz). Each ends with
+// Streams come and go: more of them over the tracker's life than its DDS endpoints hold at once
+// (--max-streams 16: 16 instances on this test's writer, 32 on the tracker's), one after another
+// at a camera's pace (100 Hz). Each ends with
 // end_of_stream, and every one is tracked and ended: the tracker unregisters an ended stream's
 // instance on cort/tracks once its samples are acknowledged (dds::Writer), and so does this
 // publisher on cort/detections.
 TEST(TrackerRuns, ManyStreamsComeAndGo) {
-  constexpr int kStreams = cort::dds::kMaxStreams + 16;
+  constexpr int kStreams = 80;
   constexpr int kFrames = 5;
   const auto scene = cort::testing::syntheticScene(kFrames, 57);
-  TrackerSession session("stream-runs-churn", 198, {"-c", "synthetic"}, false);
+  TrackerSession session("stream-runs-churn", 198, {"-c", "synthetic", "--max-streams", "16"}, false, 16);
   ASSERT_TRUE(session.ready()) << session.log();
   auto next = std::chrono::steady_clock::now();
   for (int s = 0; s < kStreams; ++s) {

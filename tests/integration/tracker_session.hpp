@@ -47,11 +47,13 @@ class TrackerSession {
   using TracksReader = dds::Reader<msg::TrackFrame, msg::TrackFramePubSubType>;
 
   // `args`: cort-tracker's options beyond domain, --stats, --wait-subscribers and --idle-timeout.
-  TrackerSession(const std::string& name, int domain, const std::vector<std::string>& args, bool embeddings)
+  // `max_streams`: the instances this process's endpoints hold (dds::EndpointQos::max_streams).
+  TrackerSession(const std::string& name, int domain, const std::vector<std::string>& args, bool embeddings,
+                 std::int32_t max_streams = dds::kDefaultMaxStreams)
       : dir_(scratchDir(name)), participant_(name, domain) {
-    tracks_.emplace(participant_, dds::topic::kTracks, dds::tracksQos(), 1u << 16);
-    detections_.emplace(participant_, dds::topic::kDetections, dds::detectionsQos());
-    if (embeddings) embeddings_.emplace(participant_, dds::topic::kEmbeddings, dds::embeddingsQos());
+    tracks_.emplace(participant_, dds::topic::kTracks, dds::tracksQos().withMaxStreams(max_streams), 1u << 16);
+    detections_.emplace(participant_, dds::topic::kDetections, dds::detectionsQos().withMaxStreams(max_streams));
+    if (embeddings) embeddings_.emplace(participant_, dds::topic::kEmbeddings, dds::embeddingsQos().withMaxStreams(max_streams));
     std::vector<std::string> argv = {CORT_TRACKER_BIN, "--domain", std::to_string(domain), "--stats",
                                      (dir_ / "tracker.json").string(), "--wait-subscribers", "1",
                                      "--wait-timeout", "30", "--idle-timeout", "3"};
@@ -98,6 +100,7 @@ class TrackerSession {
   const std::vector<msg::TrackFrame>& received() const { return received_; }
   const nlohmann::json& stats() const { return stats_; }
   std::string log() const { return tracker_->log(); }
+  pid_t trackerPid() const { return tracker_->pid(); }
   const std::filesystem::path& dir() const { return dir_; }
 
  private:
