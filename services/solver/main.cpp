@@ -12,6 +12,7 @@
 #include "cort/app/effective_config.hpp"
 #include "cort/app/run_main.hpp"
 #include "cort/app/stats_file.hpp"
+#include "cort/app/stream_limits.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/shutdown_signal.hpp"
 #include "cort/dds/tracker_configuration.hpp"
@@ -49,10 +50,16 @@ configuration's fingerprint; active false at start, true once a tracker is match
 with AUTOMATIC liveliness (0.5 s lease), so a tracker sees it disappear. Run
 cort-tracker --remote-groups NAME to use it; services/solver/README.md describes failover.
 
+Streams: at most --max-streams streams' solvers at once; a frame of one more stream is refused
+(counted, logged; the tracker gets no answer and solves that stream's group itself). A stream
+without a frame for --stream-timeout seconds (a tracker that went without ending its runs) is
+dropped; a later frame of the same run is refused rather than solved by a fresh solver that
+would not have the run's tracks. Warning lines are rate-limited per kind; the counts are complete.
+
 Stops on SIGINT/SIGTERM and prints "solved N frames, skipped M invalid"; --stats FILE writes
 the summary as JSON (group, solver_id, config_fingerprint, config_source, solved, invalid,
 refused_frames, refused_configurations, publish_failures, streams, runs_ended, runs_replaced,
-activated).
+expired_streams, refused_streams, refused_expired, log_lines_held_back, activated).
 
 Exit status: 0 on success (also --help, --version), 1 on bad configuration (an unknown
 --group included), no configuration within --wait-config, or a DDS failure, 2 on bad
@@ -79,6 +86,7 @@ int main(int argc, char** argv) {
       ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
   app.get_option("--busy-poll")->description("Poll for frames instead of sleeping: lower latency, one core kept busy");
   app.get_option("--quiet")->description("No start-up line and no summary (errors still go to stderr)");
+  app::addStreamLimitOptions(app, options.limits, "its solver is dropped");
 
   return app::runMain(app, argc, argv, [&] {
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });

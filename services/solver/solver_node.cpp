@@ -54,7 +54,8 @@ SolverNode::SolverNode(SolverNodeOptions options)
       log_(options_.log ? *options_.log : std::cerr),
       configuration_(options_.config ? std::optional<Configuration>(makeConfiguration(*options_.config, options_.group))
                                      : std::nullopt),
-      participant_("cort-solver", options_.domain) {
+      participant_("cort-solver", options_.domain),
+      warnings_(log_, "cort-solver: ") {
   status_.solver_id(dds::processId() + ":" + options_.group);
   status_.group(options_.group);
   status_.host(dds::hostName());
@@ -76,9 +77,13 @@ void SolverNode::startServing() {
   const ClassGroup& group = configuration_->group;
   status_.config_fingerprint(configuration_->fingerprint);
   summary_.config_fingerprint = config::formatFingerprint(configuration_->fingerprint);
-  tracks_ = std::make_unique<TracksWriter>(participant_, dds::topic::groupTracks(group.name), dds::groupQos());
+  // Twice the streams: ended ones wait there for the tracker's acknowledgments.
+  const auto streams = static_cast<std::int32_t>(options_.limits.max_streams);
+  tracks_ = std::make_unique<TracksWriter>(participant_, dds::topic::groupTracks(group.name),
+                                           dds::groupQos().withMaxStreams(2 * streams));
   status_writer_ = std::make_unique<StatusWriter>(participant_, dds::topic::kSolverStatus, dds::solverStatusQos());
-  frames_ = std::make_unique<FramesReader>(participant_, dds::topic::groupFrames(group.name), dds::groupQos(), 1024);
+  frames_ = std::make_unique<FramesReader>(participant_, dds::topic::groupFrames(group.name),
+                                           dds::groupQos().withMaxStreams(streams), 1024);
   if (options_.busy_poll) frames_->setWaitMode(dds::WaitMode::Spin);
   // active=false until this solver is matched both ways (a tracker's group-frames writer and
   // group-tracks reader): a tracker hands a group back to a solver only once it is active.
@@ -173,10 +178,12 @@ void SolverNode::run() {
     }
     auto message = frames_->take(std::chrono::milliseconds(active ? 100 : 10));
     if (message) solve(*message);
-    tracks_->unregisterAcknowledged();  // the ended streams' instances (endStream)
+    expireIdleStreams(std::chrono::steady_clock::now());
+    tracks_->unregisterAcknowledged();  // the ended streams' instances (forget)
   }
   if (tracks_->matchedReaders() > 0) tracks_->waitForAcknowledgments(std::chrono::seconds(2));
   summary_.streams = solvers_.size();
+  summary_.log_lines_held_back = warnings_.heldBack();
 }
 
 void SolverNode::solve(const msg::GroupFrame& message) {
@@ -193,10 +200,13 @@ void SolverNode::solve(const msg::GroupFrame& message) {
                                   ": group is '" + message.group() + "'");
     frame = dds::toGroupFrame(message, &index_);
   } catch (const std::invalid_argument& e) {
-    if (++summary_.invalid <= 100) log_ << "cort-solver: skipped: " << e.what() << "\n";
+    ++summary_.invalid;
+    warnings_.print("invalid", [&] { return std::string("skipped: ") + e.what(); });
     return;
   }
-  ClassSolver& solver = solverOf(message);
+  ClassSolver* found = solverOf(message);
+  if (found == nullptr) return;  // refused: counted, logged
+  ClassSolver& solver = *found;
   local_.resize(frame.detections.size());
   std::iota(local_.begin(), local_.end(), 0);
   const std::vector<TrackReport>& solved = solver.step(frame, local_);
@@ -213,8 +223,41 @@ void SolverNode::solve(const msg::GroupFrame& message) {
   ++summary_.solved;
 }
 
-ClassSolver& SolverNode::solverOf(const msg::GroupFrame& message) {
-  StreamSolver& s = solvers_[message.stream()];
+namespace {
+std::string runKey(const std::string& stream, std::uint32_t run) { return stream + "\n" + std::to_string(run); }
+}  // namespace
+
+ClassSolver* SolverNode::solverOf(const msg::GroupFrame& message) {
+  const std::string& stream = message.stream();
+  const auto where = [&] {  // built only for a line that is printed
+    return dds::topic::groupFrames(configuration_->group.name) + " stream '" + stream + "' run " +
+           std::to_string(message.run()) + " frame " + std::to_string(message.frame());
+  };
+  auto it = solvers_.find(stream);
+  if (it == solvers_.end()) {
+    // A fresh solver for the middle of a run would not have the run's tracks: refuse, and the
+    // tracker solves the group itself (its FailoverSolver starts it afresh with new ids).
+    if (expired_runs_.size() > 0 && expired_runs_.contains(runKey(stream, message.run()))) {
+      ++summary_.refused_expired;
+      warnings_.print("expired_run", [&] {
+        return "refused: " + where() + ": this run expired here after " +
+               app::formatSeconds(options_.limits.idle_timeout_s) +
+               " s without a frame (--stream-timeout); the tracker solves it (counted: refused_expired)";
+      });
+      return nullptr;
+    }
+    if (solvers_.size() >= options_.limits.max_streams) {
+      ++summary_.refused_streams;
+      warnings_.print("refused_stream", [&] {
+        return "refused: " + where() + ": this solver holds its limit of " +
+               std::to_string(options_.limits.max_streams) +
+               " streams (--max-streams); the tracker solves it (counted: refused_streams)";
+      });
+      return nullptr;
+    }
+    it = solvers_.try_emplace(stream).first;
+  }
+  StreamSolver& s = it->second;
   if (!s.solver || s.run != message.run()) {
     // A new run of the stream whose end we did not see (or a restarted tracker): start afresh.
     if (s.solver) ++summary_.runs_replaced;
@@ -222,16 +265,36 @@ ClassSolver& SolverNode::solverOf(const msg::GroupFrame& message) {
     s.solver = std::make_unique<ClassSolver>(group, groupConfig(configuration_->tracker, group));
     s.run = message.run();
   }
-  return *s.solver;
+  s.last_frame = std::chrono::steady_clock::now();
+  return s.solver.get();
 }
 
 void SolverNode::endStream(const msg::GroupFrame& message) {
-  if (solvers_.erase(message.stream()) == 0) return;
+  if (solvers_.count(message.stream()) == 0) return;
   ++summary_.runs_ended;
-  // Free the stream's instance on the answers' topic (an endpoint holds kMaxStreams at once).
+  forget(message.stream());
+}
+
+void SolverNode::forget(const std::string& stream) {
+  solvers_.erase(stream);
+  // Free the stream's instance on the answers' topic (a writer holds a bounded number at once).
   msg::GroupTracks key;
-  key.stream(message.stream());
+  key.stream(stream);
   tracks_->unregisterWhenAcknowledged(key);
+}
+
+void SolverNode::expireIdleStreams(std::chrono::steady_clock::time_point now) {
+  if (!options_.limits.expires() || now < next_expiry_check_) return;
+  const auto timeout = options_.limits.idleTimeout();
+  next_expiry_check_ = now + std::min<std::chrono::steady_clock::duration>(timeout / 4, std::chrono::milliseconds(100));
+  std::vector<std::pair<std::string, std::uint32_t>> idle;
+  for (const auto& [stream, s] : solvers_)
+    if (now - s.last_frame >= timeout) idle.emplace_back(stream, s.run);
+  for (const auto& [stream, run] : idle) {
+    ++summary_.expired_streams;
+    expired_runs_.insert(runKey(stream, run));
+    forget(stream);
+  }
 }
 
 nlohmann::json toJson(const SolverSummary& summary) {
@@ -248,6 +311,10 @@ nlohmann::json toJson(const SolverSummary& summary) {
           {"streams", summary.streams},
           {"runs_ended", summary.runs_ended},
           {"runs_replaced", summary.runs_replaced},
+          {"expired_streams", summary.expired_streams},
+          {"refused_streams", summary.refused_streams},
+          {"refused_expired", summary.refused_expired},
+          {"log_lines_held_back", summary.log_lines_held_back},
           {"activated", summary.activated}};
 }
 

@@ -16,6 +16,14 @@
 // by the streams running), and a GroupFrame whose run differs from the stream's solver's starts
 // a fresh one (its answers carry the run).
 //
+// Streams (app::StreamLimits): at most limits.max_streams ClassSolvers at once; a frame of one
+// more stream is refused (counted, logged: the tracker gets no answer and solves that stream's
+// group itself, FailoverSolver). A stream whose frames stopped for limits.idle_timeout_s (a
+// tracker that went without ending its runs) is dropped and its cort/group/<g>/tracks instance
+// unregistered. Its run is remembered (boundedly): a later frame of that same run is refused,
+// never solved by a fresh solver, whose tracks would not be the run's (the tracker fails over
+// and starts the group afresh with new ids).
+//
 // run() adopts (when it must), then serves until stop() (any thread) or SIGINT/SIGTERM
 // (cort::dds::shutdownRequested()), then waits briefly for the tracker to acknowledge the last
 // tracks.
@@ -32,6 +40,8 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "cort/app/rate_limited_log.hpp"
+#include "cort/app/stream_limits.hpp"
 #include "cort/config/tracker_config_yaml.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/topic_io.hpp"
@@ -53,6 +63,9 @@ struct SolverNodeOptions {
   bool busy_poll = false;
   bool progress = true;  // start-up and "active" lines on the log
   std::ostream* log = nullptr;  // nullptr = std::cerr
+  // Streams held at once and their expiry: longer than cort-tracker's 10 s by default, so that a
+  // live tracker's end of run comes first.
+  app::StreamLimits limits = {app::StreamLimits::kDefaultMaxStreams, 30.0};
 };
 
 struct SolverSummary {
@@ -69,6 +82,10 @@ struct SolverSummary {
   std::size_t streams = 0;    // streams with a solver at the end
   std::uint64_t runs_ended = 0;    // streams dropped by an end_of_stream GroupFrame
   std::uint64_t runs_replaced = 0;  // a frame of another run replaced a stream's solver (no end_of_stream seen)
+  std::uint64_t expired_streams = 0;  // dropped after limits.idle_timeout_s without a frame
+  std::uint64_t refused_streams = 0;  // frames refused: one stream more than limits.max_streams
+  std::uint64_t refused_expired = 0;  // frames refused: their stream's run had expired here
+  std::uint64_t log_lines_held_back = 0;  // warning lines not printed (rate limit); counted above
   bool activated = false;  // a tracker was matched both ways at some point
 };
 
@@ -118,9 +135,15 @@ class SolverNode {
   void announce(bool active);
   void solve(const msg::GroupFrame& message);
   // The stream's solver for the message's run: a fresh one for a new stream or a new run.
-  ClassSolver& solverOf(const msg::GroupFrame& message);
+  // nullptr when the frame is refused (counted, logged): one stream more than the limit, or a
+  // run that expired here.
+  ClassSolver* solverOf(const msg::GroupFrame& message);
   // A GroupFrame with end_of_stream: forgets the stream.
   void endStream(const msg::GroupFrame& message);
+  // Forgets `stream`'s solver and unregisters its instance.
+  void forget(const std::string& stream);
+  // Drops the streams idle for limits.idle_timeout_s (checked a few times a timeout).
+  void expireIdleStreams(std::chrono::steady_clock::time_point now);
 
   SolverNodeOptions options_;
   std::ostream& log_;
@@ -136,10 +159,14 @@ class SolverNode {
   struct StreamSolver {
     std::uint32_t run = 0;
     std::unique_ptr<ClassSolver> solver;
+    std::chrono::steady_clock::time_point last_frame;
   };
   std::map<std::string, StreamSolver> solvers_;  // per stream
   std::vector<int> index_, local_;                                // reused per frame
   std::vector<TrackReport> reports_;                              // the answer's tracks, reused
+  app::RecentNames expired_runs_;  // "<stream>\n<run>" of the runs expired here
+  std::chrono::steady_clock::time_point next_expiry_check_{};
+  app::RateLimitedLog warnings_;
   SolverSummary summary_;
 };
 
