@@ -12,6 +12,7 @@
 #include "cort/app/common_options.hpp"
 #include "cort/app/run_main.hpp"
 #include "cort/app/stats_file.hpp"
+#include "cort/app/stream_limits.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/shutdown_signal.hpp"
 #include "record_node.hpp"
@@ -28,20 +29,30 @@ MOTChallenge results format. The rows are the tracks cort-track would write with
 configuration: those the tracker marks reported (Track.reported, its `output` policy).
 
 Frames are written as they arrive (DDS delivers a stream's frames in the order the tracker
-published them): a gap in the frame numbers is written as a gap and counted (the summary names
-the largest); a frame number that comes twice in a row is ignored with a warning and counted.
+published them), never held back: a gap in the frame numbers is written as a gap and counted
+(the summary names the largest); a frame number that comes twice in a row is ignored with a
+warning and counted. What arrived is flushed to the files before the recorder waits again, so a
+SIGKILL loses only the frames still in flight.
 
 Runs: each run of a stream goes to its own file. A TrackFrame with end_of_stream true (the
 tracker ended the stream's run: its publisher sent end_of_stream, or its frame numbers went
 back) closes the stream's file, flushed; the next run (a new TrackFrame.run, or frame numbers
-going back: a restarted tracker) starts a new file. The first file of stream S is OUT/S.txt,
-later ones OUT/S+2.txt, OUT/S+3.txt, ...: '+' never appears in a stream's own file name, so
-they cannot collide with another stream's. Track ids start again in each run.
+going back) starts a new file, and so do the frames of another tracker (another cort/tracks
+writer: a tracker that was restarted starts its runs and track ids again, so each tracker's
+frames of a stream get their own file and ids never collide within a file). The first file of
+stream S is OUT/S.txt, later ones OUT/S+2.txt, OUT/S+3.txt, ...: '+' never appears in a
+stream's own file name, so they cannot collide with another stream's. Track ids start again in
+each run.
+
+Streams: at most --max-streams files are open at once; a frame that would open one more is
+refused (counted, logged with its stream and frame). A file whose stream sent nothing for
+--stream-timeout seconds (its tracker went without ending the run) is closed; a later frame of
+it starts a new file. Warning lines are rate-limited per kind; the counts are complete.
 
 The recorder takes no configuration: it records the tracker's. KITTI class names come from the
 tracker's cort/tracker_config (RELIABLE, TRANSIENT_LOCAL: also when the recorder starts later),
 found by the fingerprint each TrackFrame carries. A frame whose configuration has not arrived
-waits for it, at most 1024 frames (then the oldest is given up) and at most 1 s at exit; frames
+waits for it, at most 2 s and 1024 frames (then the oldest is given up) and at most 1 s at exit; frames
 given up are not written, are counted (unconfigured) and get a warning. MOT rows need no class
 names and never wait. -c, --set, --groups and --mode are refused (exit 2).
 
@@ -51,7 +62,8 @@ frames were received, or after --idle-timeout seconds without messages (once one
 message and prints p50/p99/max in microseconds at exit. --stats FILE writes the summary as JSON:
 messages, frames, invalid, unconfigured, configurations, repeated, gaps, missing_frames,
 largest_gap (stream, first, last: the first and last missing frame; when gaps > 0),
-closed_end_of_stream, closed_restart, closed_exit, tracks, per file ("streams", by file name
+closed_end_of_stream, closed_restart, closed_idle, closed_exit, refused_frames, refused_streams,
+dds_rejected, log_lines_held_back, tracks, per file ("streams", by file name
 without .txt: S, S+2, ...) frames/rows/tracks/output/stream/run/closed/gaps/missing_frames (at
 most 1024 files; files_not_listed counts the rest), arrival_fps, dropped, lost and, with
 --latency, latency_us (p50, p99, max, mean, count).
@@ -83,6 +95,7 @@ int main(int argc, char** argv) {
   app.add_option("--idle-timeout", options.idle_timeout_s, "Exit after S seconds without messages, once one arrived (0 = never)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--latency", options.latency, "Measure now - stamp_ns per message; print p50/p99/max (us) at exit");
+  app::addStreamLimitOptions(app, options.limits, "its file is closed");
 
   return app::runMain(app, argc, argv, [&] {
     if (!configuration.empty())

@@ -20,7 +20,6 @@ namespace cort::tools {
 namespace {
 
 using namespace std::chrono_literals;
-using Clock = std::chrono::steady_clock;
 
 const std::string& createdFolder(const std::string& folder) {
   fs::create_directories(folder);
@@ -42,6 +41,7 @@ const char* toString(FileEnd end) {
   switch (end) {
     case FileEnd::EndOfStream: return "end_of_stream";
     case FileEnd::Restart: return "restart";
+    case FileEnd::Idle: return "idle";
     case FileEnd::Exit: return "exit";
   }
   return "exit";
@@ -52,11 +52,16 @@ RecordNode::RecordNode(RecordNodeOptions options)
       log_(options_.log ? *options_.log : std::cerr),
       // No class table nor output policy of its own: each frame's come from its tracker.
       writer_(createdFolder(options_.output), options_.format, ClassNames(), OutputParams()),
-      participant_("cort-record", options_.domain) {
+      participant_("cort-record", options_.domain),
+      warnings_(log_, "cort-record: warning: ") {
+  if (options_.limits.max_streams < 1 || options_.limits.max_streams > app::StreamLimits::kMaxMaxStreams)
+    throw std::invalid_argument("max_streams must be 1.." + std::to_string(app::StreamLimits::kMaxMaxStreams));
   // The configurations first: TRANSIENT_LOCAL brings those of trackers already running.
   configs_ = std::make_unique<ConfigReader>(participant_, dds::topic::kTrackerConfig, dds::trackerConfigQos(), 64);
   // A deep queue: the listener never blocks, and a recorder must not drop what DDS delivered.
-  reader_ = std::make_unique<TracksReader>(participant_, dds::topic::kTracks, dds::tracksQos(), 1u << 16);
+  reader_ = std::make_unique<TracksReader>(participant_, dds::topic::kTracks,
+                                           dds::tracksQos().withMaxStreams(static_cast<std::int32_t>(options_.limits.max_streams)),
+                                           1u << 16);
   if (options_.busy_poll) reader_->setWaitMode(dds::WaitMode::Spin);
   summary_.domain = participant_.domainId();
 }
@@ -73,20 +78,29 @@ void RecordNode::run() {
     log_ << "cort-record: domain " << summary_.domain << ", recording cort/tracks to " << options_.output << "/\n";
   while (!finished()) {
     takeConfigurations();
-    auto message = reader_->take(100ms);
-    const auto now = Clock::now();
-    if (!message) {
-      if (options_.idle_timeout_s > 0 && summary_.messages > 0 &&
-          std::chrono::duration<double>(now - last_arrival_).count() >= options_.idle_timeout_s)
-        break;
-      continue;
+    auto received = reader_->takeReceived(100ms);
+    auto now = Clock::now();
+    // What is queued already, up to a batch, then one flush for all of it: a SIGKILL loses only
+    // what is still in flight, and a busy recorder does not pay a write per frame.
+    for (int n = 0; received && !finished(); ++n) {
+      onMessage(std::move(*received), now);
+      if (n + 1 >= kBatch) break;
+      received = reader_->takeReceived(std::chrono::nanoseconds(0));
+      now = Clock::now();
     }
-    onMessage(*message, now);
+    flush();
+    giveUpWaiting(now);
+    closeIdleFiles(now);
+    reportDdsRejections();
+    if (options_.idle_timeout_s > 0 && summary_.messages > 0 &&
+        std::chrono::duration<double>(now - last_arrival_).count() >= options_.idle_timeout_s)
+      break;
   }
   finish();
 }
 
-void RecordNode::onMessage(const msg::TrackFrame& message, Clock::time_point now) {
+void RecordNode::onMessage(Received&& received, Clock::time_point now) {
+  const msg::TrackFrame& message = received.sample;
   if (summary_.messages++ == 0) first_arrival_ = now;
   last_arrival_ = now;
   if (options_.latency && !message.end_of_stream()) {
@@ -103,11 +117,11 @@ void RecordNode::onMessage(const msg::TrackFrame& message, Clock::time_point now
   // A stream's frames stay in arrival order: behind a waiting frame, the next ones wait too.
   if (waiting_.count(message.stream()) == 0) {
     if (const ClassNames* classes = classesOf(message)) {
-      record(message, *classes);
+      record(received, *classes, now);
       return;
     }
   }
-  await(message);
+  await(std::move(received), now);
 }
 
 const ClassNames* RecordNode::classesOf(const msg::TrackFrame& message) const {
@@ -135,28 +149,40 @@ void RecordNode::takeConfigurations(std::chrono::milliseconds timeout) {
   if (!added || unconfigured_.empty()) return;
   // In arrival order; those still without a configuration, and every later frame of their
   // stream, keep waiting.
-  std::deque<msg::TrackFrame> waiting;
+  std::deque<Unconfigured> waiting;
   waiting.swap(unconfigured_);
   std::set<std::string> blocked;
-  for (msg::TrackFrame& m : waiting) {
+  const auto now = Clock::now();
+  for (Unconfigured& u : waiting) {
+    const msg::TrackFrame& m = u.received.sample;
     const ClassNames* classes = blocked.count(m.stream()) == 0 ? classesOf(m) : nullptr;
     if (classes) {
       unwait(m.stream());
-      record(m, *classes);
+      record(u.received, *classes, now);
     } else {
       blocked.insert(m.stream());
-      unconfigured_.push_back(std::move(m));
+      unconfigured_.push_back(std::move(u));
     }
   }
 }
 
-void RecordNode::await(const msg::TrackFrame& message) {
-  unconfigured_.push_back(message);
-  ++waiting_[message.stream()];
+void RecordNode::await(Received&& received, Clock::time_point now) {
+  ++waiting_[received.sample.stream()];
+  unconfigured_.push_back({std::move(received), now});
   if (unconfigured_.size() <= kMaxUnconfigured) return;
-  giveUp(unconfigured_.front(), std::to_string(kMaxUnconfigured) + " frames waited for theirs");
-  unwait(unconfigured_.front().stream());
+  giveUp(unconfigured_.front().received.sample, std::to_string(kMaxUnconfigured) + " frames waited for theirs");
+  unwait(unconfigured_.front().received.sample.stream());
   unconfigured_.pop_front();
+}
+
+void RecordNode::giveUpWaiting(Clock::time_point now) {
+  // Arrival order: the oldest first.
+  while (!unconfigured_.empty() && now - unconfigured_.front().since >= kConfigurationWait) {
+    const msg::TrackFrame& m = unconfigured_.front().received.sample;
+    giveUp(m, "within " + std::to_string(kConfigurationWait.count()) + " ms");
+    unwait(m.stream());
+    unconfigured_.pop_front();
+  }
 }
 
 void RecordNode::unwait(const std::string& stream) {
@@ -174,7 +200,8 @@ void RecordNode::giveUp(const msg::TrackFrame& message, const std::string& when)
             " (is its cort-tracker on this domain?)\n";
 }
 
-void RecordNode::record(const msg::TrackFrame& message, const ClassNames& classes) {
+void RecordNode::record(const Received& received, const ClassNames& classes, Clock::time_point now) {
+  const msg::TrackFrame& message = received.sample;
   try {
     dds::validate(message);  // what toFrameResult checks, without its FrameResult
     tracks_.clear();
@@ -186,40 +213,60 @@ void RecordNode::record(const msg::TrackFrame& message, const ClassNames& classe
     writer_.check(tracks_, reported_, classes);
   } catch (const std::exception& e) {
     ++summary_.invalid;
-    log_ << "cort-record: warning: skipping message (" << message.stream() << "): " << e.what() << "\n";
+    warnings_.print("invalid", [&] {
+      return "skipping message (" + message.stream() + " frame " + std::to_string(message.frame()) + "): " + e.what();
+    });
     return;
   }
   if (message.end_of_stream()) {
     // The run's last message (its tracks, all Deleted, are no rows): the file is complete.
-    const auto it = streams_.find(message.stream());
+    const auto it = streams_.find(FileKey(message.stream(), received.writer));
     if (it != streams_.end()) close(it, FileEnd::EndOfStream);
     return;
   }
-  if (StreamFile* s = fileFor(message)) write(*s, message.frame(), classes);
+  if (StreamFile* s = fileFor(received, now)) write(*s, message.frame(), classes);
 }
 
-RecordNode::StreamFile* RecordNode::fileFor(const msg::TrackFrame& message) {
+RecordNode::StreamFile* RecordNode::fileFor(const Received& received, Clock::time_point now) {
+  const msg::TrackFrame& message = received.sample;
   const std::string& stream = message.stream();
-  auto it = streams_.find(stream);
+  FileKey key(stream, received.writer);
+  auto it = streams_.find(key);
   if (it != streams_.end()) {
     StreamFile& s = it->second;
+    s.last_arrival = now;
     if (s.run == message.run() && message.frame() == s.last) {
       ++summary_.repeated;
-      log_ << "cort-record: warning: " << stream << " frame " << message.frame() << " repeated, ignored\n";
+      warnings_.print("repeated", [&] { return stream + " frame " + std::to_string(message.frame()) + " repeated, ignored"; });
       return nullptr;
     }
     if (s.run == message.run() && message.frame() > s.last) return &s;
-    close(it, FileEnd::Restart);  // a new run, or a restarted tracker
+    close(it, FileEnd::Restart);  // a new run, or the tracker's frame numbers went back
   }
+  if (streams_.size() >= options_.limits.max_streams) {
+    ++summary_.refused_frames;
+    if (refused_names_.insert(stream)) ++summary_.refused_streams;
+    warnings_.print("refused_stream", [&] {
+      return "refused: " + std::string(dds::topic::kTracks) + " stream '" + stream + "' frame " +
+             std::to_string(message.frame()) + ": not written, " + std::to_string(streams_.size()) +
+             " files are open, the limit (--max-streams); an idle one closes after " +
+             app::formatSeconds(options_.limits.idle_timeout_s) + " s (--stream-timeout) (counted: refused_frames)";
+    });
+    return nullptr;
+  }
+  refused_names_.erase(stream);
+  StreamIndex& index = indices_[stream];
+  if (index.open++ == 0) index.next = runs_.start(stream);
   StreamFile s;
-  s.index = runs_.start(stream);
+  s.index = index.next++;
   s.name = s.index == 0 ? stream : stream + "+" + std::to_string(s.index + 1);
   const fs::path path = runFile(options_.output, stream, s.index);
   s.key = path.string();
   s.file = &writer_.file(s.key, path);
   s.run = message.run();
   s.last = message.frame();
-  return &streams_.insert_or_assign(stream, std::move(s)).first->second;
+  s.last_arrival = now;
+  return &streams_.emplace(std::move(key), std::move(s)).first->second;
 }
 
 // Frames are written, and their tracks counted, in arrival order, which is the tracker's order:
@@ -236,22 +283,65 @@ void RecordNode::write(StreamFile& s, std::int64_t frame, const ClassNames& clas
   }
   s.file->writeFrame(frame, tracks_, reported_, classes);
   s.last = frame;
+  s.dirty = true;
   ++summary_.frames;
+}
+
+void RecordNode::flush() {
+  for (auto& [key, s] : streams_)
+    if (s.dirty) {
+      s.file->flush();
+      s.dirty = false;
+    }
+}
+
+void RecordNode::closeIdleFiles(Clock::time_point now) {
+  if (!options_.limits.expires() || now < next_idle_check_) return;
+  const auto timeout = options_.limits.idleTimeout();
+  next_idle_check_ = now + std::min<Clock::duration>(timeout / 4, 100ms);
+  for (auto it = streams_.begin(); it != streams_.end();) {
+    const auto next = std::next(it);
+    // A stream whose frames wait for their configuration is not idle.
+    if (now - it->second.last_arrival >= timeout && waiting_.count(it->first.first) == 0) close(it, FileEnd::Idle);
+    it = next;
+  }
+}
+
+void RecordNode::reportDdsRejections() {
+  const std::uint64_t rejected = reader_->rejectedByInstanceLimit();
+  if (rejected == dds_rejected_reported_) return;
+  const std::uint64_t added = rejected - dds_rejected_reported_;
+  dds_rejected_reported_ = rejected;
+  warnings_.print("dds_rejected", [&] {
+    return std::to_string(added) + " " + dds::topic::kTracks +
+           " sample(s) of new streams dropped by DDS before the recorder saw them: the reader's instance table is "
+           "full (" + std::to_string(reader_->maxInstances()) +
+           " instances, held by trackers that never unregister the streams they stopped) (counted: dds_rejected)";
+  });
 }
 
 void RecordNode::close(Streams::iterator stream, FileEnd why) {
   StreamFile& s = stream->second;
+  const std::string& name = stream->first.first;
   const app::ResultFile file = writer_.release(s.key);  // flushed and closed
-  ++(why == FileEnd::EndOfStream ? summary_.closed_end_of_stream
-                                 : why == FileEnd::Restart ? summary_.closed_restart : summary_.closed_exit);
+  switch (why) {
+    case FileEnd::EndOfStream: ++summary_.closed_end_of_stream; break;
+    case FileEnd::Restart: ++summary_.closed_restart; break;
+    case FileEnd::Idle: ++summary_.closed_idle; break;
+    case FileEnd::Exit: ++summary_.closed_exit; break;
+  }
   summary_.tracks += file.tracks();
   if (summary_.streams.size() < kMaxListedFiles) {
     summary_.streams.push_back(
-        {s.name, file.frames(), file.rows(), file.tracks(), file.path(), stream->first, s.run, why, s.gaps, s.missing_frames});
+        {s.name, file.frames(), file.rows(), file.tracks(), file.path(), name, s.run, why, s.gaps, s.missing_frames});
   } else {
     ++summary_.files_not_listed;
   }
-  runs_.ended(stream->first, s.index + 1);
+  const auto index = indices_.find(name);
+  if (--index->second.open == 0) {
+    runs_.ended(name, index->second.next);
+    indices_.erase(index);
+  }
   streams_.erase(stream);
 }
 
@@ -259,7 +349,7 @@ void RecordNode::finish() {
   // Frames still waiting for their configuration get a last, bounded chance.
   for (auto deadline = Clock::now() + kConfigurationGrace; !unconfigured_.empty() && Clock::now() < deadline;)
     takeConfigurations(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()));
-  for (const msg::TrackFrame& m : unconfigured_) giveUp(m, "by the end of the recording");
+  for (const Unconfigured& u : unconfigured_) giveUp(u.received.sample, "by the end of the recording");
   unconfigured_.clear();
   waiting_.clear();
   while (!streams_.empty()) close(streams_.begin(), FileEnd::Exit);
@@ -271,6 +361,8 @@ void RecordNode::finish() {
                              : 0.0;
   summary_.dropped = reader_->dropped();
   summary_.lost = reader_->lost();
+  summary_.dds_rejected = reader_->rejectedByInstanceLimit();
+  summary_.log_lines_held_back = warnings_.heldBack();
   summary_.latency_measured = options_.latency;
   summary_.latency_p50_us = latencies_.percentile(50);
   summary_.latency_p99_us = latencies_.percentile(99);
@@ -303,6 +395,12 @@ void printSummary(const RecordSummary& s, bool quiet, std::FILE* out) {
                  s.largest_gap.stream.c_str(), static_cast<long long>(s.largest_gap.first),
                  static_cast<long long>(s.largest_gap.last));
   if (s.repeated > 0) std::fprintf(out, "%llu repeated frames ignored\n", static_cast<unsigned long long>(s.repeated));
+  if (s.refused_frames > 0)
+    std::fprintf(out, "%llu frames of %llu streams refused: --max-streams files were open\n",
+                 static_cast<unsigned long long>(s.refused_frames), static_cast<unsigned long long>(s.refused_streams));
+  if (s.dds_rejected > 0)
+    std::fprintf(out, "%llu samples dropped by DDS: its instance table was full\n",
+                 static_cast<unsigned long long>(s.dds_rejected));
   if (s.latency_measured)
     std::fprintf(out, "latency us: p50 %.1f p99 %.1f max %.1f (%llu messages, %.0f messages/s)\n", s.latency_p50_us,
                  s.latency_p99_us, s.latency_max_us, static_cast<unsigned long long>(s.latency_count), s.arrival_fps);
@@ -321,8 +419,13 @@ nlohmann::json toJson(const RecordSummary& summary) {
                    {"missing_frames", summary.missing_frames},
                    {"closed_end_of_stream", summary.closed_end_of_stream},
                    {"closed_restart", summary.closed_restart},
+                   {"closed_idle", summary.closed_idle},
                    {"closed_exit", summary.closed_exit},
                    {"files_not_listed", summary.files_not_listed},
+                   {"refused_frames", summary.refused_frames},
+                   {"refused_streams", summary.refused_streams},
+                   {"dds_rejected", summary.dds_rejected},
+                   {"log_lines_held_back", summary.log_lines_held_back},
                    {"tracks", summary.tracks},
                    {"stream_count", summary.streams.size()},
                    {"streams", nlohmann::json::object()},

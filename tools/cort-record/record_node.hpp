@@ -1,10 +1,11 @@
 #pragma once
 // RecordNode: cort-record's process. Subscribes to cort/tracks and writes one result file per
-// stream and run (app::ResultWriter), frames in arrival order: DDS delivers one writer's samples
-// of an instance (a stream) in order, so nothing is held back. A gap in the frame numbers is
-// written as a gap, and counted; an exactly repeated frame number is ignored and counted; a
+// stream, run and tracker (app::ResultWriter), frames in arrival order: DDS delivers one writer's
+// samples of an instance (a stream) in order, so nothing is held back. A gap in the frame numbers
+// is written as a gap, and counted; an exactly repeated frame number is ignored and counted; a
 // message that does not convert (or names a class its tracker's table does not have) is skipped
-// and counted.
+// and counted. What run() took in one go is flushed to the files before it waits again, so a
+// SIGKILL loses only the frames still in flight (in DDS, or waiting for their configuration).
 //
 // It takes no configuration of its own: the rows are the tracks the tracker marked reported
 // (Track.reported, its output policy), and KITTI class names come from the cort/tracker_config
@@ -17,11 +18,17 @@
 //
 // Runs: a TrackFrame with end_of_stream true closes its stream's file (flushed) and forgets the
 // stream; a new TrackFrame.run, or a frame number going back (a restarted tracker), starts a new
-// file. The first file of stream S is OUT/S.txt, later ones OUT/S+2.txt, OUT/S+3.txt, ... (S
-// made safe by app::resultFileName, which never leaves a '+', so these cannot be another
-// stream's). Memory is bounded by the streams open at once: a closed file is released, the
-// summary lists at most kMaxListedFiles files, and app::StreamRuns remembers how many files a
-// bounded number of ended streams had.
+// file. So does another tracker (another DataWriter of cort/tracks: a tracker that was
+// restarted, whose run numbers and track ids start again while its frame numbers go on): each
+// tracker's frames of a stream go to their own file, so track ids never collide within a file.
+// The first file of stream S is OUT/S.txt, later ones OUT/S+2.txt, OUT/S+3.txt, ... (S made safe
+// by app::resultFileName, which never leaves a '+', so these cannot be another stream's).
+//
+// Memory is bounded by the files open at once (app::StreamLimits): at most limits.max_streams;
+// a frame that would open one more is refused (counted, logged), and a file whose stream sent
+// nothing for limits.idle_timeout_s (its tracker went without ending the run) is closed. A closed
+// file is released, the summary lists at most kMaxListedFiles files, and app::StreamRuns
+// remembers how many files a bounded number of ended streams had.
 //
 // run() records until stop() (any thread), SIGINT/SIGTERM (cort::dds::shutdownRequested()),
 // `count` messages, `expect_frames` frames or `idle_timeout_s` without a message, then closes
@@ -42,6 +49,8 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "cort/app/latency_histogram.hpp"
+#include "cort/app/rate_limited_log.hpp"
+#include "cort/app/stream_limits.hpp"
 #include "cort/app/result_writer.hpp"
 #include "cort/app/stream_runs.hpp"
 #include "cort/dds/participant.hpp"
@@ -63,10 +72,14 @@ struct RecordNodeOptions {
   bool busy_poll = false;
   bool progress = true;             // the start-up line on the log
   std::ostream* log = nullptr;      // nullptr = std::cerr
+  // Files open at once, and when an idle one is closed: longer than cort-tracker's 10 s by
+  // default, so that a live tracker's end of run comes first.
+  app::StreamLimits limits = {app::StreamLimits::kDefaultMaxStreams, 30.0};
 };
 
-// Why a result file was closed.
-enum class FileEnd { EndOfStream, Restart, Exit };
+// Why a result file was closed: end_of_stream; a new run or a frame number going back from its
+// tracker; nothing for limits.idle_timeout_s; the recorder stopped.
+enum class FileEnd { EndOfStream, Restart, Idle, Exit };
 const char* toString(FileEnd end);
 
 // One result file: one run of one stream.
@@ -101,7 +114,12 @@ struct RecordSummary {
   FrameGap largest_gap;              // meaningful when gaps > 0
   std::uint64_t closed_end_of_stream = 0;  // files closed by an end_of_stream TrackFrame
   std::uint64_t closed_restart = 0;        // by a new run or a frame number going back
+  std::uint64_t closed_idle = 0;           // nothing for limits.idle_timeout_s
   std::uint64_t closed_exit = 0;           // open when the recorder stopped
+  std::uint64_t refused_frames = 0;        // frames that would have opened a file beyond limits.max_streams
+  std::uint64_t refused_streams = 0;       // distinct streams refused (at least: names are remembered boundedly)
+  std::uint64_t dds_rejected = 0;          // samples DDS dropped: the reader's instance table was full
+  std::uint64_t log_lines_held_back = 0;   // warning lines not printed (rate limit); counted above
   std::uint64_t files_not_listed = 0;      // beyond kMaxListedFiles
   std::vector<RecordedStream> streams;     // one per file, in the order they were closed
   double arrival_span_s = 0.0;  // first to last message
@@ -133,13 +151,18 @@ class RecordNode {
   static constexpr std::size_t kMaxUnconfigured = 1024;
   // Configurations kept (by fingerprint); beyond, the oldest is forgotten.
   static constexpr std::size_t kMaxConfigurations = 64;
-  // At exit, how long frames still waiting may wait for their configuration.
+  // How long a frame waits for its configuration, and at exit how long frames still waiting may.
+  static constexpr std::chrono::milliseconds kConfigurationWait{2000};
   static constexpr std::chrono::milliseconds kConfigurationGrace{1000};
+  // Messages taken at most before the files are flushed.
+  static constexpr int kBatch = 256;
 
  private:
   using TracksReader = dds::Reader<msg::TrackFrame, msg::TrackFramePubSubType>;
   using ConfigReader = dds::Reader<msg::TrackerConfiguration, msg::TrackerConfigurationPubSubType>;
-  // A stream's open file: one run.
+  using Clock = std::chrono::steady_clock;
+  using Received = dds::Received<msg::TrackFrame>;
+  // An open file: one run of one stream from one tracker.
   struct StreamFile {
     app::ResultFile* file = nullptr;
     std::string key;          // writer_'s name for it: its path
@@ -148,11 +171,25 @@ class RecordNode {
     std::uint32_t run = 0;
     std::int64_t last = 0;    // the last frame written (the first to come, before it is written)
     std::uint64_t gaps = 0, missing_frames = 0;
+    Clock::time_point last_arrival;
+    bool dirty = false;       // written since the last flush
   };
-  using Streams = std::map<std::string, StreamFile>;
+  // Open files by stream and tracker (the cort/tracks writer).
+  using FileKey = std::pair<std::string, dds::WriterId>;
+  using Streams = std::map<FileKey, StreamFile>;
+  // A stream with open files: the index its next file gets, and how many are open.
+  struct StreamIndex {
+    std::uint32_t next = 0;
+    std::size_t open = 0;
+  };
+  // A KITTI frame waiting for its configuration.
+  struct Unconfigured {
+    Received received;
+    Clock::time_point since;
+  };
 
   bool finished() const;
-  void onMessage(const msg::TrackFrame& message, std::chrono::steady_clock::time_point now);
+  void onMessage(Received&& received, Clock::time_point now);
 
   // The configuration side (class names by fingerprint):
   // Takes the configurations received (waiting up to `timeout` for one), then records the
@@ -161,20 +198,28 @@ class RecordNode {
   // The class table of the frame's configuration; null when it has not arrived (KITTI only) and
   // the frame has a row to name.
   const ClassNames* classesOf(const msg::TrackFrame& message) const;
-  void await(const msg::TrackFrame& message);
+  void await(Received&& received, Clock::time_point now);
   void unwait(const std::string& stream);  // one frame of `stream` waits no more
   void giveUp(const msg::TrackFrame& message, const std::string& when);
+  // Gives up the frames that waited kConfigurationWait for their configuration.
+  void giveUpWaiting(Clock::time_point now);
 
   // The file side:
   // A frame whose class names are known: converted, checked, and written or closing its file.
-  void record(const msg::TrackFrame& message, const ClassNames& classes);
-  // The file `message`'s frame goes to: the stream's open one, or a new one (no file open, a new
-  // run, a frame number going back). nullptr for a frame number that came again (counted).
-  StreamFile* fileFor(const msg::TrackFrame& message);
+  void record(const Received& received, const ClassNames& classes, Clock::time_point now);
+  // The file the frame goes to: its stream's open one from that tracker, or a new one (none
+  // open, a new run, a frame number going back). nullptr for a frame number that came again, or
+  // a new file beyond limits.max_streams (counted, logged).
+  StreamFile* fileFor(const Received& received, Clock::time_point now);
   // Writes record()'s tracks_ and reported_.
   void write(StreamFile& s, std::int64_t frame, const ClassNames& classes);
   // Closes and forgets the stream's file.
   void close(Streams::iterator stream, FileEnd why);
+  // Closes the files whose stream sent nothing for limits.idle_timeout_s.
+  void closeIdleFiles(Clock::time_point now);
+  // Flushes the files written since the last flush.
+  void flush();
+  void reportDdsRejections();
   void finish();
 
   RecordNodeOptions options_;
@@ -186,17 +231,22 @@ class RecordNode {
   std::unique_ptr<TracksReader> reader_;
   std::map<std::uint64_t, ClassNames> tables_;  // class names by configuration fingerprint
   std::deque<std::uint64_t> table_order_;       // fingerprints, oldest first (kMaxConfigurations)
-  std::deque<msg::TrackFrame> unconfigured_;    // KITTI frames waiting for their configuration
+  std::deque<Unconfigured> unconfigured_;       // KITTI frames waiting for their configuration
   std::map<std::string, std::size_t> waiting_;  // per stream: how many of them
   std::set<std::uint64_t> given_up_;            // fingerprints whose frames were given up (reported once)
   const ClassNames no_classes_;                 // MOT rows, and frames without a row
   // The frame being recorded: its tracks and which are rows (Track.reported); reused.
   std::vector<TrackReport> tracks_;
   std::vector<bool> reported_;
-  Streams streams_;       // open files, by stream
+  Streams streams_;       // open files, by stream and tracker
+  std::map<std::string, StreamIndex> indices_;  // streams with open files
   app::StreamRuns runs_;  // how many files ended streams had
+  app::RecentNames refused_names_;
+  Clock::time_point next_idle_check_{};
+  std::uint64_t dds_rejected_reported_ = 0;
+  app::RateLimitedLog warnings_;
   app::LatencyHistogram latencies_;  // fixed memory however long the recording runs
-  std::chrono::steady_clock::time_point first_arrival_, last_arrival_;
+  Clock::time_point first_arrival_, last_arrival_;
   RecordSummary summary_;
 };
 
