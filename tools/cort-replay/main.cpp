@@ -15,6 +15,7 @@
 #include "cort/app/input_options.hpp"
 #include "cort/app/run_main.hpp"
 #include "cort/app/stats_file.hpp"
+#include "cort/app/stream_limits.hpp"
 #include "cort/dds/shutdown_signal.hpp"
 #include "replay_node.hpp"
 
@@ -57,6 +58,12 @@ At the end it waits for every RELIABLE sample to be acknowledged and prints
 "published N frames (M detections) in T s"; --stats FILE writes the figures as JSON (frames,
 detections, seconds, frames_per_second, ends, interrupted, per stream).
 
+Streams: the writers hold --max-streams streams at once; a sequence's stream is released once its
+end_of_stream is acknowledged. A stream that cannot be registered (the writer holds its limit:
+readers that never acknowledge the ends) is an error naming the stream and the limit, exit 1.
+What a subscriber's DDS reader drops (a full instance table) it counts itself: cort-tracker's
+refused_frames and dds_rejected.
+
 Domain: --domain, else the CORT_DOMAIN_ID environment variable, else 0.
 Exit status: 0 on success (also --help, --version), 1 on bad input or configuration or a DDS
 failure, 2 on bad command-line options, 130 when interrupted (SIGINT/SIGTERM: it still shuts
@@ -97,6 +104,8 @@ int main(int argc, char** argv) {
   app.add_option("--wait-timeout", options.wait_timeout_s, "Seconds to wait for them")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--image-size", image_size, "WxH written in the messages (default: seqinfo, else 1242x375)");
+  app::StreamLimits limits;
+  app::addMaxStreamsOption(app, limits, "one more cannot be registered: an error, exit 1");
 
   return app::runMain(app, argc, argv, [&] {
     if (!image_size.empty()) options.image_size = parseImageSize(image_size);
@@ -111,6 +120,7 @@ int main(int argc, char** argv) {
     for (const auto& n : notes) std::cerr << "cort-replay: " << n << "\n";
     options.embeddings = !input.embeddings.empty();
     options.progress = !common.quiet;
+    options.max_streams = limits.max_streams;
     app::StatsFile stats(common.stats_path, "cort-replay");
 
     tools::ReplayNode node(std::move(options));

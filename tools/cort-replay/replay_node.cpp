@@ -36,11 +36,12 @@ ReplayNode::ReplayNode(ReplayNodeOptions options)
     : options_(checked(std::move(options))),
       log_(options_.log ? *options_.log : std::cerr),
       participant_("cort-replay", options_.domain) {
+  const auto streams = static_cast<std::int32_t>(options_.max_streams);
   detections_ = std::make_unique<DetectionsWriter>(participant_, dds::topic::kDetections,
-                                                   dds::detectionsQos(options_.reliability));
+                                                   dds::detectionsQos(options_.reliability).withMaxStreams(streams));
   if (options_.embeddings)
     embeddings_ = std::make_unique<EmbeddingsWriter>(participant_, dds::topic::kEmbeddings,
-                                                     dds::embeddingsQos(options_.reliability));
+                                                     dds::embeddingsQos(options_.reliability).withMaxStreams(streams));
   summary_.domain = participant_.domainId();
 }
 
@@ -129,8 +130,12 @@ void ReplayNode::publish(const app::SequenceInput& input, std::size_t index, app
     // bunch up at --max-speed).
     info.stamp_ns = dds::stampNs();
     // Embeddings first: the tracker joins them to the detections of the same frame.
-    if (embeddings_ && !embeddings_->write(dds::toEmbeddingsMessage(frame, stream, "recorded")))
-      throw std::runtime_error("cort/embeddings: write failed at " + stream + " frame " + std::to_string(frame.number));
+    if (embeddings_) {
+      const msg::EmbeddingFrame embeddings = dds::toEmbeddingsMessage(frame, stream, "recorded");
+      if (!embeddings_->write(embeddings))
+        throw std::runtime_error(embeddings_->describeFailure(embeddings, stream) + ", frame " +
+                                 std::to_string(frame.number) + " not published");
+    }
     msg::DetectionFrame detections = dds::toDetectionsMessage(frame, info);
     // The table the class ids index: the tracker refuses frames whose table is not its own. Lent
     // to each frame and taken back, not copied per frame.
@@ -138,7 +143,8 @@ void ReplayNode::publish(const app::SequenceInput& input, std::size_t index, app
     const bool written = detections_->write(detections);
     class_names_ = std::move(detections.class_names());
     if (!written)
-      throw std::runtime_error("cort/detections: write failed at " + stream + " frame " + std::to_string(frame.number));
+      throw std::runtime_error(detections_->describeFailure(detections, stream) + ", frame " +
+                               std::to_string(frame.number) + " not published");
     ++s.frames;
     s.detections += frame.detections.size();
     if ((s.frames & 63) == 0) bar.update(index * 1000 + s.frames * 1000 / seq.frames.size(), stream);
@@ -165,8 +171,9 @@ void ReplayNode::endStream(const std::string& stream, std::int64_t last_frame) {
   end.frame(last_frame);
   end.stamp_ns(dds::stampNs());
   end.end_of_stream(true);
-  if (!detections_->write(end)) throw std::runtime_error("cort/detections: write failed at the end of " + stream);
-  // The stream is over: free its instance on both topics (an endpoint holds 64 at once), which
+  if (!detections_->write(end))
+    throw std::runtime_error(detections_->describeFailure(end, stream) + ", its end_of_stream not published");
+  // The stream is over: free its instance on both topics (a writer holds a bounded number), which
   // happens once everything is acknowledged (dds::Writer): at once after this wait.
   if (options_.reliability == dds::Reliability::Reliable) (void)waitForAcknowledgments();
   detections_->unregisterWhenAcknowledged(end);

@@ -49,6 +49,7 @@ struct ReplayNodeOptions {
   int wait_subscribers = 1;  // matched readers to wait for before publishing
   double wait_timeout_s = 10.0;
   std::optional<std::pair<std::uint32_t, std::uint32_t>> image_size;  // else seqinfo, else 1242x375
+  std::size_t max_streams = dds::kDefaultMaxStreams;  // the writers' instance limit
   bool progress = true;     // per-sequence lines on the log
   std::ostream* log = nullptr;  // progress and warnings; nullptr = std::cerr
 };
