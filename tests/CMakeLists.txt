@@ -41,6 +41,7 @@ cort_add_test(latency_histogram_test unit/latency_histogram_test.cpp)
 cort_add_test(reported_track_count_test unit/reported_track_count_test.cpp)
 cort_add_test(effective_config_test unit/effective_config_test.cpp)
 cort_add_test(result_writer_test unit/result_writer_test.cpp)
+cort_add_test(stream_limits_test unit/stream_limits_test.cpp)
 cort_add_test(run_main_test unit/run_main_test.cpp)
 cort_add_test(config_test unit/config_test.cpp)
 cort_add_test(config_keys_test unit/config_keys_test.cpp)
@@ -131,7 +132,8 @@ if(TARGET cort_dds)
   # Every long-running node's stop() ends its run(), in-process (domains 189, 201-204).
   cort_add_test(node_stop_test integration/node_stop_test.cpp)
   target_link_libraries(node_stop_test PRIVATE cort_tracker_node cort_solver_node cort_record_node cort_replay_node)
-  foreach(test stream_time_test stream_runs_test record_runs_test writer_teardown_test)
+  foreach(test stream_time_test stream_runs_test record_runs_test writer_teardown_test stream_churn_test
+               stream_lifecycle_test frame_order_test record_lifecycle_test)
     cort_add_test(${test} integration/${test}.cpp)
     target_link_libraries(${test} PRIVATE cort_dds)
     target_compile_definitions(${test} PRIVATE

@@ -77,6 +77,10 @@ class TrackerSession {
     return written;
   }
 
+  // Unregisters the stream `key` names on cort/detections once what was written is acknowledged,
+  // without an end_of_stream: a publisher that stops a stream without saying so.
+  void unregisterWhenAcknowledged(const msg::DetectionFrame& key) { detections_->unregisterWhenAcknowledged(key); }
+
   // Takes TrackFrames until `n` have come (true), or `timeout` passed.
   bool waitForTracks(std::size_t n, std::chrono::milliseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;

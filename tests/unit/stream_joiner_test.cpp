@@ -149,5 +149,37 @@ TEST(StreamJoinerRuns, ARestartKeepsTheNewRunsEmbeddingsThatCameFirst) {
   EXPECT_EQ(j.stats().stale_embeddings, 1u);
 }
 
+// A run ends because a frame number jumped far ahead (the tracker treats it as a restart): that
+// frame's embeddings came first, as early ones, and the next run keeps them; early ones for
+// frames below the jump go with the old run (counted stale).
+TEST(StreamJoinerRuns, AJumpKeepsTheEmbeddingsOfTheFrameThatStartsTheNextRun) {
+  StreamJoiner j(true, 1h);
+  const auto t0 = StreamJoiner::Clock::time_point{};
+  for (int f = 0; f < 3; ++f) {
+    j.addEmbeddings("cam0", f, rows(1), t0);
+    j.addDetections("cam0", frameOf(f, 1), t0);
+  }
+  EXPECT_EQ(j.release(t0).size(), 3u);
+  constexpr std::int64_t kJump = 1000000000000;
+  j.addEmbeddings("cam0", 7, rows(1), t0);  // its frame never comes
+  j.addEmbeddings("cam0", kJump, rows(3), t0);
+  EXPECT_TRUE(j.endStream("cam0", true, kJump).empty());
+  EXPECT_EQ(j.stats().stale_embeddings, 1u);
+  j.addDetections("cam0", frameOf(kJump, 3), t0);
+  const auto out = j.release(t0);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_FALSE(out[0].iou_only);
+  EXPECT_EQ(out[0].frame.embeddings.rows(), 3);
+  // The stream after the jump goes back to its numbers: stale here, but a restart adopts them.
+  j.addEmbeddings("cam0", 3, rows(1), t0);
+  EXPECT_EQ(j.stats().stale_embeddings, 2u);
+  EXPECT_TRUE(j.endStream("cam0", true).empty());
+  j.addDetections("cam0", frameOf(3, 1), t0);
+  const auto back = j.release(t0);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_FALSE(back[0].iou_only);
+  EXPECT_EQ(j.stats().stale_embeddings, 1u);
+}
+
 }  // namespace
 }  // namespace cort::service

@@ -78,7 +78,7 @@ int parse(StreamLimits& limits, std::vector<std::string> args) {
   return 0;
 }
 
-TEST(StreamLimits, OptionsTakeCountsAndFiniteSecondsOnly) {
+TEST(StreamLimitOptions, TakeCountsAndFiniteSecondsOnly) {
   StreamLimits limits;
   EXPECT_EQ(limits.max_streams, StreamLimits::kDefaultMaxStreams);
   EXPECT_EQ(parse(limits, {"--max-streams", "16", "--stream-timeout", "0.5"}), 0);
