@@ -89,7 +89,7 @@ std::vector<JoinedFrame> StreamJoiner::release(Clock::time_point now) {
   return out;
 }
 
-std::vector<JoinedFrame> StreamJoiner::endStream(const std::string& stream, bool restarting) {
+std::vector<JoinedFrame> StreamJoiner::endStream(const std::string& stream, bool restarting, std::int64_t keep_from) {
   std::vector<JoinedFrame> out;
   const auto it = streams_.find(stream);
   if (it == streams_.end()) return out;
@@ -104,14 +104,24 @@ std::vector<JoinedFrame> StreamJoiner::endStream(const std::string& stream, bool
     }
     out.push_back(std::move(j));
   }
-  // Embeddings still waiting for their frame never get it (this run is over).
-  stats_.stale_embeddings += s.early.size() - s.adopted.size();
-  if (restarting && !s.behind.empty()) {
-    StreamState next;
+  // Embeddings still waiting for their frame never get it (this run is over), unless the next
+  // run's frames are numbered on from keep_from.
+  StreamState next;
+  for (auto& [frame, embeddings] : s.early) {
+    if (restarting && frame >= keep_from && s.adopted.count(frame) == 0) {
+      next.early[frame] = std::move(embeddings);
+    } else if (s.adopted.count(frame) == 0) {
+      ++stats_.stale_embeddings;
+    }
+  }
+  if (restarting) {
     for (auto& [frame, embeddings] : s.behind) {  // arrival order: the last of a frame wins
+      if (next.early.count(frame) != 0 && next.adopted.count(frame) == 0) continue;  // kept above, newer
       next.early[frame] = std::move(embeddings);
       next.adopted.insert(frame);
     }
+  }
+  if (!next.early.empty()) {
     s = std::move(next);
   } else {
     streams_.erase(it);

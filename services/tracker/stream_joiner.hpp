@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -65,8 +66,11 @@ class StreamJoiner {
   // The run of `stream` ends: its waiting frames, in arrival order, ready or not (IoU-only, and
   // counted in run_end, when their embeddings have not come), and the stream is forgotten. With
   // `restarting`, a new run of the stream follows at once: the embeddings that came for frame
-  // numbers already released are kept for it (those it uses are no longer counted stale).
-  std::vector<JoinedFrame> endStream(const std::string& stream, bool restarting);
+  // numbers already released are kept for it (those it uses are no longer counted stale), and so
+  // are those that came early for frames numbered `keep_from` or more (a run that ends because its
+  // frame numbers jumped ahead: the frame that starts the next run came after its embeddings).
+  std::vector<JoinedFrame> endStream(const std::string& stream, bool restarting,
+                                     std::int64_t keep_from = std::numeric_limits<std::int64_t>::max());
   // Streams the joiner holds state for (bounded by the streams that are running).
   std::size_t streams() const { return streams_.size(); }
 

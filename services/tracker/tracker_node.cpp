@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -273,7 +274,7 @@ TrackerNode::StreamState* TrackerNode::runOf(const msg::DetectionFrame& message,
     return nullptr;
   }
   if (frame < last) {
-    endRun(stream, message.stamp_ns(), RunEnd::Restart);
+    endRun(stream, message.stamp_ns(), RunEnd::Restart, frame);
   } else if (static_cast<std::uint64_t>(frame) - static_cast<std::uint64_t>(last) >
              static_cast<std::uint64_t>(options_.max_frame_gap)) {
     error(frame_jumps_, "frame_jump", [&] {
@@ -283,7 +284,7 @@ TrackerNode::StreamState* TrackerNode::runOf(const msg::DetectionFrame& message,
              std::to_string(options_.max_frame_gap) +
              ": treated as a restart, the run ends and this frame starts the next (counted: frame_jumps)";
     });
-    endRun(stream, message.stamp_ns(), RunEnd::Jump);
+    endRun(stream, message.stamp_ns(), RunEnd::Jump, frame);
   } else {
     return &it->second;
   }
@@ -328,13 +329,16 @@ void TrackerNode::drainEmbeddings() {
   }
 }
 
-void TrackerNode::endRun(const std::string& stream, std::int64_t stamp_ns, RunEnd why) {
+void TrackerNode::endRun(const std::string& stream, std::int64_t stamp_ns, RunEnd why, std::int64_t next_frame) {
   // After --frames nothing more is tracked or published.
   if (finished() || streams_.count(stream) == 0) return;
   // Embeddings the readers queued already may be the waiting frames' (a publisher sends its
   // last frame and its end right after): join them first.
   drainEmbeddings();
-  std::vector<JoinedFrame> waiting = joiner_.endStream(stream, why == RunEnd::Restart);
+  // A jump's frame (numbered above every frame of the run) came after its embeddings: keep them.
+  std::vector<JoinedFrame> waiting =
+      joiner_.endStream(stream, why == RunEnd::Restart || why == RunEnd::Jump,
+                        why == RunEnd::Jump ? next_frame : std::numeric_limits<std::int64_t>::max());
   if (!waiting.empty()) track(waiting);
   const auto it = streams_.find(stream);
   StreamState& s = it->second;

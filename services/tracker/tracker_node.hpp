@@ -249,8 +249,9 @@ class TrackerNode {
   // Logs the input samples DDS dropped for a full instance table since the last call.
   void reportDdsRejections();
   // Ends the stream's run (see the header comment) and forgets the stream. `stamp_ns`: of the
-  // message that ended it. Nothing to do for a stream without state.
-  void endRun(const std::string& stream, std::int64_t stamp_ns, RunEnd why);
+  // message that ended it; `next_frame`: the frame that starts the next run (Restart, Jump).
+  // Nothing to do for a stream without state.
+  void endRun(const std::string& stream, std::int64_t stamp_ns, RunEnd why, std::int64_t next_frame = 0);
   // The run's last message: every live track of the last tracked frame, as Deleted.
   void publishRunEnd(const std::string& stream, const StreamState& s, std::int64_t stamp_ns);
   // At exit: remote solvers forget the streams (GroupLink::endStream).
