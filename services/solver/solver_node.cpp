@@ -7,6 +7,7 @@
 #include <iostream>
 #include <numeric>
 #include <stdexcept>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -176,8 +177,8 @@ void SolverNode::run() {
       announce(true);
       if (options_.progress) log_ << "cort-solver: a tracker is matched both ways; active\n";
     }
-    auto message = frames_->take(std::chrono::milliseconds(active ? 100 : 10));
-    if (message) solve(*message);
+    auto received = frames_->takeReceived(std::chrono::milliseconds(active ? 100 : 10));
+    if (received) solve(received->sample, received->writer);
     expireIdleStreams(std::chrono::steady_clock::now());
     tracks_->unregisterAcknowledged();  // the ended streams' instances (forget)
   }
@@ -186,10 +187,10 @@ void SolverNode::run() {
   summary_.log_lines_held_back = warnings_.heldBack();
 }
 
-void SolverNode::solve(const msg::GroupFrame& message) {
+void SolverNode::solve(const msg::GroupFrame& message, const dds::WriterId& tracker) {
   if (!accepts(message)) return;
   if (message.end_of_stream()) {
-    endStream(message);
+    endStream(message, tracker);
     return;
   }
   const ClassGroup& group = configuration_->group;
@@ -204,7 +205,7 @@ void SolverNode::solve(const msg::GroupFrame& message) {
     warnings_.print("invalid", [&] { return std::string("skipped: ") + e.what(); });
     return;
   }
-  ClassSolver* found = solverOf(message);
+  ClassSolver* found = solverOf(message, tracker);
   if (found == nullptr) return;  // refused: counted, logged
   ClassSolver& solver = *found;
   local_.resize(frame.detections.size());
@@ -224,10 +225,20 @@ void SolverNode::solve(const msg::GroupFrame& message) {
 }
 
 namespace {
-std::string runKey(const std::string& stream, std::uint32_t run) { return stream + "\n" + std::to_string(run); }
+// A run of a stream from one tracker (its group-frames writer): "<stream>\n<run>\n<writer hex>".
+std::string runKey(const std::string& stream, std::uint32_t run, const dds::WriterId& tracker) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string key = stream + "\n" + std::to_string(run) + "\n";
+  const eprosima::fastrtps::rtps::octet* bytes = tracker.value;
+  for (std::size_t i = 0; i < 16; ++i) {  // the handle's 16 bytes (a GUID)
+    key += kHex[(bytes[i] >> 4) & 0xF];
+    key += kHex[bytes[i] & 0xF];
+  }
+  return key;
+}
 }  // namespace
 
-ClassSolver* SolverNode::solverOf(const msg::GroupFrame& message) {
+ClassSolver* SolverNode::solverOf(const msg::GroupFrame& message, const dds::WriterId& tracker) {
   const std::string& stream = message.stream();
   const auto where = [&] {  // built only for a line that is printed
     return dds::topic::groupFrames(configuration_->group.name) + " stream '" + stream + "' run " +
@@ -237,7 +248,7 @@ ClassSolver* SolverNode::solverOf(const msg::GroupFrame& message) {
   if (it == solvers_.end()) {
     // A fresh solver for the middle of a run would not have the run's tracks: refuse, and the
     // tracker solves the group itself (its FailoverSolver starts it afresh with new ids).
-    if (expired_runs_.size() > 0 && expired_runs_.contains(runKey(stream, message.run()))) {
+    if (expired_runs_.size() > 0 && expired_runs_.contains(runKey(stream, message.run(), tracker))) {
       ++summary_.refused_expired;
       warnings_.print("expired_run", [&] {
         return "refused: " + where() + ": this run expired here after " +
@@ -258,19 +269,22 @@ ClassSolver* SolverNode::solverOf(const msg::GroupFrame& message) {
     it = solvers_.try_emplace(stream).first;
   }
   StreamSolver& s = it->second;
-  if (!s.solver || s.run != message.run()) {
-    // A new run of the stream whose end we did not see (or a restarted tracker): start afresh.
+  if (!s.solver || s.run != message.run() || !(s.tracker == tracker)) {
+    // A new run of the stream whose end we did not see, or another tracker's (a restarted one,
+    // whose runs start at 0 again): start afresh.
     if (s.solver) ++summary_.runs_replaced;
     const ClassGroup& group = configuration_->group;
     s.solver = std::make_unique<ClassSolver>(group, groupConfig(configuration_->tracker, group));
     s.run = message.run();
+    s.tracker = tracker;
   }
   s.last_frame = std::chrono::steady_clock::now();
   return s.solver.get();
 }
 
-void SolverNode::endStream(const msg::GroupFrame& message) {
-  if (solvers_.count(message.stream()) == 0) return;
+void SolverNode::endStream(const msg::GroupFrame& message, const dds::WriterId& tracker) {
+  const auto it = solvers_.find(message.stream());
+  if (it == solvers_.end() || !(it->second.tracker == tracker)) return;  // not that tracker's
   ++summary_.runs_ended;
   forget(message.stream());
 }
@@ -287,12 +301,17 @@ void SolverNode::expireIdleStreams(std::chrono::steady_clock::time_point now) {
   if (!options_.limits.expires() || now < next_expiry_check_) return;
   const auto timeout = options_.limits.idleTimeout();
   next_expiry_check_ = now + std::min<std::chrono::steady_clock::duration>(timeout / 4, std::chrono::milliseconds(100));
-  std::vector<std::pair<std::string, std::uint32_t>> idle;
+  std::vector<std::tuple<std::string, std::uint32_t, dds::WriterId>> idle;
   for (const auto& [stream, s] : solvers_)
-    if (now - s.last_frame >= timeout) idle.emplace_back(stream, s.run);
-  for (const auto& [stream, run] : idle) {
+    if (now - s.last_frame >= timeout) idle.emplace_back(stream, s.run, s.tracker);
+  for (const auto& [stream, run, tracker] : idle) {
     ++summary_.expired_streams;
-    expired_runs_.insert(runKey(stream, run));
+    warnings_.print("expired", [&, &stream = stream, &run = run] {
+      return "stream '" + stream + "' run " + std::to_string(run) + ": no frame for " +
+             app::formatSeconds(options_.limits.idle_timeout_s) +
+             " s (--stream-timeout), its solver dropped; later frames of this run are refused";
+    });
+    expired_runs_.insert(runKey(stream, run, tracker));
     forget(stream);
   }
 }

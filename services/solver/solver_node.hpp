@@ -13,14 +13,15 @@
 // not the solver's is not solved (counted, one line per fingerprint).
 //
 // Runs: a GroupFrame with end_of_stream true drops the stream's ClassSolver (memory is bounded
-// by the streams running), and a GroupFrame whose run differs from the stream's solver's starts
-// a fresh one (its answers carry the run).
+// by the streams running), and a GroupFrame whose run differs from the stream's solver's, or
+// that comes from another tracker (another group-frames writer: a restarted tracker starts its
+// runs at 0 again), starts a fresh one (its answers carry the run).
 //
 // Streams (app::StreamLimits): at most limits.max_streams ClassSolvers at once; a frame of one
 // more stream is refused (counted, logged: the tracker gets no answer and solves that stream's
 // group itself, FailoverSolver). A stream whose frames stopped for limits.idle_timeout_s (a
 // tracker that went without ending its runs) is dropped and its cort/group/<g>/tracks instance
-// unregistered. Its run is remembered (boundedly): a later frame of that same run is refused,
+// unregistered. Its run (and tracker) is remembered (boundedly): a later frame of that same run is refused,
 // never solved by a fresh solver, whose tracks would not be the run's (the tracker fails over
 // and starts the group afresh with new ids).
 //
@@ -133,13 +134,14 @@ class SolverNode {
   // True when the frame was made with the served configuration; else counted (one line per fingerprint).
   bool accepts(const msg::GroupFrame& message);
   void announce(bool active);
-  void solve(const msg::GroupFrame& message);
+  // `tracker`: the group-frames writer the message came from (a restarted tracker is another).
+  void solve(const msg::GroupFrame& message, const dds::WriterId& tracker);
   // The stream's solver for the message's run: a fresh one for a new stream or a new run.
   // nullptr when the frame is refused (counted, logged): one stream more than the limit, or a
   // run that expired here.
-  ClassSolver* solverOf(const msg::GroupFrame& message);
-  // A GroupFrame with end_of_stream: forgets the stream.
-  void endStream(const msg::GroupFrame& message);
+  ClassSolver* solverOf(const msg::GroupFrame& message, const dds::WriterId& tracker);
+  // A GroupFrame with end_of_stream: forgets the stream (when it is that tracker's).
+  void endStream(const msg::GroupFrame& message, const dds::WriterId& tracker);
   // Forgets `stream`'s solver and unregisters its instance.
   void forget(const std::string& stream);
   // Drops the streams idle for limits.idle_timeout_s (checked a few times a timeout).
@@ -160,6 +162,7 @@ class SolverNode {
     std::uint32_t run = 0;
     std::unique_ptr<ClassSolver> solver;
     std::chrono::steady_clock::time_point last_frame;
+    dds::WriterId tracker;  // whose frames these are
   };
   std::map<std::string, StreamSolver> solvers_;  // per stream
   std::vector<int> index_, local_;                                // reused per frame
