@@ -302,7 +302,13 @@ void RecordNode::closeIdleFiles(Clock::time_point now) {
   for (auto it = streams_.begin(); it != streams_.end();) {
     const auto next = std::next(it);
     // A stream whose frames wait for their configuration is not idle.
-    if (now - it->second.last_arrival >= timeout && waiting_.count(it->first.first) == 0) close(it, FileEnd::Idle);
+    if (now - it->second.last_arrival >= timeout && waiting_.count(it->first.first) == 0) {
+      warnings_.print("idle", [&] {
+        return it->second.name + ": no frame for " + app::formatSeconds(options_.limits.idle_timeout_s) +
+               " s, file closed (" + it->second.key + "; its tracker went without ending the run)";
+      });
+      close(it, FileEnd::Idle);
+    }
     it = next;
   }
 }
