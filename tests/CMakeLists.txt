@@ -129,6 +129,9 @@ if(TARGET cort_dds)
   # 191); restarts and end of stream in cort-tracker and its remote solvers (stream_runs_test,
   # 192-194) and in cort-record, with cort-replay's end of stream (record_runs_test, 195-197).
   # Writer teardown while a matched reader never acknowledges (a stopped cort-solver, domain 199).
+  # Streams that expire (stream_lifecycle_test, domains 215-217, 222), stream churn (218), frame
+  # order (frame_order_test, 219), cort-record's flushing and files per tracker
+  # (record_lifecycle_test, 220, 221).
   # Every long-running node's stop() ends its run(), in-process (domains 189, 201-204).
   cort_add_test(node_stop_test integration/node_stop_test.cpp)
   target_link_libraries(node_stop_test PRIVATE cort_tracker_node cort_solver_node cort_record_node cort_replay_node)
