@@ -47,11 +47,13 @@ class TrackerSession {
   using TracksReader = dds::Reader<msg::TrackFrame, msg::TrackFramePubSubType>;
 
   // `args`: cort-tracker's options beyond domain, --stats, --wait-subscribers and --idle-timeout.
-  TrackerSession(const std::string& name, int domain, const std::vector<std::string>& args, bool embeddings)
+  // `max_streams`: the instances this process's endpoints hold (dds::EndpointQos::max_streams).
+  TrackerSession(const std::string& name, int domain, const std::vector<std::string>& args, bool embeddings,
+                 std::int32_t max_streams = dds::kDefaultMaxStreams)
       : dir_(scratchDir(name)), participant_(name, domain) {
-    tracks_.emplace(participant_, dds::topic::kTracks, dds::tracksQos(), 1u << 16);
-    detections_.emplace(participant_, dds::topic::kDetections, dds::detectionsQos());
-    if (embeddings) embeddings_.emplace(participant_, dds::topic::kEmbeddings, dds::embeddingsQos());
+    tracks_.emplace(participant_, dds::topic::kTracks, dds::tracksQos().withMaxStreams(max_streams), 1u << 16);
+    detections_.emplace(participant_, dds::topic::kDetections, dds::detectionsQos().withMaxStreams(max_streams));
+    if (embeddings) embeddings_.emplace(participant_, dds::topic::kEmbeddings, dds::embeddingsQos().withMaxStreams(max_streams));
     std::vector<std::string> argv = {CORT_TRACKER_BIN, "--domain", std::to_string(domain), "--stats",
                                      (dir_ / "tracker.json").string(), "--wait-subscribers", "1",
                                      "--wait-timeout", "30", "--idle-timeout", "3"};
@@ -74,6 +76,10 @@ class TrackerSession {
     detections_->unregisterWhenAcknowledged(end);
     return written;
   }
+
+  // Unregisters the stream `key` names on cort/detections once what was written is acknowledged,
+  // without an end_of_stream: a publisher that stops a stream without saying so.
+  void unregisterWhenAcknowledged(const msg::DetectionFrame& key) { detections_->unregisterWhenAcknowledged(key); }
 
   // Takes TrackFrames until `n` have come (true), or `timeout` passed.
   bool waitForTracks(std::size_t n, std::chrono::milliseconds timeout) {
@@ -98,6 +104,7 @@ class TrackerSession {
   const std::vector<msg::TrackFrame>& received() const { return received_; }
   const nlohmann::json& stats() const { return stats_; }
   std::string log() const { return tracker_->log(); }
+  pid_t trackerPid() const { return tracker_->pid(); }
   const std::filesystem::path& dir() const { return dir_; }
 
  private:
