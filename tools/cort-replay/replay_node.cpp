@@ -182,6 +182,10 @@ void ReplayNode::endStream(const std::string& stream, std::int64_t last_frame) {
     key.stream(stream);
     embeddings_->unregisterWhenAcknowledged(key);
   }
+  // The writers forget an instance once its unregistration is acknowledged (Fast DDS 2.9.1
+  // DataWriterImpl::onWriterChangeReceivedByAll): then the next sequence has the room, even with
+  // --max-streams 1.
+  if (options_.reliability == dds::Reliability::Reliable) (void)waitForAcknowledgments();
   ++summary_.ends;
 }
 
