@@ -43,8 +43,8 @@ max(1, round((stamp_ns - previous stamp_ns) * frame_rate / 1e9)) (for drivers th
 messages, not frames). The published TrackFrame keeps the DetectionFrame's number.
 
 Runs: a DetectionFrame with end_of_stream true, a frame number below the stream's last one (the
-publisher restarted), a frame number more than --max-frame-gap above it (an absurd jump,
-counted as frame_jumps), or --stream-timeout seconds without a message of the stream (it
+publisher restarted), a step of more than --max-frame-gap frames after it (an absurd jump,
+counted as frame_jumps; the frames elapsed as Time above counts them), or --stream-timeout seconds without a message of the stream (it
 expired) ends the stream's run: its frames still waiting for embeddings are tracked (IoU-only if
 need be), one TrackFrame with end_of_stream true (run, the last tracked frame, the stamp of the
 message that ended it) lists every live track as Deleted, remote solvers are told, and the stream
@@ -193,8 +193,9 @@ struct TrackerCli {
                  "cort/tracks waits for the slowest reader instead of letting it lose frames (recording a replay)");
     app::addStreamLimitOptions(app, options.limits, "its run ends as with end_of_stream and its state is freed");
     app.add_option("--max-frame-gap", max_frame_gap,
-                   "A frame number more than N above the stream's last is an absurd jump: counted, treated as a restart")
-        ->type_name("N")->capture_default_str()->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));
+                   "A step of more than N frames after the stream's last (frame numbers, or stamps with a frame rate) "
+                   "is an absurd jump: counted, treated as a restart")
+        ->type_name("N")->capture_default_str()->check(CLI::Range(std::int64_t{1}, std::int64_t{2147483647}));
   }
 
   void apply(service::TrackerNodeOptions& options) const {

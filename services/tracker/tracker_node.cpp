@@ -275,19 +275,18 @@ TrackerNode::StreamState* TrackerNode::runOf(const msg::DetectionFrame& message,
   }
   if (frame < last) {
     endRun(stream, message.stamp_ns(), RunEnd::Restart, frame);
-  } else if (static_cast<std::uint64_t>(frame) - static_cast<std::uint64_t>(last) >
-             static_cast<std::uint64_t>(options_.max_frame_gap)) {
-    error(frame_jumps_, "frame_jump", [&] {
-      return std::string(dds::topic::kDetections) + " stream '" + stream + "' frame " + std::to_string(frame) +
-             ": " + std::to_string(static_cast<std::uint64_t>(frame) - static_cast<std::uint64_t>(last)) +
-             " frames after frame " + std::to_string(last) + ", more than --max-frame-gap " +
-             std::to_string(options_.max_frame_gap) +
-             ": treated as a restart, the run ends and this frame starts the next (counted: frame_jumps)";
-    });
-    endRun(stream, message.stamp_ns(), RunEnd::Jump, frame);
-  } else {
-    return &it->second;
+    return streamState(stream, dds::topic::kDetections, frame, now);
   }
+  // The step the tracking clock would take (the numbers, or the stamps with a frame rate).
+  const std::int64_t step = TrackingClock::steps(last, clock.lastStamp(), frame, message.stamp_ns(), message.frame_rate());
+  if (step <= options_.max_frame_gap) return &it->second;
+  error(frame_jumps_, "frame_jump", [&] {
+    return std::string(dds::topic::kDetections) + " stream '" + stream + "' frame " + std::to_string(frame) + ": " +
+           std::to_string(step) + (step == TrackingClock::kMaxStep ? " or more" : "") + " frames after frame " +
+           std::to_string(last) + ", more than --max-frame-gap " + std::to_string(options_.max_frame_gap) +
+           ": treated as a restart, the run ends and this frame starts the next (counted: frame_jumps)";
+  });
+  endRun(stream, message.stamp_ns(), RunEnd::Jump, frame);
   return streamState(stream, dds::topic::kDetections, frame, now);
 }
 
@@ -315,8 +314,8 @@ void TrackerNode::reportDdsRejections() {
   std::uint64_t ignored = 0;  // counted by the readers: dds_rejected
   error(ignored, "dds_rejected", [&] {
     return std::to_string(added) + " input sample(s) of new streams dropped by DDS before this tracker saw them: its " +
-           dds::topic::kDetections + " reader's instance table is full (" + std::to_string(detections_->maxInstances()) +
-           " instances, held by writers that never unregister the streams they stopped; Fast DDS frees them when "
+           "input readers' instance tables are full (" + std::to_string(detections_->maxInstances()) +
+           " instances each, held by writers that never unregister the streams they stopped; Fast DDS frees them when "
            "those writers unregister them or leave) (counted: dds_rejected)";
   });
 }

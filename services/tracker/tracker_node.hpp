@@ -43,8 +43,9 @@
 //
 // Frame order per stream (frame numbers of DetectionFrames): a number equal to the run's last is a
 // duplicate: dropped and counted. A number below it means the publisher restarted: the run ends
-// (the restart rule above). A number more than `max_frame_gap` above it is an absurd jump: counted
-// and treated as a restart too, so a gap is never stepped past that bound and one bogus number
+// (the restart rule above). A step of more than `max_frame_gap` frames after it (the tracking
+// clock's step: the numbers, or the stamps with a frame rate) is an absurd jump: counted and
+// treated as a restart too, so a gap is never stepped past that bound and one bogus number
 // costs one run, never the stream (its next frames start a new run). Embeddings carry no run and
 // are joined per frame number (stream_joiner.hpp). Every refusal goes through one rate-limited
 // log (app::RateLimitedLog): lines per kind are bounded, the counts are all in the summary.
@@ -119,7 +120,7 @@ struct TrackerNodeOptions {
   // limits follow max_streams (twice as many on the writers: ended streams wait there for their
   // readers' acknowledgments before they are unregistered).
   app::StreamLimits limits;
-  // A frame number more than this above the run's last is an absurd jump: a restart (see above).
+  // A step of more than this many frames after the run's last is an absurd jump: a restart (see above).
   std::int64_t max_frame_gap = 1000;
 };
 
@@ -140,7 +141,7 @@ struct TrackerNodeSummary {
   std::uint64_t refused_streams = 0;           // distinct streams refused (at least: names are remembered boundedly)
   std::uint64_t dds_rejected = 0;              // input samples DDS dropped: its instance table was full
   std::uint64_t duplicate_frames = 0;          // a frame number equal to the run's last, dropped
-  std::uint64_t frame_jumps = 0;               // frame numbers more than max_frame_gap ahead (each ends a run)
+  std::uint64_t frame_jumps = 0;               // steps of more than max_frame_gap frames (each ends a run)
   std::uint64_t log_lines_held_back = 0;       // error lines not printed (rate limit); each was counted above
   std::uint64_t tracks = 0;             // distinct reported track ids, summed over streams and runs
   std::uint64_t iou_only_late = 0;      // embeddings expected, not there within --join-wait-ms

@@ -40,6 +40,7 @@ class TrackingClock {
 
   bool started() const { return started_; }
   std::int64_t lastNumber() const { return last_number_; }
+  std::int64_t lastStamp() const { return last_stamp_ns_; }
   std::int64_t now() const { return clock_; }
 
  private:

@@ -133,7 +133,7 @@ TEST(FrameOrder, DuplicatesAreDroppedJumpsAndStepsBackEndTheRun) {
   EXPECT_NE(session.log().find("cort/detections stream 'cam0' frame 20: the run's last frame number again, dropped"),
             std::string::npos)
       << session.log();
-  EXPECT_NE(session.log().find("cort/detections stream 'cam0' frame 1000000000000: 999999999960 frames after frame 40, "
+  EXPECT_NE(session.log().find("cort/detections stream 'cam0' frame 1000000000000: 4294967296 or more frames after frame 40, "
                                "more than --max-frame-gap 100"),
             std::string::npos)
       << session.log();
