@@ -44,11 +44,12 @@ messages, not frames). The published TrackFrame keeps the DetectionFrame's numbe
 
 Runs: a DetectionFrame with end_of_stream true, a frame number below the stream's last one (the
 publisher restarted), a step of more than --max-frame-gap frames after it (an absurd jump,
-counted as frame_jumps; the frames elapsed as Time above counts them), or --stream-timeout seconds without a message of the stream (it
-expired) ends the stream's run: its frames still waiting for embeddings are tracked (IoU-only if
-need be), one TrackFrame with end_of_stream true (run, the last tracked frame, the stamp of the
-message that ended it) lists every live track as Deleted, remote solvers are told, and the stream
-is forgotten (its state freed, its cort/tracks instance unregistered). The next frame starts
+counted as frame_jumps; frames counted as in Time above), or --stream-timeout seconds without
+a message of the stream (it expired) ends the stream's run: its frames still waiting for
+embeddings are tracked (IoU-only if need be), one TrackFrame with end_of_stream true (run, the
+last tracked frame, the stamp of the message that ended it) lists every live track as Deleted,
+remote solvers are told, and the stream is forgotten (its state freed, its cort/tracks instance
+unregistered). The next frame starts
 TrackFrame.run + 1 with a fresh tracker: track ids start again at 1 (cort-record writes each run
 to its own file). A frame number equal to the stream's last one is a duplicate: dropped and
 counted (duplicate_frames).

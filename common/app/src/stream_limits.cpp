@@ -28,7 +28,7 @@ void addStreamLimitOptions(CLI::App& app, StreamLimits& limits, const std::strin
           return std::string("must be a number of seconds from 0 to 604800");
         return std::string();
       },
-      "S");
+      "");
   app.add_option("--stream-timeout", limits.idle_timeout_s,
                  "A stream with no message for S seconds expires: " + expiry + "; 0 = never")
       ->type_name("S")
