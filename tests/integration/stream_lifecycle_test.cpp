@@ -1,6 +1,7 @@
 // Streams as instances that expire (services/README.md, "Streams: limits and expiry"):
 //  - 70 streams at once, more than the 64 an endpoint used to hold, through one cort-tracker and
-//    cort-record: every file equals cort-track's;
+//    cort-record, then the same 70 as a cort-replay of 70 sequences: every file equals
+//    cort-track's;
 //  - a publisher holding more names than --max-streams: the tracker refuses the streams beyond
 //    (counted, logged by name) and serves the one it holds; once the names idle they expire
 //    (their runs end: a TrackFrame with end_of_stream each) and a new stream is tracked;
@@ -85,7 +86,7 @@ void expectFreshRun(const std::vector<cort::Frame>& frames, const std::vector<co
   EXPECT_TRUE(got.back().end_of_stream());
 }
 
-TEST(StreamLimits, SeventyStreamsAtOnceAreAllTrackedAndRecorded) {
+TEST(StreamLimits, SeventyStreamsAtOnceThenSeventySequencesAreAllTrackedAndRecorded) {
   constexpr int kDomain = 215;
   constexpr int kStreams = 70, kFrames = 12;
   const ShmCleanup cleanup(kDomain);
@@ -102,7 +103,7 @@ TEST(StreamLimits, SeventyStreamsAtOnceAreAllTrackedAndRecorded) {
   Child record(std::string(CORT_RECORD_BIN) + " -q -o " + (dir / "out").string() + domainArg(kDomain) +
                    statsArg(dir / "record.json"),
                dir / "record.log");
-  Child tracker(std::string(CORT_TRACKER_BIN) + " -q -c synthetic --wait-subscribers 1 --wait-timeout 30 --idle-timeout 3" +
+  Child tracker(std::string(CORT_TRACKER_BIN) + " -q -c synthetic --wait-subscribers 1 --wait-timeout 30 --idle-timeout 10" +
                     domainArg(kDomain) + statsArg(dir / "tracker.json"),
                 dir / "tracker.log");
   {
@@ -118,23 +119,32 @@ TEST(StreamLimits, SeventyStreamsAtOnceAreAllTrackedAndRecorded) {
     for (int s = 0; s < kStreams; ++s) ASSERT_TRUE(writer.write(endOf(streamName(s))));
     ASSERT_TRUE(writer.waitForAcknowledgments(30s));
   }
+  // The same sequences again, one after another: each stream's second run, OUT/<name>+2.txt.
+  const auto replay = runCommand(std::string(CORT_REPLAY_BIN) + " " + (dir / "seqs").string() +
+                                 " -c synthetic -q --max-speed --wait-timeout 30" + domainArg(kDomain) +
+                                 statsArg(dir / "replay.json"));
+  ASSERT_EQ(replay.exit_code, 0) << replay.output;
   ASSERT_EQ(tracker.wait(60s), 0) << tracker.log();
   record.signal(SIGINT);
   ASSERT_EQ(record.wait(20s), 0) << record.log();
   for (int s = 0; s < kStreams; ++s) {
     SCOPED_TRACE(streamName(s));
-    EXPECT_EQ(readFile(dir / "out" / (streamName(s) + ".txt")), readFile(dir / "track" / (streamName(s) + ".txt")));
+    const std::string expected = readFile(dir / "track" / (streamName(s) + ".txt"));
+    EXPECT_EQ(readFile(dir / "out" / (streamName(s) + ".txt")), expected);
+    EXPECT_EQ(readFile(dir / "out" / (streamName(s) + "+2.txt")), expected);
   }
+  EXPECT_EQ(count(readStats(dir / "replay.json"), "ends"), static_cast<std::uint64_t>(kStreams));
   const auto tracked = readStats(dir / "tracker.json");
   EXPECT_EQ(count(tracked, "streams"), static_cast<std::uint64_t>(kStreams)) << tracker.log();
+  EXPECT_EQ(count(tracked, "runs"), static_cast<std::uint64_t>(2 * kStreams));
   EXPECT_EQ(count(tracked, "streams_peak"), static_cast<std::uint64_t>(kStreams));
-  EXPECT_EQ(count(tracked, "runs_ended_end_of_stream"), static_cast<std::uint64_t>(kStreams));
-  EXPECT_EQ(count(tracked, "frames"), static_cast<std::uint64_t>(kStreams * kFrames));
+  EXPECT_EQ(count(tracked, "runs_ended_end_of_stream"), static_cast<std::uint64_t>(2 * kStreams));
+  EXPECT_EQ(count(tracked, "frames"), static_cast<std::uint64_t>(2 * kStreams * kFrames));
   EXPECT_EQ(count(tracked, "refused_frames"), 0u);
   EXPECT_EQ(count(tracked, "dds_rejected"), 0u);
   const auto recorded = readStats(dir / "record.json");
-  EXPECT_EQ(count(recorded, "closed_end_of_stream"), static_cast<std::uint64_t>(kStreams)) << record.log();
-  EXPECT_EQ(count(recorded, "frames"), static_cast<std::uint64_t>(kStreams * kFrames));
+  EXPECT_EQ(count(recorded, "closed_end_of_stream"), static_cast<std::uint64_t>(2 * kStreams)) << record.log();
+  EXPECT_EQ(count(recorded, "frames"), static_cast<std::uint64_t>(2 * kStreams * kFrames));
 }
 
 // --max-streams 16 --stream-timeout 3. A good stream is held first; a hostile publisher then
