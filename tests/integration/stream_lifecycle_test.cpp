@@ -147,9 +147,9 @@ TEST(StreamLimits, SeventyStreamsAtOnceThenSeventySequencesAreAllTrackedAndRecor
   EXPECT_EQ(count(recorded, "frames"), static_cast<std::uint64_t>(2 * kStreams * kFrames));
 }
 
-// --max-streams 16 --stream-timeout 3. A good stream is held first; a hostile publisher then
+// --max-streams 16 --stream-timeout 4. A good stream is held first; a hostile publisher then
 // holds 40 names (one frame each, never ended, never unregistered): 15 are admitted, 25 refused.
-// The good stream is served meanwhile; once the 15 have been idle 3 s their runs end, and a late
+// The good stream is served meanwhile; once the 15 have been idle 4 s their runs end, and a late
 // stream is admitted and tracked.
 TEST(StreamLimits, NamesHeldBeyondTheLimitAreRefusedAndExpireOnceIdle) {
   constexpr int kDomain = 216;
@@ -158,7 +158,7 @@ TEST(StreamLimits, NamesHeldBeyondTheLimitAreRefusedAndExpireOnceIdle) {
   const auto good = syntheticScene(400, 81).detections.frames;
   const auto late = syntheticScene(30, 82).detections.frames;
   TrackerSession session("lifecycle-hostile", kDomain,
-                         {"-c", "synthetic", "--max-streams", std::to_string(kLimit), "--stream-timeout", "3"}, false);
+                         {"-c", "synthetic", "--max-streams", std::to_string(kLimit), "--stream-timeout", "4"}, false);
   // The hostile publisher is matched before the good stream starts, which then never pauses.
   cort::dds::Participant hostile_participant("lifecycle-hostile-publisher", kDomain);
   DetectionsWriter hostile(hostile_participant, cort::dds::topic::kDetections,
