@@ -16,6 +16,7 @@ PACKAGES=(
   libbenchmark-dev               # cort-bench
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools   # DDS service (services/, idl/)
   cyclonedds-dev cyclonedds-tools   # another vendor's DDS: cort-cyclone-peer and its interop test
+  openssl libssl-dev             # DDS Security: deploy/security/make-security.sh, profile checks in cort_dds
 )
 
 missing=()
