@@ -7,7 +7,13 @@ add_library(cort_dds
   src/convert.cpp
   src/shutdown_signal.cpp
   src/tracker_configuration.cpp
+  src/security_profile.cpp
+  src/shm_permissions.cpp
 )
 target_include_directories(cort_dds PUBLIC include)
 # cort_config: the configuration on cort/tracker_config is YAML (tracker_configuration.hpp).
 target_link_libraries(cort_dds PUBLIC cort_idl cort_core cort_config Threads::Threads)
+# OpenSSL: security_profile.cpp checks a profile's files as Fast DDS's security plugins will read
+# them, to name a bad one (libfastrtps-dev depends on libssl-dev, so it is there with Fast DDS).
+find_package(OpenSSL REQUIRED)
+target_link_libraries(cort_dds PRIVATE OpenSSL::Crypto)

@@ -54,6 +54,10 @@ the summary as JSON (group, solver_id, config_fingerprint, config_source, solved
 refused_frames, refused_configurations, publish_failures, streams, runs_ended, runs_replaced,
 activated).
 
+Security: --security DIR, else the CORT_SECURITY environment variable: DDS Security with that
+profile (deploy/security/README.md: authenticated, access-controlled, encrypted); a missing or
+bad file of it is an error naming the file (exit 1). Without either: unsecured.
+
 Exit status: 0 on success (also --help, --version), 1 on bad configuration (an unknown
 --group included), no configuration within --wait-config, or a DDS failure, 2 on bad
 command-line options.)";
@@ -68,7 +72,7 @@ int main(int argc, char** argv) {
   app.add_option("--group", options.group, "The class group to solve (a name from the configuration's groups)")->required();
   double wait_config = 60.0;
   app::addCommonOptions(app, common,
-                        app::kConfig | app::kSet | app::kGroups | app::kMode | app::kPrintConfig | app::kDomain |
+                        app::kConfig | app::kSet | app::kGroups | app::kMode | app::kPrintConfig | app::kDomain | app::kSecurity |
                             app::kBusyPoll | app::kQuiet | app::kStats);
   app.get_option("--config")->description(
       "YAML file or preset name; must give cort-tracker's configuration (default: adopt the tracker's)");
@@ -82,6 +86,7 @@ int main(int argc, char** argv) {
 
   return app::runMain(app, argc, argv, [&] {
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
+    options.security = common.security;
     const bool own = !common.config.empty() || !common.overrides.empty() || !common.groups.empty() || !common.mode.empty();
     if (own) {
       const app::EffectiveConfig config = app::effectiveConfig(common);

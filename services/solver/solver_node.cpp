@@ -54,7 +54,7 @@ SolverNode::SolverNode(SolverNodeOptions options)
       log_(options_.log ? *options_.log : std::cerr),
       configuration_(options_.config ? std::optional<Configuration>(makeConfiguration(*options_.config, options_.group))
                                      : std::nullopt),
-      participant_("cort-solver", options_.domain) {
+      participant_("cort-solver", options_.domain, options_.security) {
   status_.solver_id(dds::processId() + ":" + options_.group);
   status_.group(options_.group);
   status_.host(dds::hostName());
@@ -160,7 +160,8 @@ void SolverNode::announce(bool active) {
 void SolverNode::run() {
   if (!configuration_ && !adopt()) return;
   if (options_.progress)
-    log_ << "cort-solver: domain " << summary_.domain << ", group " << configuration_->group.name << ", solver_id "
+    log_ << "cort-solver: domain " << summary_.domain
+         << (participant_.securityProfile().empty() ? "" : " (secured: " + participant_.securityProfile() + ")") << ", group " << configuration_->group.name << ", solver_id "
          << summary_.solver_id << ", configuration " << summary_.config_fingerprint << "\n";
   bool active = false;
   while (!stopping()) {

@@ -48,6 +48,7 @@ struct SolverNodeOptions {
   std::optional<config::CortConfig> config;
   std::string group;     // the class group to solve, by name
   int domain = -1;
+  std::string security;  // security profile directory; empty: CORT_SECURITY, else none
   // Adopting: the longest wait for a cort/tracker_config sample; zero: no limit.
   std::chrono::milliseconds wait_config{60000};
   bool busy_poll = false;

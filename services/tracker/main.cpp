@@ -109,6 +109,10 @@ invalid frames (class_table_mismatches among them), dropped and lost input, and 
 p99 Tracker::step time (and the remote groups' frames, failovers and hand-backs). --stats FILE
 writes every figure of the summary as JSON.
 
+Security: --security DIR, else the CORT_SECURITY environment variable: DDS Security with that
+profile (deploy/security/README.md: authenticated, access-controlled, encrypted); a missing or
+bad file of it is an error naming the file (exit 1). Without either: unsecured.
+
 Exit status: 0 on success (also --help, --version), 1 on bad configuration or DDS failure,
 2 on bad command-line options.)";
 
@@ -120,7 +124,9 @@ void describe(const service::TrackerNode& node, const app::EffectiveConfig& effe
   const TrackerConfig& config = options.config;
   const bool embeddings = options.expect_embeddings;
   const auto join_wait_ms = std::chrono::duration_cast<std::chrono::milliseconds>(options.join_wait).count();
-  std::cerr << "cort-tracker: domain " << node.domainId() << ", " << effective.source
+  std::cerr << "cort-tracker: domain " << node.domainId()
+            << (node.securityProfile().empty() ? "" : " (secured: " + node.securityProfile() + ")") << ", "
+            << effective.source
             << (effective.default_config ? " (no --config)" : "") << ", mode " << toString(effective.modes.front())
             << ", groups " << makeClassGroups(config, ClassNames(config.classes)).describe() << ", threads "
             << node.threads() << " (one pool for every stream), "
@@ -194,11 +200,12 @@ int main(int argc, char** argv) {
   app::CommonOptions common;
   service::TrackerNodeOptions options;
   TrackerCli cli;
-  app::addCommonOptions(app, common, app::kTrackerConfig | app::kDomain | app::kBusyPoll | app::kQuiet | app::kStats);
+  app::addCommonOptions(app, common, app::kTrackerConfig | app::kDomain | app::kSecurity | app::kBusyPoll | app::kQuiet | app::kStats);
   cli.add(app, options);
 
   return app::runMain(app, argc, argv, [&] {
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
+    options.security = common.security;
     const app::EffectiveConfig config = app::effectiveConfig(common);
     if (common.print_config) {
       std::cout << config::toYaml(config.printable());

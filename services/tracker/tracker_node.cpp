@@ -85,7 +85,7 @@ TrackerNode::TrackerNode(TrackerNodeOptions options)
     : options_(std::move(options)),
       log_(options_.log != nullptr ? *options_.log : std::cerr),
       pool_(resolveThreadCount(options_.config.threads)),
-      participant_("cort-tracker", options_.domain),
+      participant_("cort-tracker", options_.domain, options_.security),
       joiner_(options_.expect_embeddings, options_.join_wait) {
   validate(options_.config);
   classes_ = ClassNames(options_.config.classes);

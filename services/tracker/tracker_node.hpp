@@ -76,6 +76,7 @@ struct TrackerNodeOptions {
   TrackerConfig config;                 // validated by the caller or by the first Tracker
   TrackerMode mode = TrackerMode::Cort; // the mode applied to `config`: published with it
   int domain = -1;                      // < 0: CORT_DOMAIN_ID, else 0
+  std::string security;                 // security profile directory; empty: CORT_SECURITY, else none
   bool expect_embeddings = false;       // subscribe cort/embeddings and join them
   std::chrono::microseconds join_wait{20000};
   dds::Reliability reliability = dds::Reliability::Reliable;  // cort/detections and cort/embeddings
@@ -153,6 +154,7 @@ class TrackerNode {
 
   TrackerNodeSummary summary() const;
   int domainId() const { return participant_.domainId(); }
+  const std::string& securityProfile() const { return participant_.securityProfile(); }  // empty: unsecured
   // Names of the groups solved remotely.
   std::vector<std::string> remoteGroups() const;
   // Threads of the pool shared by every stream's Tracker (config.threads; 0 = one per core).

@@ -35,7 +35,11 @@ rate; --stats FILE (or --json FILE) writes them as JSON (sent, received, lost, l
 p99 max mean, arrival_fps, send_s and the options). Nothing is tracked: this is what DDS alone costs
 between two processes on this host, the floor of the tracking pipeline (two hops).
 
-Domain: --domain, else CORT_DOMAIN_ID, else 0. Exit status: 0 when every message arrived
+Domain: --domain, else CORT_DOMAIN_ID, else 0.
+Security: --security DIR, else the CORT_SECURITY environment variable: DDS Security with that
+profile (deploy/security/README.md: authenticated, access-controlled, encrypted); a missing or
+bad file of it is an error naming the file (exit 1). Without either: unsecured.
+Exit status: 0 when every message arrived
 (also --help, --version), 1 on a DDS failure or a lost message, 2 on bad options.)";
 
 }  // namespace
@@ -53,12 +57,13 @@ int main(int argc, char** argv) {
   app.add_option("--detections", pub.detections, "Boxes per message")->capture_default_str()->check(CLI::Range(0, 100000));
   app.add_option("--reliability", reliability, "reliable or best-effort")
       ->capture_default_str()->check(CLI::IsMember({"reliable", "best-effort"}));
-  app::addCommonOptions(app, common, app::kDomain | app::kBusyPoll | app::kStats);
+  app::addCommonOptions(app, common, app::kDomain | app::kSecurity | app::kBusyPoll | app::kStats);
   app.get_option("--busy-poll")->description("The subscriber polls instead of sleeping (as cort-tracker --busy-poll)");
   app.add_option("--json", common.stats_path, "The same as --stats (kept for scripts)")->type_name("FILE");
 
   return app::runMain(app, argc, argv, [&] {
     app::checkOptions([&] { pub.domain = cort::dds::resolveDomainId(common.domain); });
+    pub.security = common.security;
     pub.reliability = reliability == "reliable" ? cort::dds::Reliability::Reliable : cort::dds::Reliability::BestEffort;
     options.subscriber_wait = common.busy_poll ? cort::dds::WaitMode::Spin : cort::dds::WaitMode::Block;
     app::StatsFile stats(common.stats_path, "cort-ping");

@@ -44,6 +44,7 @@ struct Pipe {
   try {
     PingSubscriberOptions o;
     o.domain = options.publisher.domain;
+    o.security = options.publisher.security;
     o.reliability = options.publisher.reliability;
     o.wait_mode = options.subscriber_wait;
     o.count = options.publisher.count;

@@ -18,7 +18,7 @@ using Clock = std::chrono::steady_clock;
 }  // namespace
 
 PingPublisher::PingPublisher(const PingPublisherOptions& options)
-    : options_(options), participant_("cort-ping-pub", options.domain) {
+    : options_(options), participant_("cort-ping-pub", options.domain, options.security) {
   writer_ = std::make_unique<DetectionsWriter>(participant_, "cort/ping", dds::detectionsQos(options_.reliability));
 }
 

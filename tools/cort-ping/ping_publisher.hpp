@@ -17,6 +17,7 @@ namespace cort::tools {
 
 struct PingPublisherOptions {
   int domain = 0;
+  std::string security;  // security profile directory; empty: CORT_SECURITY, else none
   dds::Reliability reliability = dds::Reliability::Reliable;
   double rate_hz = 10.0;  // 0 = as fast as flow control allows
   std::uint64_t count = 300;

@@ -11,7 +11,7 @@ using Clock = std::chrono::steady_clock;
 }
 
 PingSubscriber::PingSubscriber(const PingSubscriberOptions& options)
-    : options_(options), participant_("cort-ping-sub", options.domain) {
+    : options_(options), participant_("cort-ping-sub", options.domain, options.security) {
   reader_ = std::make_unique<DetectionsReader>(participant_, "cort/ping", dds::detectionsQos(options_.reliability), 1u << 16);
   reader_->setWaitMode(options_.wait_mode);
 }

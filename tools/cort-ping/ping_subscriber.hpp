@@ -23,6 +23,7 @@ struct PingReceived {
 
 struct PingSubscriberOptions {
   int domain = 0;
+  std::string security;  // security profile directory; empty: CORT_SECURITY, else none
   dds::Reliability reliability = dds::Reliability::Reliable;
   dds::WaitMode wait_mode = dds::WaitMode::Block;
   std::uint64_t count = 0;                // stop after this many messages

@@ -57,6 +57,9 @@ most 1024 files; files_not_listed counts the rest), arrival_fps, dropped, lost a
 --latency, latency_us (p50, p99, max, mean, count).
 
 Domain: --domain, else the CORT_DOMAIN_ID environment variable, else 0.
+Security: --security DIR, else the CORT_SECURITY environment variable: DDS Security with that
+profile (deploy/security/README.md: authenticated, access-controlled, encrypted); a missing or
+bad file of it is an error naming the file (exit 1). Without either: unsecured.
 Exit status: 0 on success (also --help, --version), 1 on unwritable output or a DDS failure, 2 on
 bad command-line options.)";
 
@@ -70,7 +73,7 @@ int main(int argc, char** argv) {
   std::string format = "kitti";
   app.add_option("-o,--output", options.output, "Output folder (OUT/<stream>.txt; later runs OUT/<stream>+2.txt...)")->required();
   app.add_option("--format", format, "Result format: kitti or mot")->capture_default_str()->check(CLI::IsMember({"kitti", "mot"}));
-  app::addCommonOptions(app, common, app::kDomain | app::kBusyPoll | app::kQuiet | app::kStats);
+  app::addCommonOptions(app, common, app::kDomain | app::kSecurity | app::kBusyPoll | app::kQuiet | app::kStats);
   // Accepted only to say why they are refused: the configuration is the tracker's.
   std::vector<std::string> configuration;
   for (const char* name : {"-c,--config", "--set", "-g,--groups", "-m,--mode"})
@@ -91,6 +94,7 @@ int main(int argc, char** argv) {
           "published on cort/tracker_config (class names) and in every cort/tracks message (which tracks are rows); "
           "give these options to cort-tracker");
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
+    options.security = common.security;
     cort::dds::installShutdownHandlers();
     options.format = app::parseResultFormat(format);
     options.busy_poll = common.busy_poll;

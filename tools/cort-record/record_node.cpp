@@ -52,7 +52,7 @@ RecordNode::RecordNode(RecordNodeOptions options)
       log_(options_.log ? *options_.log : std::cerr),
       // No class table nor output policy of its own: each frame's come from its tracker.
       writer_(createdFolder(options_.output), options_.format, ClassNames(), OutputParams()),
-      participant_("cort-record", options_.domain) {
+      participant_("cort-record", options_.domain, options_.security) {
   // The configurations first: TRANSIENT_LOCAL brings those of trackers already running.
   configs_ = std::make_unique<ConfigReader>(participant_, dds::topic::kTrackerConfig, dds::trackerConfigQos(), 64);
   // A deep queue: the listener never blocks, and a recorder must not drop what DDS delivered.
@@ -70,7 +70,8 @@ bool RecordNode::finished() const {
 
 void RecordNode::run() {
   if (options_.progress)
-    log_ << "cort-record: domain " << summary_.domain << ", recording cort/tracks to " << options_.output << "/\n";
+    log_ << "cort-record: domain " << summary_.domain
+         << (participant_.securityProfile().empty() ? "" : " (secured: " + participant_.securityProfile() + ")") << ", recording cort/tracks to " << options_.output << "/\n";
   while (!finished()) {
     takeConfigurations();
     auto message = reader_->take(100ms);

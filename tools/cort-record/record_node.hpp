@@ -55,6 +55,7 @@ struct RecordNodeOptions {
   std::string output;  // folder: OUT/<stream>.txt
   app::ResultFormat format = app::ResultFormat::Kitti;
   int domain = -1;
+  std::string security;             // security profile directory; empty: CORT_SECURITY, else none
   std::uint64_t count = 0;          // stop after N messages; 0 = no limit
   std::uint64_t expect_frames = 0;  // stop once N frames are written; 0 = no limit
   double idle_timeout_s = 0.0;      // stop S seconds after the last message, once one came; 0 = never

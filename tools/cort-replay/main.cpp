@@ -58,6 +58,9 @@ At the end it waits for every RELIABLE sample to be acknowledged and prints
 detections, seconds, frames_per_second, ends, interrupted, per stream).
 
 Domain: --domain, else the CORT_DOMAIN_ID environment variable, else 0.
+Security: --security DIR, else the CORT_SECURITY environment variable: DDS Security with that
+profile (deploy/security/README.md: authenticated, access-controlled, encrypted); a missing or
+bad file of it is an error naming the file (exit 1). Without either: unsecured.
 Exit status: 0 on success (also --help, --version), 1 on bad input or configuration or a DDS
 failure, 2 on bad command-line options, 130 when interrupted (SIGINT/SIGTERM: it still shuts
 down cleanly, prints the summary and writes --stats).)";
@@ -80,7 +83,7 @@ int main(int argc, char** argv) {
   tools::ReplayNodeOptions options;
   std::string reliability = "reliable", image_size;
   app::addInputOptions(app, input);
-  app::addCommonOptions(app, common, app::kConfig | app::kSet | app::kDomain | app::kQuiet | app::kStats);
+  app::addCommonOptions(app, common, app::kConfig | app::kSet | app::kDomain | app::kSecurity | app::kQuiet | app::kStats);
   app.get_option("--config")->description("YAML file or preset name for the class names (default: kitti, or mot for MOT input)");
   app.get_option("--embeddings")->description("Embeddings CSV, or a folder of <sequence>.csv; also publishes cort/embeddings");
   app.get_option("--quiet")->description("No progress and no per-sequence lines (the summary still prints)");
@@ -101,6 +104,7 @@ int main(int argc, char** argv) {
   return app::runMain(app, argc, argv, [&] {
     if (!image_size.empty()) options.image_size = parseImageSize(image_size);
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
+    options.security = common.security;
     options.reliability = reliability == "best-effort" ? cort::dds::Reliability::BestEffort : cort::dds::Reliability::Reliable;
     if (options.max_speed && options.reliability == cort::dds::Reliability::BestEffort)
       std::cerr << "cort-replay: warning: --max-speed with best-effort may lose frames\n";

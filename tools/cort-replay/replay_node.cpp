@@ -35,7 +35,7 @@ ReplayNodeOptions checked(ReplayNodeOptions options) {
 ReplayNode::ReplayNode(ReplayNodeOptions options)
     : options_(checked(std::move(options))),
       log_(options_.log ? *options_.log : std::cerr),
-      participant_("cort-replay", options_.domain) {
+      participant_("cort-replay", options_.domain, options_.security) {
   detections_ = std::make_unique<DetectionsWriter>(participant_, dds::topic::kDetections,
                                                    dds::detectionsQos(options_.reliability));
   if (options_.embeddings)
@@ -70,7 +70,8 @@ bool ReplayNode::waitForAcknowledgments() {
 void ReplayNode::run() {
   if (options_.wait_subscribers > 0) {
     if (options_.progress)
-      log_ << "cort-replay: domain " << summary_.domain << ", waiting for " << options_.wait_subscribers
+      log_ << "cort-replay: domain " << summary_.domain
+           << (participant_.securityProfile().empty() ? "" : " (secured: " + participant_.securityProfile() + ")") << ", waiting for " << options_.wait_subscribers
            << " subscriber(s)\n";
     bool ok = waitForReaders(*detections_);
     if (ok && embeddings_) ok = waitForReaders(*embeddings_);

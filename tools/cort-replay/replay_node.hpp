@@ -45,6 +45,7 @@ struct ReplayNodeOptions {
   bool max_speed = false;   // no pacing
   dds::Reliability reliability = dds::Reliability::Reliable;
   int domain = -1;
+  std::string security;     // security profile directory; empty: CORT_SECURITY, else none
   bool embeddings = false;  // publish cort/embeddings too
   int wait_subscribers = 1;  // matched readers to wait for before publishing
   double wait_timeout_s = 10.0;

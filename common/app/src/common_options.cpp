@@ -33,6 +33,10 @@ void addCommonOptions(CLI::App& app, CommonOptions& options, unsigned which) {
   if (which & kDomain)
     app.add_option("--domain", options.domain, "DDS domain id, 0..232 (default: $CORT_DOMAIN_ID, else 0)")
         ->check(CLI::Range(0, 232));
+  if (which & kSecurity)
+    app.add_option("--security", options.security,
+                   "DDS Security profile: a directory of deploy/security/make-security.sh (default: $CORT_SECURITY, else none)")
+        ->type_name("DIR");
   if (which & kBusyPoll)
     app.add_flag("--busy-poll", options.busy_poll, "Wait for input by polling, not sleeping: lower latency, one core kept busy");
   if (which & kStats)

@@ -15,6 +15,8 @@
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include "cort/dds/incompatible_qos.hpp"
+#include "cort/dds/security_profile.hpp"
+#include "cort/dds/shm_permissions.hpp"
 
 namespace cort::dds {
 
@@ -69,18 +71,26 @@ int resolveDomainId(int requested) {
   return id;
 }
 
-Participant::Participant(const std::string& name, int domain_id)
-    : name_(name), domain_id_(resolveDomainId(domain_id)) {
+Participant::Participant(const std::string& name, int domain_id, const std::string& security)
+    : name_(name), domain_id_(resolveDomainId(domain_id)), security_(resolveSecurityDir(security)) {
   // Profiles first: the factory's default participant QoS is the default XML profile's only once
   // they are loaded (before that it is Fast DDS's built-in default, whatever the XML says).
   loadProfiles();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name_);
+  const std::string subject = security_.empty() ? std::string() : applySecurityProfile(security_, qos);
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id_), qos);
+  if (participant_ == nullptr && !security_.empty())
+    throw std::runtime_error("cannot create DDS participant '" + name_ + "' on domain " + std::to_string(domain_id_) +
+                             ": Fast DDS refuses the security profile " + security_ + ": its permissions.p7s needs a grant for '" +
+                             subject + "' valid now for domain " + std::to_string(domain_id_) +
+                             ", and its governance.p7s a rule for that domain");
   if (participant_ == nullptr)
-    throw std::runtime_error("cannot create DDS participant '" + name_ + "' on domain " +
-                             std::to_string(domain_id_));
+    throw std::runtime_error("cannot create DDS participant '" + name_ + "' on domain " + std::to_string(domain_id_));
+  // Fast DDS has just created this participant's shared-memory segment and ports, readable by
+  // every local user (shm_permissions.hpp).
+  restrictSharedMemoryFiles();
 }
 
 fdds::Topic& Participant::topic(const std::string& name, fdds::TypeSupport type) {

@@ -4,18 +4,29 @@
 // cort_dds, to show what any other DDS application needs: the IDL, the topic name
 // "cort/tracks" and a compatible QoS (services/dds/README.md). Prints one line per message:
 //   STREAM FRAME N_TRACKS
+// With --security DIR (or CORT_SECURITY) it joins a secured CORT domain: the nine dds.sec.*
+// participant properties below are all a Fast DDS program needs (deploy/security/README.md; a
+// `viewer` profile of deploy/security/make-security.sh may subscribe cort/tracks).
 
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
 #include <thread>
 
+#include <dirent.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -50,15 +61,59 @@ struct TracksPrinter : fdds::DataReaderListener {
 };
 
 void usage(std::ostream& out) {
-  out << "usage: cort-track-subscriber [--domain N] [--count N] [--version]\n"
+  out << "usage: cort-track-subscriber [--domain N] [--security DIR] [--count N] [--version]\n"
          "Prints 'STREAM FRAME N_TRACKS' for each message on the DDS topic cort/tracks.\n"
-         "  --domain N  DDS domain id, 0..232 (default: $CORT_DOMAIN_ID or 0)\n"
-         "  --count N   exit after N messages (default: run until SIGINT/SIGTERM)\n"
-         "  --version   print the version and exit\n"
-         "  --help      this text\n"
+         "  --domain N      DDS domain id, 0..232 (default: $CORT_DOMAIN_ID or 0)\n"
+         "  --security DIR  DDS Security profile directory, e.g. the viewer one of\n"
+         "                  deploy/security/make-security.sh (default: $CORT_SECURITY, else none)\n"
+         "  --count N       exit after N messages (default: run until SIGINT/SIGTERM)\n"
+         "  --version       print the version and exit\n"
+         "  --help          this text\n"
          "DDS transports and discovery: the Fast DDS XML profiles of $FASTRTPS_DEFAULT_PROFILES_FILE\n"
          "(deploy/dds/README.md).\n"
          "Exit status: 0 on success, 1 on a DDS failure, 2 on bad options.\n";
+}
+
+// DDS Security with Fast DDS's builtin plugins: the profile's six files as file:///absolute URIs.
+// Fast DDS checks them when the participant is created; a missing one is named here first.
+bool applySecurity(const std::string& dir, fdds::DomainParticipantQos& qos) {
+  const std::filesystem::path root = std::filesystem::absolute(dir).lexically_normal();
+  const std::pair<const char*, const char*> files[] = {
+      {"dds.sec.auth.builtin.PKI-DH.identity_ca", "identity_ca.pem"},
+      {"dds.sec.auth.builtin.PKI-DH.identity_certificate", "cert.pem"},
+      {"dds.sec.auth.builtin.PKI-DH.private_key", "key.pem"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions_ca", "permissions_ca.pem"},
+      {"dds.sec.access.builtin.Access-Permissions.governance", "governance.p7s"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions", "permissions.p7s"}};
+  auto& properties = qos.properties().properties();
+  properties.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  properties.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  properties.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  for (const auto& [property, name] : files) {
+    const std::filesystem::path file = root / name;
+    if (!std::ifstream(file)) {
+      std::cerr << "cort-track-subscriber: security profile: " << file.string() << ": cannot read it\n";
+      return false;
+    }
+    properties.emplace_back(property, "file://" + file.string());
+  }
+  return true;
+}
+
+// Fast DDS 2.9 makes its /dev/shm segments 0644 whatever the umask: take group and other access
+// off this user's, as every CORT process does (services/dds/include/cort/dds/shm_permissions.hpp).
+void restrictSharedMemoryFiles() {
+  DIR* dir = opendir("/dev/shm");
+  if (dir == nullptr) return;
+  while (const dirent* entry = readdir(dir)) {
+    struct stat st {};
+    if (std::strstr(entry->d_name, "fastrtps_") == nullptr && std::strstr(entry->d_name, "fast_datasharing_") == nullptr)
+      continue;
+    if (fstatat(dirfd(dir), entry->d_name, &st, AT_SYMLINK_NOFOLLOW) == 0 && S_ISREG(st.st_mode) &&
+        st.st_uid == geteuid() && (st.st_mode & (S_IRWXG | S_IRWXO)) != 0)
+      fchmodat(dirfd(dir), entry->d_name, st.st_mode & S_IRWXU, 0);
+  }
+  closedir(dir);
 }
 
 bool parseNumber(const char* text, long max, long& value) {
@@ -76,6 +131,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   long count = 0;
+  std::string security;
+  if (const char* env = std::getenv("CORT_SECURITY"); env != nullptr) security = env;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {
@@ -86,11 +143,15 @@ int main(int argc, char** argv) {
       std::cout << "cort-track-subscriber " << CORT_VERSION << "\n";
       return 0;
     }
-    const bool takes_value = arg == "--domain" || arg == "--count";
+    const bool takes_value = arg == "--domain" || arg == "--count" || arg == "--security";
     if (!takes_value || i + 1 >= argc) {
       std::cerr << "cort-track-subscriber: " << (takes_value ? "missing value for " : "unknown option ") << arg << "\n";
       usage(std::cerr);
       return 2;
+    }
+    if (arg == "--security") {
+      security = argv[++i];
+      continue;
     }
     long& target = arg == "--domain" ? domain : count;
     if (!parseNumber(argv[++i], arg == "--domain" ? 232 : 1000000000L, target)) {
@@ -115,12 +176,16 @@ int main(int argc, char** argv) {
     return 1;
   }
   factory->load_profiles();
+  fdds::DomainParticipantQos participant_qos = factory->get_default_participant_qos();
+  if (!security.empty() && !applySecurity(security, participant_qos)) return 1;
   fdds::DomainParticipant* participant =
-      factory->create_participant(static_cast<fdds::DomainId_t>(domain), fdds::PARTICIPANT_QOS_DEFAULT);
+      factory->create_participant(static_cast<fdds::DomainId_t>(domain), participant_qos);
   if (participant == nullptr) {
-    std::cerr << "cort-track-subscriber: cannot create a participant on domain " << domain << "\n";
+    std::cerr << "cort-track-subscriber: cannot create a participant on domain " << domain
+              << (security.empty() ? "" : " with the security profile " + security) << "\n";
     return 1;
   }
+  restrictSharedMemoryFiles();
   int status = 0;
   TracksPrinter printer;
   printer.limit = count;

@@ -9,6 +9,7 @@
 //   -t,--threads N            worker threads; 0 = one per core
 //   --print-config            print the effective configuration and exit
 //   --domain N                DDS domain id 0..232 (else $CORT_DOMAIN_ID, else 0)
+//   --security DIR            DDS Security profile directory (else $CORT_SECURITY, else none)
 //   --busy-poll               wait for DDS input by polling instead of sleeping
 //   -q,--quiet                fewer lines (what each tool drops is in its help)
 //   --stats FILE              write the run's summary as JSON (stats_file.hpp)
@@ -32,6 +33,7 @@ struct CommonOptions {
   std::string mode;                    // empty: the configuration's `mode`
   int threads = -1;                    // -1: the configuration's `threads`
   int domain = -1;                     // -1: $CORT_DOMAIN_ID, else 0 (resolved by cort_dds)
+  std::string security;                // empty: $CORT_SECURITY, else unsecured (resolved by cort_dds)
   bool busy_poll = false;
   bool quiet = false;
   bool print_config = false;
@@ -50,6 +52,7 @@ enum CommonOption : unsigned {
   kBusyPoll = 1u << 7,
   kQuiet = 1u << 8,
   kStats = 1u << 9,
+  kSecurity = 1u << 10,
   // What building a tracker configuration takes (effectiveConfig()).
   kTrackerConfig = kConfig | kSet | kGroups | kMode | kThreads | kPrintConfig,
 };

@@ -10,7 +10,11 @@
 // Deploy-time configuration: Fast DDS XML profiles (FASTRTPS_DEFAULT_PROFILES_FILE, or
 // DEFAULT_FASTRTPS_PROFILES.xml in the working directory; deploy/dds/ has CORT's) are loaded
 // before the first participant, and the participant starts from the default profile's QoS
-// (transports, locators, discovery, buffers...). CORT sets only its name and the domain id.
+// (transports, locators, discovery, buffers...). CORT sets only its name and the domain id, and
+// with a security profile (security_profile.hpp) the dds.sec.* properties.
+//
+// Shared memory: right after creating the participant, CORT takes the group and other
+// permissions off Fast DDS's /dev/shm files (shm_permissions.hpp), which Fast DDS makes 0644.
 
 #include <functional>
 #include <map>
@@ -44,9 +48,10 @@ class Participant {
  public:
   // The default XML profile's participant QoS (Fast DDS's default: shared memory + UDPv4 on every
   // interface) with `name`. `domain_id` < 0 means resolveDomainId(); a profile's domainId is not
-  // used. Throws std::runtime_error if the profiles do not load (loadProfiles) or the participant
-  // cannot be created.
-  explicit Participant(const std::string& name, int domain_id = -1);
+  // used. `security`: a security profile directory; empty means resolveSecurityDir() ($CORT_SECURITY,
+  // else unsecured). Throws std::runtime_error if the profiles do not load (loadProfiles), a file
+  // of the security profile is missing or bad (naming it), or the participant cannot be created.
+  explicit Participant(const std::string& name, int domain_id = -1, const std::string& security = {});
   ~Participant();
 
   Participant(const Participant&) = delete;
@@ -54,6 +59,8 @@ class Participant {
 
   eprosima::fastdds::dds::DomainParticipant& get() const { return *participant_; }
   int domainId() const { return domain_id_; }
+  // The security profile directory it runs with; empty: unsecured.
+  const std::string& securityProfile() const { return security_; }
 
   // The participant's topic `name` of type PubSubType, created (and the type registered) on first
   // use. Fast DDS allows one Topic object per name per participant, so a writer and a reader of
@@ -76,6 +83,7 @@ class Participant {
  private:
   std::string name_;
   int domain_id_;
+  std::string security_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   std::mutex topics_mutex_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;

@@ -91,7 +91,11 @@ class Writer {
     writer_ = publisher_->create_datawriter(&topic, writerQos(*publisher_, topic_name_, qos), &listener_);
     if (writer_ == nullptr) {
       participant_.get().delete_publisher(publisher_);
-      throw std::runtime_error("cannot create writer for " + topic_name_ + " (inconsistent QoS?)");
+      throw std::runtime_error("cannot create writer for " + topic_name_ +
+                               (participant_.securityProfile().empty()
+                                    ? std::string(" (inconsistent QoS?)")
+                                    : " (inconsistent QoS, or the permissions of " + participant_.securityProfile() +
+                                          " do not let it publish this topic?)"));
     }
   }
 
@@ -244,7 +248,11 @@ class Reader {
     reader_ = subscriber_->create_datareader(&topic, readerQos(*subscriber_, topic_name_, qos), &listener_);
     if (reader_ == nullptr) {
       participant_.get().delete_subscriber(subscriber_);
-      throw std::runtime_error("cannot create reader for " + topic_name_ + " (inconsistent QoS?)");
+      throw std::runtime_error("cannot create reader for " + topic_name_ +
+                               (participant_.securityProfile().empty()
+                                    ? std::string(" (inconsistent QoS?)")
+                                    : " (inconsistent QoS, or the permissions of " + participant_.securityProfile() +
+                                          " do not let it subscribe this topic?)"));
     }
   }
 
