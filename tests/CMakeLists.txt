@@ -161,6 +161,19 @@ if(TARGET cort_dds)
   target_link_libraries(dds_profile_test PRIVATE cort_dds)
   target_compile_definitions(dds_profile_test PRIVATE CORT_PING_BIN="$<TARGET_FILE:cort-ping>")
   add_dependencies(dds_profile_test cort-ping)
+  # DDS Security (deploy/security/): the secured pipeline against a plain participant, another CA's
+  # and identities without a grant; /dev/shm modes; bad profiles; secured cort-ping (domains
+  # 205-208). The profiles are made by deploy/security/make-security.sh (openssl) in a scratch dir.
+  cort_add_test(security_test integration/security_test.cpp)
+  target_link_libraries(security_test PRIVATE cort_dds)
+  target_compile_definitions(security_test PRIVATE
+    CORT_REPLAY_BIN="$<TARGET_FILE:cort-replay>"
+    CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"
+    CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
+    CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>"
+    CORT_SUBSCRIBER_BIN="$<TARGET_FILE:cort-track-subscriber>"
+    CORT_PING_BIN="$<TARGET_FILE:cort-ping>")
+  add_dependencies(security_test cort-replay cort-record cort-tracker cort-solver cort-track-subscriber cort-ping cort-track cort-synth)
   # Incompatible QoS reported once per endpoint with the policy's name (this test process and
   # cort-tracker, domains 135 and 136).
   cort_add_test(dds_incompatible_qos_test integration/dds_incompatible_qos_test.cpp)

@@ -70,6 +70,7 @@ class ChildProcess {
     return exit_code_;
   }
 
+  pid_t pid() const { return pid_; }  // -1 once it has exited
   void signal(int sig) const {
     if (pid_ > 0) ::kill(pid_, sig);
   }

@@ -63,12 +63,23 @@ TEST(CommonOptions, OnlyTheChosenOptionsExist) {
   for (const char* name : {"--config", "--set", "--groups", "--mode", "--threads", "--print-config", "--stats",
                            "--version"})
     EXPECT_NO_THROW(app.get_option(name)) << name;
-  for (const char* name : {"--domain", "--busy-poll", "--quiet"}) EXPECT_THROW(app.get_option(name), CLI::OptionNotFound);
+  for (const char* name : {"--domain", "--security", "--busy-poll", "--quiet"})
+    EXPECT_THROW(app.get_option(name), CLI::OptionNotFound);
   app.parse("-c x.yaml --set a=1 --set b=2 -g g -t 2", /*program_name_included=*/false);
   EXPECT_EQ(o.config, "x.yaml");
   EXPECT_EQ(o.overrides, (std::vector<std::string>{"a=1", "b=2"}));
   EXPECT_EQ(o.groups, "g");
   EXPECT_EQ(o.threads, 2);
+}
+
+TEST(CommonOptions, SecurityTakesAProfileDirectory) {
+  CLI::App app{"test tool", "cort-test"};
+  cort::app::CommonOptions o;
+  cort::app::addCommonOptions(app, o, cort::app::kDomain | cort::app::kSecurity);
+  EXPECT_EQ(o.security, "") << "none given: cort_dds falls back to CORT_SECURITY";
+  app.parse("--domain 7 --security /etc/cort/security/tracker", /*program_name_included=*/false);
+  EXPECT_EQ(o.domain, 7);
+  EXPECT_EQ(o.security, "/etc/cort/security/tracker");
 }
 
 TEST(StatsFile, WritesTheSummaryWithToolAndVersion) {
