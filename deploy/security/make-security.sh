@@ -120,8 +120,9 @@ EOF
   cat <<EOF
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- CORT's DDS Security governance, made by deploy/security/make-security.sh: every participant
-     authenticated and allowed by its permissions; discovery, liveliness, every message and every
-     topic's submessages and data encrypted. deploy/security/README.md says why. -->
+     authenticated and allowed by its permissions; discovery, liveliness and every topic's
+     submessages and data encrypted. No RTPS-level protection: Fast DDS 2.9.1 aborts on it
+     (deploy/security/README.md says why, and why that is enough). -->
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
   <domain_access_rules>
@@ -133,7 +134,7 @@ EOF
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
-      <rtps_protection_kind>SIGN</rtps_protection_kind>
+      <rtps_protection_kind>NONE</rtps_protection_kind>
       <topic_access_rules>
 EOF
   topic_rule "cort/*"
@@ -150,7 +151,7 @@ install_if_changed "$tmp/governance.xml" "$out/governance.xml" && say "wrote $ou
 sign "$out/governance.xml" "$out/governance.p7s"
 
 # --- one identity and one permissions document per role ---------------------------------------
-iso_date() { date -u -d "$(openssl x509 -in "$1" -noout "-$2" | cut -d= -f2-)" +%Y-%m-%dT%H:%M:%S; }
+iso_date() { date -u -d "$1" +%Y-%m-%dT%H:%M:%S; }
 topics_xml() {
   local topic
   for topic in $1; do printf '              <topic>%s</topic>\n' "$topic"; done
@@ -168,11 +169,13 @@ for role in "${ROLES[@]}"; do
      ! cmp -s <(openssl x509 -in "$dir/cert.pem" -noout -pubkey) <(openssl pkey -in "$dir/key.pem" -pubout); then
     openssl req -new -key "$dir/key.pem" -subj "/O=CORT/CN=cort-$role" -out "$tmp/$role.csr"
     printf 'basicConstraints=critical,CA:FALSE\nkeyUsage=critical,digitalSignature,keyAgreement\n' >"$tmp/ext"
-    openssl x509 -req -in "$tmp/$role.csr" -CA "$ca_cert" -CAkey "$ca_key" -set_serial "0x$(openssl rand -hex 16)" \
+    openssl x509 -req -in "$tmp/$role.csr" -CA "$ca_cert" -CAkey "$ca_key" -set_serial "0x$(od -An -tx1 -N16 /dev/urandom | tr -d ' \n')" \
       -days "$days" -sha256 -extfile "$tmp/ext" -out "$dir/cert.pem" 2>/dev/null
     say "issued $dir/cert.pem"
   fi
-  subject=$(openssl x509 -in "$dir/cert.pem" -noout -subject -nameopt RFC2253 | sed 's/^subject=//')
+  # One call for the subject (RFC 2253, as Fast DDS matches a grant) and the validity dates.
+  { read -r subject; read -r not_before; read -r not_after; } < <(
+    openssl x509 -in "$dir/cert.pem" -noout -subject -startdate -enddate -nameopt RFC2253 | cut -d= -f2-)
   {
     cat <<EOF
 <?xml version="1.0" encoding="UTF-8"?>
@@ -184,8 +187,8 @@ for role in "${ROLES[@]}"; do
     <grant name="cort-$role">
       <subject_name>$subject</subject_name>
       <validity>
-        <not_before>$(iso_date "$dir/cert.pem" startdate)</not_before>
-        <not_after>$(iso_date "$dir/cert.pem" enddate)</not_after>
+        <not_before>$(iso_date "$not_before")</not_before>
+        <not_after>$(iso_date "$not_after")</not_after>
       </validity>
       <allow_rule>
         <domains>

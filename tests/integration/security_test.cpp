@@ -211,6 +211,14 @@ TEST(Security, ProfileScriptMakesEveryRoleAndIsIdempotent) {
   EXPECT_NE(recorder.find("<topic>cort/tracks</topic>"), std::string::npos);
   EXPECT_EQ(recorder.find("cort/detections"), std::string::npos);
   EXPECT_NE(recorder.find("<subject_name>CN=cort-recorder,O=CORT</subject_name>"), std::string::npos) << recorder;
+  // No RTPS-level protection: with it, Fast DDS 2.9.1 aborts a secured cort-tracker at full speed
+  // (an assertion in add_statistics_submessage: an encoded full message leaves no room for the
+  // statistics submessage; deploy/security/README.md).
+  const std::string governance = readFile(dir / "sec" / "governance.xml");
+  EXPECT_NE(governance.find("<rtps_protection_kind>NONE</rtps_protection_kind>"), std::string::npos) << governance;
+  EXPECT_NE(governance.find("<allow_unauthenticated_participants>false</allow_unauthenticated_participants>"),
+            std::string::npos);
+  EXPECT_NE(governance.find("<data_protection_kind>ENCRYPT</data_protection_kind>"), std::string::npos);
   // Never into the source tree unless asked: no argument is a usage error that writes nothing.
   EXPECT_EQ(runCommand(kScript).exit_code, 2);
 }
