@@ -36,6 +36,9 @@ Options:
                     (--busy-poll on each: no wake-up latency, cores kept busy)
   --only LIST       comma list of scenarios to run: ping,threads,remote (default: all)
   --domain N        DDS domain id (default 77); every process of the run uses it
+  --security DIR    DDS Security: every process runs with its role's profile DIR/ROLE, DIR being
+                    what deploy/security/make-security.sh made (authenticated, encrypted);
+                    tools/bench-security.sh compares secured and plain runs
   --out DIR         work and result folder (default out/bench-pipeline)
   -h, --help        this text
 
@@ -57,6 +60,7 @@ embeddings=0
 busy=()
 only="ping,threads,remote"
 domain=77
+security=""
 out="$root/out/bench-pipeline"
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -66,6 +70,7 @@ while [[ $# -gt 0 ]]; do
     --busy-poll) busy=(--busy-poll); shift ;;
     --only) only="$2"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
+    --security) security="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "bench-pipeline: unknown option '$1' (see --help)" >&2; exit 2 ;;
@@ -90,6 +95,17 @@ if grep -q 'CMAKE_BUILD_TYPE:STRING=Release' "$build/CMakeCache.txt" 2>/dev/null
   build_type=$(sed -n 's/^CMAKE_BUILD_TYPE:STRING=//p' "$build/CMakeCache.txt" 2>/dev/null || true)
   echo "bench-pipeline: warning: the build is '${build_type:-unknown}', not Release: figures are not representative" >&2
 fi
+
+# --security DIR: each process's role profile (deploy/security/README.md), e.g. $(sec tracker).
+if [[ -n "$security" ]]; then
+  security="$(cd "$security" && pwd)" || { echo "bench-pipeline: --security: no directory '$security'" >&2; exit 2; }
+fi
+sec() { [[ -z "$security" ]] || printf -- '--security\n%s\n' "$security/$1"; }
+mapfile -t sec_ping < <(sec ping)
+mapfile -t sec_replay < <(sec replay)
+mapfile -t sec_tracker < <(sec tracker)
+mapfile -t sec_solver < <(sec solver)
+mapfile -t sec_record < <(sec recorder)
 
 # The loopback-only DDS profile unless the caller chose one (deploy/dds/README.md).
 export FASTRTPS_DEFAULT_PROFILES_FILE="${FASTRTPS_DEFAULT_PROFILES_FILE:-$root/deploy/dds/loopback.xml}"
@@ -148,7 +164,7 @@ add_row() {  # scenario pace frames received p50 p99 max fps extra
 run_ping() {  # pace_name rate frames
   local name="$1" rate="$2" n="$3" j="$out/ping-$1.json"
   echo "bench-pipeline: ping $name ($n messages)..." >&2
-  "$ping" --rate "$rate" --count "$n" --detections 10 --domain "$domain" --stats "$j" "${busy[@]}" >"$out/ping-$name.log" 2>&1 ||
+  "$ping" --rate "$rate" --count "$n" --detections 10 --domain "$domain" --stats "$j" "${busy[@]}" "${sec_ping[@]}" >"$out/ping-$name.log" 2>&1 ||
     { echo "bench-pipeline: cort-ping failed:" >&2; cat "$out/ping-$name.log" >&2; exit 1; }
   add_row ping "$name" "$n" "$(json_num "$j" received)" "$(json_num "$j" latency_us.p50)" "$(json_num "$j" latency_us.p99)" \
     "$(json_num "$j" latency_us.max)" "$(json_num "$j" arrival_fps)" "one hop, no tracking"
@@ -163,12 +179,12 @@ run_pipeline() {  # mode(threads|remote) pace_name replay_pace_args frames
   if (( embeddings )); then emb_replay=(-e "$input/embeddings.csv"); emb_tracker=(--embeddings --join-wait-ms 50); fi
   pids=()
   "$record" -o "$dir/live" --latency --expect-frames "$n" --domain "$domain" --idle-timeout 30 \
-    --stats "$dir/record.json" -q "${busy[@]}" >"$dir/record.log" 2>&1 &
+    --stats "$dir/record.json" -q "${busy[@]}" "${sec_record[@]}" >"$dir/record.log" 2>&1 &
   local rec=$!
   pids+=("$rec")
   if [[ "$mode" == remote ]]; then
     for g in "${groups[@]}"; do
-      "$solver" --group "$g" --domain "$domain" "${busy[@]}" >"$dir/solver-$g.log" 2>&1 &
+      "$solver" --group "$g" --domain "$domain" "${busy[@]}" "${sec_solver[@]}" >"$dir/solver-$g.log" 2>&1 &
       pids+=($!)
     done
     remote=(--remote-groups all --wait-solvers 30 --solver-timeout-ms 2000)
@@ -176,12 +192,12 @@ run_pipeline() {  # mode(threads|remote) pace_name replay_pace_args frames
   # Start-up chain: the tracker subscribes to detections only once the recorder (and the solvers)
   # are matched, and cort-replay waits for the tracker's readers, so no frame is published early.
   "$tracker" -c "$config" --frames "$n" --domain "$domain" --wait-subscribers 1 --wait-timeout 30 --idle-timeout 20 --lossless \
-    --stats "$dir/tracker.json" "${emb_tracker[@]}" "${remote[@]}" "${busy[@]}" >"$dir/tracker.log" 2>&1 &
+    --stats "$dir/tracker.json" "${emb_tracker[@]}" "${remote[@]}" "${busy[@]}" "${sec_tracker[@]}" >"$dir/tracker.log" 2>&1 &
   local trk=$!
   pids+=("$trk")
   # shellcheck disable=SC2086
   "$replay" "$input/detections.txt" "${emb_replay[@]}" -c "$config" --domain "$domain" --wait-timeout 60 -q \
-    --stream bench $pace >"$dir/replay.log" 2>&1 ||
+    --stream bench "${sec_replay[@]}" $pace >"$dir/replay.log" 2>&1 ||
     { echo "bench-pipeline: cort-replay failed:" >&2; cat "$dir/replay.log" >&2; exit 1; }
   wait "$trk" || { echo "bench-pipeline: cort-tracker failed:" >&2; cat "$dir/tracker.log" >&2; exit 1; }
   wait "$rec" || { echo "bench-pipeline: cort-record failed:" >&2; cat "$dir/record.log" >&2; exit 1; }
@@ -226,7 +242,7 @@ want remote && run_pipeline remote max "--max-speed" "$frames_max"
 {
   echo "CORT pipeline benchmark, $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, build $build_type,"
   echo "synthetic scene ~10 detections/frame, $( (( embeddings )) && echo "with 16-d embeddings" || echo "no embeddings (IoU-only)"), $( (( ${#busy[@]} )) && echo "busy polling" || echo "blocking waits")."
-  echo "DDS profile: $FASTRTPS_DEFAULT_PROFILES_FILE."
+  echo "DDS profile: $FASTRTPS_DEFAULT_PROFILES_FILE; DDS Security: ${security:-none}."
   echo "Latency = detections published -> tracks received (ping: one bare DDS hop), microseconds."
   echo
   echo "| scenario | pace | frames | received | p50 us | p99 us | max us | frames/s | notes |"
@@ -234,7 +250,7 @@ want remote && run_pipeline remote max "--max-speed" "$frames_max"
   printf '%s\n' "${rows[@]}"
 } | tee "$out/bench.md"
 {
-  echo "{\"date\":\"$(date -u +%Y-%m-%dT%H:%M:%SZ)\",\"cores\":$(nproc),\"build\":\"$build_type\",\"embeddings\":$embeddings,\"busy_poll\":$( (( ${#busy[@]} )) && echo true || echo false),\"dds_profile\":\"$FASTRTPS_DEFAULT_PROFILES_FILE\",\"runs\":["
+  echo "{\"date\":\"$(date -u +%Y-%m-%dT%H:%M:%SZ)\",\"cores\":$(nproc),\"build\":\"$build_type\",\"embeddings\":$embeddings,\"busy_poll\":$( (( ${#busy[@]} )) && echo true || echo false),\"dds_profile\":\"$FASTRTPS_DEFAULT_PROFILES_FILE\",\"security\":\"$security\",\"runs\":["
   (IFS=,; echo "${json_rows[*]}")
   echo "]}"
 } >"$out/bench.json"
