@@ -17,6 +17,7 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools   # DDS service (services/, idl/)
   cyclonedds-dev cyclonedds-tools   # another vendor's DDS: cort-cyclone-peer and its interop test
   clang libclang-rt-14-dev       # fuzz targets (tools/fuzz.sh): clang, libFuzzer, ASan and UBSan runtimes
+  openssl libssl-dev             # DDS Security: deploy/security/make-security.sh, profile checks in cort_dds
 )
 
 missing=()

@@ -64,7 +64,7 @@ TrackerNode::TrackerNode(TrackerNodeOptions options)
     : options_(std::move(options)),
       log_(options_.log != nullptr ? *options_.log : std::cerr),
       pool_(resolveThreadCount(options_.config.threads)),
-      participant_("cort-tracker", options_.domain),
+      participant_("cort-tracker", options_.domain, options_.security),
       joiner_(options_.expect_embeddings, options_.join_wait),
       errors_(log_, "cort-tracker: skipped: ", options_.log_burst) {
   static_assert(app::StreamLimits::kDefaultMaxStreams == static_cast<std::size_t>(dds::kDefaultMaxStreams),

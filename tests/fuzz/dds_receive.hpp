@@ -15,21 +15,22 @@
 #include <fastdds/rtps/common/InstanceHandle.h>
 #include <fastdds/rtps/common/SerializedPayload.h>
 
+#include "cort/dds/guarded_type.hpp"
 #include "cortPubSubTypes.h"
 
 namespace cort::fuzz {
 
-// The type support CORT's readers register for each message (the second argument of their
-// dds::Reader, or the SolverMonitor's topic): what runs on the received bytes. Change it here
+// The type support CORT's readers register for each message (Participant::topic registers the
+// generated type wrapped in dds::GuardedType for every topic): what runs on the received bytes. Change it here
 // when a reader's changes.
 template <typename Message> struct ReaderType;
-template <> struct ReaderType<msg::DetectionFrame> { using type = msg::DetectionFramePubSubType; };
-template <> struct ReaderType<msg::EmbeddingFrame> { using type = msg::EmbeddingFramePubSubType; };
-template <> struct ReaderType<msg::TrackFrame> { using type = msg::TrackFramePubSubType; };
-template <> struct ReaderType<msg::TrackerConfiguration> { using type = msg::TrackerConfigurationPubSubType; };
-template <> struct ReaderType<msg::GroupFrame> { using type = msg::GroupFramePubSubType; };
-template <> struct ReaderType<msg::GroupTracks> { using type = msg::GroupTracksPubSubType; };
-template <> struct ReaderType<msg::SolverStatus> { using type = msg::SolverStatusPubSubType; };
+template <> struct ReaderType<msg::DetectionFrame> { using type = dds::GuardedType<msg::DetectionFramePubSubType>; };
+template <> struct ReaderType<msg::EmbeddingFrame> { using type = dds::GuardedType<msg::EmbeddingFramePubSubType>; };
+template <> struct ReaderType<msg::TrackFrame> { using type = dds::GuardedType<msg::TrackFramePubSubType>; };
+template <> struct ReaderType<msg::TrackerConfiguration> { using type = dds::GuardedType<msg::TrackerConfigurationPubSubType>; };
+template <> struct ReaderType<msg::GroupFrame> { using type = dds::GuardedType<msg::GroupFramePubSubType>; };
+template <> struct ReaderType<msg::GroupTracks> { using type = dds::GuardedType<msg::GroupTracksPubSubType>; };
+template <> struct ReaderType<msg::SolverStatus> { using type = dds::GuardedType<msg::SolverStatusPubSubType>; };
 
 // Deserializes `data` into `sample` with its reader's type support, as a DataReader does; false
 // when the payload does not deserialize (the sample is then not delivered).

@@ -70,13 +70,12 @@ class ChildProcess {
     return exit_code_;
   }
 
+  pid_t pid() const { return pid_; }  // -1 once it has exited
   void signal(int sig) const {
     if (pid_ > 0) ::kill(pid_, sig);
   }
   std::string log() const { return readFile(log_); }
   const std::filesystem::path& logPath() const { return log_; }
-  // The process id while it runs (for /proc/PID), else -1.
-  pid_t pid() const { return pid_; }
 
  private:
   // True once the process has exited (and was reaped).

@@ -53,7 +53,7 @@ RecordNode::RecordNode(RecordNodeOptions options)
       log_(options_.log ? *options_.log : std::cerr),
       // No class table nor output policy of its own: each frame's come from its tracker.
       writer_(createdFolder(options_.output), options_.format, ClassNames(), OutputParams()),
-      participant_("cort-record", options_.domain),
+      participant_("cort-record", options_.domain, options_.security),
       warnings_(log_, "cort-record: warning: ") {
   if (options_.limits.max_streams < 1 || options_.limits.max_streams > app::StreamLimits::kMaxMaxStreams)
     throw std::invalid_argument("max_streams must be 1.." + std::to_string(app::StreamLimits::kMaxMaxStreams));
@@ -76,7 +76,8 @@ bool RecordNode::finished() const {
 
 void RecordNode::run() {
   if (options_.progress)
-    log_ << "cort-record: domain " << summary_.domain << ", recording cort/tracks to " << options_.output << "/\n";
+    log_ << "cort-record: domain " << summary_.domain
+         << (participant_.securityProfile().empty() ? "" : " (secured: " + participant_.securityProfile() + ")") << ", recording cort/tracks to " << options_.output << "/\n";
   while (!finished()) {
     takeConfigurations();
     auto received = reader_->takeReceived(100ms);
