@@ -5,7 +5,7 @@
 # kept as FUZZ_BUILD/findings/<target>-crash-<sha1> (rerun: FUZZ_BUILD/tests/fuzz/<target> FILE).
 #
 #   tools/fuzz.sh [--time SECONDS] [--jobs N] [TARGET...]
-#     --time S   seconds per target (default 10: what tools/test.sh runs in CI)
+#     --time S   seconds per target (default 10; tools/test.sh runs 5 in CI)
 #     --jobs N   targets run at once (default: the number of cores)
 #     TARGET     only these targets (default: all; names as in tests/fuzz, e.g. config_fuzz)
 #   CORT_FUZZ_BUILD_DIR   the build folder (default build-fuzz)
