@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds CORT's libFuzzer targets (tests/fuzz) with clang, AddressSanitizer and UBSan into a
 # build folder of their own, and runs each for a bounded time. Exits 1 if any target finds a
-# crash, a sanitizer error, a leak, a timeout or a broken postcondition; the input that did it is
-# kept as FUZZ_BUILD/findings/<target>-crash-<sha1> (rerun: FUZZ_BUILD/tests/fuzz/<target> FILE).
+# crash, a sanitizer error, a leak, a timeout (60 s) or a broken postcondition; the input that
+# did it is kept as FUZZ_BUILD/findings/<target>-crash-<sha1> (rerun: FUZZ_BUILD/tests/fuzz/<target> FILE).
 #
 #   tools/fuzz.sh [--time SECONDS] [--jobs N] [TARGET...]
 #     --time S   seconds per target (default 10; tools/test.sh runs 5 in CI)
@@ -94,11 +94,13 @@ fi
 [[ -x "$bin/make_message_seeds" ]] && "$bin/make_message_seeds" "$sample" "$seeds" >/dev/null
 
 # --- run ---------------------------------------------------------------------------------------
-# One target: libFuzzer's own limits (a 10 s hang is a finding, as is 2 GB of memory), its final
-# statistics, and a summary line: target, executions, exec/s, coverage, corpus, result.
+# One target: libFuzzer's own limits (an input running 60 s is a finding, as is 2 GB of memory),
+# its final statistics, and a summary line: target, executions, exec/s, coverage, corpus, result.
+# Not less than 60 s: a one-line detection file with frame 9999999 is a sequence of 10^7 frames
+# (io::kMaxFrames, the documented limit), which takes the readers about 15 s under ASan.
 run_one() {
   local t="$1" log="$build/logs/$1.log" status=0
-  nice "$bin/$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  nice "$bin/$t" -max_total_time="$seconds" -timeout=60 -rss_limit_mb=2048 -print_final_stats=1 \
        -artifact_prefix="$build/findings/$t-" "$build/corpus/$t" "$seeds/$t" > "$log" 2>&1 || status=$?
   local execs cov corpus result
   execs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)"

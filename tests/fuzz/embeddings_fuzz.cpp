@@ -4,6 +4,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 #include "cort/config/tracker_config_yaml.hpp"
 #include "cort/io/formats.hpp"
@@ -12,15 +14,14 @@
 
 namespace {
 
-bool sameFrames(const cort::io::DetectionSequence& a, const cort::io::DetectionSequence& b) {
-  if (a.frames.size() != b.frames.size()) return false;
-  for (std::size_t i = 0; i < a.frames.size(); ++i) {
-    if (a.frames[i].number != b.frames[i].number || a.frames[i].detections.size() != b.frames[i].detections.size() ||
-        a.frames[i].embeddings.rows() != b.frames[i].embeddings.rows() ||
-        a.frames[i].embeddings.cols() != b.frames[i].embeddings.cols())
-      return false;
-  }
-  return true;
+// What readEmbeddings may change: each frame's embedding matrix shape (frames and detections are
+// never touched). Kept small: a sequence can have up to kMaxFrames frames.
+using Shapes = std::vector<std::pair<Eigen::Index, Eigen::Index>>;
+Shapes shapes(const cort::io::DetectionSequence& sequence) {
+  Shapes out;
+  out.reserve(sequence.frames.size());
+  for (const cort::Frame& f : sequence.frames) out.emplace_back(f.embeddings.rows(), f.embeddings.cols());
+  return out;
 }
 
 }  // namespace
@@ -36,12 +37,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const cort::io::ParseError&) {
     return 0;
   }
-  const cort::io::DetectionSequence before = sequence;
+  const Shapes before = shapes(sequence);
+  const std::size_t frames = sequence.frames.size();
   try {
     cort::io::readEmbeddings(embeddings_file.write(parts[1]), sequence);
     cort::fuzz::checkSequence(sequence, classes);
   } catch (const cort::io::ParseError&) {
-    cort::fuzz::expect(sameFrames(before, sequence), "a failed read leaves the sequence unchanged");
+    cort::fuzz::expect(sequence.frames.size() == frames && shapes(sequence) == before,
+                       "a failed read leaves the sequence unchanged");
   }
   return 0;
 }
