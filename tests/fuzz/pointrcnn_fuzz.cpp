@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "cort/config/tracker_config_yaml.hpp"
@@ -18,39 +17,53 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A folder of its own under $TMPDIR for this process's files, removed at exit.
-const fs::path& root() {
-  static const fs::path path = [] {
+const char* const kFolders[] = {"Pedestrian", "Car", "Cyclist"};
+
+// A folder of its own under $TMPDIR whose <Class>/0000.txt are symbolic links to in-memory
+// files, present or not as the input says; removed at exit.
+class PointRcnnRoot {
+ public:
+  PointRcnnRoot() {
     std::string pattern = (fs::temp_directory_path() / "cort-fuzz-pointrcnn-XXXXXX").string();
     if (::mkdtemp(pattern.data()) == nullptr) std::abort();
-    std::atexit([] { std::error_code ignored; fs::remove_all(root(), ignored); });
-    for (const char* folder : {"Pedestrian", "Car", "Cyclist"}) fs::create_directory(fs::path(pattern) / folder);
-    return fs::path(pattern);
-  }();
-  return path;
-}
+    root_ = pattern;
+    for (const char* folder : kFolders) fs::create_directory(root_ / folder);
+  }
+  ~PointRcnnRoot() {
+    std::error_code ignored;
+    fs::remove_all(root_, ignored);
+  }
+
+  // Class file i holds `contents`, or does not exist when it is empty.
+  void set(std::size_t i, std::string_view contents) {
+    const fs::path link = root_ / kFolders[i] / "0000.txt";
+    if (!contents.empty()) files_[i].write(contents);
+    if (contents.empty() == present_[i]) {
+      if (present_[i]) fs::remove(link); else fs::create_symlink(files_[i].path(), link);
+      present_[i] = !present_[i];
+    }
+  }
+  std::string path() const { return root_.string(); }
+
+ private:
+  fs::path root_;
+  cort::fuzz::InputFile files_[3];
+  bool present_[3] = {false, false, false};
+};
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static PointRcnnRoot root;
   static const cort::ClassNames classes(cort::config::loadConfigOrPreset("kitti").tracker.classes);
   const auto parts = cort::fuzz::splitParts(data, size, 3);
-  const char* const folders[] = {"Pedestrian", "Car", "Cyclist"};
-  for (std::size_t i = 0; i < 3; ++i) {
-    const fs::path file = root() / folders[i] / "0000.txt";
-    if (i < parts.size() && !parts[i].empty()) {
-      std::ofstream(file, std::ios::binary | std::ios::trunc).write(parts[i].data(), parts[i].size());
-    } else {
-      fs::remove(file);
-    }
-  }
+  for (std::size_t i = 0; i < 3; ++i) root.set(i, i < parts.size() ? parts[i] : std::string_view());
   try {
-    const cort::io::DetectionSequence sequence = cort::io::readPointRcnnSequence(root().string(), "0000", classes);
+    const cort::io::DetectionSequence sequence = cort::io::readPointRcnnSequence(root.path(), "0000", classes);
     cort::fuzz::checkSequence(sequence, classes);
     for (const cort::Frame& frame : sequence.frames)
       for (const cort::Detection& d : frame.detections)
-        cort::fuzz::expect(d.score >= 0.0f && d.score <= 1.0f,
-                           "PointRCNN score mapped into [0, 1]");
+        cort::fuzz::expect(d.score >= 0.0f && d.score <= 1.0f, "PointRCNN score mapped into [0, 1]");
   } catch (const cort::io::ParseError&) {
   }
   return 0;
