@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -90,6 +91,48 @@ TEST(Config, WrongTypesAndRangesAreErrors) {
   EXPECT_NE(errorOf("classes: [a, b]\ngroups: a+c\n").find("'c'"), std::string::npos);
   EXPECT_NE(errorOf("track: [1, 2]\n").find("must be a mapping"), std::string::npos);
   EXPECT_NE(errorOf("track: {in_patience: 2\n").find("test.yaml:"), std::string::npos);  // YAML syntax
+}
+
+// yaml-cpp keeps both entries of a key given twice; the reader used to take the last one (or merge
+// two sections), and to read a file of two documents as its first alone.
+TEST(Config, DuplicateKeysSectionsAndDocumentsNameFileAndLine) {
+  EXPECT_EQ(errorOf("threads: 2\ntrack:\n  in_patience: 1\n  in_patience: 4\n"),
+            "test.yaml:4: duplicate key 'in_patience' (first at line 3)");
+  EXPECT_EQ(errorOf("stage1:\n  max_cost: 0.5\nthreads: 1\nstage1:\n  metric: iou\n"),
+            "test.yaml:4: duplicate key 'stage1' (first at line 1)");
+  EXPECT_EQ(errorOf("threads: 1\nthreads: 1\n"), "test.yaml:2: duplicate key 'threads' (first at line 1)");
+  EXPECT_EQ(errorOf("motion: {std_position: 0.1, std_position: 0.2}\n"),
+            "test.yaml:1: duplicate key 'std_position' (first at line 1)");
+  EXPECT_EQ(errorOf("classes: [a, b]\ngroups:\n  a:\n    track: {in_patience: 1}\n  a:\n    track: {in_patience: 2}\n"),
+            "test.yaml:5: duplicate key 'a' (first at line 3)");
+  EXPECT_EQ(errorOf("classes: [a]\ngroups:\n  - {name: g, classes: [a], name: h}\n"),
+            "test.yaml:3: duplicate key 'name' (first at line 3)");
+  EXPECT_EQ(errorOf("threads: 2\n---\nthreads: 3\n"),
+            "test.yaml:2: a second YAML document; a configuration is one document");
+  EXPECT_EQ(errorOf("threads: 2\n---\n"), "test.yaml:2: a second YAML document; a configuration is one document");
+  // One document, explicitly started or ended, is fine.
+  EXPECT_EQ(parseConfig("---\nthreads: 2\n...\n", "test.yaml").tracker.threads, 2);
+  // In a --set value too (no file line: the value is one line of its own).
+  try {
+    parseConfig("", "f.yaml", {"motion={std_position: 0.1, std_position: 0.2}"});
+    ADD_FAILURE() << "duplicate key in --set accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "--set motion={std_position: 0.1, std_position: 0.2}: the value is not valid "
+                                     "YAML (value:1: duplicate key 'std_position' (first at line 1))");
+  }
+  // And in a file on disk, with its name.
+  const auto path = std::filesystem::temp_directory_path() / "cort_config_test_duplicate.yaml";
+  {
+    std::ofstream out(path);
+    out << "# comment\ntrack:\n  out_patience: 10\ntrack:\n  out_patience: 20\n";
+  }
+  try {
+    loadConfig(path.string());
+    ADD_FAILURE() << "duplicate section accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), path.string() + ":4: duplicate key 'track' (first at line 2)");
+  }
+  std::filesystem::remove(path);
 }
 
 TEST(Config, GroupStrings) {

@@ -10,6 +10,8 @@
 #include <optional>
 #include <sstream>
 
+#include <yaml-cpp/eventhandler.h>
+
 #include "config_nodes.hpp"
 #include "cort/tracker/config_keys.hpp"
 
@@ -336,6 +338,74 @@ void toGroupMapping(YAML::Node& root, const std::string& source) {
   root["groups"] = groupsNode(Reader(source).read(root).tracker, true);
 }
 
+// "SOURCE:LINE: " for a position in `source` (line 0-based in the mark; none when unknown).
+std::string at(const std::string& source, const YAML::Mark& mark) {
+  return source + (mark.line >= 0 ? ":" + std::to_string(mark.line + 1) : "") + ": ";
+}
+
+// Fails on a key given twice in one mapping, at any depth: yaml-cpp keeps both entries, and the
+// reader would silently take the last (or merge two `stage1:` sections). Keys are compared as
+// written; a non-scalar key is the reader's to refuse.
+void requireUniqueKeys(const YAML::Node& n, const std::string& source) {
+  if (n.IsSequence()) {
+    for (const auto& item : n) requireUniqueKeys(item, source);
+    return;
+  }
+  if (!n.IsMap()) return;
+  std::vector<std::pair<std::string, YAML::Mark>> seen;
+  for (const auto& entry : n) {
+    if (entry.first.IsScalar()) {
+      const std::string& name = entry.first.Scalar();
+      for (const auto& [other, mark] : seen) {
+        if (other != name) continue;
+        throw ConfigError(at(source, entry.first.Mark()) + "duplicate key '" + name + "'" +
+                          (mark.line >= 0 ? " (first at line " + std::to_string(mark.line + 1) + ")" : ""));
+      }
+      seen.emplace_back(name, entry.first.Mark());
+    }
+    requireUniqueKeys(entry.second, source);
+  }
+}
+
+// Where each document of `yaml` starts ("---" or its first line): only the positions are kept.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> marks;
+  void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// The one YAML document of `yaml` (a null node for an empty text), with no key given twice.
+// Throws ConfigError "SOURCE:LINE: message" for a syntax error, a duplicate key, or a second
+// document: a file holding two (`---`) would otherwise be read as its first alone.
+YAML::Node loadOneDocument(const std::string& yaml, const std::string& source) {
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(at(source, e.mark) + e.msg);
+  }
+  if (documents.size() > 1) {
+    std::istringstream in(yaml);
+    YAML::Parser parser(in);
+    DocumentStarts starts;
+    while (parser.HandleNextDocument(starts)) {
+    }
+    const YAML::Mark second = starts.marks.size() > 1 ? starts.marks[1] : documents[1].Mark();
+    throw ConfigError(at(source, second) + "a second YAML document; a configuration is one document");
+  }
+  if (documents.empty()) return YAML::Node();
+  requireUniqueKeys(documents.front(), source);
+  return documents.front();
+}
+
 // A copy of `n` that has no positions: an error in a --set value must not point at a line of the
 // file it is applied to.
 YAML::Node withoutMarks(const YAML::Node& n) {
@@ -368,9 +438,9 @@ void applyOverride(YAML::Node& root, const std::string& override_text, const std
   const std::string path = override_text.substr(0, eq);
   YAML::Node value;
   try {
-    value = withoutMarks(YAML::Load(override_text.substr(eq + 1)));
-  } catch (const YAML::Exception& e) {
-    fail("the value is not valid YAML (" + e.msg + ")");
+    value = withoutMarks(loadOneDocument(override_text.substr(eq + 1), "value"));
+  } catch (const ConfigError& e) {
+    fail(std::string("the value is not valid YAML (") + e.what() + ")");
   }
   if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   // A file that is a scalar or a list: yaml-cpp's operator[] below would throw its own exception.
@@ -404,12 +474,7 @@ void applyOverride(YAML::Node& root, const std::string& override_text, const std
 }  // namespace
 
 CortConfig parseConfig(const std::string& yaml, const std::string& source, const std::vector<std::string>& overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
+  YAML::Node root = loadOneDocument(yaml, source);
   for (const auto& o : overrides) {
     applyOverride(root, o, source);
     try {
