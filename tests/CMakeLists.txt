@@ -177,6 +177,11 @@ if(TARGET cort_dds)
       CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>")
     add_dependencies(${test} cort-replay cort-record cort-tracker cort-solver cort-track cort-synth)
   endforeach()
+  # cort-record on frame numbers and stamps across the whole int64 range (domain 224).
+  cort_add_test(record_frame_numbers_test integration/record_frame_numbers_test.cpp)
+  target_link_libraries(record_frame_numbers_test PRIVATE cort_dds)
+  target_compile_definitions(record_frame_numbers_test PRIVATE CORT_RECORD_BIN="$<TARGET_FILE:cort-record>")
+  add_dependencies(record_frame_numbers_test cort-record)
   # Another vendor's DDS: cort-cyclone-peer (Eclipse Cyclone DDS) against cort-replay, cort-tracker
   # and cort-record (domains 170-173).
   if(TARGET cort-cyclone-peer)
