@@ -67,6 +67,8 @@ add_subdirectory(metrics)
 configure_file(app/src/version.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/version.cpp" @ONLY)
 add_library(cort_app
   app/src/common_options.cpp
+  app/src/option_checks.cpp
+  app/src/output_file.cpp
   app/src/effective_config.cpp
   app/src/input_options.cpp
   app/src/sequence_source.cpp

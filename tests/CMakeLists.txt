@@ -43,6 +43,7 @@ cort_add_test(effective_config_test unit/effective_config_test.cpp)
 cort_add_test(result_writer_test unit/result_writer_test.cpp)
 cort_add_test(stream_limits_test unit/stream_limits_test.cpp)
 cort_add_test(run_main_test unit/run_main_test.cpp)
+cort_add_test(option_checks_test unit/option_checks_test.cpp)
 cort_add_test(config_test unit/config_test.cpp)
 cort_add_test(config_keys_test unit/config_keys_test.cpp)
 cort_add_test(group_overrides_test unit/group_overrides_test.cpp)
@@ -89,6 +90,22 @@ if(TARGET cort-tracker)
     CORT_SUBSCRIBER_BIN="$<TARGET_FILE:cort-track-subscriber>"
     CORT_PING_BIN="$<TARGET_FILE:cort-ping>")
   add_dependencies(cli_conventions_test cort-replay cort-record cort-tracker cort-solver cort-track-subscriber cort-ping)
+endif()
+
+# Strict numeric options in every binary, and writers on a full device (CORT_DOMAIN_ID 223: only
+# its cort-ping run creates a participant).
+cort_add_test(strict_options_test integration/strict_options_test.cpp)
+target_compile_definitions(strict_options_test PRIVATE CORT_CONFIG_BIN="$<TARGET_FILE:cort-config>")
+add_dependencies(strict_options_test cort-track cort-eval cort-synth cort-config)
+if(TARGET cort-tracker)
+  target_compile_definitions(strict_options_test PRIVATE
+    CORT_REPLAY_BIN="$<TARGET_FILE:cort-replay>"
+    CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"
+    CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
+    CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>"
+    CORT_SUBSCRIBER_BIN="$<TARGET_FILE:cort-track-subscriber>"
+    CORT_PING_BIN="$<TARGET_FILE:cort-ping>")
+  add_dependencies(strict_options_test cort-replay cort-record cort-tracker cort-solver cort-track-subscriber cort-ping)
 endif()
 
 # The DDS layer is optional (services/ skips itself without Fast DDS). Each DDS test uses its own

@@ -10,6 +10,7 @@
 
 #include "cort/app/common_options.hpp"
 #include "cort/app/effective_config.hpp"
+#include "cort/app/option_checks.hpp"
 #include "cort/app/run_main.hpp"
 #include "cort/app/stats_file.hpp"
 #include "cort/app/stream_limits.hpp"
@@ -87,7 +88,7 @@ int main(int argc, char** argv) {
   app.get_option("--print-config")->description("Print the configuration -c/--set/--groups/--mode give, and exit");
   app.add_option("--wait-config", wait_config,
                  "Without -c: longest wait for a tracker's configuration, seconds (0 = no limit)")
-      ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->type_name("S")->capture_default_str()->check(app::seconds());
   app.get_option("--busy-poll")->description("Poll for frames instead of sleeping: lower latency, one core kept busy");
   app.get_option("--quiet")->description("No start-up line and no summary (errors still go to stderr)");
   app::addStreamLimitOptions(app, options.limits, "its solver is dropped");
@@ -107,7 +108,7 @@ int main(int argc, char** argv) {
       throw app::UsageError("--print-config needs -c, --set, --groups or --mode: without them cort-solver adopts the "
                             "configuration a cort-tracker publishes");
     }
-    options.wait_config = std::chrono::milliseconds(static_cast<long long>(wait_config * 1000.0));
+    options.wait_config = app::toMilliseconds(wait_config);
     options.busy_poll = common.busy_poll;
     options.progress = !common.quiet;
     app::StatsFile stats(common.stats_path, "cort-solver");

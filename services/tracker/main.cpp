@@ -14,6 +14,7 @@
 
 #include "cort/app/common_options.hpp"
 #include "cort/app/effective_config.hpp"
+#include "cort/app/option_checks.hpp"
 #include "cort/app/run_main.hpp"
 #include "cort/app/stats_file.hpp"
 #include "cort/app/stream_limits.hpp"
@@ -133,8 +134,6 @@ bad file of it is an error naming the file (exit 1). Without either: unsecured.
 Exit status: 0 on success (also --help, --version), 1 on bad configuration or DDS failure,
 2 on bad command-line options.)";
 
-std::chrono::milliseconds seconds(double s) { return std::chrono::milliseconds(static_cast<long long>(s * 1000.0)); }
-
 // The start-up line: what this tracker runs.
 void describe(const service::TrackerNode& node, const app::EffectiveConfig& effective,
               const service::TrackerNodeOptions& options, const std::string& reliability) {
@@ -184,20 +183,20 @@ struct TrackerCli {
     app.add_option("--reliability", reliability, "QoS of cort/detections and cort/embeddings: reliable or best-effort")
         ->capture_default_str()->check(CLI::IsMember({"reliable", "best-effort"}));
     app.add_option("--frames", options.max_frames, "Exit after N frames tracked (tests, benchmarks); 0 = run until stopped")
-        ->capture_default_str();
+        ->capture_default_str()->check(app::wholeNumber());
     app.add_option("--idle-timeout", options.idle_timeout_s, "Exit S seconds after the last input, once some came; 0 = never")
-        ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
+        ->type_name("S")->capture_default_str()->check(app::seconds());
     app.add_option("--remote-groups", remote_groups,
                    "Class groups solved by cort-solver processes: all or NAME,NAME (default: none, all local)");
     app.add_option("--solver-timeout-ms", solver_timeout_ms, "Longest wait for a remote solver's answer before failover")
         ->capture_default_str()->check(CLI::Range(1, 600000));
     app.add_option("--wait-solvers", wait_solvers, "Start-up wait for every remote group's solver, seconds")
-        ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
+        ->type_name("S")->capture_default_str()->check(app::seconds());
     app.add_option("--wait-subscribers", options.wait_subscribers,
                    "Subscribe to the input only once N cort/tracks readers are matched (0 = at once)")
         ->capture_default_str()->check(CLI::Range(0, 1000));
     app.add_option("--wait-timeout", wait_timeout, "Longest --wait-subscribers wait, seconds; then start anyway")
-        ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
+        ->type_name("S")->capture_default_str()->check(app::seconds());
     app.add_flag("--lossless", options.lossless,
                  "cort/tracks waits for the slowest reader instead of letting it lose frames (recording a replay)");
     app::addStreamLimitOptions(app, options.limits, "its run ends as with end_of_stream and its state is freed");
@@ -213,8 +212,8 @@ struct TrackerCli {
         reliability == "best-effort" ? cort::dds::Reliability::BestEffort : cort::dds::Reliability::Reliable;
     options.remote_groups = app::splitList(remote_groups);
     options.solver_timeout = std::chrono::milliseconds(solver_timeout_ms);
-    options.wait_solvers = seconds(wait_solvers);
-    options.wait_subscribers_timeout = seconds(wait_timeout);
+    options.wait_solvers = app::toMilliseconds(wait_solvers);
+    options.wait_subscribers_timeout = app::toMilliseconds(wait_timeout);
     options.max_frame_gap = max_frame_gap;
   }
 };

@@ -10,6 +10,10 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "cort/app/output_file.hpp"
+#include "cort/app/stats_file.hpp"
 #include "cort/io/formats.hpp"
 #include "cort/tracker/tracker.hpp"
 #include "integration/run_command.hpp"
@@ -112,6 +116,47 @@ TEST(ResultFile, AnUnwritablePathIsAnErrorNamingIt) {
     FAIL() << "no error";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("/proc/nonexistent"), std::string::npos) << e.what();
+  }
+}
+
+// A full disk shows only when the stream is flushed: close() says so, naming the file, so
+// cort-track and cort-record exit 1 instead of leaving a short file behind.
+TEST(ResultFile, AFullDeviceIsAnErrorAtCloseNamingTheFile) {
+  ResultFile file("/dev/full", ResultFormat::Mot, classes(), OutputParams{});
+  file.writeFrame(1, {report(1, TrackState::Effective)});
+  try {
+    file.close();
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "/dev/full: write failed");
+  }
+}
+
+TEST(OutputFile, AFullDeviceIsAnErrorNamingTheFile) {
+  EXPECT_NO_THROW(cort::app::writeFile(fs::temp_directory_path() / "cort_output_file_test.txt",
+                                       [](std::ostream& out) { out << "text\n"; }));
+  fs::remove(fs::temp_directory_path() / "cort_output_file_test.txt");
+  try {
+    cort::app::writeFile("/dev/full", [](std::ostream& out) { out << "a short text that sits in the buffer\n"; });
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "/dev/full: cannot write");
+  }
+  try {
+    cort::app::writeFile("/proc/nonexistent/x.json", [](std::ostream&) {});
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "/proc/nonexistent/x.json: cannot create the file");
+  }
+}
+
+TEST(StatsFile, AFullDeviceIsAnErrorNamingTheFile) {
+  cort::app::StatsFile stats("/dev/full", "result_writer_test");
+  try {
+    stats.write(nlohmann::json{{"frames", 1}});
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "/dev/full: cannot write the --stats file");
   }
 }
 

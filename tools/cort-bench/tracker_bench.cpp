@@ -6,7 +6,6 @@
 #include <benchmark/benchmark.h>
 
 #include <cstring>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <string>
@@ -14,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cort/app/output_file.hpp"
 #include "cort/app/version.hpp"
 #include "cort/synth/synthetic_scene.hpp"
 #include "cort/tracker/tracker.hpp"
@@ -160,7 +160,7 @@ int main(int argc, char** argv) {
                    "  --benchmark_repetitions=N, --benchmark_min_time=S: see Google Benchmark.\n"
                    "  --version           print the version and exit\n"
                    "Build Release (-O3) before quoting any figure. Exit status: 0 on success, 2 on an\n"
-                   "unknown option.\n";
+                   "unknown option, 1 when --ratios_out cannot be written.\n";
       return 0;
     } else {
       args.push_back(argv[i]);
@@ -198,7 +198,13 @@ int main(int argc, char** argv) {
                    {"cort_1thread_over_2threads", c2 > 0 ? c1 / c2 : 0.0},
                    {"monolithic_over_cort_2threads", c2 > 0 ? mono / c2 : 0.0}});
   }
-  std::ofstream(ratios_out) << out.dump(2) << "\n";
-  std::printf("ratios written to %s\n", ratios_out.c_str());
+  try {
+    cort::app::writeFile(ratios_out, [&](std::ostream& file) { file << out.dump(2) << "\n"; });
+    std::printf("ratios written to %s\n", ratios_out.c_str());
+    cort::app::flushStandardOutput();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cort-bench: error: %s\n", e.what());
+    return 1;
+  }
   return 0;
 }

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cort/app/output_file.hpp"
 #include "cort/config/config_reference.hpp"
 #include "cort/config/presets.hpp"
 #include "cort/config/tracker_config_yaml.hpp"
@@ -36,11 +37,6 @@ std::string readFile(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
-}
-
-void writeFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!(out << text) || !out.flush()) throw std::runtime_error(path + ": cannot write");
 }
 
 // The loaded configuration, checked under its own mode (mode monolithic leaves one group, "all").
@@ -96,7 +92,7 @@ int main(int argc, char** argv) {
       } else {
         const std::string before = readFile(update);
         const std::string after = cort::config::withKeyReference(before);
-        if (after != before) writeFile(update, after);
+        if (after != before) cort::app::writeFile(update, [&](std::ostream& out) { out << after; });
         std::cerr << "cort-config: " << update << (after == before ? " is up to date\n" : " updated\n");
       }
     } else if (*schema) {
@@ -104,6 +100,7 @@ int main(int argc, char** argv) {
     } else if (*check_command) {
       check(config_name, overrides);
     }
+    cort::app::flushStandardOutput();  // `cort-config schema > /dev/full` is a failure
   } catch (const std::exception& e) {
     std::cerr << "cort-config: " << e.what() << "\n";
     return 1;

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -18,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cort/app/common_options.hpp"
+#include "cort/app/output_file.hpp"
 #include "cort/app/run_main.hpp"
 #include "cort/io/formats.hpp"
 #include "cort/metrics/evaluation.hpp"
@@ -313,9 +313,7 @@ void writeJson(const std::string& path, const Options& opt, const EvaluationResu
   j["classes"] = classes;
   j["cls_comb_cls_av"] = toJson(results.class_averaged);
   j["cls_comb_det_av"] = toJson(results.det_averaged);
-  std::ofstream out(path);
-  out << j.dump(2) << "\n";
-  if (!out) throw std::runtime_error(path + ": cannot write JSON");
+  cort::app::writeFile(path, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
 }
 
 std::string csvNumber(double v, bool is_count) {
@@ -327,8 +325,7 @@ std::string csvNumber(double v, bool is_count) {
 
 // TrackEval's detailed CSV columns (float fields, integer fields, then every array field per
 // alpha as NAME___<int(100 * alpha)> and its mean as NAME___AUC), with class and seq first.
-void writeCsv(const std::string& path, const EvaluationResults& results) {
-  std::ofstream out(path);
+void writeCsvRows(std::ostream& out, const EvaluationResults& results) {
   const MetricResults empty;
   std::vector<std::string> header = {"class", "seq"};
   for (const NamedValue& f : empty.hota.scalarFields()) header.push_back(f.name);
@@ -363,7 +360,10 @@ void writeCsv(const std::string& path, const EvaluationResults& results) {
   }
   row("cls_comb_cls_av", "COMBINED", results.class_averaged);
   row("cls_comb_det_av", "COMBINED", results.det_averaged);
-  if (!out) throw std::runtime_error(path + ": cannot write CSV");
+}
+
+void writeCsv(const std::string& path, const EvaluationResults& results) {
+  cort::app::writeFile(path, [&](std::ostream& out) { writeCsvRows(out, results); });
 }
 
 int run(const Options& opt) {

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cort/app/common_options.hpp"
+#include "cort/app/option_checks.hpp"
 #include "cort/app/run_main.hpp"
 #include "cort/app/stats_file.hpp"
 #include "cort/dds/participant.hpp"
@@ -52,7 +53,7 @@ int main(int argc, char** argv) {
   tools::PingPublisherOptions& pub = options.publisher;
   std::string reliability = "reliable";
   app.add_option("--rate", pub.rate_hz, "Messages per second; 0 = as fast as flow control allows")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(app::nonNegativeNumber(1e6));
   app.add_option("--count", pub.count, "Messages to send")->capture_default_str()->check(CLI::Range(1, 10000000));
   app.add_option("--detections", pub.detections, "Boxes per message")->capture_default_str()->check(CLI::Range(0, 100000));
   app.add_option("--reliability", reliability, "reliable or best-effort")

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cort/app/common_options.hpp"
+#include "cort/app/option_checks.hpp"
 #include "cort/app/run_main.hpp"
 #include "cort/app/stats_file.hpp"
 #include "cort/app/stream_limits.hpp"
@@ -98,10 +99,11 @@ int main(int argc, char** argv) {
   app.get_option("--busy-poll")->description("Poll for tracks instead of sleeping: lower latency, one core kept busy");
   app.get_option("--quiet")->description("Only the summary line");
   app.add_flag("--echo", options.echo, "Print each Tracks message: stream frame ntracks total_us");
-  app.add_option("--count", options.count, "Exit after N Tracks messages (0 = no limit)");
-  app.add_option("--expect-frames", options.expect_frames, "Exit once N frames (over all streams) were written (0 = no limit)");
+  app.add_option("--count", options.count, "Exit after N Tracks messages (0 = no limit)")->check(app::wholeNumber());
+  app.add_option("--expect-frames", options.expect_frames, "Exit once N frames (over all streams) were written (0 = no limit)")
+      ->check(app::wholeNumber());
   app.add_option("--idle-timeout", options.idle_timeout_s, "Exit after S seconds without messages, once one arrived (0 = never)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(app::seconds());
   app.add_flag("--latency", options.latency, "Measure now - stamp_ns per message; print p50/p99/max (us) at exit");
   app::addStreamLimitOptions(app, options.limits, "its file is closed");
 

@@ -2,9 +2,11 @@
 // recorded rate or faster, so the tracker service can be run on datasets as if from a camera.
 // The work is ReplayNode's (replay_node.hpp); main parses, builds, runs and prints.
 
+#include <charconv>
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -13,6 +15,7 @@
 #include "cort/app/common_options.hpp"
 #include "cort/app/effective_config.hpp"
 #include "cort/app/input_options.hpp"
+#include "cort/app/option_checks.hpp"
 #include "cort/app/run_main.hpp"
 #include "cort/app/stats_file.hpp"
 #include "cort/app/stream_limits.hpp"
@@ -72,12 +75,24 @@ Exit status: 0 on success (also --help, --version), 1 on bad input or configurat
 failure, 2 on bad command-line options, 130 when interrupted (SIGINT/SIGTERM: it still shuts
 down cleanly, prints the summary and writes --stats).)";
 
+// --rate and --speed are in [kMinRate, kMaxRate]: their product, the pace, is then a period
+// between 1 ps (0 ns: as fast as flow control allows) and 10^6 s, never an overflow.
+constexpr double kMinRate = 1e-3, kMaxRate = 1e6;
+
+// "1242x375": digits only (sscanf's %u would take "-5" as 4294967291), each in 1..10^6.
 std::pair<std::uint32_t, std::uint32_t> parseImageSize(const std::string& s) {
-  unsigned w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(s.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w == 0 || h == 0)
-    throw app::UsageError("--image-size must be WxH, e.g. 1242x375 (got '" + s + "')");
-  return {w, h};
+  const auto fail = [&] {
+    throw app::UsageError("--image-size must be WxH, e.g. 1242x375, each in 1..1000000 (got '" + s + "')");
+  };
+  const std::size_t x = s.find_first_of("xX");
+  if (x == std::string::npos) fail();
+  const auto number = [&](const char* begin, const char* end) {
+    std::uint32_t v = 0;
+    const auto [ptr, error] = std::from_chars(begin, end, v);
+    if (begin == end || error != std::errc() || ptr != end || v == 0 || v > 1000000) fail();
+    return v;
+  };
+  return {number(s.data(), s.data() + x), number(s.data() + x + 1, s.data() + s.size())};
 }
 
 }  // namespace
@@ -98,16 +113,16 @@ int main(int argc, char** argv) {
                  "Stream name for a single sequence (default: the sequence name; at most 80 bytes, no control "
                  "characters)");
   app.add_option("--rate", options.rate, "Frames per second (default: the recorded rate: seqinfo frameRate, else 10)")
-      ->check(CLI::PositiveNumber);
+      ->check(app::numberIn(kMinRate, kMaxRate));
   app.add_option("--speed", options.speed, "Multiple of the rate, e.g. 2 = twice as fast")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(app::numberIn(kMinRate, kMaxRate));
   app.add_flag("--max-speed", options.max_speed, "As fast as RELIABLE flow control allows (no pacing, no loss)");
   app.add_option("--reliability", reliability, "reliable or best-effort (detections and embeddings)")
       ->capture_default_str()->check(CLI::IsMember({"reliable", "best-effort"}));
   app.add_option("--wait-subscribers", options.wait_subscribers, "Matched readers to wait for before publishing (0 = none)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(CLI::Range(0, 1000));
   app.add_option("--wait-timeout", options.wait_timeout_s, "Seconds to wait for them")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(app::seconds());
   app.add_option("--image-size", image_size, "WxH written in the messages (default: seqinfo, else 1242x375)");
   app::StreamLimits limits;
   app::addMaxStreamsOption(app, limits, "one more cannot be registered: an error, exit 1");

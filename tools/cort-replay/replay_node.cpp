@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <iostream>
 #include <stdexcept>
+#include <string>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -38,6 +40,13 @@ ReplayNodeOptions checked(ReplayNodeOptions options) {
       dds::checkStreamName(input.name, "sequence name (the stream name; rename it with --stream)");
   }
   return options;
+}
+
+// "10 Hz", "2.5 Hz", "1e+06 Hz": the pace as given, with no integer conversion to overflow.
+std::string hzText(double hz) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g Hz", hz);
+  return text;
 }
 
 }  // namespace
@@ -117,6 +126,11 @@ void ReplayNode::publish(const app::SequenceInput& input, std::size_t index, app
   }
   if (options_.image_size) std::tie(info.width, info.height) = *options_.image_size;
   const double hz = (options_.rate > 0 ? options_.rate : recorded_rate) * options_.speed;
+  // A seqinfo frameRate is any positive number: a pace slower than a frame per 10^6 s would
+  // overflow the period (and is no replay).
+  if (!options_.max_speed && !(hz >= 1e-6 && hz <= 1e12))
+    throw std::invalid_argument(stream + ": a pace of " + std::to_string(hz) +
+                                " frames per second (rate x --speed) is outside [1e-6, 1e12]");
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / hz));
   // RELIABLE KEEP_LAST replaces unacknowledged samples once the history (kDetectionsDepth per
   // stream) is full, so at full speed wait for acknowledgments every half history.
@@ -168,7 +182,7 @@ void ReplayNode::publish(const app::SequenceInput& input, std::size_t index, app
     bar.clear();
     log_ << "cort-replay: " << stream << ": " << s.frames << " frames, " << s.detections << " detections in "
          << s.seconds << " s ("
-         << (options_.max_speed ? std::string("max speed") : std::to_string(static_cast<int>(hz + 0.5)) + " Hz") << ")\n";
+         << (options_.max_speed ? std::string("max speed") : hzText(hz)) << ")\n";
   }
   summary_.streams.push_back(std::move(s));
 }

@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -21,6 +20,8 @@
 #include <CLI/CLI.hpp>
 
 #include "cort/app/common_options.hpp"
+#include "cort/app/option_checks.hpp"
+#include "cort/app/output_file.hpp"
 #include "cort/tracker/class_names.hpp"
 #include "cort/io/formats.hpp"
 #include "cort/synth/synthetic_scene.hpp"
@@ -138,44 +139,6 @@ std::string exactNumber(double value) {
   return std::string(buffer, result.ptr);
 }
 
-// Option check with a message in the option's own terms ("--miss-rate: '2' is not a number in
-// [0, 1]"). CLI::Range would let NaN through and print its bounds as "0.000000".
-// validateSceneSpec checks the same bounds again; this only gives the nicer message.
-CLI::Validator numberThat(bool (*accept)(double, double, double), double low, double high,
-                          const std::string& requirement) {
-  return CLI::Validator(
-      [=](std::string& input) -> std::string {
-        double value = 0.0;
-        if (CLI::detail::lexical_cast(input, value) && accept(value, low, high)) return {};
-        return "'" + input + "' is not " + requirement;
-      },
-      "");
-}
-
-bool inClosedRange(double value, double low, double high) {
-  return value >= low && value <= high;  // false for NaN
-}
-
-bool finiteAbove(double value, double low, double /*unused*/) {
-  return std::isfinite(value) && value > low;
-}
-
-bool finiteAtLeast(double value, double low, double /*unused*/) {
-  return std::isfinite(value) && value >= low;
-}
-
-// "%.15g": bounds as people write them (1000000, not to_chars' shortest "1e+06").
-std::string readableNumber(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.15g", value);
-  return buffer;
-}
-
-CLI::Validator numberIn(double low, double high) {
-  return numberThat(inClosedRange, low, high,
-                    "a number in [" + readableNumber(low) + ", " + readableNumber(high) + "]");
-}
-
 std::string shellQuote(const std::string& argument) {
   constexpr const char* kSafe =
       "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+./:,=@%";
@@ -266,16 +229,6 @@ std::string describeScene(const cort::synth::SceneSpec& spec, const cort::ClassN
   return text.str();
 }
 
-// Creates `path` and lets `write` fill it; throws std::runtime_error naming the file on failure.
-template <typename Write>
-void writeFile(const std::filesystem::path& path, Write write) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error("cannot open " + path.string() + " for writing");
-  write(out);
-  out.close();
-  if (!out) throw std::runtime_error("failed writing " + path.string());
-}
-
 constexpr const char* kFooter = R"(Output files (in --output DIR, created if missing; overwritten):
   detections.txt  detections in KITTI tracking label_02 layout, 0-based frames, score in the
                   last column (true detections 0.5..1, false positives 0.05..0.45), rows of one
@@ -312,6 +265,12 @@ int run(int argc, char** argv) {
       "cort-synth"};
   app.footer(kFooter);
   cort::app::addVersionFlag(app);
+  // The shared option checks (cort/app/option_checks.hpp); validateSceneSpec checks the same
+  // bounds again, these give the message in the option's own terms.
+  using cort::app::numberIn;
+  const CLI::Validator positive = cort::app::positiveNumber();
+  const CLI::Validator non_negative = cort::app::nonNegativeNumber();
+  const CLI::Validator probability = numberIn(0.0, 1.0);
   app.add_option("--classes", classes_text,
                  "Comma-separated class names; the position is the class id. Car/Van/Truck/Tram, "
                  "Pedestrian/Person and Cyclist get KITTI-like box sizes, others a generic size")
@@ -323,9 +282,6 @@ int run(int argc, char** argv) {
                                               std::to_string(cort::synth::kMaxFrames) + ")")
       ->check(numberIn(1, cort::synth::kMaxFrames))
       ->capture_default_str();
-  const CLI::Validator positive = numberThat(finiteAbove, 0.0, 0.0, "a positive number");
-  const CLI::Validator non_negative = numberThat(finiteAtLeast, 0.0, 0.0, "a number >= 0");
-  const CLI::Validator probability = numberIn(0.0, 1.0);
   app.add_option("--width", spec.width, "Image width in pixels")
       ->check(positive)
       ->capture_default_str();
@@ -404,20 +360,20 @@ int run(int argc, char** argv) {
       throw std::runtime_error("cannot create output directory " + output +
                                (error ? ": " + error.message() : ""));
     }
-    writeFile(directory / "detections.txt", [&](std::ostream& out) {
+    cort::app::writeFile(directory / "detections.txt", [&](std::ostream& out) {
       cort::io::writeKittiDetections(out, scene.detections, classes);
     });
     const std::filesystem::path embeddings_path = directory / "embeddings.csv";
     if (spec.embedding_dim > 0) {
-      writeFile(embeddings_path,
-                [&](std::ostream& out) { cort::io::writeEmbeddings(out, scene.detections); });
+      cort::app::writeFile(embeddings_path,
+                           [&](std::ostream& out) { cort::io::writeEmbeddings(out, scene.detections); });
     } else {
       // A stale file from an earlier run with embeddings would not match these detections.
       std::filesystem::remove(embeddings_path, error);
     }
-    writeFile(directory / "gt.txt",
-              [&](std::ostream& out) { cort::io::writeKittiTracks(out, scene.ground_truth); });
-    writeFile(directory / "scene.txt", [&](std::ostream& out) {
+    cort::app::writeFile(directory / "gt.txt",
+                         [&](std::ostream& out) { cort::io::writeKittiTracks(out, scene.ground_truth); });
+    cort::app::writeFile(directory / "scene.txt", [&](std::ostream& out) {
       out << describeScene(spec, classes, scene, output);
     });
   } catch (const std::exception& error) {

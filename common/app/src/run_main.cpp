@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cort/app/output_file.hpp"
+
 namespace cort::app {
 
 void checkOptions(const std::function<void()>& check) {
@@ -25,7 +27,10 @@ int runMain(CLI::App& app, int argc, char** argv, const std::function<int()>& bo
   }
   const std::string tool = app.get_name();
   try {
-    return body();
+    const int status = body();
+    // What the body printed may still sit in a buffer: a full stdout is a failed run too.
+    flushStandardOutput();
+    return status;
   } catch (const UsageError& e) {
     std::cerr << tool << ": error: " << e.what() << "\nRun with --help for more information.\n";
     return 2;

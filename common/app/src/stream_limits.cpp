@@ -1,11 +1,17 @@
 #include "cort/app/stream_limits.hpp"
 
-#include <cmath>
 #include <cstdio>
 
 #include <CLI/CLI.hpp>
 
+#include "cort/app/option_checks.hpp"
+
 namespace cort::app {
+
+namespace {
+// --stream-timeout at most a week (the shared checks refuse NaN, infinity and negatives).
+constexpr double kMaxStreamTimeoutS = 604800;
+}  // namespace
 
 std::chrono::steady_clock::duration StreamLimits::idleTimeout() const {
   return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(idle_timeout_s));
@@ -20,20 +26,11 @@ void addMaxStreamsOption(CLI::App& app, StreamLimits& limits, const std::string&
 
 void addStreamLimitOptions(CLI::App& app, StreamLimits& limits, const std::string& expiry) {
   addMaxStreamsOption(app, limits, "a stream beyond is refused (counted, logged with its name)");
-  // At most a week: a finite, non-negative number of seconds (NaN and infinity are refused).
-  const CLI::Validator seconds(
-      [](std::string& text) {
-        double s = 0;
-        if (!CLI::detail::lexical_cast(text, s) || !std::isfinite(s) || s < 0 || s > 604800)
-          return std::string("must be a number of seconds from 0 to 604800");
-        return std::string();
-      },
-      "");
   app.add_option("--stream-timeout", limits.idle_timeout_s,
                  "A stream with no message for S seconds expires: " + expiry + "; 0 = never")
       ->type_name("S")
       ->capture_default_str()
-      ->check(seconds);
+      ->check(nonNegativeNumber(kMaxStreamTimeoutS));
 }
 
 std::string formatSeconds(double seconds) {

@@ -36,5 +36,6 @@ add_executable(cort-cyclone-peer
   cort_qos.cpp
   track_subscriber.cpp
   detection_publisher.cpp)
-target_link_libraries(cort-cyclone-peer PRIVATE cort_cyclone_idl cort_io CLI11::CLI11)
+# cort_app for the shared option checks (no middleware in it).
+target_link_libraries(cort-cyclone-peer PRIVATE cort_cyclone_idl cort_io cort_app CLI11::CLI11)
 target_compile_definitions(cort-cyclone-peer PRIVATE CORT_VERSION="${PROJECT_VERSION}")

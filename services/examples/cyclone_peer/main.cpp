@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <dds/version.h>
 
+#include "cort/app/option_checks.hpp"
 #include "detection_publisher.hpp"
 #include "track_subscriber.hpp"
 
@@ -101,9 +102,10 @@ int main(int argc, char** argv) {
   CLI::App* subscribe = app.add_subcommand("subscribe", "Write cort/tracks to a KITTI result file");
   subscribe->add_option("-o,--output", sub.output, "The KITTI result file")->required();
   subscribe->add_option("--stream", sub.stream, "The stream to record (default: the first that arrives)");
-  subscribe->add_option("--frames", sub.frames, "Stop after N frames (default: at the end of the stream's run)");
+  subscribe->add_option("--frames", sub.frames, "Stop after N frames (default: at the end of the stream's run)")
+      ->check(cort::app::wholeNumber());
   subscribe->add_option("--idle-timeout", sub.idle_timeout_s, "Stop S seconds after the last frame; 0 = never")
-      ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->type_name("S")->capture_default_str()->check(cort::app::seconds());
 
   DetectionPublisherOptions pub;
   pub.stream = "cyclone-peer";
@@ -111,12 +113,13 @@ int main(int argc, char** argv) {
   CLI::App* publish = app.add_subcommand("publish", "Publish a KITTI-layout detection file on cort/detections");
   publish->add_option("input", pub.input, "Detections: KITTI tracking label_02 layout, score in column 18")->required();
   publish->add_option("--stream", pub.stream, "DetectionFrame.stream")->capture_default_str();
-  publish->add_option("--rate", pub.rate_hz, "Frames per second")->capture_default_str()->check(CLI::PositiveNumber);
+  publish->add_option("--rate", pub.rate_hz, "Frames per second")
+      ->capture_default_str()->check(cort::app::numberIn(1e-3, 1e6));
   publish->add_flag("--max-speed", max_speed, "As fast as RELIABLE flow control allows (no pacing, no loss)");
   publish->add_option("--wait-subscribers", pub.wait_subscribers, "Matched readers to wait for before publishing")
       ->capture_default_str()->check(CLI::Range(0, 1000));
   publish->add_option("--wait-timeout", pub.wait_timeout_s, "Longest wait for them, seconds; then publish anyway")
-      ->type_name("S")->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->type_name("S")->capture_default_str()->check(cort::app::seconds());
 
   try {
     app.parse(argc, argv);

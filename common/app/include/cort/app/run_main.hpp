@@ -2,7 +2,8 @@
 // The exit-status convention of every CORT binary, in one place:
 //   0  success; also --help and --version
 //   1  bad input, a bad configuration or a runtime failure (a DDS entity that cannot be made, an
-//      unwritable file): any std::exception, printed on stderr as "<tool>: error: <what>"
+//      unwritable file, a standard output that cannot be written): any std::exception, printed
+//      on stderr as "<tool>: error: <what>"
 //   2  bad command-line options: what CLI11 rejects while parsing, and UsageError for what can
 //      only be checked afterwards (a value out of range, options that conflict)
 // A tool's body may return another status of its own: cort-replay returns 130 (the shell's
