@@ -1,5 +1,6 @@
 # cort_core: the tracker itself. Eigen and the C++ standard library only, no middleware.
 add_library(cort_core
+  core/src/geometry/box_check.cpp
   core/src/geometry/box_similarity.cpp
   core/src/assignment/cost_matrix.cpp
   core/src/assignment/assignment_algorithm.cpp
@@ -14,6 +15,7 @@ add_library(cort_core
   core/src/tracker/config_value.cpp
   core/src/tracker/config_keys.cpp
   core/src/tracker/tracker_config.cpp
+  core/src/tracker/frame_limits.cpp
   core/src/tracker/class_solver.cpp
   core/src/tracker/worker_pool.cpp
   core/src/tracker/failover_solver.cpp

@@ -32,6 +32,7 @@ cort_add_test(embedding_history_test unit/embedding_history_test.cpp)
 cort_add_test(class_groups_test unit/class_groups_test.cpp)
 cort_add_test(class_solver_test unit/class_solver_test.cpp)
 cort_add_test(tracker_test unit/tracker_test.cpp)
+cort_add_test(frame_validation_test unit/frame_validation_test.cpp)
 cort_add_test(offline_track_buffer_test unit/offline_track_buffer_test.cpp)
 cort_add_test(worker_pool_test unit/worker_pool_test.cpp)
 cort_add_test(failover_solver_test unit/failover_solver_test.cpp)
@@ -167,7 +168,7 @@ if(TARGET cort_dds)
     add_dependencies(${test} cort-ping cort-track-subscriber cort-replay cort-record cort-tracker cort-solver cort-track cort-synth)
   endforeach()
   # cort-tracker (and cort-solvers) as child processes against this test process (domains 121-123,
-  # 140, 141).
+  # 140, 141, 225).
   cort_add_test(tracker_service_test integration/tracker_service_test.cpp)
   target_link_libraries(tracker_service_test PRIVATE cort_dds)
   target_compile_definitions(tracker_service_test PRIVATE CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"

@@ -46,3 +46,6 @@ offline:
   backfill_tentative: true
   max_interpolation_gap: 15
   min_track_hits: 8
+limits:
+  max_detections: 4096
+  max_cost_cells: 4194304

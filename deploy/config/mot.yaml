@@ -41,3 +41,6 @@ offline:
   backfill_tentative: true
   max_interpolation_gap: 5
   min_track_hits: 0
+limits:
+  max_detections: 4096
+  max_cost_cells: 4194304

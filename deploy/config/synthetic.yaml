@@ -39,3 +39,6 @@ offline:
   backfill_tentative: false
   max_interpolation_gap: 0
   min_track_hits: 0
+limits:
+  max_detections: 4096
+  max_cost_cells: 4194304

@@ -213,7 +213,17 @@ void SolverNode::solve(const msg::GroupFrame& message, const dds::WriterId& trac
   ClassSolver& solver = *found;
   local_.resize(frame.detections.size());
   std::iota(local_.begin(), local_.end(), 0);
-  const std::vector<TrackReport>& solved = solver.step(frame, local_);
+  const std::vector<TrackReport>* step = nullptr;
+  try {
+    step = &solver.step(frame, local_);
+  } catch (const FrameRefused& e) {
+    // Refused before the solver changed: its stream goes on with the next frame.
+    if (++summary_.invalid <= 100)
+      log_ << "cort-solver: skipped: " << dds::topic::groupFrames(group.name) << " stream '" << message.stream()
+           << "': " << e.what() << "\n";
+    return;
+  }
+  const std::vector<TrackReport>& solved = *step;
   reports_.assign(solved.begin(), solved.end());  // remapped below; the solver keeps its own
   for (TrackReport& r : reports_)
     if (r.detection_index >= 0) r.detection_index = index_[static_cast<std::size_t>(r.detection_index)];

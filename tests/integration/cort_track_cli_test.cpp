@@ -62,6 +62,47 @@ TEST(CortTrackCli, MalformedRowNamesFileAndLine) {
   EXPECT_NE(r.output.find(":1:"), std::string::npos) << r.output;
 }
 
+// A finite but absurd box is refused at its line (the core's rule, cort/geometry/box_check.hpp),
+// and a frame over a configured limit names the file and the frame: before, the first failed
+// later with "cost(0, 4) is NaN" and the second with "cort-track: error: std::bad_alloc".
+TEST(CortTrackCli, HugeBoxesAndFramesOverALimitNameFileAndLineOrFrame) {
+  const fs::path dir = cort::testing::scratchDir("cli-limits");
+  const std::string row = " -1 Car 0 0 -10 10 10 50 50 -1 -1 -1 -1000 -1000 -1000 -10 0.9\n";
+  writeFile(dir / "huge.txt", "0" + row + "1" + row + "2 -1 Car 0 0 -10 10 10 1e200 50 -1 -1 -1 -1000 -1000 -1000 -10 0.9\n");
+  auto r = runCommand(trackCmd((dir / "huge.txt").string() + " -q -o " + (dir / "out.txt").string()));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find((dir / "huge.txt").string() + ":3: column 9 (x2): '1e200' is outside [-1e+09, 1e+09] (box coordinates)"),
+            std::string::npos)
+      << r.output;
+
+  std::string text;
+  for (int frame = 0; frame < 3; ++frame)
+    for (int i = 0; i < (frame == 1 ? 7 : 2); ++i) {
+      const int x = 100 * i;
+      text += std::to_string(frame) + " -1 Car 0 0 -10 " + std::to_string(x) + " 10 " + std::to_string(x + 40) +
+              " 50 -1 -1 -1 -1000 -1000 -1000 -10 0.9\n";
+    }
+  writeFile(dir / "crowd.txt", text);
+  r = runCommand(trackCmd((dir / "crowd.txt").string() + " -q -c synthetic --set limits.max_detections=6 -o " +
+                          (dir / "out.txt").string()));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("cort-track: error: " + (dir / "crowd.txt").string() +
+                          ": frame 1: 7 detections, more than limits.max_detections (6)"),
+            std::string::npos)
+      << r.output;
+  r = runCommand(trackCmd((dir / "crowd.txt").string() + " -q -c synthetic --set limits.max_cost_cells=10 -o " +
+                          (dir / "out.txt").string()));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find((dir / "crowd.txt").string() +
+                          ": frame 1, class group Car: 2 tracks x 7 detections = 14 cost-matrix cells, more than "
+                          "limits.max_cost_cells (10)"),
+            std::string::npos)
+      << r.output;
+  // Within the limits the same file is tracked.
+  r = runCommand(trackCmd((dir / "crowd.txt").string() + " -q -c synthetic -o " + (dir / "out.txt").string()));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
 TEST(CortTrackCli, BadConfigNamesFileAndLine) {
   const fs::path dir = cort::testing::scratchDir("cli-config");
   makeScene(dir / "scene", 1, 10);

@@ -24,6 +24,7 @@
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/topic_io.hpp"
+#include "cort/geometry/box_check.hpp"
 #include "cortPubSubTypes.h"
 
 namespace {
@@ -236,6 +237,34 @@ TEST(DdsSmoke, ValidationErrorsNameTopicAndField) {
   // Unknown class ids pass: only the Tracker knows the configured classes.
   detections.detections()[0].class_id(999);
   EXPECT_NO_THROW(cort::dds::validate(detections));
+}
+
+// The magnitude bound is the core's (cort/geometry/box_check.hpp), named with the topic, frame and
+// field: a finite 1e200 box is refused here as Tracker::step would refuse it.
+TEST(DdsSmoke, BoxesBeyondTheCoresBoundAreRefusedNamingTheField) {
+  auto detections = cort::dds::toDetectionsMessage(makeFrame(12), {"cam0", 0, 0, 0});
+  detections.detections()[2].box().x1(-1e200);
+  EXPECT_EQ(errorOf([&] { cort::dds::validate(detections); }),
+            "cort/detections frame 12: detections[2].box.x1 is -1e+200, outside [-1e+09, 1e+09]");
+  detections.detections()[2].box().x1(-cort::kMaxBoxCoordinate);  // the bound itself is a coordinate
+  EXPECT_NO_THROW(cort::dds::validate(detections));
+
+  const cort::Frame frame = makeFrame(12);
+  auto group = cort::dds::toGroupFrameMessage(frame, {0, 1}, "cam0", "Car");
+  group.detections()[1].box().y2(1e200);
+  EXPECT_EQ(errorOf([&] { cort::dds::validate(group); }),
+            "cort/group/Car/frames frame 12: detections[1].box.y2 is 1e+200, outside [-1e+09, 1e+09]");
+
+  // Tracks are the tracker's predictions: finite is all they must be.
+  cort::FrameResult result;
+  result.frame = 7;
+  cort::TrackReport far;
+  far.box = {0.0, 0.0, 3e9, 10.0};
+  result.tracks.push_back(far);
+  auto tracks = cort::dds::toTracksMessage(result, "cam0", 0, false, cort::OutputParams{});
+  EXPECT_NO_THROW(cort::dds::validate(tracks));
+  tracks.tracks()[0].box().x2(std::numeric_limits<double>::infinity());
+  EXPECT_EQ(errorOf([&] { cort::dds::validate(tracks); }), "cort/tracks frame 7: tracks[0].box.x2 is infinite");
 }
 
 TEST(DdsSmoke, TracksRoundTrip) {

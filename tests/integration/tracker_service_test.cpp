@@ -3,7 +3,7 @@
 // frame must come back exactly once, in order, and equal a local cort::Tracker run with the same
 // configuration on the same frames (boxes travel as doubles, so "equal" is exact).
 //
-// Each test has its own DDS domain (121, 122, 123, 140, 141): tests sharing a domain and a topic
+// Each test has its own DDS domain (121, 122, 123, 140, 141, 225): tests sharing a domain and a topic
 // see each other's samples.
 
 #include <fcntl.h>
@@ -290,6 +290,50 @@ TEST(TrackerService, MalformedFramesAreSkippedAndCounted) {
   EXPECT_NE(run.log.find("frame " + std::to_string(bad[1]) + ", detection 0: class id 99"), std::string::npos)
       << run.log;
   // The frames after each bad one are tracked, and exactly as a local run that never saw them.
+  expectMatchesLocalRun(frames, ofStream(run, "cam0"), "cam0");
+}
+
+// Frames over the configuration's limits and boxes beyond the core's rule: each refused before
+// anything is tracked (the detections frame by cort::dds::validate, the crowded one by
+// Tracker::step), logged with its stream and frame, counted, and the tracker goes on exactly as a
+// local run that never saw them. Before, a finite 1e200 box failed after the filters had been
+// predicted, and a frame too large for memory ended the process with std::bad_alloc.
+TEST(TrackerService, FramesOverTheLimitsAndHugeBoxesAreRefusedAndCounted) {
+  constexpr int kFrames = 40;
+  constexpr int kMaxDetections = 20;
+  auto frames = toOutgoing(makeScene(kFrames, 7), "cam0", false);
+  std::vector<int> bad;
+  for (int from : {12, 28}) {
+    int f = from;
+    while (frames[static_cast<std::size_t>(f)].detections.detections().empty()) ++f;
+    bad.push_back(f);
+  }
+  auto& crowded = frames[static_cast<std::size_t>(bad[0])];
+  auto& dets = crowded.detections.detections();
+  const cort::msg::Detection first = dets[0];
+  while (dets.size() < kMaxDetections + 1) dets.push_back(first);
+  crowded.valid = false;
+  auto& huge = frames[static_cast<std::size_t>(bad[1])];
+  huge.detections.detections()[0].box().x2(1e200);
+  huge.valid = false;
+  const std::size_t expected = kFrames - 2;
+  const ServiceRun run = runService(
+      "tracker_service_limits", 225,
+      {"-c", "synthetic", "--set", "limits.max_detections=" + std::to_string(kMaxDetections), "--frames",
+       std::to_string(expected)},
+      frames, expected);
+  ASSERT_EQ(run.exit_code, 0) << run.log;
+  ASSERT_EQ(run.received.size(), expected) << run.log;
+  EXPECT_EQ(run.stats.value("invalid_frames", 0), 2) << run.log;
+  EXPECT_NE(run.log.find("cort/detections stream 'cam0': frame " + std::to_string(bad[0]) + ": " +
+                         std::to_string(kMaxDetections + 1) + " detections, more than limits.max_detections (" +
+                         std::to_string(kMaxDetections) + ")"),
+            std::string::npos)
+      << run.log;
+  EXPECT_NE(run.log.find("cort/detections frame " + std::to_string(bad[1]) +
+                         ": detections[0].box.x2 is 1e+200, outside [-1e+09, 1e+09] (stream 'cam0')"),
+            std::string::npos)
+      << run.log;
   expectMatchesLocalRun(frames, ofStream(run, "cam0"), "cam0");
 }
 

@@ -51,18 +51,22 @@ TEST(FuzzFindings, TrackFilesRejectFramesBeyondTheSupportedMaximum) {
 
 // A MOT box whose finite x and w add up to infinity (1e308 + 1e308) was returned with x2 = inf
 // (postcondition "detection box finite" / "row box finite"); the tracker would then compute NaN
-// costs. Now it is an error at its row and column.
+// costs. Now it is an error at its row and column: the corner x + w is a coordinate, within the
+// box rule's ±1e9 (cort/geometry/box_check.hpp), as x and y themselves are.
 TEST(FuzzFindings, MotBoxWhoseCornerOverflowsIsAnError) {
   const io::testing::TempDir dir;
-  const std::string wide = dir.write("wide.txt", "1,-1,1,1,10,10,1\n1,-1,1e308,0,1e308,10,1\n");
+  const std::string wide = dir.write("wide.txt", "1,-1,1,1,10,10,1\n1,-1,1e9,0,1.7976931348623157e308,10,1\n");
   EXPECT_TRUE(io::testing::throwsParseError([&] { io::readMotDetections(wide, 0); }, wide, 2,
-                                            "column 5 (w): x + w is not finite"));
+                                            "column 5 (w): x + w is 1.79769e+308, outside [-1e+09, 1e+09]"));
   EXPECT_TRUE(io::testing::throwsParseError([&] { io::readMotTracks(wide); }, wide, 2,
-                                            "column 5 (w): x + w is not finite"));
-  const std::string tall = dir.write("tall.txt", "1,-1,0,1.5e308,10,1e308,1\n");
+                                            "column 5 (w): x + w is 1.79769e+308, outside [-1e+09, 1e+09]"));
+  const std::string tall = dir.write("tall.txt", "1,-1,0,1e9,10,1e308,1\n");
   EXPECT_TRUE(io::testing::throwsParseError([&] { io::readMotDetections(tall, 0); }, tall, 1,
-                                            "column 6 (h): y + h is not finite"));
-  EXPECT_EQ(io::readMotDetections(dir.write("big.txt", "1,-1,1e307,0,1e307,10,1\n"), 0).frames.size(), 1u);
+                                            "column 6 (h): y + h is 1e+308, outside [-1e+09, 1e+09]"));
+  const std::string corner = dir.write("corner.txt", "1,-1,1e308,0,1e308,10,1\n");
+  EXPECT_TRUE(io::testing::throwsParseError([&] { io::readMotDetections(corner, 0); }, corner, 1,
+                                            "column 3 (x): '1e308' is outside [-1e+09, 1e+09] (box coordinates)"));
+  EXPECT_EQ(io::readMotDetections(dir.write("big.txt", "1,-1,-1e9,0,2e9,10,1\n"), 0).frames.size(), 1u);
 }
 
 }  // namespace

@@ -58,6 +58,11 @@ TEST(KittiDetectionsTest, Errors) {
   const std::string nan = dir.write("nan.txt", "0 -1 Car 0 0 -1 1 2 nan 4" + tail + "\n");
   EXPECT_TRUE(
       throwsParseError([&] { readKittiDetections(nan, carPedestrian()); }, nan, 1, "not finite"));
+  // Finite but beyond the tracker's box rule (cort/geometry/box_check.hpp): refused at its line.
+  const std::string huge = dir.write("huge.txt", "0 -1 Car 0 0 -1 1 2 3 4" + tail + "\n1 -1 Car 0 0 -1 1 2 1e200 4" +
+                                                     tail + "\n");
+  EXPECT_TRUE(throwsParseError([&] { readKittiDetections(huge, carPedestrian()); }, huge, 2,
+                               "column 9 (x2): '1e200' is outside [-1e+09, 1e+09] (box coordinates)"));
   const std::string short_row = dir.write("short.txt", "0 -1 Car 0 0 -1 1 2 3 4 -1 -1 -1\n");
   EXPECT_TRUE(throwsParseError([&] { readKittiDetections(short_row, carPedestrian()); }, short_row,
                                1, "17 or 18 space-separated columns, found 13"));
@@ -128,6 +133,8 @@ TEST(KittiTracksTest, Errors) {
   const std::string tail = " -1 -1 -1 -1000 -1000 -1000 -10";
   const std::string nan = dir.write("nan.txt", "0 1 Car 0 0 -1 inf 2 3 4" + tail + "\n");
   EXPECT_TRUE(throwsParseError([&] { readKittiTracks(nan); }, nan, 1, "not finite"));
+  const std::string huge = dir.write("huge.txt", "0 1 Car 0 0 -1 -2e9 2 3 4" + tail + "\n");
+  EXPECT_TRUE(throwsParseError([&] { readKittiTracks(huge); }, huge, 1, "'-2e9' is outside [-1e+09, 1e+09]"));
   const std::string negative = dir.write("neg.txt", "-2 1 Car 0 0 -1 1 2 3 4" + tail + "\n");
   EXPECT_TRUE(throwsParseError([&] { readKittiTracks(negative); }, negative, 1, "negative"));
   const std::string columns = dir.write("cols.txt", "0 1 Car 0 0 -1 1 2 3 4\n");
@@ -219,6 +226,9 @@ TEST(PointRcnnTest, Errors) {
   const std::string inverted = dir.write("Cyclist/0005.txt", "0,3,5,2,3,4,0,1,1,1,1,1,1,1,1\n");
   EXPECT_TRUE(throwsParseError([&] { readPointRcnnSequence(root, "0005", pointRcnnClasses()); },
                                inverted, 1, "negative box width"));
+  const std::string far = dir.write("Cyclist/0007.txt", "0,3,1,2,3e9,4,0,1,1,1,1,1,1,1,1\n");
+  EXPECT_TRUE(throwsParseError([&] { readPointRcnnSequence(root, "0007", pointRcnnClasses()); }, far, 1,
+                               "'3e9' is outside [-1e+09, 1e+09]"));
   const std::string logit = dir.write("Cyclist/0006.txt", "0,3,1,2,3,4,nan,1,1,1,1,1,1,1,1\n");
   EXPECT_TRUE(throwsParseError([&] { readPointRcnnSequence(root, "0006", pointRcnnClasses()); },
                                logit, 1, "not finite"));

@@ -132,6 +132,16 @@ TEST(MotDetectionsTest, NonFiniteBoxOrScore) {
   EXPECT_TRUE(throwsParseError([&] { readMotDetections(inf_score, 0); }, inf_score, 1, "conf"));
   const std::string huge = dir.write("huge.txt", "1,-1,1,2,3,4,1e300\n");
   EXPECT_TRUE(throwsParseError([&] { readMotDetections(huge, 0); }, huge, 1, "out of range"));
+  // Finite boxes beyond the tracker's rule (cort/geometry/box_check.hpp), at their line: a corner,
+  // and a far corner x + w that only the sum puts out of range.
+  const std::string far = dir.write("far.txt", "1,-1,1,2,3,4,0.5\n2,-1,1e200,2,3,4,0.5\n");
+  EXPECT_TRUE(throwsParseError([&] { readMotDetections(far, 0); }, far, 2,
+                               "column 3 (x): '1e200' is outside [-1e+09, 1e+09] (box coordinates)"));
+  const std::string wide = dir.write("wide.txt", "1,-1,9e8,2,3e8,4,0.5\n");
+  EXPECT_TRUE(throwsParseError([&] { readMotDetections(wide, 0); }, wide, 1,
+                               "column 5 (w): x + w is 1.2e+09, outside [-1e+09, 1e+09]"));
+  const std::string gt = dir.write("gt.txt", "1,1,1,2,3,1e10,1,1,1\n");
+  EXPECT_TRUE(throwsParseError([&] { readMotTracks(gt); }, gt, 1, "y + h is 1e+10, outside [-1e+09, 1e+09]"));
 }
 
 TEST(MotDetectionsTest, NegativeWidthOrHeight) {

@@ -37,9 +37,9 @@ OfflineRun::OfflineRun(OfflineRunOptions options) : options_(std::move(options))
   summary_.repeat = options_.repeat;
 }
 
-OfflineRun::Timing OfflineRun::trackSequence(const TrackerConfig& config, const io::DetectionSequence& seq,
-                                             app::ResultFile* out, SequenceRun& stats, app::ProgressBar& bar,
-                                             std::size_t bar_base) {
+OfflineRun::Timing OfflineRun::trackSequence(const TrackerConfig& config, const app::SequenceInput& input,
+                                             const io::DetectionSequence& seq, app::ResultFile* out,
+                                             SequenceRun& stats, app::ProgressBar& bar, std::size_t bar_base) {
   Tracker tracker(config);
   // Offline refinement needs the whole sequence before it can write anything.
   const bool offline = out != nullptr && config.offline.enabled();
@@ -47,7 +47,15 @@ OfflineRun::Timing OfflineRun::trackSequence(const TrackerConfig& config, const 
   Timing t;
   for (std::size_t f = 0; f < seq.frames.size() && !stop_; ++f) {
     const Frame& frame = seq.frames[f];
-    const FrameResult& result = tracker.step(frame);
+    const FrameResult* stepped = nullptr;
+    try {
+      stepped = &tracker.step(frame);
+    } catch (const FrameRefused& e) {
+      // The readers refuse bad rows at their line; what is left (a frame over limits.*) is a frame
+      // of this file: "FILE: frame 2: 100000 detections, more than limits.max_detections (4096)".
+      throw io::ParseError(input.path, 0, e.what());
+    }
+    const FrameResult& result = *stepped;
     t.total_us += result.total_us;
     t.match_us += result.match_wall_us;
     stats.max_us = std::max(stats.max_us, result.total_us);
@@ -115,7 +123,7 @@ void OfflineRun::run() {
           file = &writers[m].file(in.name, single_file ? out_root : fs::path());
           s.output = file->path();
         }
-        const Timing t = trackSequence(cfg.tracker(cfg.modes[m]), seq, file, s, bar, (step_index * n_modes + m) * 1000);
+        const Timing t = trackSequence(cfg.tracker(cfg.modes[m]), in, seq, file, s, bar, (step_index * n_modes + m) * 1000);
         if (file != nullptr) {
           file->close();
           s.tracks = file->tracks();

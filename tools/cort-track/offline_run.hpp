@@ -75,8 +75,9 @@ class OfflineRun {
     double total_us = 0.0, match_us = 0.0;
   };
   // One sequence in one mode, once; writes results only when `out` is given.
-  Timing trackSequence(const TrackerConfig& config, const io::DetectionSequence& seq, app::ResultFile* out,
-                       SequenceRun& stats, app::ProgressBar& bar, std::size_t bar_base);
+  // A frame the Tracker refuses is a ParseError naming `input`'s file and the frame.
+  Timing trackSequence(const TrackerConfig& config, const app::SequenceInput& input, const io::DetectionSequence& seq,
+                       app::ResultFile* out, SequenceRun& stats, app::ProgressBar& bar, std::size_t bar_base);
 
   OfflineRunOptions options_;
   OfflineRunSummary summary_;

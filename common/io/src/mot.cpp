@@ -29,8 +29,8 @@ constexpr std::size_t kMaxColumns = 10;
 
 // MOT boxes are (x, y, w, h): a negative extent is written explicitly, so it is always an error.
 Box xywhBox(const Row& row) {
-  const double x = row.finite(kBoxColumn, "x");
-  const double y = row.finite(kBoxColumn + 1, "y");
+  const double x = row.coordinate(kBoxColumn, "x");
+  const double y = row.coordinate(kBoxColumn + 1, "y");
   const double w = row.finite(kBoxColumn + 2, "w");
   const double h = row.finite(kBoxColumn + 3, "h");
   if (w < 0.0) {
@@ -42,9 +42,12 @@ Box xywhBox(const Row& row) {
                    "negative box height " + std::string(row.field(kBoxColumn + 3)));
   }
   const Box box = Box::fromXywh(x, y, w, h);
-  // Finite x and w can still add up to infinity (1e308 + 1e308): the corners must be finite too.
-  if (!std::isfinite(box.x2)) row.failColumn(kBoxColumn + 2, "w", "x + w is not finite");
-  if (!std::isfinite(box.y2)) row.failColumn(kBoxColumn + 3, "h", "y + h is not finite");
+  // The far corner is a coordinate too (the core's rule, box_check.hpp): finite x and w can add
+  // up to infinity (1e308 + 1e308), or to a corner beyond the bound.
+  if (const auto problem = coordinateProblem(box.x2))
+    row.failColumn(kBoxColumn + 2, "w", "x + w " + *problem);
+  if (const auto problem = coordinateProblem(box.y2))
+    row.failColumn(kBoxColumn + 3, "h", "y + h " + *problem);
   return box;
 }
 

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "cort/geometry/box.hpp"
+#include "cort/geometry/box_check.hpp"
 #include "cort/tracker/class_names.hpp"
 #include "cort/tracker/detection.hpp"
 #include "cort/io/formats.hpp"
@@ -194,6 +195,15 @@ class Row {
     return value;
   }
 
+  // A box coordinate: finite and within the tracker's bound (cort/geometry/box_check.hpp), so a
+  // finite 1e200 is refused here, at its line, rather than by the tracker later.
+  double coordinate(std::size_t column, const char* name) const {
+    const double value = finite(column, name);
+    if (coordinateProblem(value))
+      failColumn(column, name, quoted(field(column)) + " is outside " + coordinateRange() + " (box coordinates)");
+    return value;
+  }
+
   // A finite value that must also fit a float (scores, embeddings): 1e300 is not a confidence.
   float finiteFloat(std::size_t column, const char* name) const {
     const double value = finite(column, name);
@@ -285,8 +295,8 @@ void forEachRow(const std::string& path, Separator separator, OnRow&& on_row) {
 // mean a negative extent, which no detector produces; `allow_inverted` is for result files of
 // other trackers, see readKittiTracks.
 inline Box cornerBox(const Row& row, std::size_t first_column, bool allow_inverted = false) {
-  const Box box{row.finite(first_column, "x1"), row.finite(first_column + 1, "y1"),
-                row.finite(first_column + 2, "x2"), row.finite(first_column + 3, "y2")};
+  const Box box{row.coordinate(first_column, "x1"), row.coordinate(first_column + 1, "y1"),
+                row.coordinate(first_column + 2, "x2"), row.coordinate(first_column + 3, "y2")};
   if (!allow_inverted) {
     if (box.x2 < box.x1) {
       row.fail("negative box width: x2 " + std::string(row.field(first_column + 2)) + " < x1 " +

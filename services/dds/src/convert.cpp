@@ -1,10 +1,12 @@
 #include "cort/dds/convert.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "cort/dds/message_keys.hpp"
 #include "cort/dds/qos.hpp"
+#include "cort/geometry/box_check.hpp"
 
 namespace cort::dds {
 
@@ -26,14 +28,21 @@ const char* nonFinite(double value) {
 // report: validation runs on every incoming frame.
 std::string element(const char* array, std::size_t i) { return std::string(array) + "[" + std::to_string(i) + "]"; }
 
-void checkBox(const msg::BoundingBox& box, const std::string& prefix, const char* array, std::size_t i) {
-  const double corners[] = {box.x1(), box.y1(), box.x2(), box.y2()};
-  const char* names[] = {"x1", "y1", "x2", "y2"};
-  for (int c = 0; c < 4; ++c)
-    if (const char* problem = nonFinite(corners[c]))
-      throw std::invalid_argument(prefix + element(array, i) + ".box." + names[c] + problem);
-  if (box.x2() < box.x1()) throw std::invalid_argument(prefix + element(array, i) + ".box has negative width");
-  if (box.y2() < box.y1()) throw std::invalid_argument(prefix + element(array, i) + ".box has negative height");
+// The core's box rule (box_check.hpp), so a box is refused here exactly as Tracker::step would
+// refuse it, but with the topic, frame and field. Detections get the whole rule; tracks are the
+// tracker's own predictions, which may leave the coordinate bound: they must only be finite.
+void checkBox(const msg::BoundingBox& box, const std::string& prefix, const char* array, std::size_t i,
+              double max_coordinate) {
+  if (const auto problem = findBoxProblem(Box{box.x1(), box.y1(), box.x2(), box.y2()}, max_coordinate))
+    throw std::invalid_argument(prefix + problem->describe(element(array, i) + ".box"));
+}
+
+void checkDetectionBox(const msg::BoundingBox& box, const std::string& prefix, std::size_t i) {
+  checkBox(box, prefix, "detections", i, kMaxBoxCoordinate);
+}
+
+void checkTrackBox(const msg::BoundingBox& box, const std::string& prefix, std::size_t i) {
+  checkBox(box, prefix, "tracks", i, std::numeric_limits<double>::max());
 }
 
 void checkSize(const std::string& prefix, const char* array, std::size_t size, std::size_t limit) {
@@ -69,13 +78,13 @@ void checkDetectionElements(const std::string& prefix, const std::vector<msg::De
   for (std::size_t i = 0; i < detections.size(); ++i) {
     if (const char* problem = nonFinite(detections[i].score()))
       throw std::invalid_argument(prefix + element("detections", i) + ".score" + problem);
-    checkBox(detections[i].box(), prefix, "detections", i);
+    checkDetectionBox(detections[i].box(), prefix, i);
   }
 }
 
 void checkTrackElements(const std::string& prefix, const std::vector<msg::Track>& tracks) {
   for (std::size_t i = 0; i < tracks.size(); ++i) {
-    checkBox(tracks[i].box(), prefix, "tracks", i);
+    checkTrackBox(tracks[i].box(), prefix, i);
     if (static_cast<std::uint32_t>(tracks[i].state()) > static_cast<std::uint32_t>(TrackState::Deleted))
       throw std::invalid_argument(prefix + element("tracks", i) + ".state " + std::to_string(static_cast<std::uint32_t>(tracks[i].state())) +
                                   " is not a TrackState");

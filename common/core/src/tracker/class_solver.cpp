@@ -25,9 +25,11 @@
 #include <algorithm>
 #include <chrono>
 #include <iterator>
+#include <string>
 #include <utility>
 
 #include "cort/geometry/box_similarity.hpp"
+#include "cort/tracker/frame_refused.hpp"
 
 namespace cort {
 
@@ -52,6 +54,8 @@ ClassSolver::ClassSolver(ClassGroup group, const TrackerConfig& config)
       min_score_(config.min_score),
       reupdate_(config.reupdate_after_misses),
       init_score_(config.init_score),
+      limits_(config.limits),
+      assignment_kind_(config.assignment.algorithm),
       assignment_(makeAssignmentAlgorithm(config.assignment.algorithm, config.assignment.dummy_margin)) {
   ClassId max_id = 0;
   for (ClassId id : group_.classes) max_id = std::max(max_id, id);
@@ -67,6 +71,16 @@ std::size_t ClassSolver::positionInGroup(ClassId id) const {
 
 const std::vector<TrackReport>& ClassSolver::step(const Frame& frame,
                                                   const std::vector<int>& detections) {
+  checkDetectionCount(limits_, frame.number, detections.size());
+  checkCostCells(limits_, assignment_kind_, frame.number, group_.name, tracks_.size(), detections.size());
+  for (int d : detections) {
+    const ClassId id = frame.detections[static_cast<std::size_t>(d)].class_id;
+    if (id < 0 || static_cast<std::size_t>(id) >= position_of_class_.size() ||
+        position_of_class_[static_cast<std::size_t>(id)] < 0)
+      throw FrameRefused(FrameRefused::Reason::Invalid, frame.number,
+                         "frame " + std::to_string(frame.number) + ", detection " + std::to_string(d) + ": class id " +
+                             std::to_string(id) + " is not in class group " + group_.name);
+  }
   timings_ = StageTimings{};
   auto start = Clock::now();
   bridgeGap(frame.number);

@@ -107,6 +107,14 @@ ConfigBound above(double v) { return {v, false}; }
 ConfigBound atMost(double v) { return {v, true}; }
 const std::optional<ConfigBound> kNone;
 
+// The pool never needs more threads than groups; this bounds what a configuration may ask for.
+constexpr double kMaxThreads = 1024;
+// motion.std_*: fractions of the box size. Below 1e-6 the squared noise of a 1e-3 px box
+// underflows and the filter's innovation covariance becomes singular; above 1000 box sizes the
+// filter means nothing. Within both, with boxes within kMaxBoxCoordinate (box_check.hpp), every
+// Kalman term is finite.
+constexpr double kMinNoise = 1e-6, kMaxNoise = 1000;
+
 // A bound as the reference and the error messages write it: "0", "2", "0.5".
 std::string formatBound(double v) {
   if (v == std::floor(v) && std::fabs(v) < 1e15) return std::to_string(static_cast<long long>(v));
@@ -137,7 +145,7 @@ std::vector<ConfigKey> makeTable() {
     mode.choices.push_back(toString(m));
   t.push_back(std::move(mode));
   t.push_back(integerKey(
-      "threads", kShared, [](auto& c) -> auto& { return c.threads; }, atLeast(0), kNone,
+      "threads", kShared, [](auto& c) -> auto& { return c.threads; }, atLeast(0), atMost(kMaxThreads),
       "Worker threads for the class groups; 0 means one per core. The pool never has more "
       "threads than groups. The output is the same for every value."));
   t.push_back(integerKey(
@@ -209,13 +217,16 @@ std::vector<ConfigKey> makeTable() {
       "interpolated on a straight line to the new detection. The velocity therefore reflects the "
       "observed motion, not k frames of drift."));
   t.push_back(numberKey(
-      "motion.std_position", kPerGroup, [](auto& c) -> auto& { return c.motion.std_position; }, above(0), kNone,
+      "motion.std_position", kPerGroup, [](auto& c) -> auto& { return c.motion.std_position; }, atLeast(kMinNoise),
+      atMost(kMaxNoise),
       "Process noise on cx, cy, w, h per frame."));
   t.push_back(numberKey(
-      "motion.std_velocity", kPerGroup, [](auto& c) -> auto& { return c.motion.std_velocity; }, above(0), kNone,
+      "motion.std_velocity", kPerGroup, [](auto& c) -> auto& { return c.motion.std_velocity; }, atLeast(kMinNoise),
+      atMost(kMaxNoise),
       "Process noise on their velocities per frame."));
   t.push_back(numberKey(
-      "motion.std_measurement", kPerGroup, [](auto& c) -> auto& { return c.motion.std_measurement; }, above(0), kNone,
+      "motion.std_measurement", kPerGroup, [](auto& c) -> auto& { return c.motion.std_measurement; }, atLeast(kMinNoise),
+      atMost(kMaxNoise),
       "Detector noise on cx, cy, w, h."));
 
   // Not per group: the algorithm is the run's (mode monolithic sets it for the one group), and
@@ -228,8 +239,8 @@ std::vector<ConfigKey> makeTable() {
       "classical Hungarian pads to a square matrix with V = max + k, assigns everything, then drops pairs at or "
       "above the gate. `mode: monolithic` selects `hungarian`."));
   t.push_back(numberKey(
-      "assignment.dummy_margin", kShared, [](auto& c) -> auto& { return c.assignment.dummy_margin; }, above(0), kNone,
-      "k in V = max + k (Hungarian only)."));
+      "assignment.dummy_margin", kShared, [](auto& c) -> auto& { return c.assignment.dummy_margin; }, above(0),
+      atMost(1e6), "k in V = max + k (Hungarian only). Costs are in [0, 2], so any k above that changes nothing."));
 
   // Not per group: what a run writes is one policy for every track (recorders filter on it).
   t.push_back(choiceKey<ReportedBox>(
@@ -259,6 +270,18 @@ std::vector<ConfigKey> makeTable() {
       "Drop a whole track when it was matched fewer than this many times over its life, "
       "counting the birth detection. Short tracks are mostly clutter that happened to persist. "
       "0 turns it off."));
+
+  // Not per group: one bound for the process's memory, whatever the group.
+  t.push_back(integerKey(
+      "limits.max_detections", kShared, [](auto& c) -> auto& { return c.limits.max_detections; }, atLeast(1), kNone,
+      "A frame with more detections than this (every class, any score) is refused whole: not tracked, no "
+      "track changed, and the refusal reported (`cort-track` stops with the file and frame; `cort-tracker` "
+      "counts it in `invalid_frames`, logs the stream and frame, and goes on)."));
+  t.push_back(integerKey(
+      "limits.max_cost_cells", kShared, [](auto& c) -> auto& { return c.limits.max_cost_cells; }, atLeast(1), kNone,
+      "A frame is refused whole, in the same way, when one class group's assignment would need more cost-matrix "
+      "cells than this: the group's live tracks × its detections in the frame, or the square of the larger for "
+      "the padded Hungarian (`mode: monolithic`). 4194304 cells are 32 MiB of doubles."));
   return t;
 }
 
@@ -283,6 +306,13 @@ std::vector<ConfigSection> makeSections() {
       {"offline", "batch runs only",
        "`cort-track` applies these after a whole sequence is tracked, because a file can afford to look at the "
        "future. The real-time tracker (and the DDS service) ignores them.",
+       ""},
+      {"limits", "work and memory per frame",
+       "Bounds that keep a frame's work and memory finite whatever the input: without them one frame of "
+       "100,000 detections would build a 100,000 × 100,000 cost matrix on the next. A frame over a limit is "
+       "refused before anything is tracked: every track stays exactly as it was, and the next frame sees the "
+       "refused one as a missing frame. The defaults are far above any real sequence (tens to a few hundred "
+       "detections per frame).",
        ""},
   };
 }

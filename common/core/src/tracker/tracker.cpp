@@ -6,6 +6,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "cort/geometry/box_check.hpp"
+#include "cort/tracker/frame_refused.hpp"
+
 namespace cort {
 
 namespace {
@@ -93,57 +96,68 @@ void Tracker::retire(std::size_t g, const std::vector<TrackReport>& ended) {
 }
 
 void Tracker::validateFrame(const Frame& frame) const {
+  const auto refuse = [&](const std::string& message) {
+    throw FrameRefused(FrameRefused::Reason::Invalid, frame.number, message);
+  };
+  checkDetectionCount(config_.limits, frame.number, frame.detections.size());
   for (std::size_t i = 0; i < frame.detections.size(); ++i) {
     const Detection& d = frame.detections[i];
     if (d.class_id < 0 || static_cast<std::size_t>(d.class_id) >= classes_.size()) {
-      throw std::invalid_argument(where(frame, i) + ": class id " + std::to_string(d.class_id) +
-                                  " is not one of the " + std::to_string(classes_.size()) +
-                                  " configured classes");
+      refuse(where(frame, i) + ": class id " + std::to_string(d.class_id) + " is not one of the " +
+             std::to_string(classes_.size()) + " configured classes");
     }
-    if (!d.box.isValid()) {
-      throw std::invalid_argument(where(frame, i) + ": box is not finite or has negative size");
-    }
-    if (!std::isfinite(d.score)) throw std::invalid_argument(where(frame, i) + ": score is not finite");
+    if (const auto problem = findBoxProblem(d.box)) refuse(where(frame, i) + ": " + problem->describe("box"));
+    if (!std::isfinite(d.score)) refuse(where(frame, i) + ": score is not finite");
   }
   if (frame.hasEmbeddings()) {
     if (static_cast<std::size_t>(frame.embeddings.rows()) != frame.detections.size()) {
-      throw std::invalid_argument("frame " + std::to_string(frame.number) + ": " +
-                                  std::to_string(frame.embeddings.rows()) + " embeddings for " +
-                                  std::to_string(frame.detections.size()) + " detections");
+      refuse("frame " + std::to_string(frame.number) + ": " + std::to_string(frame.embeddings.rows()) +
+             " embeddings for " + std::to_string(frame.detections.size()) + " detections");
     }
     if (!frame.embeddings.allFinite()) {
-      throw std::invalid_argument("frame " + std::to_string(frame.number) +
-                                  ": an embedding has a NaN or infinite value");
+      refuse("frame " + std::to_string(frame.number) + ": an embedding has a NaN or infinite value");
     }
   }
 }
 
+int Tracker::splitByGroup(const Frame& frame) {
+  for (auto& d : group_detections_) d.clear();
+  int ignored = 0;
+  // Low scorers reach the solvers only as recovery candidates; ClassSolver splits them off.
+  for (std::size_t i = 0; i < frame.detections.size(); ++i) {
+    const Detection& d = frame.detections[i];
+    const auto g = static_cast<std::size_t>(groups_.groupOf(d.class_id));
+    if (d.score < lowest_scores_[g]) {
+      ++ignored;
+      continue;
+    }
+    group_detections_[g].push_back(static_cast<int>(i));
+  }
+  // Every group's sub-problem within limits.max_cost_cells, or nothing is stepped at all.
+  for (std::size_t g = 0; g < solvers_.size(); ++g) {
+    checkCostCells(config_.limits, config_.assignment.algorithm, frame.number, groups_.groups()[g].name,
+                   solvers_[g]->trackCount(), group_detections_[g].size());
+  }
+  return ignored;
+}
+
 const FrameResult& Tracker::step(const Frame& frame) {
   const auto start = Clock::now();
+  // Everything that can refuse the frame comes first: until both have passed, nothing (solvers,
+  // ids, the last result) has changed. group_detections_ is scratch.
   validateFrame(frame);
+  const int ignored = splitByGroup(frame);
 
   result_.frame = frame.number;
   result_.tracks.clear();
   result_.timings = StageTimings{};
-  result_.ignored_detections = 0;
+  result_.ignored_detections = ignored;
 
   for (std::size_t g = 0; g < removed_pending_.size(); ++g) {
     if (!removed_pending_[g]) continue;
     retire(g, removed_[g]);
     removed_[g].clear();
     removed_pending_[g] = 0;
-  }
-
-  for (auto& d : group_detections_) d.clear();
-  // Low scorers reach the solvers only as recovery candidates; ClassSolver splits them off.
-  for (std::size_t i = 0; i < frame.detections.size(); ++i) {
-    const Detection& d = frame.detections[i];
-    const auto g = static_cast<std::size_t>(groups_.groupOf(d.class_id));
-    if (d.score < lowest_scores_[g]) {
-      ++result_.ignored_detections;
-      continue;
-    }
-    group_detections_[g].push_back(static_cast<int>(i));
   }
 
   // Only groups with tracks or detections have work; an idle group is not worth a task (and

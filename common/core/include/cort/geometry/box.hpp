@@ -25,12 +25,10 @@ struct Box {
   double cy() const { return (y1 + y2) / 2.0; }
   double area() const { return width() * height(); }
 
-  // A box the tracker accepts: finite corners and non-negative extent. Zero-area boxes are legal
-  // (every metric handles them) but negative ones mean corrupted input.
-  bool isValid() const {
-    return std::isfinite(x1) && std::isfinite(y1) && std::isfinite(x2) && std::isfinite(y2) &&
-           x2 >= x1 && y2 >= y1;
-  }
+  // A box the tracker accepts: finite corners within ±kMaxBoxCoordinate and non-negative extent
+  // (box_check.hpp has the rule and says why a box fails it). Zero-area boxes are legal (every
+  // metric handles them) but negative ones mean corrupted input.
+  bool isValid() const;
 
   bool operator==(const Box& o) const {
     return x1 == o.x1 && y1 == o.y1 && x2 == o.x2 && y2 == o.y2;

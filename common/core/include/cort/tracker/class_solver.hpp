@@ -22,6 +22,7 @@
 #include "cort/tracker/class_groups.hpp"
 #include "cort/assignment/cost_matrix.hpp"
 #include "cort/tracker/detection.hpp"
+#include "cort/tracker/frame_refused.hpp"
 #include "cort/tracker/group_solver.hpp"
 #include "cort/tracker/stage_timings.hpp"
 #include "cort/track/track.hpp"
@@ -38,7 +39,11 @@ class ClassSolver final : public GroupSolver {
   // Tracks one frame (GroupSolver::step's contract). `detections` are the indices (ascending)
   // into frame.detections that belong to this group. Returns a report for every track alive
   // after the frame plus those deleted in it or in the gap before it (state Deleted), in
-  // ascending local id; local ids start at 1 and are never reused.
+  // ascending local id; local ids start at 1 and are never reused. Throws FrameRefused, before
+  // any state changes, when `detections` exceed limits.max_detections, the group's sub-problem
+  // limits.max_cost_cells, or a detection's class is not in the group (the Tracker checks whole
+  // frames first; this guards a cort-solver's frames, which come from the network). Boxes and
+  // scores are the caller's to check (Tracker::step, cort_dds's validate()).
   const std::vector<TrackReport>& step(const Frame& frame, const std::vector<int>& detections) override;
 
   const std::vector<TrackReport>& reports() const { return reports_; }  // of the last step
@@ -72,6 +77,8 @@ class ClassSolver final : public GroupSolver {
   double min_score_;
   bool reupdate_;
   double init_score_;
+  FrameLimits limits_;
+  AssignmentKind assignment_kind_;
   std::unique_ptr<AssignmentAlgorithm> assignment_;
 
   std::vector<Track> tracks_;  // birth order = ascending local id

@@ -22,6 +22,7 @@
 #include "cort/tracker/class_names.hpp"
 #include "cort/tracker/class_solver.hpp"
 #include "cort/tracker/executor.hpp"
+#include "cort/tracker/frame_refused.hpp"
 #include "cort/tracker/group_solver.hpp"
 #include "cort/tracker/tracker_config.hpp"
 #include "cort/tracker/worker_pool.hpp"
@@ -53,9 +54,13 @@ class Tracker {
   // outlive the Tracker. Several Trackers may use one executor, also from inside its tasks.
   Tracker(const TrackerConfig& config, Executor& executor);
 
-  // Tracks one frame. Throws std::invalid_argument, naming the frame and detection, for a class
-  // id outside the configured classes, a NaN or negative box, a non-finite score, or an
-  // embedding matrix whose row count differs from the detection count.
+  // Tracks one frame. Throws FrameRefused (a std::invalid_argument; frame_refused.hpp), naming
+  // the frame and detection, for a class id outside the configured classes, a box box_check.hpp
+  // refuses (NaN, infinite, beyond ±kMaxBoxCoordinate, negative extent), a non-finite score, an
+  // embedding matrix whose row count differs from the detection count or that holds a NaN or
+  // infinite value, more detections than limits.max_detections, or a class group whose
+  // sub-problem exceeds limits.max_cost_cells. A refused frame changes nothing: the tracks, the
+  // ids and the last FrameResult stay as they were.
   const FrameResult& step(const Frame& frame);
 
   const TrackerConfig& config() const { return config_; }
@@ -76,7 +81,11 @@ class Tracker {
 
  private:
   Tracker(const TrackerConfig& config, Executor* executor);
+  // Throws FrameRefused for an invalid frame, or one over limits.max_detections.
   void validateFrame(const Frame& frame) const;
+  // Fills group_detections_ (the detections each group's solver gets) and returns the count of
+  // those scored too low for any; throws FrameRefused when a group is over limits.max_cost_cells.
+  int splitByGroup(const Frame& frame);
   // Reports the tracks of `ended` that group g's map knows as Deleted, then forgets the map.
   void retire(std::size_t g, const std::vector<TrackReport>& ended);
 

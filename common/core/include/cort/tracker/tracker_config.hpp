@@ -8,6 +8,7 @@
 #include "cort/assignment/assignment_algorithm.hpp"
 #include "cort/tracker/class_groups.hpp"
 #include "cort/tracker/config_value.hpp"
+#include "cort/tracker/frame_limits.hpp"
 #include "cort/geometry/box_similarity.hpp"
 #include "cort/track/kalman_filter.hpp"
 #include "cort/track/track_lifecycle.hpp"
@@ -111,6 +112,7 @@ struct TrackerConfig {
   AssignmentParams assignment;
   OutputParams output;
   OfflineParams offline;
+  FrameLimits limits;
 };
 
 // Applies a mode on top of a configuration: Monolithic forces one group and the Hungarian

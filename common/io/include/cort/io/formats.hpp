@@ -2,7 +2,8 @@
 // Readers and writers for MOTChallenge, KITTI tracking and PointRCNN detection files, and for
 // CORT's embeddings CSV. Every reader throws ParseError naming the file and line of the first bad
 // row: malformed numbers, wrong column counts, NaN or negative boxes (readKittiTracks keeps
-// inverted ones, see there), unknown classes. Nothing is skipped silently; the only rows readers
+// inverted ones, see there), box coordinates beyond ±1e9 (the tracker's rule,
+// cort/geometry/box_check.hpp), unknown classes. Nothing is skipped silently; the only rows readers
 // drop on purpose are documented below (KITTI DontCare). Blank lines, "\r\n" line endings and
 // surrounding whitespace are accepted; there is no comment syntax.
 

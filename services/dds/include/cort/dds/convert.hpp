@@ -54,8 +54,9 @@ msg::EmbeddingFrame toEmbeddingsMessage(const Frame& frame, const std::string& s
 
 // Throws std::invalid_argument (see the header comment) for a stream that is not a stream name,
 // more than kMaxDetections detections, a class_names table of more than kMaxClassNames names or
-// with a name that is not one (kMaxName), or a non-finite or negative-size box or non-finite
-// score.
+// with a name that is not one (kMaxName), a box the core's rule refuses
+// (cort/geometry/box_check.hpp: NaN, infinite, beyond ±kMaxBoxCoordinate or negative size:
+// "detections[3].box.x1 is 1e+200, outside [-1e+09, 1e+09]") or a non-finite score.
 void validate(const msg::DetectionFrame& message);
 // What needs no detections: the stream, the model (kMaxName), the dimension (at most
 // kMaxEmbeddingDimension), values a whole number of rows (at most kMaxDetections) of finite
@@ -91,7 +92,7 @@ msg::GroupFrame toGroupFrameMessage(const Frame& frame, const std::vector<int>& 
 // Throws std::invalid_argument naming topic cort/group/<group>/frames, the frame and the field:
 // a stream or group that is not one (kMaxName for groups), more than kMaxDetections detections, detection_index not the same size
 // as detections or not ascending and >= 0, embeddings not count x dimension finite values,
-// non-finite or negative-size boxes, non-finite scores.
+// boxes the core's rule refuses (as for DetectionFrame), non-finite scores.
 void validate(const msg::GroupFrame& message);
 // Validates, then converts to a Frame holding just the group's detections (indices 0..n-1, the
 // embeddings bit for bit); `detection_index` (optional) receives the frame-level indices.
