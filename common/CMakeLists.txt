@@ -1,5 +1,6 @@
 # cort_core: the tracker itself. Eigen and the C++ standard library only, no middleware.
 add_library(cort_core
+  core/src/geometry/box_check.cpp
   core/src/geometry/box_similarity.cpp
   core/src/assignment/cost_matrix.cpp
   core/src/assignment/assignment_algorithm.cpp
@@ -14,6 +15,7 @@ add_library(cort_core
   core/src/tracker/config_value.cpp
   core/src/tracker/config_keys.cpp
   core/src/tracker/tracker_config.cpp
+  core/src/tracker/frame_limits.cpp
   core/src/tracker/class_solver.cpp
   core/src/tracker/worker_pool.cpp
   core/src/tracker/failover_solver.cpp
@@ -67,6 +69,8 @@ add_subdirectory(metrics)
 configure_file(app/src/version.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/version.cpp" @ONLY)
 add_library(cort_app
   app/src/common_options.cpp
+  app/src/option_checks.cpp
+  app/src/output_file.cpp
   app/src/effective_config.cpp
   app/src/input_options.cpp
   app/src/sequence_source.cpp

@@ -32,6 +32,7 @@ cort_add_test(embedding_history_test unit/embedding_history_test.cpp)
 cort_add_test(class_groups_test unit/class_groups_test.cpp)
 cort_add_test(class_solver_test unit/class_solver_test.cpp)
 cort_add_test(tracker_test unit/tracker_test.cpp)
+cort_add_test(frame_validation_test unit/frame_validation_test.cpp)
 cort_add_test(offline_track_buffer_test unit/offline_track_buffer_test.cpp)
 cort_add_test(worker_pool_test unit/worker_pool_test.cpp)
 cort_add_test(failover_solver_test unit/failover_solver_test.cpp)
@@ -43,6 +44,7 @@ cort_add_test(effective_config_test unit/effective_config_test.cpp)
 cort_add_test(result_writer_test unit/result_writer_test.cpp)
 cort_add_test(stream_limits_test unit/stream_limits_test.cpp)
 cort_add_test(run_main_test unit/run_main_test.cpp)
+cort_add_test(option_checks_test unit/option_checks_test.cpp)
 cort_add_test(config_test unit/config_test.cpp)
 cort_add_test(config_keys_test unit/config_keys_test.cpp)
 cort_add_test(group_overrides_test unit/group_overrides_test.cpp)
@@ -89,6 +91,22 @@ if(TARGET cort-tracker)
     CORT_SUBSCRIBER_BIN="$<TARGET_FILE:cort-track-subscriber>"
     CORT_PING_BIN="$<TARGET_FILE:cort-ping>")
   add_dependencies(cli_conventions_test cort-replay cort-record cort-tracker cort-solver cort-track-subscriber cort-ping)
+endif()
+
+# Strict numeric options in every binary, and writers on a full device (CORT_DOMAIN_ID 223: only
+# its cort-ping run creates a participant).
+cort_add_test(strict_options_test integration/strict_options_test.cpp)
+target_compile_definitions(strict_options_test PRIVATE CORT_CONFIG_BIN="$<TARGET_FILE:cort-config>")
+add_dependencies(strict_options_test cort-track cort-eval cort-synth cort-config)
+if(TARGET cort-tracker)
+  target_compile_definitions(strict_options_test PRIVATE
+    CORT_REPLAY_BIN="$<TARGET_FILE:cort-replay>"
+    CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"
+    CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
+    CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>"
+    CORT_SUBSCRIBER_BIN="$<TARGET_FILE:cort-track-subscriber>"
+    CORT_PING_BIN="$<TARGET_FILE:cort-ping>")
+  add_dependencies(strict_options_test cort-replay cort-record cort-tracker cort-solver cort-track-subscriber cort-ping)
 endif()
 
 # The DDS layer is optional (services/ skips itself without Fast DDS). Each DDS test uses its own
@@ -150,7 +168,7 @@ if(TARGET cort_dds)
     add_dependencies(${test} cort-ping cort-track-subscriber cort-replay cort-record cort-tracker cort-solver cort-track cort-synth)
   endforeach()
   # cort-tracker (and cort-solvers) as child processes against this test process (domains 121-123,
-  # 140, 141).
+  # 140, 141, 225).
   cort_add_test(tracker_service_test integration/tracker_service_test.cpp)
   target_link_libraries(tracker_service_test PRIVATE cort_dds)
   target_compile_definitions(tracker_service_test PRIVATE CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
@@ -177,6 +195,11 @@ if(TARGET cort_dds)
       CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>")
     add_dependencies(${test} cort-replay cort-record cort-tracker cort-solver cort-track cort-synth)
   endforeach()
+  # cort-record on frame numbers and stamps across the whole int64 range (domain 224).
+  cort_add_test(record_frame_numbers_test integration/record_frame_numbers_test.cpp)
+  target_link_libraries(record_frame_numbers_test PRIVATE cort_dds)
+  target_compile_definitions(record_frame_numbers_test PRIVATE CORT_RECORD_BIN="$<TARGET_FILE:cort-record>")
+  add_dependencies(record_frame_numbers_test cort-record)
   # Another vendor's DDS: cort-cyclone-peer (Eclipse Cyclone DDS) against cort-replay, cort-tracker
   # and cort-record (domains 170-173).
   if(TARGET cort-cyclone-peer)
