@@ -140,14 +140,15 @@ if(TARGET cort_dds)
   cort_add_test(dds_bounds_test unit/dds_bounds_test.cpp)
   target_link_libraries(dds_bounds_test PRIVATE cort_dds cort_unbounded_idl)
   # Over-long keys from a peer writing the unbounded types: cort-tracker and cort-record refuse
-  # and count them and the good stream beside them equals cort-track (domains 210-212).
-  cort_add_test(hostile_key_test integration/hostile_key_test.cpp)
-  target_link_libraries(hostile_key_test PRIVATE cort_dds cort_unbounded_idl)
-  target_compile_definitions(hostile_key_test PRIVATE
+  # and count them and the good stream beside them equals cort-track; and one peer doing every
+  # hostile thing of issue 9 at once (domains 210-212).
+  cort_add_test(hostile_publisher_test integration/hostile_publisher_test.cpp)
+  target_link_libraries(hostile_publisher_test PRIVATE cort_dds cort_unbounded_idl)
+  target_compile_definitions(hostile_publisher_test PRIVATE
     CORT_REPLAY_BIN="$<TARGET_FILE:cort-replay>"
     CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"
     CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>")
-  add_dependencies(hostile_key_test cort-replay cort-record cort-tracker cort-track cort-synth)
+  add_dependencies(hostile_publisher_test cort-replay cort-record cort-tracker cort-track cort-synth)
   # The DDS processes as child processes (integration/dds_pipeline.hpp): cort-replay and
   # cort-record against this test process (domains 111-113), the example subscriber (118) and
   # cort-ping (125) in replay_record_test; the whole replay -> tracker -> record pipeline (114,

@@ -4,9 +4,11 @@
 # crash, a sanitizer error, a leak, a timeout (60 s) or a broken postcondition; the input that
 # did it is kept as FUZZ_BUILD/findings/<target>-crash-<sha1> (rerun: FUZZ_BUILD/tests/fuzz/<target> FILE).
 #
-#   tools/fuzz.sh [--time SECONDS] [--jobs N] [TARGET...]
+#   tools/fuzz.sh [--time SECONDS] [--jobs N] [--seed N] [TARGET...]
 #     --time S   seconds per target (default 10; tools/test.sh runs 5 in CI)
 #     --jobs N   targets run at once (default: the number of cores)
+#     --seed N   libFuzzer's random seed (default: a new one each run; tools/test.sh gives 1, so
+#                CI's mutations are the same on every clean clone, and a finding is reproducible)
 #     TARGET     only these targets (default: all; names as in tests/fuzz, e.g. config_fuzz)
 #   CORT_FUZZ_BUILD_DIR   the build folder (default build-fuzz)
 #   CORT_SHARED_DATA      evaluation data whose files also seed the corpora (default ../shared/data)
@@ -20,12 +22,14 @@ build="${CORT_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 shared="${CORT_SHARED_DATA:-$root/../shared/data}"
 seconds=10
 jobs="$(nproc)"
+seed_opt=""
 targets=()
 while (($#)); do
   case "$1" in
     --time) seconds="$2"; shift 2 ;;
     --jobs) jobs="$2"; shift 2 ;;
-    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --seed) seed_opt="-seed=$2"; shift 2 ;;
+    -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -98,21 +102,31 @@ fi
 # its final statistics, and a summary line: target, executions, exec/s, coverage, corpus, result.
 # Not less than 60 s: a one-line detection file with frame 9999999 is a sequence of 10^7 frames
 # (io::kMaxFrames, the documented limit), which takes the readers about 15 s under ASan.
+# `timeout` bounds the whole run, as libFuzzer can hang reporting a finding: on reaching its RSS
+# limit it prints ASan's memory profile, which stops the world with ptrace, and that never
+# returns in some containers. So a run killed this way is a finding too (memory, most likely).
 run_one() {
-  local t="$1" log="$build/logs/$1.log" status=0
-  nice "$bin/$t" -max_total_time="$seconds" -timeout=60 -rss_limit_mb=2048 -print_final_stats=1 \
-       -artifact_prefix="$build/findings/$t-" "$build/corpus/$t" "$seeds/$t" > "$log" 2>&1 || status=$?
+  local t="$1" log="$build/logs/$1.log" status=0 wall=$((seconds + 120))
+  timeout --kill-after=10 "$wall" nice "$bin/$t" -max_total_time="$seconds" -timeout=60 -rss_limit_mb=2048 \
+       -print_final_stats=1 ${seed_opt:+"$seed_opt"} -artifact_prefix="$build/findings/$t-" \
+       "$build/corpus/$t" "$seeds/$t" > "$log" 2>&1 || status=$?
   local execs cov corpus result
   execs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)"
   cov="$(grep -o 'cov: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)"
   corpus="$(find "$build/corpus/$t" -type f | wc -l)"
-  if ((status == 0)); then result=ok; else result="FINDING (exit $status): $(grep -m1 -o "Test unit written to .*" "$log" || echo "see $log")"; fi
+  if ((status == 0)); then
+    result=ok
+  elif ((status == 124 || status == 137)); then
+    result="FINDING: killed after ${wall} s, libFuzzer stuck reporting: $(grep -m1 'ERROR: libFuzzer' "$log" || echo "see $log")"
+  else
+    result="FINDING (exit $status): $(grep -m1 -o "Test unit written to .*" "$log" || echo "see $log")"
+  fi
   printf '%-32s %12s execs %8s exec/s  cov %6s  corpus %6s  %s\n' "$t" "${execs:-?}" \
     "$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)" "${cov:-?}" "$corpus" "$result"
   return "$status"
 }
 export -f run_one
-export build bin seeds seconds
+export build bin seeds seconds seed_opt
 echo "fuzz: ${#targets[@]} targets, ${seconds}s each, $jobs at a time (logs: $build/logs)"
 failed=0
 printf '%s\n' "${targets[@]}" | xargs -P "$jobs" -I{} bash -c 'run_one "$@"' _ {} || failed=1

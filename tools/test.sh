@@ -10,5 +10,5 @@ build="${CORT_BUILD_DIR:-$root/build}"
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)" --timeout 600
 fuzz_seconds="${CORT_FUZZ_SECONDS:-5}"
 if [[ "$fuzz_seconds" != 0 ]]; then
-  "$root/tools/fuzz.sh" --time "$fuzz_seconds"
+  "$root/tools/fuzz.sh" --time "$fuzz_seconds" --seed 1
 fi

@@ -30,6 +30,15 @@ TEST(FuzzFindings, SetOnAFileThatIsNoMappingIsAConfigError) {
   EXPECT_EQ(configErrorOf("x", {}), "f.yaml:1: the configuration must be a mapping");
 }
 
+// config_fuzz: yaml-cpp's LoadAll never ends on this text; it returns empty documents until
+// memory runs out. The configuration reader now asks its parser for two documents at most.
+TEST(FuzzFindings, ATextOnWhichYamlLoadAllNeverEndsIsAnError) {
+  const std::string text("\x2c\x20\x62\x5d\x0a\x67\x72\x6f\x75\x70\x73\x3a\x20\x02\x61\x2b\x62\x22\x0a\x0a"
+                         "grgroupe2.enabled=fals\xe5", 43);
+  const std::string error = configErrorOf(text, {});
+  EXPECT_EQ(error.rfind("f.yaml:", 0), 0u) << error;
+}
+
 // A frame number near INT64_MAX in a KITTI gt or result file was read as it was, and cort-eval
 // (no seqmap: the length is the last frame + 1) overflowed adding 1 (UBSan: signed integer
 // overflow in kittiFramesInFile). The gt and result readers now reject frames beyond kMaxFrames,

@@ -386,24 +386,24 @@ class DocumentStarts : public YAML::EventHandler {
 // Throws ConfigError "SOURCE:LINE: message" for a syntax error, a duplicate key, or a second
 // document: a file holding two (`---`) would otherwise be read as its first alone.
 YAML::Node loadOneDocument(const std::string& yaml, const std::string& source) {
-  std::vector<YAML::Node> documents;
+  YAML::Node document;
+  std::optional<YAML::Mark> second;
   try {
-    documents = YAML::LoadAll(yaml);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(at(source, e.mark) + e.msg);
-  }
-  if (documents.size() > 1) {
+    document = YAML::Load(yaml);
+    // The documents are counted by a parser asked for two at most: yaml-cpp's LoadAll never
+    // ends on some malformed texts (it keeps returning empty documents; found by config_fuzz).
     std::istringstream in(yaml);
     YAML::Parser parser(in);
     DocumentStarts starts;
-    while (parser.HandleNextDocument(starts)) {
+    if (parser.HandleNextDocument(starts) && parser.HandleNextDocument(starts)) {
+      second = starts.marks.size() > 1 ? starts.marks[1] : YAML::Mark();
     }
-    const YAML::Mark second = starts.marks.size() > 1 ? starts.marks[1] : documents[1].Mark();
-    throw ConfigError(at(source, second) + "a second YAML document; a configuration is one document");
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(at(source, e.mark) + e.msg);
   }
-  if (documents.empty()) return YAML::Node();
-  requireUniqueKeys(documents.front(), source);
-  return documents.front();
+  if (second) throw ConfigError(at(source, *second) + "a second YAML document; a configuration is one document");
+  requireUniqueKeys(document, source);
+  return document;
 }
 
 // A copy of `n` that has no positions: an error in a --set value must not point at a line of the
