@@ -140,8 +140,8 @@ different = [n for n in names if not filecmp.cmp(os.path.join(out, "live", n), r
 def figure(stats, key):
     v = stats.get(key, 0)
     return v if isinstance(v, (int, float)) and not isinstance(v, bool) else 0
-bad_tracker = {k: figure(tracker, k) for k in ("dropped", "lost", "publish_failures", "invalid_frames", "class_table_mismatches", "iou_only_late", "iou_only_overflow", "invalid_embeddings", "stale_embeddings", "mismatched_embeddings") if figure(tracker, k)}
-bad_record = {k: figure(record, k) for k in ("invalid", "unconfigured", "gaps", "missing_frames", "dropped", "lost") if figure(record, k)}
+bad_tracker = {k: figure(tracker, k) for k in ("dropped", "lost", "publish_failures", "invalid_frames", "class_table_mismatches", "iou_only_late", "iou_only_overflow", "invalid_embeddings", "stale_embeddings", "mismatched_embeddings", "refused_samples", "refused_frames", "refused_streams", "dds_rejected", "duplicate_frames", "frame_jumps") if figure(tracker, k)}
+bad_record = {k: figure(record, k) for k in ("invalid", "unconfigured", "gaps", "missing_frames", "dropped", "lost", "refused", "refused_frames", "refused_streams", "dds_rejected", "unrecordable", "repeated") if figure(record, k)}
 total = sequences * frames
 checks = {
     "every frame recorded": figure(record, "frames") == total,

@@ -23,13 +23,16 @@ constexpr auto kHandBackDelay = std::chrono::milliseconds(1500);
 // Answers kept per stream. One request per stream and group is outstanding at a time, so
 // anything beyond the newest answer is late; a few cover a burst of late answers.
 constexpr std::size_t kMailboxCapacity = 8;
+constexpr std::size_t kMaxReported = 1024;
 }  // namespace
 
 // --- SolverMonitor -------------------------------------------------------------------------------
 
-SolverMonitor::SolverMonitor(dds::Participant& participant, std::uint64_t fingerprint, Report report)
+SolverMonitor::SolverMonitor(dds::Participant& participant, std::uint64_t fingerprint, std::set<std::string> groups,
+                             Report report)
     : fingerprint_(fingerprint), participant_(participant) {
   listener_.fingerprint = fingerprint;
+  listener_.groups = std::move(groups);
   listener_.report = std::move(report);
   listener_.participant = &participant_;
   fdds::Topic& topic = participant_.topic<msg::SolverStatusPubSubType>(dds::topic::kSolverStatus);
@@ -79,6 +82,11 @@ void SolverMonitor::Listener::on_data_available(fdds::DataReader* reader) {
     std::string line;
     try {
       dds::validate(sample);
+      // The same configuration has the same groups: another group is a broken or hostile peer.
+      if (sample.config_fingerprint() == fingerprint && groups.count(sample.group()) == 0)
+        throw std::invalid_argument(std::string(dds::topic::kSolverStatus) + " solver " +
+                                    dds::printable(sample.solver_id().c_str()) + ": group '" +
+                                    dds::printable(sample.group()) + "' is none of this tracker's groups");
     } catch (const std::invalid_argument& e) {
       const std::uint64_t n = ++invalid;
       if ((n & (n - 1)) == 0 && report)
@@ -88,22 +96,27 @@ void SolverMonitor::Listener::on_data_available(fdds::DataReader* reader) {
     {
       std::lock_guard<std::mutex> lock(mutex);
       const bool matches = sample.config_fingerprint() == fingerprint;
-      solvers[info.publication_handle] = {sample.group(), matches};
+      // Only this tracker's groups are kept: a peer inventing group names grows nothing here.
+      const bool known = groups.count(sample.group()) != 0;
+      if (known) solvers[info.publication_handle] = {sample.group(), matches};
       if (matches) {
         if (sample.active()) alive[sample.group()].insert(info.publication_handle);
       } else {
-        alive[sample.group()].erase(info.publication_handle);
         const std::string theirs = sample.config_fingerprint() == 0
                                        ? std::string("no configuration (fingerprint 0)")
                                        : "configuration " + config::formatFingerprint(sample.config_fingerprint());
         const std::string id = sample.solver_id().to_string();
-        refused[sample.group()] = "solver " + id + " runs " + theirs + ", not this tracker's " +
-                                  config::formatFingerprint(fingerprint);
-        if (reported.insert(id).second)
-          line = "cort-tracker: error: cort-solver " + id + " (group " + sample.group() + ") runs " +
+        if (known) {
+          alive[sample.group()].erase(info.publication_handle);
+          refused[sample.group()] = "solver " + id + " runs " + theirs + ", not this tracker's " +
+                                    config::formatFingerprint(fingerprint);
+        }
+        // Logged once per solver id; past kMaxReported ids (a peer inventing them) no more lines.
+        if (reported.size() < kMaxReported && reported.insert(id).second)
+          line = "cort-tracker: error: cort-solver " + id + " (group " + dds::printable(sample.group()) + ") runs " +
                  theirs + ", not this tracker's configuration " + config::formatFingerprint(fingerprint) +
-                 "; it is not used and group " + sample.group() +
-                 " is solved here: start cort-solver without -c to adopt the tracker's configuration";
+                 "; it is not used" + (known ? " and group " + sample.group() + " is solved here" : std::string()) +
+                 ": start cort-solver without -c to adopt the tracker's configuration";
       }
     }
     changed.notify_all();

@@ -55,8 +55,10 @@ class SolverMonitor {
   // Called once per refused solver with the line to log, on a Fast DDS thread: keep it short.
   using Report = std::function<void(const std::string&)>;
 
-  // `fingerprint`: the tracker's configuration.
-  SolverMonitor(dds::Participant& participant, std::uint64_t fingerprint, Report report);
+  // `fingerprint`: the tracker's configuration; `groups`: the names of its class groups. An
+  // announcement for any other group is ignored and counted (invalid): what the monitor keeps
+  // grows with this tracker's groups, never with what a peer announces.
+  SolverMonitor(dds::Participant& participant, std::uint64_t fingerprint, std::set<std::string> groups, Report report);
   ~SolverMonitor();
   SolverMonitor(const SolverMonitor&) = delete;
   SolverMonitor& operator=(const SolverMonitor&) = delete;
@@ -70,7 +72,8 @@ class SolverMonitor {
   // Waits until `group` has a usable solver or one was refused; false at `deadline`.
   bool waitForAnnouncement(const std::string& group, std::chrono::steady_clock::time_point deadline) const;
   // Announcements that did not deserialize or fit their type (guarded_type.hpp), and those that
-  // failed dds::validate (ignored; the 1st, 2nd, 4th... reported).
+  // failed dds::validate or name none of the tracker's groups (ignored; the 1st, 2nd, 4th...
+  // reported).
   std::uint64_t refused() const { return listener_.refusals.count(); }
   std::uint64_t invalid() const { return listener_.invalid.load(); }
 
@@ -84,13 +87,14 @@ class SolverMonitor {
     void on_liveliness_changed(eprosima::fastdds::dds::DataReader* reader,
                                const eprosima::fastdds::dds::LivelinessChangedStatus& status) override;
     std::uint64_t fingerprint = 0;
+    std::set<std::string> groups;
     Report report;
     mutable std::mutex mutex;
     mutable std::condition_variable changed;
     std::map<eprosima::fastrtps::rtps::InstanceHandle_t, Announced> solvers;  // publication handle -> solver
     std::map<std::string, std::set<eprosima::fastrtps::rtps::InstanceHandle_t>> alive;  // group -> usable, live writers
     std::map<std::string, std::string> refused;  // group -> why its last refused solver is not used
-    std::set<std::string> reported;             // solver ids refused (and logged) already
+    std::set<std::string> reported;             // solver ids refused (and logged) already, kMaxReported at most
     dds::detail::SampleRefusalCounter refusals;
     std::atomic<std::uint64_t> invalid{0};
     dds::Participant* participant = nullptr;  // where refusals are reported

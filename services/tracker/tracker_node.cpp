@@ -86,11 +86,15 @@ TrackerNode::TrackerNode(TrackerNodeOptions options)
   if (!options_.remote_groups.empty()) {
     const ClassGroups groups = makeClassGroups(options_.config, classes_);
     std::string names;
-    for (const ClassGroup& g : groups.groups()) names += (names.empty() ? "" : ", ") + g.name;
+    std::set<std::string> group_names;
+    for (const ClassGroup& g : groups.groups()) {
+      names += (names.empty() ? "" : ", ") + g.name;
+      group_names.insert(g.name);
+    }
     remote_stats_ = std::make_unique<RemoteStats>();
     remote_stats_->log = &log_;
     RemoteStats* stats = remote_stats_.get();
-    monitor_ = std::make_unique<SolverMonitor>(participant_, config_fingerprint_,
+    monitor_ = std::make_unique<SolverMonitor>(participant_, config_fingerprint_, std::move(group_names),
                                                [stats](const std::string& line) { stats->print(line); });
     const bool all = options_.remote_groups.size() == 1 && options_.remote_groups[0] == "all";
     for (std::size_t g = 0; g < groups.size(); ++g)

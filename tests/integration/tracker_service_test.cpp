@@ -3,7 +3,7 @@
 // frame must come back exactly once, in order, and equal a local cort::Tracker run with the same
 // configuration on the same frames (boxes travel as doubles, so "equal" is exact).
 //
-// Each test has its own DDS domain (121, 122, 123, 140, 141, 225): tests sharing a domain and a topic
+// Each test has its own DDS domain (121, 122, 123, 140, 141, 213, 225): tests sharing a domain and a topic
 // see each other's samples.
 
 #include <fcntl.h>
@@ -34,6 +34,7 @@
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/topic_io.hpp"
+#include "cort/dds/tracker_configuration.hpp"
 #include "cort/synth/synthetic_scene.hpp"
 #include "cort/tracker/tracker.hpp"
 #include "cortPubSubTypes.h"
@@ -398,6 +399,53 @@ TEST(TrackerService, RemoteSolversServeStreamsTrackedInParallel) {
   }
   EXPECT_EQ(run.stats.value("failovers", -1), 0) << run.log;
   EXPECT_GT(run.stats.value("remote_frames", 0), 0) << run.log;  // the solvers answered
+}
+
+// A peer announcing solvers that do not exist on cort/solver_status: 100 for groups this
+// tracker does not have with its own configuration (refused: counted as invalid_statuses, the
+// 1st, 2nd, 4th... logged) and 100 with another configuration (each logged once, not used).
+// What the tracker keeps grows with its own groups only; the real solver of group Car serves
+// it as if the peer were not there.
+TEST(TrackerService, InventedSolverAnnouncementsAreRefusedAndCounted) {
+  constexpr int kDomain = 213;
+  constexpr int kFrames = 40, kInvented = 100;
+  const auto dir = cort::testing::scratchDir("tracker_service_invented_solvers");
+  const std::vector<Outgoing> frames = toOutgoing(makeScene(kFrames, 47), "cam0", false);
+  const auto config = syntheticConfig();
+  const std::uint64_t fingerprint = cort::dds::pipelineFingerprint(config.tracker, config.mode);
+  cort::dds::Participant peer("tracker_service_invented_solvers_peer", kDomain);
+  cort::dds::Writer<cort::msg::SolverStatus, cort::msg::SolverStatusPubSubType> status(
+      peer, cort::dds::topic::kSolverStatus, cort::dds::solverStatusQos());
+  for (int i = 0; i < 2 * kInvented; ++i) {
+    cort::msg::SolverStatus s;
+    s.solver_id("invented:" + std::to_string(i));
+    s.group("invented" + std::to_string(i));
+    s.host("nowhere");
+    s.config_fingerprint(i < kInvented ? fingerprint : fingerprint ^ 1);
+    s.active(true);
+    ASSERT_TRUE(status.write(s));  // TRANSIENT_LOCAL: the tracker gets them when it starts
+  }
+  ChildProcess car({CORT_SOLVER_BIN, "--group", "Car", "-c", "synthetic", "--domain", std::to_string(kDomain)},
+                   (dir / "car.log").string());
+  const ServiceRun run = runService("tracker_service_invented_solvers_tracker", kDomain,
+                                    {"-c", "synthetic", "--remote-groups", "Car", "--solver-timeout-ms", "5000",
+                                     "--wait-solvers", "20", "--frames", std::to_string(frames.size())},
+                                    frames, frames.size(), 1000us);
+  ASSERT_EQ(run.exit_code, 0) << run.log;
+  ASSERT_EQ(run.received.size(), frames.size()) << run.log;
+  expectMatchesLocalRun(frames, ofStream(run, "cam0"), "cam0");
+  EXPECT_EQ(run.stats.value("failovers", -1), 0) << run.log;
+  EXPECT_GT(run.stats.value("remote_frames", 0), 0) << run.log;  // the solver answered
+  EXPECT_EQ(run.stats.value("invalid_statuses", -1), kInvented) << run.log;
+  std::size_t refused_lines = 0, other_lines = 0;
+  for (std::size_t at = run.log.find("is none of this tracker's groups"); at != std::string::npos;
+       at = run.log.find("is none of this tracker's groups", at + 1))
+    ++refused_lines;
+  for (std::size_t at = run.log.find(") runs configuration "); at != std::string::npos;
+       at = run.log.find(") runs configuration ", at + 1))
+    ++other_lines;
+  EXPECT_EQ(refused_lines, 7u) << run.log;  // 1, 2, 4, ..., 64
+  EXPECT_EQ(other_lines, static_cast<std::size_t>(kInvented)) << run.log;
 }
 
 }  // namespace
