@@ -425,12 +425,27 @@ TEST(TrackerService, InventedSolverAnnouncementsAreRefusedAndCounted) {
     s.active(true);
     ASSERT_TRUE(status.write(s));  // TRANSIENT_LOCAL: the tracker gets them when it starts
   }
-  ChildProcess car({CORT_SOLVER_BIN, "--group", "Car", "-c", "synthetic", "--domain", std::to_string(kDomain)},
-                   (dir / "car.log").string());
-  const ServiceRun run = runService("tracker_service_invented_solvers_tracker", kDomain,
+  // The real solver starts once the tracker has every invented announcement (the last one is
+  // logged): until then the tracker waits for it (--wait-solvers), so the run cannot end before
+  // the peer's TRANSIENT_LOCAL history reached it.
+  const std::string tracker_name = "tracker_service_invented_solvers_tracker";
+  const auto tracker_log = std::filesystem::temp_directory_path() /
+                           ("cort-test-" + tracker_name + "-" + std::to_string(::getpid())) / "cort-tracker.log";
+  std::optional<ChildProcess> car;
+  std::thread starter([&] {
+    const auto deadline = std::chrono::steady_clock::now() + 30s;
+    while (std::chrono::steady_clock::now() < deadline &&
+           cort::testing::readFile(tracker_log).find("cort-solver invented:199 ") == std::string::npos)
+      std::this_thread::sleep_for(20ms);
+    car.emplace(std::vector<std::string>{CORT_SOLVER_BIN, "--group", "Car", "-c", "synthetic", "--domain",
+                                         std::to_string(kDomain)},
+                (dir / "car.log").string());
+  });
+  const ServiceRun run = runService(tracker_name, kDomain,
                                     {"-c", "synthetic", "--remote-groups", "Car", "--solver-timeout-ms", "5000",
                                      "--wait-solvers", "20", "--frames", std::to_string(frames.size())},
                                     frames, frames.size(), 1000us);
+  starter.join();
   ASSERT_EQ(run.exit_code, 0) << run.log;
   ASSERT_EQ(run.received.size(), frames.size()) << run.log;
   expectMatchesLocalRun(frames, ofStream(run, "cam0"), "cam0");

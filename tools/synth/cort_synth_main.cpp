@@ -18,12 +18,15 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "cort/app/common_options.hpp"
 #include "cort/app/option_checks.hpp"
 #include "cort/app/output_file.hpp"
 #include "cort/tracker/class_names.hpp"
 #include "cort/io/formats.hpp"
+#include "cort/synth/scene_renderer.hpp"
 #include "cort/synth/synthetic_scene.hpp"
 
 namespace {
@@ -170,7 +173,7 @@ std::string flickerText(const std::vector<int>& flicker_to, const cort::ClassNam
 // Every option spelled out (not just the ones given), so the command still reproduces the scene
 // if a default changes.
 std::string regenerateCommand(const cort::synth::SceneSpec& spec, const cort::ClassNames& classes,
-                              const std::string& output) {
+                              const std::string& render_args, const std::string& output) {
   std::string command = "cort-synth";
   const auto add = [&](const char* option, const std::string& value) {
     command += std::string(" ") + option + " " + shellQuote(value);
@@ -189,12 +192,14 @@ std::string regenerateCommand(const cort::synth::SceneSpec& spec, const cort::Cl
   add("--embedding-dim", std::to_string(spec.embedding_dim));
   add("--embedding-noise", exactNumber(spec.embedding_noise));
   add("--seed", std::to_string(spec.seed));
+  command += render_args;
   add("--output", output);
   return command;
 }
 
 std::string describeScene(const cort::synth::SceneSpec& spec, const cort::ClassNames& classes,
-                          const cort::synth::Scene& scene, const std::string& output) {
+                          const cort::synth::Scene& scene, const std::string& render_args,
+                          const std::string& output) {
   std::size_t detection_count = 0;
   for (const cort::Frame& frame : scene.detections.frames) {
     detection_count += frame.detections.size();
@@ -207,7 +212,7 @@ std::string describeScene(const cort::synth::SceneSpec& spec, const cort::ClassN
 
   std::ostringstream text;
   text << "description: synthetic multi-class scene written by cort-synth\n"
-       << "command: " << regenerateCommand(spec, classes, output) << "\n"
+       << "command: " << regenerateCommand(spec, classes, render_args, output) << "\n"
        << "classes: " << joinNames(classes) << "\n"
        << "objects_per_class: " << joinCounts(spec.objects_per_class) << "\n"
        << "frames: " << spec.frames << " (numbered 0.." << spec.frames - 1 << ")\n"
@@ -229,6 +234,86 @@ std::string describeScene(const cort::synth::SceneSpec& spec, const cort::ClassN
   return text.str();
 }
 
+
+// --preset: the class mixes of the paper's experiments (Car, Pedestrian, Cyclist counts), and a
+// crowded scene.
+struct ScenePreset {
+  const char* name;
+  const char* objects;
+};
+constexpr ScenePreset kPresets[] = {
+    {"mix-2-2-2", "2,2,2"}, {"mix-3-2-1", "3,2,1"}, {"mix-1-1-4", "1,1,4"}, {"mix-6-0-0", "6,0,0"},
+    {"mix-0-0-6", "0,0,6"}, {"mix-3-3-3", "3,3,3"}, {"mix-4-4-4", "4,4,4"}, {"crowded", "10,12,6"},
+};
+
+std::string presetNames() {
+  std::string names;
+  for (const ScenePreset& p : kPresets) names += (names.empty() ? "" : ", ") + std::string(p.name);
+  return names;
+}
+
+enum class RenderMode { None, Png, Video, Both };
+
+// The rendered clip, as a MOTChallenge sequence in DIR: img1/000001.png... (Png, Both),
+// video.avi (Video, Both: Motion-JPEG, OpenCV's own encoder), gt/gt.txt and seqinfo.ini. The
+// ground truth gets the rendered occlusions (applyRenderedVisibility), also in `ground_truth`.
+void renderScene(const std::filesystem::path& directory, const std::string& name, RenderMode mode, double fps,
+                 double sensor_noise, const cort::synth::SceneSpec& spec, const cort::ClassNames& classes,
+                 std::vector<cort::io::TrackedBox>& ground_truth) {
+  const int width = static_cast<int>(std::lround(spec.width)), height = static_cast<int>(std::lround(spec.height));
+  const cort::synth::SceneRenderer renderer(width, height, classes, {spec.seed, sensor_noise});
+  const bool png = mode == RenderMode::Png || mode == RenderMode::Both;
+  const bool video = mode == RenderMode::Video || mode == RenderMode::Both;
+  std::error_code error;
+  if (png) std::filesystem::create_directories(directory / "img1", error);
+  if (error) throw std::runtime_error("cannot create " + (directory / "img1").string() + ": " + error.message());
+  std::filesystem::create_directories(directory / "gt", error);
+  if (error) throw std::runtime_error("cannot create " + (directory / "gt").string() + ": " + error.message());
+  cv::VideoWriter writer;
+  const std::string video_path = (directory / "video.avi").string();
+  if (video && !writer.open(video_path, cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps,
+                            cv::Size(width, height)))
+    throw std::runtime_error("cannot write " + video_path);
+  std::size_t begin = 0;
+  int reported = 0;
+  for (int f = 0; f < spec.frames; ++f) {
+    std::size_t end = begin;
+    while (end < ground_truth.size() && ground_truth[end].frame == f) ++end;
+    std::vector<cort::io::TrackedBox> rows(ground_truth.begin() + static_cast<std::ptrdiff_t>(begin),
+                                           ground_truth.begin() + static_cast<std::ptrdiff_t>(end));
+    const cort::synth::RenderedFrame rendered = renderer.render(f, rows);
+    cort::synth::applyRenderedVisibility(rows, rendered.visible);
+    std::copy(rows.begin(), rows.end(), ground_truth.begin() + static_cast<std::ptrdiff_t>(begin));
+    begin = end;
+    if (png) {
+      char file[32];
+      std::snprintf(file, sizeof file, "%06d.png", f + 1);
+      const std::string path = (directory / "img1" / file).string();
+      if (!cv::imwrite(path, rendered.image)) throw std::runtime_error("cannot write " + path);
+    }
+    if (video) writer.write(rendered.image);
+    // Progress, at every tenth of a clip of 100 frames or more.
+    const int tenth = spec.frames >= 100 ? (f + 1) * 10 / spec.frames : 0;
+    if (tenth > reported) {
+      reported = tenth;
+      std::cerr << "cort-synth: rendered " << f + 1 << "/" << spec.frames << " frames\n";
+    }
+  }
+  writer.release();
+  // MOTChallenge numbers frames from 1; the class column is the class id + 1.
+  std::vector<cort::io::TrackedBox> mot = ground_truth;
+  for (cort::io::TrackedBox& row : mot) {
+    row.frame += 1;
+    row.mot_class = static_cast<int>(*classes.find(row.type)) + 1;
+    row.score = 1.0;
+  }
+  cort::app::writeFile(directory / "gt" / "gt.txt", [&](std::ostream& out) { cort::io::writeMotTracks(out, mot); });
+  cort::app::writeFile(directory / "seqinfo.ini", [&](std::ostream& out) {
+    out << "[Sequence]\nname=" << name << "\nimDir=img1\nframeRate=" << exactNumber(fps)
+        << "\nseqLength=" << spec.frames << "\nimWidth=" << width << "\nimHeight=" << height << "\nimExt=.png\n";
+  });
+}
+
 constexpr const char* kFooter = R"(Output files (in --output DIR, created if missing; overwritten):
   detections.txt  detections in KITTI tracking label_02 layout, 0-based frames, score in the
                   last column (true detections 0.5..1, false positives 0.05..0.45), rows of one
@@ -239,6 +324,14 @@ constexpr const char* kFooter = R"(Output files (in --output DIR, created if mis
                   the image, box clipped to the image, id >= 1, occluded = 2 while occluded
   scene.txt       the parameters (key: value per line), counts, and the exact command that
                   regenerates the scene
+With --render (the scene drawn as camera frames, a MOTChallenge sequence in the same DIR):
+  img1/000001.png ...  the frames (png, both), numbered from 1
+  video.avi       the frames as Motion-JPEG at --fps (video, both)
+  gt/gt.txt       ground truth in MOT gt layout (frames from 1, class = class id + 1)
+  seqinfo.ini     name, frame rate, length and size
+  Objects are drawn far to near (a lower box bottom is nearer), so they occlude each other: gt.txt
+  and gt/gt.txt then give each object's rendered visibility (its visible outline fraction times
+  the in-image fraction) and KITTI's occluded level from it (0: 95% or more shown, 1: half, 2: less).
 
 The same options give byte-identical files on every platform.
 Exit status: 0 success (also --help, --version), 1 output could not be written, 2 bad option values.
@@ -255,6 +348,10 @@ int run(int argc, char** argv) {
   std::string flicker_text;
   spec.flicker_rate = 0.1;
   std::string output;
+  std::string preset;
+  std::string render_text = "none";
+  double fps = 10.0;
+  double sensor_noise = 2.0;
 
   CLI::App app{
       "cort-synth: writes a deterministic synthetic multi-class tracking scene: objects of each "
@@ -327,6 +424,25 @@ int run(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--seed", spec.seed, "Random seed (0..4294967295)")->capture_default_str();
   app.add_option("--output", output, "Output directory (created if missing)")->required();
+  app.add_option("--preset", preset,
+                 "Class mix: Car, Pedestrian and Cyclist counts of the paper's experiments, or a crowded "
+                 "scene; sets --classes Car,Pedestrian,Cyclist and --objects (" + presetNames() + ")")
+      ->check(CLI::IsMember([] {
+        std::vector<std::string> names;
+        for (const ScenePreset& p : kPresets) names.emplace_back(p.name);
+        return names;
+      }()))
+      ->excludes(app.get_option("--classes"))
+      ->excludes(app.get_option("--objects"));
+  app.add_option("--render", render_text, "Draw the scene as camera frames: none, png, video or both (see below)")
+      ->check(CLI::IsMember({"none", "png", "video", "both"}))
+      ->capture_default_str();
+  app.add_option("--fps", fps, "Frame rate of the rendered clip (video.avi, seqinfo.ini)")
+      ->check(numberIn(0.1, 1000.0))
+      ->capture_default_str();
+  app.add_option("--sensor-noise", sensor_noise, "Std of the per-pixel noise of each rendered frame (grey levels)")
+      ->check(numberIn(0.0, 100.0))
+      ->capture_default_str();
 
   try {
     app.parse(argc, argv);
@@ -338,19 +454,40 @@ int run(int argc, char** argv) {
     return kExitBadOptions;
   }
 
+  for (const ScenePreset& p : kPresets)
+    if (preset == p.name) {
+      classes_text = "Car,Pedestrian,Cyclist";
+      objects_text = p.objects;
+    }
+  const RenderMode render = render_text == "png"     ? RenderMode::Png
+                            : render_text == "video" ? RenderMode::Video
+                            : render_text == "both"  ? RenderMode::Both
+                                                     : RenderMode::None;
   cort::ClassNames classes;
   try {
     classes = parseClasses(classes_text);
     spec.objects_per_class = parseCounts(objects_text, classes);
     spec.flicker_to = parseFlicker(flicker_text, classes);
     if (output.empty()) throw OptionError("--output: empty directory name");
+    const auto renderable = [](double side) {
+      return side >= cort::synth::kMinRenderSide && side <= cort::synth::kMaxRenderSide;
+    };
+    if (render != RenderMode::None && (!renderable(spec.width) || !renderable(spec.height)))
+      throw OptionError("--render: render size " + exactNumber(spec.width) + "x" + exactNumber(spec.height) +
+                        " is outside [" + std::to_string(cort::synth::kMinRenderSide) + ", " +
+                        std::to_string(cort::synth::kMaxRenderSide) + "] pixels per side");
     cort::synth::validateSceneSpec(spec, classes);
   } catch (const std::exception& error) {  // OptionError or std::invalid_argument
     std::cerr << "cort-synth: " << error.what() << "\nRun 'cort-synth --help' for usage.\n";
     return kExitBadOptions;
   }
 
-  const cort::synth::Scene scene = cort::synth::generateScene(spec, classes);
+  cort::synth::Scene scene = cort::synth::generateScene(spec, classes);
+  // Rendering changes gt.txt (rendered visibility), so scene.txt's command says how it was made.
+  const std::string render_args = render == RenderMode::None
+                                      ? std::string()
+                                      : " --render " + render_text + " --fps " + exactNumber(fps) +
+                                            " --sensor-noise " + exactNumber(sensor_noise);
 
   try {
     const std::filesystem::path directory(output);
@@ -371,10 +508,13 @@ int run(int argc, char** argv) {
       // A stale file from an earlier run with embeddings would not match these detections.
       std::filesystem::remove(embeddings_path, error);
     }
+    if (render != RenderMode::None)
+      renderScene(directory, directory.filename().empty() ? "synthetic" : directory.filename().string(), render, fps,
+                  sensor_noise, spec, classes, scene.ground_truth);
     cort::app::writeFile(directory / "gt.txt",
                          [&](std::ostream& out) { cort::io::writeKittiTracks(out, scene.ground_truth); });
     cort::app::writeFile(directory / "scene.txt", [&](std::ostream& out) {
-      out << describeScene(spec, classes, scene, output);
+      out << describeScene(spec, classes, scene, render_args, output);
     });
   } catch (const std::exception& error) {
     std::cerr << "cort-synth: " << error.what() << "\n";

@@ -63,16 +63,14 @@ std::string toLower(const std::string& text) {
   return lower;
 }
 
-// KITTI-like sizes for the class names we know, a generic square-ish range otherwise.
+// KITTI-like sizes for the shapes we know, a generic square-ish range otherwise.
 SizeRange sizeRangeFor(const std::string& class_name) {
-  const std::string name = toLower(class_name);
-  if (name == "car" || name == "van" || name == "truck" || name == "tram") {
-    return {80.0, 200.0, 50.0, 120.0};
+  switch (shapeOf(class_name)) {
+    case ObjectShape::Vehicle: return {80.0, 200.0, 50.0, 120.0};
+    case ObjectShape::Person: return {25.0, 60.0, 60.0, 150.0};
+    case ObjectShape::Cyclist: return {40.0, 80.0, 60.0, 130.0};
+    case ObjectShape::Generic: break;
   }
-  if (name == "pedestrian" || name == "person" || name == "person_sitting") {
-    return {25.0, 60.0, 60.0, 150.0};
-  }
-  if (name == "cyclist") return {40.0, 80.0, 60.0, 130.0};
   return {40.0, 120.0, 40.0, 120.0};
 }
 
@@ -392,6 +390,14 @@ class SceneGenerator {
 };
 
 }  // namespace
+
+ObjectShape shapeOf(const std::string& class_name) {
+  const std::string name = toLower(class_name);
+  if (name == "car" || name == "van" || name == "truck" || name == "tram") return ObjectShape::Vehicle;
+  if (name == "pedestrian" || name == "person" || name == "person_sitting") return ObjectShape::Person;
+  if (name == "cyclist") return ObjectShape::Cyclist;
+  return ObjectShape::Generic;
+}
 
 void validateSceneSpec(const SceneSpec& spec, const ClassNames& classes) {
   if (classes.empty()) throw std::invalid_argument("SceneSpec: there are no classes");

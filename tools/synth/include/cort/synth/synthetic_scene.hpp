@@ -14,6 +14,7 @@
 // a different flicker_rate changes only class ids.
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "cort/tracker/class_names.hpp"
@@ -29,6 +30,12 @@ inline constexpr double kMaxObjectFrames = 10'000'000;
 inline constexpr int kMaxEmbeddingDim = 4096;
 inline constexpr double kMaxEmbeddingValues = 100'000'000;  // object-frames times embedding_dim
 inline constexpr double kMaxFalsePositiveRate = 1000.0;
+
+// What an object of a class looks like: its box sizes (KITTI-like) and, rendered, its outline.
+// Car, Van, Truck, Tram: Vehicle; Pedestrian, Person, Person_sitting: Person; Cyclist: Cyclist;
+// any other name (case-insensitive): Generic.
+enum class ObjectShape { Vehicle, Person, Cyclist, Generic };
+ObjectShape shapeOf(const std::string& class_name);
 
 struct SceneSpec {
   std::vector<int> objects_per_class;  // concurrent objects per class id (index = ClassId)
