@@ -47,3 +47,5 @@ add_subdirectory(examples/cyclone_peer)
 # The tracker service (needs cort_dds).
 add_subdirectory(tracker)
 add_subdirectory(solver)
+# The camera side: images in, detections out (needs OpenCV).
+add_subdirectory(detector)

@@ -93,8 +93,10 @@ if(TARGET cort-tracker)
     CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
     CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>"
     CORT_SUBSCRIBER_BIN="$<TARGET_FILE:cort-track-subscriber>"
-    CORT_PING_BIN="$<TARGET_FILE:cort-ping>")
-  add_dependencies(cli_conventions_test cort-replay cort-record cort-tracker cort-solver cort-track-subscriber cort-ping)
+    CORT_PING_BIN="$<TARGET_FILE:cort-ping>"
+    CORT_DETECTOR_BIN="$<TARGET_FILE:cort-detector>")
+  add_dependencies(cli_conventions_test cort-replay cort-record cort-tracker cort-solver cort-track-subscriber cort-ping
+                   cort-detector)
 endif()
 
 # Strict numeric options in every binary, and writers on a full device (CORT_DOMAIN_ID 223: only
@@ -143,6 +145,18 @@ if(TARGET cort_dds)
   # GuardedType, refusal reports, key and name bounds, without DDS traffic.
   cort_add_test(dds_bounds_test unit/dds_bounds_test.cpp)
   target_link_libraries(dds_bounds_test PRIVATE cort_dds cort_unbounded_idl)
+  # cort-detector's motion backend and frame source on rendered frames; and the camera pipeline
+  # on pixels, cort-synth --render -> cort-detector -> cort-tracker -> cort-record -> cort-eval
+  # (domain 226).
+  cort_add_test(motion_detector_test unit/motion_detector_test.cpp)
+  target_link_libraries(motion_detector_test PRIVATE cort_detector cort_synth_render opencv_imgcodecs opencv_videoio)
+  cort_add_test(detector_pipeline_test integration/detector_pipeline_test.cpp)
+  target_link_libraries(detector_pipeline_test PRIVATE cort_dds)
+  target_compile_definitions(detector_pipeline_test PRIVATE
+    CORT_DETECTOR_BIN="$<TARGET_FILE:cort-detector>"
+    CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"
+    CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>")
+  add_dependencies(detector_pipeline_test cort-detector cort-record cort-tracker cort-synth cort-eval)
   # Over-long keys from a peer writing the unbounded types: cort-tracker and cort-record refuse
   # and count them and the good stream beside them equals cort-track; and one peer doing every
   # hostile thing of issue 9 at once (domains 210-212).

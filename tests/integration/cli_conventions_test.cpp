@@ -47,6 +47,18 @@ const fs::path& scratch() {
   return dir;
 }
 
+// Five rendered frames (FRAMES/img1), for cort-detector, made once.
+std::string renderedFrames() {
+  static const std::string dir = [] {
+    const fs::path d = scratch() / "rendered";
+    const auto r = runCommand(std::string(CORT_SYNTH_BIN) + " --frames 5 --width 64 --height 48 --render png --output " +
+                              d.string());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return (d / "img1").string();
+  }();
+  return dir;
+}
+
 std::vector<Binary> binaries() {
   const std::string scene = (scratch() / "scene" / "detections.txt").string();
   const std::string out = (scratch() / "out").string();
@@ -71,6 +83,9 @@ std::vector<Binary> binaries() {
        "--group Car -c synthetic"},
       {"cort-ping", CORT_PING_BIN, "", "--count 0", "", "--count 1"},
       {"cort-track-subscriber", CORT_SUBSCRIBER_BIN, "", "--count abc", "", ""},
+      {"cort-detector", CORT_DETECTOR_BIN, renderedFrames() + " --wait-subscribers 0",
+       renderedFrames() + " --min-area -1", "/nonexistent/frames --wait-subscribers 0",
+       renderedFrames() + " -c synthetic --wait-subscribers 0"},
   };
   b.insert(b.end(), dds.begin(), dds.end());
 #endif

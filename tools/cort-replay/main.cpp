@@ -119,10 +119,7 @@ int main(int argc, char** argv) {
   app.add_flag("--max-speed", options.max_speed, "As fast as RELIABLE flow control allows (no pacing, no loss)");
   app.add_option("--reliability", reliability, "reliable or best-effort (detections and embeddings)")
       ->capture_default_str()->check(CLI::IsMember({"reliable", "best-effort"}));
-  app.add_option("--wait-subscribers", options.wait_subscribers, "Matched readers to wait for before publishing (0 = none)")
-      ->capture_default_str()->check(CLI::Range(0, 1000));
-  app.add_option("--wait-timeout", options.wait_timeout_s, "Seconds to wait for them")
-      ->capture_default_str()->check(app::seconds());
+  app::addSubscriberWaitOptions(app, options.wait_subscribers, options.wait_timeout_s);
   app.add_option("--image-size", image_size, "WxH written in the messages (default: seqinfo, else 1242x375)");
   app::StreamLimits limits;
   app::addMaxStreamsOption(app, limits, "one more cannot be registered: an error, exit 1");

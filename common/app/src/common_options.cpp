@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cort/app/option_checks.hpp"
 #include "cort/app/version.hpp"
 
 namespace cort::app {
@@ -51,6 +52,15 @@ std::vector<std::string> splitList(const std::string& list) {
   for (std::string item; std::getline(in, item, ',');)
     if (!item.empty()) items.push_back(item);
   return items;
+}
+
+void addSubscriberWaitOptions(CLI::App& app, int& subscribers, double& timeout_s) {
+  app.add_option("--wait-subscribers", subscribers, "Matched readers to wait for before publishing (0 = none)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000));
+  app.add_option("--wait-timeout", timeout_s, "Seconds to wait for them; then publish anyway")
+      ->capture_default_str()
+      ->check(seconds());
 }
 
 }  // namespace cort::app

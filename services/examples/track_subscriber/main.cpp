@@ -50,7 +50,10 @@ struct TracksPrinter : fdds::DataReaderListener {
   void on_data_available(fdds::DataReader* reader) override {
     cort::msg::TrackFrame tracks;
     fdds::SampleInfo info;
-    while (reader->take_next_sample(&tracks, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    // --count N prints N messages, not more: samples already taken into this loop after the
+    // N-th would otherwise be printed before main sees g_stop.
+    while ((limit == 0 || received < limit) &&
+           reader->take_next_sample(&tracks, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       std::cout << tracks.stream() << ' ' << tracks.frame() << ' ' << tracks.tracks().size() << std::endl;
       if (limit > 0 && ++received >= limit) g_stop = true;

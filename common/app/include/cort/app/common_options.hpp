@@ -63,6 +63,10 @@ void addCommonOptions(CLI::App& app, CommonOptions& options, unsigned which);
 // --version alone: prints "<tool> <version>" and exits 0. For tools without common options.
 void addVersionFlag(CLI::App& app);
 
+// --wait-subscribers N (0..1000) and --wait-timeout S, the start-up wait of a publishing tool
+// (cort-replay, cort-detector): N matched readers, at most S seconds, then it publishes anyway.
+void addSubscriberWaitOptions(CLI::App& app, int& subscribers, double& timeout_s);
+
 // The items of a comma list ("a,b,,c": a, b, c), as --mode, --sequences and --remote-groups take.
 std::vector<std::string> splitList(const std::string& list);
 

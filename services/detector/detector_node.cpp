@@ -1,0 +1,142 @@
+#include "detector_node.hpp"
+
+#include <chrono>
+#include <iostream>
+#include <stdexcept>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "cort/dds/convert.hpp"
+#include "cort/dds/message_keys.hpp"
+#include "cort/dds/shutdown_signal.hpp"
+#include "cort/dds/stamp.hpp"
+
+namespace cort::detector {
+
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+DetectorNode::DetectorNode(DetectorNodeOptions options)
+    : options_(std::move(options)),
+      log_(options_.log ? *options_.log : std::cerr),
+      source_(options_.source),
+      motion_(options_.motion, options_.classes),
+      participant_("cort-detector", options_.domain, options_.security) {
+  if (options_.stream.empty()) options_.stream = source_.name();
+  dds::checkStreamName(options_.stream, "stream name (the source's name; rename it with --stream)");
+  detections_ = std::make_unique<DetectionsWriter>(participant_, dds::topic::kDetections, dds::detectionsQos());
+  summary_.domain = participant_.domainId();
+  summary_.stream = options_.stream;
+}
+
+DetectorNode::~DetectorNode() = default;
+
+bool DetectorNode::stopping() const { return stop_ || dds::shutdownRequested(); }
+
+bool DetectorNode::waitForAcknowledgments() {
+  while (!stopping())
+    if (detections_->waitForAcknowledgments(100ms)) return true;
+  return false;
+}
+
+void DetectorNode::run() {
+  if (options_.wait_subscribers > 0) {
+    if (options_.progress)
+      log_ << "cort-detector: domain " << summary_.domain << ", stream '" << options_.stream << "', waiting for "
+           << options_.wait_subscribers << " subscriber(s)\n";
+    const auto deadline = Clock::now() + std::chrono::duration<double>(options_.wait_timeout_s);
+    bool matched = false;
+    while (!stopping() && !(matched = detections_->waitForReaders(options_.wait_subscribers, 50ms)))
+      if (Clock::now() >= deadline) break;
+    summary_.subscribers_matched = matched;
+    if (!matched && !stopping())
+      log_ << "cort-detector: warning: fewer than " << options_.wait_subscribers << " subscriber(s) after "
+           << options_.wait_timeout_s << " s; publishing anyway\n";
+  }
+  // RELIABLE KEEP_LAST replaces unacknowledged samples once the history is full: unpaced, wait
+  // for acknowledgments every half history, as cort-replay does.
+  constexpr std::uint64_t kAckEvery = dds::kDetectionsDepth / 2;
+  const bool paced = options_.rate > 0;
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(paced ? 1.0 / options_.rate : 0.0));
+  dds::StreamInfo info{options_.stream, 0, 0, 0};
+  std::vector<std::string> class_names = options_.classes.names();
+  double read_ms = 0, detect_ms = 0, publish_ms = 0;
+  const auto start = Clock::now();
+  auto next = start;
+  std::int64_t last = -1;
+  cv::Mat image;
+  for (std::int64_t number = 0; !stopping();) {
+    if (options_.max_frames > 0 && static_cast<std::int64_t>(summary_.frames) >= options_.max_frames) break;
+    if (paced) {
+      while (Clock::now() < next && !stopping()) std::this_thread::sleep_for(std::min<Clock::duration>(next - Clock::now(), 100ms));
+      next += period;
+    } else if (summary_.frames > 0 && summary_.frames % kAckEvery == 0 && !waitForAcknowledgments()) {
+      break;
+    }
+    auto t = Clock::now();
+    if (!source_.read(image, number)) break;
+    read_ms += msSince(t);
+    t = Clock::now();
+    Frame frame;
+    frame.number = number;
+    frame.detections = motion_.detect(image);
+    detect_ms += msSince(t);
+    t = Clock::now();
+    info.stamp_ns = dds::stampNs();
+    info.width = static_cast<std::uint32_t>(image.cols);
+    info.height = static_cast<std::uint32_t>(image.rows);
+    msg::DetectionFrame message = dds::toDetectionsMessage(frame, info);
+    message.class_names(std::move(class_names));
+    const bool written = detections_->write(message);
+    class_names = std::move(message.class_names());
+    if (!written)
+      throw std::runtime_error(detections_->describeFailure(message, options_.stream) + ", frame " +
+                               std::to_string(number) + " not published");
+    publish_ms += msSince(t);
+    ++summary_.frames;
+    summary_.detections += frame.detections.size();
+    last = number;
+    if (options_.progress && source_.frameCount() > 0 && summary_.frames % 100 == 0)
+      log_ << "cort-detector: " << summary_.frames << "/" << source_.frameCount() << " frames\n";
+  }
+  if (!stopping() && last >= 0) endStream(last);
+  summary_.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  const double n = summary_.frames > 0 ? static_cast<double>(summary_.frames) : 1.0;
+  summary_.frames_per_second = summary_.seconds > 0 ? static_cast<double>(summary_.frames) / summary_.seconds : 0.0;
+  summary_.read_ms = read_ms / n;
+  summary_.detect_ms = detect_ms / n;
+  summary_.publish_ms = publish_ms / n;
+  summary_.interrupted = stopping();
+}
+
+void DetectorNode::endStream(std::int64_t last_frame) {
+  if (!waitForAcknowledgments()) return;
+  msg::DetectionFrame end;
+  end.stream(options_.stream);
+  end.frame(last_frame);
+  end.stamp_ns(dds::stampNs());
+  end.end_of_stream(true);
+  if (!detections_->write(end))
+    throw std::runtime_error(detections_->describeFailure(end, options_.stream) + ", its end_of_stream not published");
+  summary_.ended = waitForAcknowledgments();
+}
+
+nlohmann::json toJson(const DetectorSummary& s) {
+  return {{"domain", s.domain},         {"stream", s.stream},
+          {"frames", s.frames},         {"detections", s.detections},
+          {"seconds", s.seconds},       {"frames_per_second", s.frames_per_second},
+          {"read_ms", s.read_ms},       {"detect_ms", s.detect_ms},
+          {"publish_ms", s.publish_ms}, {"ended", s.ended},
+          {"subscribers_matched", s.subscribers_matched}, {"interrupted", s.interrupted}};
+}
+
+}  // namespace cort::detector

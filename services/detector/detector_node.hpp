@@ -1,0 +1,85 @@
+#pragma once
+// DetectorNode: cort-detector's process. Reads images from a FrameSource, runs a detection
+// backend on each, and publishes the detections on cort/detections, one DDS stream, each frame
+// with its class table, image size and stamp; an end_of_stream message once the source ends.
+//
+// run() waits for the subscribers, then reads, detects and publishes frame by frame, as fast as
+// RELIABLE flow control allows (a folder or a file) or as the camera delivers; --rate paces a
+// folder or file. stop() (any thread) or SIGINT/SIGTERM end it early; summary().interrupted
+// then says so.
+
+#include <atomic>
+#include <cstdint>
+#include <iosfwd>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "cort/dds/participant.hpp"
+#include "cort/dds/qos.hpp"
+#include "cort/dds/topic_io.hpp"
+#include "cort/detector/frame_source.hpp"
+#include "cort/detector/motion_detector.hpp"
+#include "cort/tracker/class_names.hpp"
+#include "cortPubSubTypes.h"
+
+namespace cort::detector {
+
+struct DetectorNodeOptions {
+  std::string source;   // FrameSource's
+  std::string stream;   // empty: the source's name
+  ClassNames classes;   // the class table of the detections (DetectionFrame.class_names)
+  MotionDetectorOptions motion;
+  double rate = 0.0;    // frames per second for a folder or file; 0: as fast as flow control allows
+  std::int64_t max_frames = 0;  // 0: the whole source
+  int domain = -1;
+  std::string security;
+  int wait_subscribers = 1;
+  double wait_timeout_s = 10.0;
+  bool progress = true;
+  std::ostream* log = nullptr;  // nullptr = std::cerr
+};
+
+struct DetectorSummary {
+  int domain = 0;
+  std::string stream;
+  std::uint64_t frames = 0, detections = 0;
+  double seconds = 0.0, frames_per_second = 0.0;
+  // Mean milliseconds per frame of each stage.
+  double read_ms = 0.0, detect_ms = 0.0, publish_ms = 0.0;
+  bool ended = false;        // end_of_stream published
+  bool subscribers_matched = true;
+  bool interrupted = false;
+};
+
+class DetectorNode {
+ public:
+  // Opens the source and builds the backend (std::runtime_error / std::invalid_argument naming
+  // what is wrong), then the participant and writer.
+  explicit DetectorNode(DetectorNodeOptions options);
+  ~DetectorNode();
+
+  void run();
+  void stop() { stop_ = true; }
+  const DetectorSummary& summary() const { return summary_; }
+
+ private:
+  using DetectionsWriter = dds::Writer<msg::DetectionFrame, msg::DetectionFramePubSubType>;
+  bool stopping() const;
+  bool waitForAcknowledgments();
+  void endStream(std::int64_t last_frame);
+
+  DetectorNodeOptions options_;
+  std::ostream& log_;
+  FrameSource source_;
+  MotionDetector motion_;
+  dds::Participant participant_;
+  std::unique_ptr<DetectionsWriter> detections_;
+  DetectorSummary summary_;
+  std::atomic<bool> stop_{false};
+};
+
+nlohmann::json toJson(const DetectorSummary& summary);
+
+}  // namespace cort::detector
