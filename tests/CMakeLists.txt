@@ -150,6 +150,15 @@ if(TARGET cort_dds)
   # (domain 226).
   cort_add_test(motion_detector_test unit/motion_detector_test.cpp)
   target_link_libraries(motion_detector_test PRIVATE cort_detector cort_synth_render opencv_imgcodecs opencv_videoio)
+  # The onnx backend on models the test generates (python3-onnx), hog and cascade (domain 227).
+  cort_add_test(yolo_detector_test unit/yolo_detector_test.cpp)
+  target_link_libraries(yolo_detector_test PRIVATE cort_detector opencv_imgcodecs)
+  target_compile_definitions(yolo_detector_test PRIVATE CORT_DETECTOR_BIN="$<TARGET_FILE:cort-detector>")
+  add_dependencies(yolo_detector_test cort-detector)
+  cort_add_test(cort_view_test integration/cort_view_test.cpp)
+  target_link_libraries(cort_view_test PRIVATE cort_detector opencv_imgcodecs opencv_videoio)
+  target_compile_definitions(cort_view_test PRIVATE CORT_VIEW_BIN="$<TARGET_FILE:cort-view>")
+  add_dependencies(cort_view_test cort-view cort-synth)
   cort_add_test(detector_pipeline_test integration/detector_pipeline_test.cpp)
   target_link_libraries(detector_pipeline_test PRIVATE cort_dds)
   target_compile_definitions(detector_pipeline_test PRIVATE

@@ -18,7 +18,8 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools   # another vendor's DDS: cort-cyclone-peer and its interop test
   clang libclang-rt-14-dev       # fuzz targets (tools/fuzz.sh): clang, libFuzzer, ASan and UBSan runtimes
   openssl libssl-dev             # DDS Security: deploy/security/make-security.sh, profile checks in cort_dds
-  libopencv-dev                  # OpenCV 4.6 (find_package(OpenCV)): cort-synth's rendered frames and video
+  libopencv-dev                  # OpenCV 4.6 (find_package(OpenCV)): cort-synth's rendered frames and video, cort-detector
+  python3-onnx                   # the tests' tiny ONNX models (tests/support/make_yolo_models.py, /usr/bin/python3)
 )
 
 missing=()

@@ -19,6 +19,17 @@ namespace {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
+std::unique_ptr<DetectorBackend> makeBackend(const DetectorNodeOptions& o) {
+  if (o.backend == "motion") return std::make_unique<MotionDetector>(o.motion, o.classes);
+  if (o.backend == "onnx") return std::make_unique<YoloDetector>(o.onnx, o.classes);
+  if (o.backend == "hog" || o.backend == "cascade") {
+    OpenCvObjectOptions classic = o.classic;
+    classic.kind = o.backend == "hog" ? OpenCvObjectOptions::Kind::Hog : OpenCvObjectOptions::Kind::Cascade;
+    return std::make_unique<OpenCvObjectDetector>(classic, o.classes);
+  }
+  throw std::invalid_argument("unknown backend '" + o.backend + "' (motion, onnx, hog or cascade)");
+}
+
 double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
@@ -29,7 +40,7 @@ DetectorNode::DetectorNode(DetectorNodeOptions options)
     : options_(std::move(options)),
       log_(options_.log ? *options_.log : std::cerr),
       source_(options_.source),
-      motion_(options_.motion, options_.classes),
+      backend_(makeBackend(options_)),
       participant_("cort-detector", options_.domain, options_.security) {
   if (options_.stream.empty()) options_.stream = source_.name();
   dds::checkStreamName(options_.stream, "stream name (the source's name; rename it with --stream)");
@@ -88,7 +99,7 @@ void DetectorNode::run() {
     t = Clock::now();
     Frame frame;
     frame.number = number;
-    frame.detections = motion_.detect(image);
+    frame.detections = backend_->detect(image);
     detect_ms += msSince(t);
     t = Clock::now();
     info.stamp_ns = dds::stampNs();

@@ -1,6 +1,6 @@
 #pragma once
 // DetectorNode: cort-detector's process. Reads images from a FrameSource, runs a detection
-// backend on each, and publishes the detections on cort/detections, one DDS stream, each frame
+// backend on each (motion, onnx, hog or cascade: detector_backend.hpp), and publishes the detections on cort/detections, one DDS stream, each frame
 // with its class table, image size and stamp; an end_of_stream message once the source ends.
 //
 // run() waits for the subscribers, then reads, detects and publishes frame by frame, as fast as
@@ -21,6 +21,8 @@
 #include "cort/dds/topic_io.hpp"
 #include "cort/detector/frame_source.hpp"
 #include "cort/detector/motion_detector.hpp"
+#include "cort/detector/opencv_object_detector.hpp"
+#include "cort/detector/yolo_detector.hpp"
 #include "cort/tracker/class_names.hpp"
 #include "cortPubSubTypes.h"
 
@@ -30,7 +32,10 @@ struct DetectorNodeOptions {
   std::string source;   // FrameSource's
   std::string stream;   // empty: the source's name
   ClassNames classes;   // the class table of the detections (DetectionFrame.class_names)
+  std::string backend = "motion";  // motion, onnx, hog or cascade
   MotionDetectorOptions motion;
+  YoloOptions onnx;
+  OpenCvObjectOptions classic;      // hog and cascade (kind set from `backend`)
   double rate = 0.0;    // frames per second for a folder or file; 0: as fast as flow control allows
   std::int64_t max_frames = 0;  // 0: the whole source
   int domain = -1;
@@ -73,7 +78,7 @@ class DetectorNode {
   DetectorNodeOptions options_;
   std::ostream& log_;
   FrameSource source_;
-  MotionDetector motion_;
+  std::unique_ptr<DetectorBackend> backend_;
   dds::Participant participant_;
   std::unique_ptr<DetectionsWriter> detections_;
   DetectorSummary summary_;

@@ -18,6 +18,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/video/background_segm.hpp>
 
+#include "cort/detector/detector_backend.hpp"
 #include "cort/tracker/class_names.hpp"
 #include "cort/tracker/detection.hpp"
 
@@ -41,7 +42,7 @@ struct MotionDetectorOptions {
   std::vector<ShapeRule> rules = {{"Pedestrian", 1.6, 1e9}, {"Cyclist", 1.05, 1.6}, {"Car", 0.0, 1.05}};
 };
 
-class MotionDetector {
+class MotionDetector : public DetectorBackend {
  public:
   // Throws std::invalid_argument naming the option: a rule whose class is not in `classes`, an
   // empty rule list, even or non-positive kernel sizes, a non-positive history or threshold,
@@ -50,7 +51,7 @@ class MotionDetector {
 
   // One frame (8-bit, 1 or 3 channels, the same size every time: std::invalid_argument
   // otherwise). Detections in contour order, class ids of `classes`.
-  std::vector<Detection> detect(const cv::Mat& image);
+  std::vector<Detection> detect(const cv::Mat& image) override;
 
  private:
   MotionDetectorOptions options_;
