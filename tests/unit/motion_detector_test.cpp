@@ -19,14 +19,13 @@
 #include "cort/geometry/box_similarity.hpp"
 #include "cort/synth/scene_renderer.hpp"
 #include "integration/run_command.hpp"
+#include "unit/detector_test_support.hpp"
 
 namespace cort::detector {
 namespace {
 
-const ClassNames& classes() {
-  static const ClassNames names({"Car", "Pedestrian", "Cyclist"});
-  return names;
-}
+using test_support::classes;
+using test_support::errorOf;
 
 io::TrackedBox object(const char* type, double x, double y, double w, double h) {
   io::TrackedBox r;
@@ -34,15 +33,6 @@ io::TrackedBox object(const char* type, double x, double y, double w, double h) 
   r.type = type;
   r.box = Box{x, y, x + w, y + h};
   return r;
-}
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
 }
 
 // 20 frames of background, then 30 of one object that appears and moves 6 px a frame; the

@@ -16,25 +16,15 @@
 #include "cort/detector/opencv_object_detector.hpp"
 #include "cort/detector/yolo_detector.hpp"
 #include "integration/run_command.hpp"
+#include "unit/detector_test_support.hpp"
 
 namespace cort::detector {
 namespace {
 
 namespace fs = std::filesystem;
 
-const ClassNames& classes() {
-  static const ClassNames names({"Car", "Pedestrian", "Cyclist"});
-  return names;
-}
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using test_support::classes;
+using test_support::errorOf;
 
 // The generated models' folder, or empty when python3-onnx is missing.
 const fs::path& models() {
