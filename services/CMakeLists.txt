@@ -47,5 +47,7 @@ add_subdirectory(examples/cyclone_peer)
 # The tracker service (needs cort_dds).
 add_subdirectory(tracker)
 add_subdirectory(solver)
-# The camera side: images in, detections out (needs OpenCV).
+# The camera side (needs OpenCV): images over DDS, images in and detections out, embeddings out.
+add_subdirectory(vision)
 add_subdirectory(detector)
+add_subdirectory(reid)

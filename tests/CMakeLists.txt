@@ -155,6 +155,8 @@ if(TARGET cort_dds)
   target_link_libraries(yolo_detector_test PRIVATE cort_detector opencv_imgcodecs)
   target_compile_definitions(yolo_detector_test PRIVATE CORT_DETECTOR_BIN="$<TARGET_FILE:cort-detector>")
   add_dependencies(yolo_detector_test cort-detector)
+  cort_add_test(reid_test unit/reid_test.cpp)
+  target_link_libraries(reid_test PRIVATE cort_reid cort_vision_dds cort_synth_render)
   cort_add_test(cort_view_test integration/cort_view_test.cpp)
   target_link_libraries(cort_view_test PRIVATE cort_detector opencv_imgcodecs opencv_videoio)
   target_compile_definitions(cort_view_test PRIVATE CORT_VIEW_BIN="$<TARGET_FILE:cort-view>")
@@ -163,9 +165,10 @@ if(TARGET cort_dds)
   target_link_libraries(detector_pipeline_test PRIVATE cort_dds)
   target_compile_definitions(detector_pipeline_test PRIVATE
     CORT_DETECTOR_BIN="$<TARGET_FILE:cort-detector>"
+    CORT_REID_BIN="$<TARGET_FILE:cort-reid>"
     CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"
     CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>")
-  add_dependencies(detector_pipeline_test cort-detector cort-record cort-tracker cort-synth cort-eval)
+  add_dependencies(detector_pipeline_test cort-detector cort-reid cort-record cort-tracker cort-synth cort-eval)
   # Over-long keys from a peer writing the unbounded types: cort-tracker and cort-record refuse
   # and count them and the good stream beside them equals cort-track; and one peer doing every
   # hostile thing of issue 9 at once (domains 210-212).

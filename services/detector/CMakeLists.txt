@@ -11,6 +11,6 @@ target_link_libraries(cort_detector PUBLIC cort_core cort_io opencv_core opencv_
 
 add_library(cort_detector_node STATIC detector_node.cpp)
 target_include_directories(cort_detector_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cort_detector_node PUBLIC cort_detector cort_dds cort_app)
+target_link_libraries(cort_detector_node PUBLIC cort_detector cort_vision_dds cort_dds cort_app)
 add_executable(cort-detector main.cpp)
 target_link_libraries(cort-detector PRIVATE cort_detector_node)

@@ -45,6 +45,8 @@ DetectorNode::DetectorNode(DetectorNodeOptions options)
   if (options_.stream.empty()) options_.stream = source_.name();
   dds::checkStreamName(options_.stream, "stream name (the source's name; rename it with --stream)");
   detections_ = std::make_unique<DetectionsWriter>(participant_, dds::topic::kDetections, dds::detectionsQos());
+  if (options_.publish_images)
+    images_ = std::make_unique<ImagesWriter>(participant_, dds::topic::kImages, dds::imagesQos(options_.image_reliability));
   summary_.domain = participant_.domainId();
   summary_.stream = options_.stream;
 }
@@ -66,7 +68,9 @@ void DetectorNode::run() {
            << options_.wait_subscribers << " subscriber(s)\n";
     const auto deadline = Clock::now() + std::chrono::duration<double>(options_.wait_timeout_s);
     bool matched = false;
-    while (!stopping() && !(matched = detections_->waitForReaders(options_.wait_subscribers, 50ms)))
+    // With images, a subscriber of them too (cort-reid): its first frames must not be lost.
+    while (!stopping() && !(matched = detections_->waitForReaders(options_.wait_subscribers, 50ms) &&
+                                      (!images_ || images_->waitForReaders(1, 0ms))))
       if (Clock::now() >= deadline) break;
     summary_.subscribers_matched = matched;
     if (!matched && !stopping())
@@ -77,6 +81,7 @@ void DetectorNode::run() {
   // for acknowledgments every half history, as cort-replay does.
   constexpr std::uint64_t kAckEvery = dds::kDetectionsDepth / 2;
   const bool paced = options_.rate > 0;
+  const bool reliable_images = images_ && options_.image_reliability == dds::Reliability::Reliable;
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(paced ? 1.0 / options_.rate : 0.0));
   dds::StreamInfo info{options_.stream, 0, 0, 0};
   std::vector<std::string> class_names = options_.classes.names();
@@ -92,6 +97,10 @@ void DetectorNode::run() {
       next += period;
     } else if (summary_.frames > 0 && summary_.frames % kAckEvery == 0 && !waitForAcknowledgments()) {
       break;
+    } else if (reliable_images && summary_.frames > 0 && summary_.frames % (dds::kImagesDepth / 2) == 0) {
+      // RELIABLE KEEP_LAST 4: unacknowledged images would be replaced; wait every half history.
+      while (!stopping() && !images_->waitForAcknowledgments(100ms)) {
+      }
     }
     auto t = Clock::now();
     if (!source_.read(image, number)) break;
@@ -105,6 +114,14 @@ void DetectorNode::run() {
     info.stamp_ns = dds::stampNs();
     info.width = static_cast<std::uint32_t>(image.cols);
     info.height = static_cast<std::uint32_t>(image.rows);
+    // The image first: cort-reid joins it with the detections of the same frame.
+    if (images_) {
+      const msg::Image picture = vision::toImageMessage(image, options_.stream, number, options_.image_encoding);
+      if (!images_->write(picture))
+        throw std::runtime_error(images_->describeFailure(picture, options_.stream) + ", image " + std::to_string(number) +
+                                 " not published");
+      ++summary_.images;
+    }
     msg::DetectionFrame message = dds::toDetectionsMessage(frame, info);
     message.class_names(std::move(class_names));
     const bool written = detections_->write(message);
@@ -139,6 +156,11 @@ void DetectorNode::endStream(std::int64_t last_frame) {
   if (!detections_->write(end))
     throw std::runtime_error(detections_->describeFailure(end, options_.stream) + ", its end_of_stream not published");
   summary_.ended = waitForAcknowledgments();
+  if (images_) {
+    msg::Image key;
+    key.stream(options_.stream);
+    images_->unregisterWhenAcknowledged(key);
+  }
 }
 
 nlohmann::json toJson(const DetectorSummary& s) {
@@ -146,7 +168,7 @@ nlohmann::json toJson(const DetectorSummary& s) {
           {"frames", s.frames},         {"detections", s.detections},
           {"seconds", s.seconds},       {"frames_per_second", s.frames_per_second},
           {"read_ms", s.read_ms},       {"detect_ms", s.detect_ms},
-          {"publish_ms", s.publish_ms}, {"ended", s.ended},
+          {"publish_ms", s.publish_ms}, {"images", s.images},   {"ended", s.ended},
           {"subscribers_matched", s.subscribers_matched}, {"interrupted", s.interrupted}};
 }
 

@@ -24,6 +24,7 @@
 #include "cort/detector/opencv_object_detector.hpp"
 #include "cort/detector/yolo_detector.hpp"
 #include "cort/tracker/class_names.hpp"
+#include "cort/vision/image_message.hpp"
 #include "cortPubSubTypes.h"
 
 namespace cort::detector {
@@ -37,6 +38,9 @@ struct DetectorNodeOptions {
   YoloOptions onnx;
   OpenCvObjectOptions classic;      // hog and cascade (kind set from `backend`)
   double rate = 0.0;    // frames per second for a folder or file; 0: as fast as flow control allows
+  bool publish_images = false;  // also publish each image on cort/images (for cort-reid)
+  vision::ImageEncoding image_encoding = vision::ImageEncoding::Jpeg;
+  dds::Reliability image_reliability = dds::Reliability::Reliable;
   std::int64_t max_frames = 0;  // 0: the whole source
   int domain = -1;
   std::string security;
@@ -53,6 +57,7 @@ struct DetectorSummary {
   double seconds = 0.0, frames_per_second = 0.0;
   // Mean milliseconds per frame of each stage.
   double read_ms = 0.0, detect_ms = 0.0, publish_ms = 0.0;
+  std::uint64_t images = 0;  // published on cort/images
   bool ended = false;        // end_of_stream published
   bool subscribers_matched = true;
   bool interrupted = false;
@@ -71,6 +76,7 @@ class DetectorNode {
 
  private:
   using DetectionsWriter = dds::Writer<msg::DetectionFrame, msg::DetectionFramePubSubType>;
+  using ImagesWriter = dds::Writer<msg::Image, msg::ImagePubSubType>;
   bool stopping() const;
   bool waitForAcknowledgments();
   void endStream(std::int64_t last_frame);
@@ -81,6 +87,7 @@ class DetectorNode {
   std::unique_ptr<DetectorBackend> backend_;
   dds::Participant participant_;
   std::unique_ptr<DetectionsWriter> detections_;
+  std::unique_ptr<ImagesWriter> images_;
   DetectorSummary summary_;
   std::atomic<bool> stop_{false};
 };

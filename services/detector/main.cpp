@@ -46,6 +46,9 @@ Backends (--backend):
   cascade  a Haar or LBP cascade file (--cascade, e.g. Debian opencv-data's
            /usr/share/opencv4/haarcascades/haarcascade_fullbody.xml); class --detect-class.
 
+With --publish-images every image also goes on cort/images (before its detections), JPEG by
+default or raw bgr8 (--image-encoding), RELIABLE by default so cort-reid sees every frame.
+
 A folder or file is published as fast as RELIABLE flow control allows (no frame is lost), or at
 --rate frames per second; a camera as it delivers. --stats FILE writes frames, detections,
 frames per second and the mean milliseconds per frame to read, detect and publish.
@@ -78,6 +81,12 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(app::numberIn(0.0, 1.0));
   app.add_option("--nms-threshold", options.onnx.nms_threshold, "onnx: IoU above which the lower-scored box of a class goes")
       ->capture_default_str()->check(app::numberIn(0.01, 1.0));
+  std::string image_encoding = "jpeg", image_reliability = "reliable";
+  app.add_flag("--publish-images", options.publish_images, "Also publish each image on cort/images (for cort-reid)");
+  app.add_option("--image-encoding", image_encoding, "cort/images encoding: bgr8 (raw) or jpeg")
+      ->capture_default_str()->check(CLI::IsMember({"bgr8", "jpeg"}));
+  app.add_option("--image-reliability", image_reliability, "cort/images: reliable (cort-reid sees every frame) or best-effort")
+      ->capture_default_str()->check(CLI::IsMember({"reliable", "best-effort"}));
   app.add_option("--cascade", options.classic.cascade, "cascade: the cascade file");
   app.add_option("--detect-class", options.classic.class_name, "hog, cascade: the class of every detection")
       ->capture_default_str();
@@ -116,6 +125,9 @@ int main(int argc, char** argv) {
           throw std::invalid_argument("--input-size must be WxH, each in 8..8192 (got '" + input_size + "')");
         options.onnx.input = {w, h};
       }
+      options.image_encoding = vision::parseImageEncoding(image_encoding);
+      options.image_reliability =
+          image_reliability == "best-effort" ? cort::dds::Reliability::BestEffort : cort::dds::Reliability::Reliable;
       options.onnx.layout = layout == "v8" ? detector::YoloLayout::V8
                             : layout == "v5" ? detector::YoloLayout::V5
                                              : detector::YoloLayout::Auto;

@@ -461,4 +461,26 @@ void validate(const msg::SolverStatus& message) {
   checkName(prefix, "host", message.host());
 }
 
+void validate(const msg::Image& message) {
+  const std::string prefix = where(topic::kImages, message.frame());
+  checkStream(prefix, message.stream());
+  const std::uint32_t w = message.width(), h = message.height();
+  if (w == 0 || h == 0 || w > kMaxImageSide || h > kMaxImageSide)
+    throw std::invalid_argument(prefix + "size " + std::to_string(w) + "x" + std::to_string(h) + " is outside 1.." +
+                                std::to_string(kMaxImageSide) + " per side");
+  const std::size_t bytes = message.data().size();
+  if (message.encoding() == "bgr8") {
+    const std::size_t expected = std::size_t{w} * h * 3;
+    if (bytes != expected)
+      throw std::invalid_argument(prefix + "bgr8 data of " + std::to_string(bytes) + " bytes, not " +
+                                  std::to_string(w) + "x" + std::to_string(h) + "x3 = " + std::to_string(expected));
+  } else if (message.encoding() == "jpeg") {
+    if (bytes == 0 || bytes > kMaxImageBytes)
+      throw std::invalid_argument(prefix + "jpeg data of " + std::to_string(bytes) + " bytes (1.." +
+                                  std::to_string(kMaxImageBytes) + ")");
+  } else {
+    throw std::invalid_argument(prefix + "encoding '" + printable(message.encoding()) + "' is neither bgr8 nor jpeg");
+  }
+}
+
 }  // namespace cort::dds

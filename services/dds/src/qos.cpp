@@ -121,6 +121,13 @@ EndpointQos imagesQos(Reliability reliability) {
   EndpointQos qos;
   qos.reliability = reliability;
   qos.depth = kImagesDepth;
+  // RELIABLE images (cort-detector --publish-images for cort-reid): acknowledged at the fast
+  // heartbeat, as the sensor topics are; at Fast DDS's 3 s a detector waiting for them ran at
+  // 0.7 frames/s.
+  if (reliability == Reliability::Reliable) {
+    qos.heartbeat_period_ms = kHeartbeatPeriodMs;
+    qos.reader_history = fdds::KEEP_ALL_HISTORY_QOS;
+  }
   return qos;
 }
 

@@ -112,4 +112,12 @@ std::vector<TrackReport> toGroupReports(const msg::GroupTracks& message, StageTi
 // not a process key, a group or host that is not a name (kMaxName).
 void validate(const msg::SolverStatus& message);
 
+// --- cort/images -----------------------------------------------------------------------------
+inline constexpr std::uint32_t kMaxImageSide = 8192;
+inline constexpr std::size_t kMaxImageBytes = std::size_t{64} << 20;  // 64 MiB
+// Throws std::invalid_argument naming topic cort/images, the frame and the field: a bad stream, a
+// side of 0 or above kMaxImageSide, an encoding other than "bgr8" or "jpeg", bgr8 data that is
+// not width x height x 3 bytes, jpeg data empty or above kMaxImageBytes.
+void validate(const msg::Image& message);
+
 }  // namespace cort::dds

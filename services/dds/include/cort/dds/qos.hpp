@@ -132,7 +132,8 @@ enum class SlowReader { LosesOldest, BlocksWriter };
 // KEEP_ALL up to 1024, so a reader that falls behind withholds acknowledgments instead of
 // discarding what it has (topic_io.hpp Reader: back-pressure).
 EndpointQos tracksQos(SlowReader slow_reader = SlowReader::LosesOldest);
-// cort/images: KEEP_LAST 4, VOLATILE, BEST_EFFORT by default.
+// cort/images: KEEP_LAST 4, VOLATILE, BEST_EFFORT by default; RELIABLE readers keep all, and the
+// writer beats at kHeartbeatPeriodMs, as the sensor topics.
 EndpointQos imagesQos(Reliability reliability = Reliability::BestEffort);
 // cort/solver_status: RELIABLE + TRANSIENT_LOCAL (TRANSIENT_LOCAL needs RELIABLE: a late
 // BEST_EFFORT reader gets nothing), KEEP_LAST 1, LIVELINESS AUTOMATIC with a 0.5 s lease.
