@@ -71,6 +71,53 @@ constexpr char kTrackFrame[] = "cort::msg::TrackFrame";
 using HostileDetections = HostileType<wide::DetectionFramePubSubType, kDetectionFrame>;
 using HostileTracks = HostileType<wide::TrackFramePubSubType, kTrackFrame>;
 
+// The peers of the pipeline tests: a good one writing as cort-replay does (embeddings, then
+// detections with the class table), and a hostile one writing the unbounded types, in a
+// participant of its own (a participant holds one type support per type name).
+struct Peers {
+  explicit Peers(int domain)
+      : good("hostile_publisher_test_good", domain),
+        embeddings(good, cort::dds::topic::kEmbeddings, cort::dds::embeddingsQos()),
+        detections(good, cort::dds::topic::kDetections, cort::dds::detectionsQos()),
+        hostile("hostile_publisher_test_hostile", domain),
+        long_keys(hostile, cort::dds::topic::kDetections, cort::dds::detectionsQos()),
+        long_track_keys(hostile, cort::dds::topic::kTracks, cort::dds::tracksQos()) {}
+
+  // Every writer matched: the recorder's tracks reader, then the tracker's inputs (it subscribes
+  // to them once the recorder listens, --wait-subscribers 1).
+  ::testing::AssertionResult matched(Child& record, Child& tracker) {
+    if (!long_track_keys.waitForReaders(1, 30s)) return ::testing::AssertionFailure() << record.log();
+    if (!detections.waitForReaders(1, 30s) || !embeddings.waitForReaders(1, 30s) || !long_keys.waitForReaders(1, 30s))
+      return ::testing::AssertionFailure() << tracker.log();
+    return ::testing::AssertionSuccess();
+  }
+
+  cort::dds::Participant good;
+  cort::dds::Writer<cort::msg::EmbeddingFrame, cort::msg::EmbeddingFramePubSubType> embeddings;
+  cort::dds::Writer<cort::msg::DetectionFrame, cort::msg::DetectionFramePubSubType> detections;
+  cort::dds::Participant hostile;
+  cort::dds::Writer<wide::DetectionFrame, HostileDetections> long_keys;
+  cort::dds::Writer<wide::TrackFrame, HostileTracks> long_track_keys;
+};
+
+// A detection frame and a track frame whose streams are 300 bytes, past the IDL's bound of 80.
+wide::DetectionFrame longDetections() {
+  wide::DetectionFrame f;
+  f.stream(std::string(300, 'd'));
+  f.class_names(syntheticClasses().names());
+  wide::Detection d;
+  d.score(0.9f);
+  d.box().x2(10.0);
+  d.box().y2(10.0);
+  f.detections({d});
+  return f;
+}
+wide::TrackFrame longTracks() {
+  wide::TrackFrame f;
+  f.stream(std::string(300, 't'));
+  return f;
+}
+
 // How many lines of `log` contain `text`.
 std::size_t lines(const std::string& log, const std::string& text) {
   std::size_t n = 0;
@@ -95,35 +142,14 @@ TEST(HostileKeys, OverlongStreamsAreRefusedAndCountedAndTheGoodStreamEqualsCortT
                     " --wait-timeout 30 --frames " + frames + domainArg(kDomain) + statsArg(dir / "tracker.json"),
                 dir / "tracker.log");
 
-  // The good stream, as cort-replay publishes it: embeddings first, then the detections with the
-  // class table. The hostile writers in a participant of their own: a participant holds one type
-  // support per type name.
-  cort::dds::Participant good("hostile_publisher_test_good", kDomain);
-  cort::dds::Writer<cort::msg::EmbeddingFrame, cort::msg::EmbeddingFramePubSubType> embeddings(
-      good, cort::dds::topic::kEmbeddings, cort::dds::embeddingsQos());
-  cort::dds::Writer<cort::msg::DetectionFrame, cort::msg::DetectionFramePubSubType> detections(
-      good, cort::dds::topic::kDetections, cort::dds::detectionsQos());
-  cort::dds::Participant hostile("hostile_publisher_test_hostile", kDomain);
-  cort::dds::Writer<wide::DetectionFrame, HostileDetections> bad_detections(hostile, cort::dds::topic::kDetections,
-                                                                            cort::dds::detectionsQos());
-  cort::dds::Writer<wide::TrackFrame, HostileTracks> bad_tracks(hostile, cort::dds::topic::kTracks,
-                                                                cort::dds::tracksQos());
-  // The tracker subscribes to its input once the recorder listens (--wait-subscribers 1).
-  ASSERT_TRUE(bad_tracks.waitForReaders(1, 30s)) << record.log();
-  ASSERT_TRUE(detections.waitForReaders(1, 30s)) << tracker.log();
-  ASSERT_TRUE(embeddings.waitForReaders(1, 30s)) << tracker.log();
-  ASSERT_TRUE(bad_detections.waitForReaders(1, 30s)) << tracker.log();
-
-  wide::DetectionFrame bad_frame;
-  bad_frame.stream(std::string(300, 'd'));
-  bad_frame.class_names(syntheticClasses().names());
-  wide::Detection d;
-  d.score(0.9f);
-  d.box().x2(10.0);
-  d.box().y2(10.0);
-  bad_frame.detections({d});
-  wide::TrackFrame bad_track;
-  bad_track.stream(std::string(300, 't'));
+  Peers peers(kDomain);
+  ASSERT_TRUE(peers.matched(record, tracker));
+  auto& embeddings = peers.embeddings;
+  auto& detections = peers.detections;
+  auto& bad_detections = peers.long_keys;
+  auto& bad_tracks = peers.long_track_keys;
+  wide::DetectionFrame bad_frame = longDetections();
+  wide::TrackFrame bad_track = longTracks();
   std::uint64_t bad_written = 0;
 
   std::vector<std::string> names = syntheticClasses().names();
@@ -222,20 +248,12 @@ TEST(HostilePublisher, EveryCaseAtOnceIsCountedAndTheGoodStreamEqualsCortTrack) 
                     domainArg(kDomain) + statsArg(dir / "tracker.json"),
                 dir / "tracker.log");
 
-  cort::dds::Participant good("hostile_publisher_test_good", kDomain);
-  cort::dds::Writer<cort::msg::EmbeddingFrame, cort::msg::EmbeddingFramePubSubType> embeddings(
-      good, cort::dds::topic::kEmbeddings, cort::dds::embeddingsQos());
-  cort::dds::Writer<cort::msg::DetectionFrame, cort::msg::DetectionFramePubSubType> detections(
-      good, cort::dds::topic::kDetections, cort::dds::detectionsQos());
-  cort::dds::Participant hostile("hostile_publisher_test_hostile", kDomain);
-  cort::dds::Writer<wide::DetectionFrame, HostileDetections> long_keys(hostile, cort::dds::topic::kDetections,
-                                                                       cort::dds::detectionsQos());
-  cort::dds::Writer<wide::TrackFrame, HostileTracks> long_track_keys(hostile, cort::dds::topic::kTracks,
-                                                                     cort::dds::tracksQos());
-  ASSERT_TRUE(long_track_keys.waitForReaders(1, 30s)) << record.log();
-  ASSERT_TRUE(detections.waitForReaders(1, 30s)) << tracker.log();
-  ASSERT_TRUE(embeddings.waitForReaders(1, 30s)) << tracker.log();
-  ASSERT_TRUE(long_keys.waitForReaders(1, 30s)) << tracker.log();
+  Peers peers(kDomain);
+  ASSERT_TRUE(peers.matched(record, tracker));
+  auto& embeddings = peers.embeddings;
+  auto& detections = peers.detections;
+  auto& long_keys = peers.long_keys;
+  auto& long_track_keys = peers.long_track_keys;
 
   const std::vector<std::string> names = syntheticClasses().names();
   // A frame of another stream, on the good writer (only its key and content are hostile).
@@ -257,15 +275,8 @@ TEST(HostilePublisher, EveryCaseAtOnceIsCountedAndTheGoodStreamEqualsCortTrack) 
   };
   const cort::Detection one{0, 0.9f, cort::Box::fromXywh(100, 100, 40, 30)};
 
-  wide::DetectionFrame long_frame;
-  long_frame.stream(std::string(300, 'd'));
-  long_frame.class_names(names);
-  long_frame.detections().resize(1);
-  long_frame.detections()[0].score(0.9f);
-  long_frame.detections()[0].box().x2(10.0);
-  long_frame.detections()[0].box().y2(10.0);
-  wide::TrackFrame long_track;
-  long_track.stream(std::string(300, 't'));
+  wide::DetectionFrame long_frame = longDetections();
+  wide::TrackFrame long_track = longTracks();
   std::uint64_t long_written = 0;
   long threads_before_churn = -1;
   int churned = 0;
