@@ -56,7 +56,14 @@ cort_add_test(synthetic_scene_test unit/synthetic_scene_test.cpp)
 cort_add_test(scene_renderer_test unit/scene_renderer_test.cpp)
 target_link_libraries(scene_renderer_test PRIVATE cort_synth_render opencv_imgproc opencv_imgcodecs opencv_videoio)
 add_dependencies(scene_renderer_test cort-synth)
+# Scenes whose objects come back (same id and look) and curve or change speed.
+cort_add_test(scene_reentry_test unit/scene_reentry_test.cpp)
+target_link_libraries(scene_reentry_test PRIVATE cort_synth_render)
+add_dependencies(scene_reentry_test cort-synth)
 cort_add_test(fuzz_findings_test unit/fuzz_findings_test.cpp)
+# Class groups against per-class splitting on a scene whose classes flicker (cort-synth, cort-track, cort-eval).
+cort_add_test(class_groups_flicker_test integration/class_groups_flicker_test.cpp)
+add_dependencies(class_groups_flicker_test cort-track cort-synth cort-eval)
 cort_add_test(golden_test integration/golden_test.cpp)
 cort_add_test(cort_track_cli_test integration/cort_track_cli_test.cpp)
 add_dependencies(cort_track_cli_test cort-track cort-synth)
@@ -161,6 +168,15 @@ if(TARGET cort_dds)
   target_link_libraries(cort_view_test PRIVATE cort_detector opencv_imgcodecs opencv_videoio)
   target_compile_definitions(cort_view_test PRIVATE CORT_VIEW_BIN="$<TARGET_FILE:cort-view>")
   add_dependencies(cort_view_test cort-view cort-synth)
+  # Bad input to the camera pipeline over DDS: a source dying mid-stream (cort-detector ->
+  # cort-tracker, domain 75) and images whose size disagrees with their header (cort-reid, 76).
+  cort_add_test(camera_bad_input_test integration/camera_bad_input_test.cpp)
+  target_link_libraries(camera_bad_input_test PRIVATE cort_vision_dds opencv_core)
+  target_compile_definitions(camera_bad_input_test PRIVATE
+    CORT_DETECTOR_BIN="$<TARGET_FILE:cort-detector>"
+    CORT_REID_BIN="$<TARGET_FILE:cort-reid>"
+    CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>")
+  add_dependencies(camera_bad_input_test cort-detector cort-reid cort-tracker cort-synth)
   cort_add_test(detector_pipeline_test integration/detector_pipeline_test.cpp)
   target_link_libraries(detector_pipeline_test PRIVATE cort_dds)
   target_compile_definitions(detector_pipeline_test PRIVATE

@@ -135,6 +135,24 @@ std::vector<int> parseFlicker(const std::string& list, const cort::ClassNames& c
   return flicker_to;
 }
 
+// "--reentry-absence MIN,MAX" into the spec (validateSceneSpec checks the range).
+void parseAbsence(const std::string& text, cort::synth::SceneSpec& spec) {
+  const std::vector<std::string> items = splitList(text);
+  int values[2] = {0, 0};
+  bool good = items.size() == 2;
+  for (std::size_t i = 0; good && i < 2; ++i) {
+    const char* end = items[i].data() + items[i].size();
+    const auto [parsed_end, error] = std::from_chars(items[i].data(), end, values[i]);
+    good = !items[i].empty() && error == std::errc() && parsed_end == end;
+  }
+  if (!good) throw OptionError("--reentry-absence '" + text + "': expected MIN,MAX frames, e.g. 20,80");
+  if (values[0] < 1 || values[0] > values[1] || values[1] > cort::synth::kMaxFrames)
+    throw OptionError("--reentry-absence '" + text + "': needs 1 <= MIN <= MAX <= " +
+                      std::to_string(cort::synth::kMaxFrames));
+  spec.reentry_min_absence = values[0];
+  spec.reentry_max_absence = values[1];
+}
+
 // Shortest text that reads back as the same double, so the regenerate command is exact.
 std::string exactNumber(double value) {
   char buffer[64];
@@ -191,10 +209,30 @@ std::string regenerateCommand(const cort::synth::SceneSpec& spec, const cort::Cl
   add("--box-noise", exactNumber(spec.box_noise));
   add("--embedding-dim", std::to_string(spec.embedding_dim));
   add("--embedding-noise", exactNumber(spec.embedding_noise));
+  // Re-entry and manoeuvres only when used: scenes without them keep the command (and scene.txt)
+  // they had before these options existed.
+  if (spec.reentry_rate > 0.0) {
+    add("--reentry-rate", exactNumber(spec.reentry_rate));
+    add("--reentry-absence", std::to_string(spec.reentry_min_absence) + "," +
+                                 std::to_string(spec.reentry_max_absence));
+  }
+  if (spec.turn_rate > 0.0) add("--turn-rate", exactNumber(spec.turn_rate));
+  if (spec.acceleration > 0.0) add("--acceleration", exactNumber(spec.acceleration));
   add("--seed", std::to_string(spec.seed));
   command += render_args;
   add("--output", output);
   return command;
+}
+
+// scene.txt's lines for re-entry and manoeuvres, only when used (as in regenerateCommand).
+std::string reentryText(const cort::synth::SceneSpec& spec) {
+  std::string text;
+  if (spec.reentry_rate > 0.0)
+    text += "reentry_rate: " + exactNumber(spec.reentry_rate) + "\nreentry_absence: " +
+            std::to_string(spec.reentry_min_absence) + ".." + std::to_string(spec.reentry_max_absence) + " frames\n";
+  if (spec.turn_rate > 0.0) text += "turn_rate: " + exactNumber(spec.turn_rate) + "\n";
+  if (spec.acceleration > 0.0) text += "acceleration: " + exactNumber(spec.acceleration) + "\n";
+  return text;
 }
 
 std::string describeScene(const cort::synth::SceneSpec& spec, const cort::ClassNames& classes,
@@ -225,6 +263,7 @@ std::string describeScene(const cort::synth::SceneSpec& spec, const cort::ClassN
        << "box_noise: " << exactNumber(spec.box_noise) << "\n"
        << "embedding_dim: " << spec.embedding_dim << "\n"
        << "embedding_noise: " << exactNumber(spec.embedding_noise) << "\n"
+       << reentryText(spec)
        << "seed: " << spec.seed << "\n"
        << "detections: " << detection_count << "\n"
        << "ground_truth_rows: " << scene.ground_truth.size() << "\n"
@@ -235,15 +274,18 @@ std::string describeScene(const cort::synth::SceneSpec& spec, const cort::ClassN
 }
 
 
-// --preset: the class mixes of the paper's experiments (Car, Pedestrian, Cyclist counts), and a
-// crowded scene.
+// --preset: the class mixes of the paper's experiments (Car, Pedestrian, Cyclist counts), a
+// crowded scene, and the (2,2,2) mix with objects that come back and curve (`reentry`). A
+// preset's re-entry and manoeuvre values apply unless their options are given.
 struct ScenePreset {
   const char* name;
   const char* objects;
+  double reentry_rate = 0.0, turn_rate = 0.0, acceleration = 0.0;
 };
 constexpr ScenePreset kPresets[] = {
     {"mix-2-2-2", "2,2,2"}, {"mix-3-2-1", "3,2,1"}, {"mix-1-1-4", "1,1,4"}, {"mix-6-0-0", "6,0,0"},
     {"mix-0-0-6", "0,0,6"}, {"mix-3-3-3", "3,3,3"}, {"mix-4-4-4", "4,4,4"}, {"crowded", "10,12,6"},
+    {"reentry", "2,2,2", 0.8, 0.01, 0.02},
 };
 
 std::string presetNames() {
@@ -352,11 +394,15 @@ int run(int argc, char** argv) {
   std::string render_text = "none";
   double fps = 10.0;
   double sensor_noise = 2.0;
+  std::string reentry_absence_text = std::to_string(spec.reentry_min_absence) + "," +
+                                     std::to_string(spec.reentry_max_absence);
 
   CLI::App app{
       "cort-synth: writes a deterministic synthetic multi-class tracking scene: objects of each "
-      "class moving at constant velocity with small random accelerations, replaced by new "
-      "identities entering from an edge when they leave the image, and the detections a "
+      "class moving at constant velocity with small random accelerations (or, with --turn-rate "
+      "and --acceleration, curving and speeding up or slowing down), replaced by new "
+      "identities entering from an edge when they leave the image (and, with --reentry-rate, "
+      "coming back later themselves), and the detections a "
       "detector would report for them (misses, occlusions, false positives, class flicker, "
       "noisy boxes and appearance embeddings).",
       "cort-synth"};
@@ -422,6 +468,27 @@ int run(int argc, char** argv) {
                  "vector")
       ->check(non_negative)
       ->capture_default_str();
+  app.add_option("--reentry-rate", spec.reentry_rate,
+                 "Probability (0..1) that an object leaving the image comes back later: the same id "
+                 "and look, from either edge, after --reentry-absence frames (0: never; its slot "
+                 "gets a new identity either way)")
+      ->check(probability)
+      ->capture_default_str();
+  app.add_option("--reentry-absence", reentry_absence_text,
+                 "MIN,MAX frames a returning object stays away (1.." + std::to_string(cort::synth::kMaxFrames) + ")")
+      ->capture_default_str();
+  app.add_option("--turn-rate", spec.turn_rate,
+                 "Non-linear motion: each object turns its heading by a constant amount per frame, "
+                 "uniform within +-this (about radians, 0.." + exactNumber(cort::synth::kMaxTurnRate) +
+                     "; 0: straight)")
+      ->check(numberIn(0.0, cort::synth::kMaxTurnRate))
+      ->capture_default_str();
+  app.add_option("--acceleration", spec.acceleration,
+                 "Non-linear motion: each object's cruise speed changes by a constant amount per "
+                 "frame, uniform within +-this (pixels/frame^2, 0.." +
+                     exactNumber(cort::synth::kMaxAcceleration) + "; 0: constant)")
+      ->check(numberIn(0.0, cort::synth::kMaxAcceleration))
+      ->capture_default_str();
   app.add_option("--seed", spec.seed, "Random seed (0..4294967295)")->capture_default_str();
   app.add_option("--output", output, "Output directory (created if missing)")->required();
   app.add_option("--preset", preset,
@@ -458,6 +525,9 @@ int run(int argc, char** argv) {
     if (preset == p.name) {
       classes_text = "Car,Pedestrian,Cyclist";
       objects_text = p.objects;
+      if (app.count("--reentry-rate") == 0) spec.reentry_rate = p.reentry_rate;
+      if (app.count("--turn-rate") == 0) spec.turn_rate = p.turn_rate;
+      if (app.count("--acceleration") == 0) spec.acceleration = p.acceleration;
     }
   const RenderMode render = render_text == "png"     ? RenderMode::Png
                             : render_text == "video" ? RenderMode::Video
@@ -468,6 +538,7 @@ int run(int argc, char** argv) {
     classes = parseClasses(classes_text);
     spec.objects_per_class = parseCounts(objects_text, classes);
     spec.flicker_to = parseFlicker(flicker_text, classes);
+    parseAbsence(reentry_absence_text, spec);
     if (output.empty()) throw OptionError("--output: empty directory name");
     const auto renderable = [](double side) {
       return side >= cort::synth::kMinRenderSide && side <= cort::synth::kMaxRenderSide;

@@ -30,6 +30,14 @@ enum Stream : std::uint32_t {
   kEmbeddingNoiseStream = 5, // noise on true detections' embeddings
   kFalsePositiveStream = 6,  // everything about false positives
   kShuffleStream = 7,        // detection order within a frame
+  // Re-entered objects draw everything from streams of their own, so that re-entry never moves
+  // a draw of the other objects.
+  kReturnMotionStream = 8,      // their edge, speed and manoeuvre on coming back, and motion
+  kReturnOcclusionStream = 9,
+  kReturnDetectionStream = 10,
+  kReturnEmbeddingNoiseStream = 11,
+  kReentryStream = 12,          // at every departure: whether and after how long it comes back
+  kManoeuvreStream = 13,        // turn and speed change of the scene's (non-returned) objects
 };
 
 // Motion model constants, in pixels and frames.
@@ -45,6 +53,10 @@ constexpr double kMinScale = 0.5;           // size drift stays within [1/2, 2] 
 constexpr double kMaxScale = 2.0;
 constexpr double kAspectJitter = 0.1;
 constexpr double kHorizonFraction = 0.4;    // the image row far objects stand on, from the top
+// A turning heading turns on the ground plane: its vertical image component is this much smaller.
+constexpr double kGroundVerticalScale = 0.25;
+constexpr double kMinCruiseSpeed = 0.2;     // an accelerating object's cruise speed stays within
+constexpr double kMaxCruiseSpeed = 18.0;
 constexpr int kMinOcclusionFrames = 5;
 constexpr int kMaxOcclusionFrames = 25;
 constexpr double kTrueScoreMin = 0.5;
@@ -85,6 +97,9 @@ struct SceneObject {
   double vx = 0.0, vy = 0.0;
   double cruise_vx = 0.0, cruise_vy = 0.0;
   double growth = 0.0;
+  double turn = 0.0;          // sine of the heading change per frame (SceneSpec::turn_rate)
+  double acceleration = 0.0;  // change of cruise speed per frame (SceneSpec::acceleration)
+  double home_cy = 0.0;       // where it stands on entering; it comes back there
   int occlusion_frames_left = 0;
   std::vector<double> identity;  // unit vector, empty without embeddings
 
@@ -99,6 +114,18 @@ Box clipToImage(const Box& box, double width, double height) {
 }
 
 bool hasPositiveArea(const Box& box) { return box.x2 > box.x1 && box.y2 > box.y1; }
+
+// The streams an object draws from every frame; the scene's objects share one set, re-entered
+// objects another.
+struct ObjectStreams {
+  PortableRandom motion, occlusion, detection, embedding_noise;
+};
+
+// An object that left and will come back at `frame`.
+struct AwayObject {
+  SceneObject object;
+  int frame = 0;
+};
 
 // "%.15g": std::to_string(double) would print 0.05 as "0.050000" in the error messages.
 std::string formatNumber(double value) {
@@ -154,13 +181,20 @@ class SceneGenerator {
   SceneGenerator(const SceneSpec& spec, const ClassNames& classes)
       : spec_(spec),
         classes_(classes),
-        motion_(spec.seed, kMotionStream),
+        scene_streams_{{spec.seed, kMotionStream},
+                       {spec.seed, kOcclusionStream},
+                       {spec.seed, kDetectionStream},
+                       {spec.seed, kEmbeddingNoiseStream}},
+        return_streams_{{spec.seed, kReturnMotionStream},
+                        {spec.seed, kReturnOcclusionStream},
+                        {spec.seed, kReturnDetectionStream},
+                        {spec.seed, kReturnEmbeddingNoiseStream}},
         identity_(spec.seed, kIdentityStream),
-        occlusion_(spec.seed, kOcclusionStream),
-        detection_(spec.seed, kDetectionStream),
-        embedding_noise_(spec.seed, kEmbeddingNoiseStream),
         false_positive_(spec.seed, kFalsePositiveStream),
-        shuffle_(spec.seed, kShuffleStream) {
+        shuffle_(spec.seed, kShuffleStream),
+        reentry_(spec.seed, kReentryStream),
+        manoeuvre_(spec.seed, kManoeuvreStream) {
+    for (int count : spec.objects_per_class) max_returning_ += static_cast<std::size_t>(count);
     for (std::size_t c = 0; c < classes.size(); ++c) {
       size_ranges_.push_back(sizeRangeFor(classes.name(static_cast<ClassId>(c))));
     }
@@ -184,16 +218,18 @@ class SceneGenerator {
       frame_embeddings_.clear();
       for (SceneObject& object : objects) {
         if (frame > 0) {
-          move(object);
+          move(object, scene_streams_.motion);
           if (!hasPositiveArea(clipToImage(object.box(), spec_.width, spec_.height))) {
             // Left the image: a new identity enters, keeping the per-class count constant.
+            considerReturn(object, frame);
             object = createObject(object.class_id, /*entering=*/true);
           }
         }
-        const bool occluded = advanceOcclusion(object);
+        const bool occluded = advanceOcclusion(object, scene_streams_.occlusion);
         scene.ground_truth.push_back(groundTruthRow(object, frame, occluded));
-        detect(object, occluded);
+        detect(object, occluded, scene_streams_);
       }
+      advanceReturnedObjects(scene, frame);
       addFalsePositives();
       scene.detections.frames.push_back(shuffledFrame(frame));
     }
@@ -201,19 +237,78 @@ class SceneGenerator {
   }
 
  private:
-  // Motion stream: 9 uniforms. A depth-like "nearness" sets both the size and how low in the
+  // Re-entry stream: 1 uniform + 1 integer at every departure, whatever the rate.
+  void considerReturn(const SceneObject& object, int frame) {
+    const bool returns = reentry_.bernoulli(spec_.reentry_rate);
+    const int absence = reentry_.uniformInt(spec_.reentry_min_absence, spec_.reentry_max_absence);
+    if (!returns || away_.size() + returned_.size() >= max_returning_) return;
+    if (frame + absence >= spec_.frames) return;  // would come back after the end
+    away_.push_back({object, frame + absence});
+  }
+
+  // The re-entered objects of this frame: those due come back (return motion stream: 6 uniforms
+  // each), the others move and may leave again; each present one gets its row and detection, all
+  // from the return streams.
+  void advanceReturnedObjects(Scene& scene, int frame) {
+    for (std::size_t i = 0; i < returned_.size();) {
+      SceneObject& object = returned_[i];
+      move(object, return_streams_.motion);
+      if (hasPositiveArea(clipToImage(object.box(), spec_.width, spec_.height))) {
+        ++i;
+        continue;
+      }
+      considerReturn(object, frame);
+      returned_.erase(returned_.begin() + static_cast<std::ptrdiff_t>(i));
+    }
+    for (std::size_t i = 0; i < away_.size();) {
+      if (away_[i].frame != frame) {
+        ++i;
+        continue;
+      }
+      returned_.push_back(comeBack(away_[i].object));
+      away_.erase(away_.begin() + static_cast<std::ptrdiff_t>(i));
+    }
+    for (SceneObject& object : returned_) {
+      const bool occluded = advanceOcclusion(object, return_streams_.occlusion);
+      scene.ground_truth.push_back(groundTruthRow(object, frame, occluded));
+      detect(object, occluded, return_streams_);
+    }
+  }
+
+  // The same object (id, class, size, identity) entering again from an edge, where it stood when
+  // it first entered, with a new speed, heading and manoeuvre.
+  SceneObject comeBack(SceneObject object) {
+    PortableRandom& random = return_streams_.motion;
+    const double speed = random.uniform(kMinSpeed, kMaxSpeed);
+    const double direction = random.bernoulli(0.5) ? 1.0 : -1.0;
+    const double vertical_speed = random.uniform(-kMaxVerticalSpeed, kMaxVerticalSpeed);
+    const double entry_fraction = random.uniform(0.05, 0.5);
+    object.turn = random.uniform(-spec_.turn_rate, spec_.turn_rate);
+    object.acceleration = random.uniform(-spec_.acceleration, spec_.acceleration);
+    const double width = object.box().width();
+    object.cx = direction > 0.0 ? entry_fraction * width - width / 2.0
+                                : spec_.width - entry_fraction * width + width / 2.0;
+    object.cy = object.home_cy;
+    object.cruise_vx = object.vx = direction * speed;
+    object.cruise_vy = object.vy = vertical_speed;
+    object.occlusion_frames_left = 0;
+    return object;
+  }
+
+  // Motion stream: 9 uniforms; manoeuvre stream: 2 uniforms. A depth-like "nearness" sets both the size and how low in the
   // image the object stands, so near objects are big and at the bottom, as in a road scene.
   SceneObject createObject(ClassId class_id, bool entering) {
     const SizeRange& range = size_ranges_[static_cast<std::size_t>(class_id)];
-    const double nearness = motion_.uniform();
-    const double aspect = motion_.uniform(1.0 - kAspectJitter, 1.0 + kAspectJitter);
-    const double speed = motion_.uniform(kMinSpeed, kMaxSpeed);
-    const double direction = motion_.bernoulli(0.5) ? 1.0 : -1.0;
-    const double vertical_speed = motion_.uniform(-kMaxVerticalSpeed, kMaxVerticalSpeed);
-    const double growth = motion_.uniform(-kMaxGrowth, kMaxGrowth);
-    const double position = motion_.uniform();
-    const double entry_fraction = motion_.uniform(0.05, 0.5);
-    const double height_jitter = motion_.uniform();
+    PortableRandom& motion = scene_streams_.motion;
+    const double nearness = motion.uniform();
+    const double aspect = motion.uniform(1.0 - kAspectJitter, 1.0 + kAspectJitter);
+    const double speed = motion.uniform(kMinSpeed, kMaxSpeed);
+    const double direction = motion.bernoulli(0.5) ? 1.0 : -1.0;
+    const double vertical_speed = motion.uniform(-kMaxVerticalSpeed, kMaxVerticalSpeed);
+    const double growth = motion.uniform(-kMaxGrowth, kMaxGrowth);
+    const double position = motion.uniform();
+    const double entry_fraction = motion.uniform(0.05, 0.5);
+    const double height_jitter = motion.uniform();
 
     SceneObject object;
     object.id = next_id_++;
@@ -225,7 +320,7 @@ class SceneGenerator {
     const double horizon = kHorizonFraction * spec_.height;
     const double bottom_fraction = std::min(1.0, 0.1 + 0.85 * nearness + 0.05 * height_jitter);
     const double bottom = horizon + bottom_fraction * (spec_.height - horizon);
-    object.cy = bottom - object.initial_height / 2.0;
+    object.home_cy = object.cy = bottom - object.initial_height / 2.0;
 
     const double width = object.initial_width;
     if (!entering) {
@@ -238,25 +333,46 @@ class SceneGenerator {
     object.cruise_vx = object.vx = direction * speed;
     object.cruise_vy = object.vy = vertical_speed;
     object.growth = growth;
+    object.turn = manoeuvre_.uniform(-spec_.turn_rate, spec_.turn_rate);
+    object.acceleration = manoeuvre_.uniform(-spec_.acceleration, spec_.acceleration);
     if (spec_.embedding_dim > 0) object.identity = randomUnitVector(identity_, spec_.embedding_dim);
     return object;
   }
 
-  // Motion stream: 3 normals.
-  void move(SceneObject& object) {
-    object.vx += kCruisePull * (object.cruise_vx - object.vx) + kAccelerationStd * motion_.normal();
+  // The manoeuvre, on the cruise velocity: the heading turns by asin(turn) on the ground plane
+  // (sqrt, not sin/cos, whose libm results are not portable), then the speed changes.
+  static void steer(SceneObject& object) {
+    const double s = object.turn, c = std::sqrt(1.0 - s * s);
+    const double ground_vx = object.cruise_vx, ground_vy = object.cruise_vy / kGroundVerticalScale;
+    double vx = c * ground_vx - s * ground_vy;
+    double vy = s * ground_vx + c * ground_vy;
+    const double speed = std::sqrt(vx * vx + vy * vy);
+    if (speed > 0.0) {
+      const double target = std::clamp(speed + object.acceleration, kMinCruiseSpeed, kMaxCruiseSpeed);
+      vx *= target / speed;
+      vy *= target / speed;
+    }
+    object.cruise_vx = vx;
+    object.cruise_vy = vy * kGroundVerticalScale;
+  }
+
+  // `motion`: 3 normals.
+  void move(SceneObject& object, PortableRandom& motion) {
+    // Skipped without a manoeuvre, so such motion is bit for bit what it was before manoeuvres.
+    if (object.turn != 0.0 || object.acceleration != 0.0) steer(object);
+    object.vx += kCruisePull * (object.cruise_vx - object.vx) + kAccelerationStd * motion.normal();
     object.vy += kCruisePull * (object.cruise_vy - object.vy) +
-                 kVerticalAccelerationStd * motion_.normal();
-    const double growth = object.growth + kGrowthJitterStd * motion_.normal();
+                 kVerticalAccelerationStd * motion.normal();
+    const double growth = object.growth + kGrowthJitterStd * motion.normal();
     object.scale = std::clamp(object.scale * (1.0 + growth), kMinScale, kMaxScale);
     object.cx += object.vx;
     object.cy += object.vy;
   }
 
-  // Occlusion stream: 1 uniform + 1 integer. Returns whether the object is occluded this frame.
-  bool advanceOcclusion(SceneObject& object) {
-    const bool starts = occlusion_.bernoulli(spec_.occlusion_rate);
-    const int length = occlusion_.uniformInt(kMinOcclusionFrames, kMaxOcclusionFrames);
+  // `occlusion`: 1 uniform + 1 integer. Returns whether the object is occluded this frame.
+  bool advanceOcclusion(SceneObject& object, PortableRandom& occlusion) {
+    const bool starts = occlusion.bernoulli(spec_.occlusion_rate);
+    const int length = occlusion.uniformInt(kMinOcclusionFrames, kMaxOcclusionFrames);
     if (object.occlusion_frames_left == 0 && starts) object.occlusion_frames_left = length;
     if (object.occlusion_frames_left == 0) return false;
     --object.occlusion_frames_left;
@@ -280,22 +396,24 @@ class SceneGenerator {
   }
 
   // Detection stream: 3 uniforms + 4 normals; embedding noise stream: embedding_dim normals.
-  void detect(const SceneObject& object, bool occluded) {
-    const bool missed = detection_.bernoulli(spec_.miss_rate);
+  void detect(const SceneObject& object, bool occluded, ObjectStreams& streams) {
+    PortableRandom& random = streams.detection;
+    PortableRandom& noise = streams.embedding_noise;
+    const bool missed = random.bernoulli(spec_.miss_rate);
     const Box truth = object.box();
     const double corner_std_x = spec_.box_noise * truth.width();
     const double corner_std_y = spec_.box_noise * truth.height();
-    Box noisy{truth.x1 + corner_std_x * detection_.normal(),
-              truth.y1 + corner_std_y * detection_.normal(),
-              truth.x2 + corner_std_x * detection_.normal(),
-              truth.y2 + corner_std_y * detection_.normal()};
-    const double score = detection_.uniform(kTrueScoreMin, kTrueScoreMax);
-    const bool flickers = detection_.bernoulli(spec_.flicker_rate);
+    Box noisy{truth.x1 + corner_std_x * random.normal(),
+              truth.y1 + corner_std_y * random.normal(),
+              truth.x2 + corner_std_x * random.normal(),
+              truth.y2 + corner_std_y * random.normal()};
+    const double score = random.uniform(kTrueScoreMin, kTrueScoreMax);
+    const bool flickers = random.bernoulli(spec_.flicker_rate);
 
     std::vector<float> embedding(static_cast<std::size_t>(spec_.embedding_dim));
     for (std::size_t i = 0; i < embedding.size(); ++i) {
       embedding[i] = static_cast<float>(
-          object.identity[i] + spec_.embedding_noise * embedding_noise_.normal());
+          object.identity[i] + spec_.embedding_noise * noise.normal());
     }
 
     if (occluded || missed) return;
@@ -381,9 +499,14 @@ class SceneGenerator {
   const SceneSpec& spec_;
   const ClassNames& classes_;
   std::vector<SizeRange> size_ranges_;
-  PortableRandom motion_, identity_, occlusion_, detection_, embedding_noise_, false_positive_,
-      shuffle_;
+  ObjectStreams scene_streams_, return_streams_;
+  PortableRandom identity_, false_positive_, shuffle_, reentry_, manoeuvre_;
   std::int64_t next_id_ = 1;
+  // Objects that left and will come back, and those back in the image (bounded together by
+  // max_returning_, the scene's object count).
+  std::vector<AwayObject> away_;
+  std::vector<SceneObject> returned_;
+  std::size_t max_returning_ = 0;
   // The current frame's detections and embeddings, in generation order.
   std::vector<Detection> frame_detections_;
   std::vector<std::vector<float>> frame_embeddings_;
@@ -428,18 +551,36 @@ void validateSceneSpec(const SceneSpec& spec, const ClassNames& classes) {
   requireInRange(spec.occlusion_rate, 0.0, 1.0, "occlusion_rate");
   requireInRange(spec.false_positive_rate, 0.0, kMaxFalsePositiveRate, "false_positive_rate");
   requireInRange(spec.flicker_rate, 0.0, 1.0, "flicker_rate");
+  requireInRange(spec.reentry_rate, 0.0, 1.0, "reentry_rate");
+  for (const auto& [absence, field] : {std::pair{spec.reentry_min_absence, "reentry_min_absence"},
+                                       std::pair{spec.reentry_max_absence, "reentry_max_absence"}}) {
+    if (absence < 1 || absence > kMaxFrames) {
+      throw std::invalid_argument(std::string("SceneSpec.") + field + " = " + std::to_string(absence) +
+                                  " is outside [1, " + std::to_string(kMaxFrames) + "]");
+    }
+  }
+  if (spec.reentry_min_absence > spec.reentry_max_absence) {
+    throw std::invalid_argument("SceneSpec.reentry_min_absence = " + std::to_string(spec.reentry_min_absence) +
+                                " is more than reentry_max_absence = " +
+                                std::to_string(spec.reentry_max_absence));
+  }
+  requireInRange(spec.turn_rate, 0.0, kMaxTurnRate, "turn_rate");
+  requireInRange(spec.acceleration, 0.0, kMaxAcceleration, "acceleration");
   requireFiniteNonNegative(spec.box_noise, "box_noise");
   requireFiniteNonNegative(spec.embedding_noise, "embedding_noise");
   if (spec.embedding_dim < 0 || spec.embedding_dim > kMaxEmbeddingDim) {
     throw std::invalid_argument("SceneSpec.embedding_dim = " + std::to_string(spec.embedding_dim) +
                                 " is outside [0, " + std::to_string(kMaxEmbeddingDim) + "]");
   }
-  // Bounds on the output size, once every factor is known to be in range.
+  // Bounds on the output size, once every factor is known to be in range. Returning objects are
+  // at most as many as the scene's.
+  if (spec.reentry_rate > 0.0) total_objects *= 2;
   const double object_frames =
       (static_cast<double>(total_objects) + spec.false_positive_rate) * spec.frames;
   if (object_frames > kMaxObjectFrames) {
     throw std::invalid_argument(
-        "SceneSpec: (" + std::to_string(total_objects) + " objects + " +
+        "SceneSpec: (" + std::to_string(total_objects) +
+        (spec.reentry_rate > 0.0 ? " objects, counting those re-entering, + " : " objects + ") +
         formatNumber(spec.false_positive_rate) + " false positives) times " +
         std::to_string(spec.frames) + " frames exceeds the limit of " +
         formatNumber(kMaxObjectFrames) + " object-frames");

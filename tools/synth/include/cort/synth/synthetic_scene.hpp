@@ -11,7 +11,11 @@
 // Each concern draws from its own random stream and every object draws the same number of values
 // per frame whatever the rates, so changing one rate changes only what it controls: with the same
 // seed, a different miss_rate gives the same trajectories and ground truth and drops detections,
-// a different flicker_rate changes only class ids.
+// a different flicker_rate changes only class ids. The re-entry and manoeuvre fields draw from
+// streams of their own too, so at 0 (their defaults) a scene is byte-identical to one made before
+// they existed, and a different reentry_rate leaves the ground truth and detections of the
+// scene's first objects and their replacements as they were (detections up to their order in a
+// frame): it only adds the objects that come back.
 
 #include <cstdint>
 #include <string>
@@ -30,6 +34,8 @@ inline constexpr double kMaxObjectFrames = 10'000'000;
 inline constexpr int kMaxEmbeddingDim = 4096;
 inline constexpr double kMaxEmbeddingValues = 100'000'000;  // object-frames times embedding_dim
 inline constexpr double kMaxFalsePositiveRate = 1000.0;
+inline constexpr double kMaxTurnRate = 0.5;     // per frame: about 29 degrees
+inline constexpr double kMaxAcceleration = 1.0;  // pixels per frame per frame
 
 // What an object of a class looks like: its box sizes (KITTI-like) and, rendered, its outline.
 // Car, Van, Truck, Tram: Vehicle; Pedestrian, Person, Person_sitting: Person; Cyclist: Cyclist;
@@ -53,6 +59,23 @@ struct SceneSpec {
   double box_noise = 0.03;      // std of corner noise relative to box size
   int embedding_dim = 16;       // 0 = no embeddings
   double embedding_noise = 0.15;  // std of the gaussian noise added per component
+  // Re-entry: probability that an object leaving the image comes back later, the SAME object
+  // (id, class, size, identity vector, hence rendered look), from either edge, after an absence
+  // of reentry_min_absence..reentry_max_absence frames in which it has no ground truth. Its slot
+  // is refilled by a new identity as without re-entry, so a returning object is one more in the
+  // image; returning objects (away or back) are at most as many as objects_per_class sums to,
+  // and a departure beyond that is not followed by a return. A returned object may leave and
+  // return again.
+  double reentry_rate = 0.0;
+  int reentry_min_absence = 20;
+  int reentry_max_absence = 80;
+  // Non-linear motion: every object gets its own constant turn, uniform in [-turn_rate,
+  // turn_rate] (the sine of the heading change per frame, about radians; the heading turns on
+  // the ground plane, so image motion is an ellipse flattened vertically), and its own constant
+  // change of cruise speed, uniform in [-acceleration, acceleration] pixels per frame per frame
+  // (the speed kept within [0.2, 18] pixels per frame). 0: straight, constant cruise.
+  double turn_rate = 0.0;
+  double acceleration = 0.0;
   std::uint32_t seed = 1;
 };
 
@@ -63,9 +86,10 @@ struct Scene {
   // per component, not normalised. False positives get a fresh random direction each.
   cort::io::DetectionSequence detections;
   // Every object in every frame it is (at least partly) inside the image, box clipped to the
-  // image: id >= 1 (one per identity, never reused), type = class name, truncated 0/1/2 by the
-  // visible fraction (1, >= 1/2, < 1/2), occluded = 2 in frames of an occlusion, else 0,
-  // visibility = visible fraction of the unclipped box. Ordered by frame, then class, then slot.
+  // image: id >= 1 (one per identity, reused only by the same object re-entering), type = class
+  // name, truncated 0/1/2 by the visible fraction (1, >= 1/2, < 1/2), occluded = 2 in frames of
+  // an occlusion, else 0, visibility = visible fraction of the unclipped box. Ordered by frame,
+  // then class, then slot, then the re-entered objects in the order they came back.
   std::vector<cort::io::TrackedBox> ground_truth;
 };
 
@@ -73,7 +97,9 @@ struct Scene {
 // counts, objects_per_class.size() != classes.size(), frames outside [1, kMaxFrames], rates
 // outside [0, 1] (false_positive_rate: outside [0, kMaxFalsePositiveRate]), non-positive image
 // size, negative noise, flicker_to of the wrong size or naming a class out of range, embedding_dim
-// outside [0, kMaxEmbeddingDim], a scene beyond kMaxObjectFrames or kMaxEmbeddingValues.
+// outside [0, kMaxEmbeddingDim], a scene beyond kMaxObjectFrames or kMaxEmbeddingValues (with
+// re-entry, counting twice the objects), reentry absences outside [1, kMaxFrames] or min > max,
+// turn_rate outside [0, kMaxTurnRate], acceleration outside [0, kMaxAcceleration].
 // Non-finite values are rejected everywhere.
 void validateSceneSpec(const SceneSpec& spec, const cort::ClassNames& classes);
 
