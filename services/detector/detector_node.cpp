@@ -103,7 +103,15 @@ void DetectorNode::run() {
       }
     }
     auto t = Clock::now();
-    if (!source_.read(image, number)) break;
+    try {
+      if (!source_.read(image, number)) break;
+    } catch (const std::runtime_error& error) {
+      // The frames so far are good: end the stream after them, so the tracker ends too.
+      summary_.source_error = error.what();
+      log_ << "cort-detector: error: " << summary_.source_error << "; ending stream '" << options_.stream << "' after "
+           << summary_.frames << " frames\n";
+      break;
+    }
     read_ms += msSince(t);
     t = Clock::now();
     Frame frame;
@@ -169,7 +177,8 @@ nlohmann::json toJson(const DetectorSummary& s) {
           {"seconds", s.seconds},       {"frames_per_second", s.frames_per_second},
           {"read_ms", s.read_ms},       {"detect_ms", s.detect_ms},
           {"publish_ms", s.publish_ms}, {"images", s.images},   {"ended", s.ended},
-          {"subscribers_matched", s.subscribers_matched}, {"interrupted", s.interrupted}};
+          {"subscribers_matched", s.subscribers_matched}, {"interrupted", s.interrupted},
+          {"source_error", s.source_error}};
 }
 
 }  // namespace cort::detector

@@ -6,7 +6,10 @@
 // run() waits for the subscribers, then reads, detects and publishes frame by frame, as fast as
 // RELIABLE flow control allows (a folder or a file) or as the camera delivers; --rate paces a
 // folder or file. stop() (any thread) or SIGINT/SIGTERM end it early; summary().interrupted
-// then says so.
+// then says so. A source that fails mid-stream (a camera that stops delivering, an image that
+// vanished or does not decode, one of another size) ends the stream as its end would: the frames
+// before it stay published, end_of_stream follows them, and summary().source_error names what
+// failed (cort-detector then exits 1).
 
 #include <atomic>
 #include <cstdint>
@@ -61,6 +64,7 @@ struct DetectorSummary {
   bool ended = false;        // end_of_stream published
   bool subscribers_matched = true;
   bool interrupted = false;
+  std::string source_error;  // why the source ended early (FrameSource's message), else empty
 };
 
 class DetectorNode {

@@ -149,6 +149,6 @@ int main(int argc, char** argv) {
       std::cerr << "cort-detector: interrupted\n";
       return 130;
     }
-    return 0;
+    return s.source_error.empty() ? 0 : 1;  // the node logged it, with the frames it sent
   });
 }

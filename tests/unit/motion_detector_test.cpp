@@ -138,6 +138,8 @@ TEST(FrameSource, BadSourcesAndImagesAreErrorsNamingTheFile) {
   std::ofstream(dir / "junk.avi") << "not a video";
   EXPECT_EQ(errorOf([&] { FrameSource((dir / "junk.avi").string()); }), (dir / "junk.avi").string() + ": not a video OpenCV can read");
   EXPECT_NE(errorOf([&] { FrameSource("camera:x"); }).find("a camera is camera:N"), std::string::npos);
+  // A camera that does not exist (no /dev/video999 here).
+  EXPECT_EQ(errorOf([&] { FrameSource("camera:999"); }), "camera:999: cannot open the camera /dev/video999");
 
   ASSERT_TRUE(cv::imwrite((dir / "a.png").string(), cv::Mat(10, 20, CV_8UC3, cv::Scalar(0, 0, 0))));
   ASSERT_TRUE(cv::imwrite((dir / "b.png").string(), cv::Mat(10, 21, CV_8UC3, cv::Scalar(0, 0, 0))));
@@ -152,6 +154,44 @@ TEST(FrameSource, BadSourcesAndImagesAreErrorsNamingTheFile) {
   FrameSource truncated(dir.string());
   ASSERT_TRUE(truncated.read(image, number));
   EXPECT_EQ(errorOf([&] { truncated.read(image, number); }), (dir / "c.png").string() + ": not an image OpenCV can decode");
+}
+
+// A source that vanishes while it is read: the folder's images removed after it was listed (a
+// camera's frames gone), and a video file cut short.
+TEST(FrameSource, ImagesThatVanishAreErrorsAndACutVideoEndsWhereItIsCut) {
+  const auto dir = testing::scratchDir("frame-source-vanish");
+  for (int i = 1; i <= 3; ++i)
+    ASSERT_TRUE(cv::imwrite((dir / ("00000" + std::to_string(i) + ".png")).string(), cv::Mat(10, 20, CV_8UC3, cv::Scalar(i))));
+  FrameSource folder(dir.string());
+  cv::Mat image;
+  std::int64_t number = -1;
+  ASSERT_TRUE(folder.read(image, number));
+  std::filesystem::remove(dir / "000002.png");
+  EXPECT_EQ(errorOf([&] { folder.read(image, number); }),
+            (dir / "000002.png").string() + ": frame 1 is gone (removed after the folder was listed)");
+
+  // 20 frames of Motion-JPEG, then the file cut at half its size: the frames before the cut
+  // read, then the video ends (OpenCV's reader stops at the first frame it cannot read).
+  const auto video_path = dir / "clip.avi";
+  cv::VideoWriter video(video_path.string(), cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10,
+                        cv::Size(64, 48));
+  ASSERT_TRUE(video.isOpened());
+  cv::Mat noise(48, 64, CV_8UC3);
+  for (int i = 0; i < 20; ++i) {
+    cv::randu(noise, cv::Scalar::all(0), cv::Scalar::all(255));
+    video.write(noise);
+  }
+  video.release();
+  std::filesystem::resize_file(video_path, std::filesystem::file_size(video_path) / 2);
+  int frames = 0;
+  try {
+    FrameSource cut(video_path.string());
+    while (cut.read(image, number)) ++frames;
+    EXPECT_LT(frames, 20);
+  } catch (const std::runtime_error& error) {
+    // Or OpenCV does not open it at all: an error naming the file.
+    EXPECT_NE(std::string(error.what()).find(video_path.string()), std::string::npos) << error.what();
+  }
 }
 
 }  // namespace

@@ -101,7 +101,7 @@ TEST(ImageMessage, RawAndJpegRoundTripAndBadSamplesAreRefused) {
   };
   msg::Image short_raw = raw;
   short_raw.data().pop_back();
-  EXPECT_EQ(errorOf(short_raw), "cort/images frame 3: bgr8 data of 9215 bytes, not 64x48x3 = 9216");
+  EXPECT_EQ(errorOf(short_raw), "cort/images frame 3: bgr8 data of 9215 bytes, not 64x48x3 = 9216 (stream 'cam0')");
   msg::Image lying = jpeg;
   lying.width(65);
   EXPECT_EQ(errorOf(lying), "cort/images stream 'cam0' frame 3: the jpeg is 64x48, its header says 65x48");
@@ -110,7 +110,7 @@ TEST(ImageMessage, RawAndJpegRoundTripAndBadSamplesAreRefused) {
   EXPECT_EQ(errorOf(garbage), "cort/images stream 'cam0' frame 3: the jpeg data does not decode");
   msg::Image png = raw;
   png.encoding("png");
-  EXPECT_EQ(errorOf(png), "cort/images frame 3: encoding 'png' is neither bgr8 nor jpeg");
+  EXPECT_EQ(errorOf(png), "cort/images frame 3: encoding 'png' is neither bgr8 nor jpeg (stream 'cam0')");
   msg::Image huge = raw;
   huge.width(100000);
   EXPECT_NE(errorOf(huge).find("is outside 1..8192 per side"), std::string::npos);

@@ -70,6 +70,9 @@ bool FrameSource::read(cv::Mat& image, std::int64_t& number) {
     const auto& file = files_[static_cast<std::size_t>(next_)];
     where = file.string();
     image = cv::imread(where, cv::IMREAD_COLOR);
+    std::error_code ec;
+    if (image.empty() && !std::filesystem::exists(file, ec))
+      throw std::runtime_error(where + ": frame " + std::to_string(next_) + " is gone (removed after the folder was listed)");
     if (image.empty()) throw std::runtime_error(where + ": not an image OpenCV can decode");
   } else if (!capture_.read(image) || image.empty()) {
     if (kind_ == Kind::Camera)

@@ -40,7 +40,12 @@ msg::Image toImageMessage(const cv::Mat& image, const std::string& stream, std::
 }
 
 cv::Mat fromImageMessage(const msg::Image& message) {
-  dds::validate(message);
+  try {
+    dds::validate(message);
+  } catch (const std::invalid_argument& e) {
+    // validate() names the topic and frame; the stream too, as cort-tracker's refusals do.
+    throw std::invalid_argument(std::string(e.what()) + " (stream '" + dds::printable(message.stream().c_str()) + "')");
+  }
   const auto where = [&] {
     return std::string(dds::topic::kImages) + " stream '" + dds::printable(message.stream().c_str()) + "' frame " +
            std::to_string(message.frame()) + ": ";

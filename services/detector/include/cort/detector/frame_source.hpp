@@ -24,8 +24,9 @@ class FrameSource {
   explicit FrameSource(const std::string& source);
 
   // The next image into `image` (BGR, 8-bit) and its number (0, 1, ...); false at the end.
-  // Throws std::runtime_error naming the file and frame when an image does not decode or its
-  // size differs from the first, or when a camera stops delivering (a camera has no end).
+  // Throws std::runtime_error naming the file and frame when an image is gone (removed after the
+  // folder was listed), does not decode or its size differs from the first, or when a camera
+  // stops delivering (a camera has no end). A video that ends early (a truncated file) just ends.
   bool read(cv::Mat& image, std::int64_t& number);
 
   // The name a stream gets by default: the folder's (img1/ of a MOT sequence: the sequence's),
