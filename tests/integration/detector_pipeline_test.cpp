@@ -8,9 +8,14 @@
 // And the same with cort-reid between them: cort-detector --publish-images, cort-reid embeds
 // every detection from its image (hsv-stripes), cort-tracker --embeddings runs stage 2 on them.
 //
+// One clip, with occlusions and objects that leave and come back, goes through both; with re-ID
+// there must be fewer ID switches and a higher IDF1 (the figures are in docs/results.md, "The
+// camera pipeline on pixels").
+//
 // DDS domains 226 and 228, on the loopback profile; every process is a child stopped by its
 // destructor.
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -44,11 +49,12 @@ nlohmann::json scoresOf(const fs::path& dir) {
 }
 
 // DIR/clip: the paper's (2,2,2) mix rendered, kFrames frames at 960x360, the rendered objects
-// occluding each other (no synthetic occlusion or false positives).
+// occluding each other (no synthetic occlusion or false positives), and objects that leave
+// coming back, the same id and look, after 10..25 frames (within the tracks' out_patience of 30).
 CommandResult renderClip(const fs::path& dir) {
   return runCommand(std::string(CORT_SYNTH_BIN) + " --preset mix-2-2-2 --frames " + std::to_string(kFrames) +
-                    " --width 960 --height 360 --render png --occlusion-rate 0 --fp-rate 0 --output " +
-                    (dir / "clip").string());
+                    " --width 960 --height 360 --render png --occlusion-rate 0 --fp-rate 0 --reentry-rate 1 "
+                    "--reentry-absence 10,25 --output " + (dir / "clip").string());
 }
 
 // cort-record of every frame into DIR/out.
@@ -61,22 +67,39 @@ double hota(const nlohmann::json& scores, const char* cls) {
   return scores["classes"][cls]["COMBINED_SEQ"]["HOTA"]["HOTA"].get<double>();
 }
 
-TEST(DetectorPipeline, RenderedClipThroughDetectorTrackerAndRecorderScoresAsAWorkingPipeline) {
-  constexpr int kDomain = 226;
-  ShmCleanup cleanup(kDomain);
-  const fs::path dir = scratchDir("detector-pipeline");
-  const auto synth = renderClip(dir);
-  ASSERT_EQ(synth.exit_code, 0) << synth.output;
+// Identity figures over the evaluated classes (car and pedestrian): IDF1 of the pooled
+// identity counts, and the ID switches summed.
+struct Identities {
+  double idf1 = 0;
+  long idsw = 0, ids = 0;
+};
+Identities identitiesOf(const nlohmann::json& scores) {
+  double idtp = 0, idfp = 0, idfn = 0;
+  Identities out;
+  for (const char* cls : {"car", "pedestrian"}) {
+    const nlohmann::json& c = scores["classes"][cls]["COMBINED_SEQ"];
+    idtp += c["Identity"]["IDTP"].get<double>();
+    idfp += c["Identity"]["IDFP"].get<double>();
+    idfn += c["Identity"]["IDFN"].get<double>();
+    out.idsw += c["CLEAR"]["IDSW"].get<long>();
+    out.ids += c["Count"]["IDs"].get<long>();
+  }
+  out.idf1 = idtp / std::max(1.0, idtp + 0.5 * idfp + 0.5 * idfn);
+  return out;
+}
 
-  ChildProcess record(recordCommand(dir, kDomain), dir / "record.log");
+// The IoU-only pipeline on DIR/clip: cort-detector -> cort-tracker -> cort-record, scored.
+nlohmann::json runIouOnly(const fs::path& dir, int domain) {
+  ShmCleanup cleanup(domain);
+  ChildProcess record(recordCommand(dir, domain), dir / "record.log");
   ChildProcess tracker(std::string(CORT_TRACKER_BIN) + " -q -c synthetic --wait-subscribers 1 --wait-timeout 30 --frames " +
-                           std::to_string(kFrames) + domainArg(kDomain) + statsArg(dir / "tracker.json"),
+                           std::to_string(kFrames) + domainArg(domain) + statsArg(dir / "tracker.json"),
                        dir / "tracker.log");
   const auto detector = runCommand(std::string(CORT_DETECTOR_BIN) + " -q -c synthetic --stream clip --wait-timeout 30 " +
-                                   (dir / "clip" / "img1").string() + domainArg(kDomain) + statsArg(dir / "detector.json"));
-  ASSERT_EQ(detector.exit_code, 0) << detector.output;
-  ASSERT_EQ(tracker.wait(60s), 0) << tracker.log();
-  ASSERT_EQ(record.wait(60s), 0) << record.log();
+                                   (dir / "clip" / "img1").string() + domainArg(domain) + statsArg(dir / "detector.json"));
+  EXPECT_EQ(detector.exit_code, 0) << detector.output;
+  EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
+  EXPECT_EQ(record.wait(60s), 0) << record.log();
 
   const auto detected = readStats(dir / "detector.json");
   EXPECT_EQ(count(detected, "frames"), static_cast<std::uint64_t>(kFrames));
@@ -85,35 +108,34 @@ TEST(DetectorPipeline, RenderedClipThroughDetectorTrackerAndRecorderScoresAsAWor
   EXPECT_EQ(count(readStats(dir / "tracker.json"), "frames"), static_cast<std::uint64_t>(kFrames));
   EXPECT_EQ(count(readStats(dir / "tracker.json"), "invalid_frames"), 0u);
   EXPECT_EQ(count(readStats(dir / "record.json"), "frames"), static_cast<std::uint64_t>(kFrames));
-
   // cort-eval, KITTI benchmark: the rendered gt.txt is KITTI label_02 with the rendered occlusion.
-  const nlohmann::json scores = scoresOf(dir);
-  EXPECT_GT(hota(scores, "car"), 0.3);
-  EXPECT_GT(hota(scores, "pedestrian"), 0.3);
+  return scoresOf(dir);
 }
 
-TEST(DetectorPipeline, WithReidEveryDetectionGetsItsEmbeddingAndStageTwoRuns) {
-  constexpr int kDomain = 228;
-  ShmCleanup cleanup(kDomain);
-  const fs::path dir = scratchDir("reid-pipeline");
-  const auto synth = renderClip(dir);
-  ASSERT_EQ(synth.exit_code, 0) << synth.output;
-  ChildProcess record(recordCommand(dir, kDomain), dir / "record.log");
-  ChildProcess tracker(std::string(CORT_TRACKER_BIN) + " -q -c synthetic --embeddings --join-wait-ms 2000 "
+// The same with cort-reid: cort-detector --publish-images -> cort-reid -> cort-tracker
+// --embeddings -> cort-record, scored.
+nlohmann::json runWithReid(const fs::path& dir, int domain) {
+  ShmCleanup cleanup(domain);
+  ChildProcess record(recordCommand(dir, domain), dir / "record.log");
+  ChildProcess tracker(std::string(CORT_TRACKER_BIN) + " -q -c synthetic --embeddings --join-wait-ms 10000 "
                            "--wait-subscribers 1 --wait-timeout 30 --frames " + std::to_string(kFrames) +
-                           domainArg(kDomain) + statsArg(dir / "tracker.json"),
+                           domainArg(domain) + statsArg(dir / "tracker.json"),
                        dir / "tracker.log");
-  ChildProcess reid(std::string(CORT_REID_BIN) + " -q --frames " + std::to_string(kFrames) + domainArg(kDomain) +
+  ChildProcess reid(std::string(CORT_REID_BIN) + " -q --frames " + std::to_string(kFrames) + domainArg(domain) +
                         statsArg(dir / "reid.json"),
                     dir / "reid.log");
   // Two readers of cort/detections (the tracker and cort-reid) and cort-reid's of cort/images.
+  // At a camera's pace (20 frames/s): unpaced on a loaded machine, the detector ran ahead of
+  // cort-reid and the tracker, whose join of detections and embeddings is bounded, tracked 136
+  // frames IoU-only (iou_only_overflow); the long --join-wait-ms likewise keeps a stalled
+  // cort-reid from making frames late (56 with 2000 ms, once).
   const auto detector = runCommand(std::string(CORT_DETECTOR_BIN) + " -q -c synthetic --stream clip --publish-images "
-                                   "--wait-subscribers 2 --wait-timeout 30 " + (dir / "clip" / "img1").string() +
-                                   domainArg(kDomain) + statsArg(dir / "detector.json"));
-  ASSERT_EQ(detector.exit_code, 0) << detector.output;
-  ASSERT_EQ(reid.wait(60s), 0) << reid.log();
-  ASSERT_EQ(tracker.wait(60s), 0) << tracker.log();
-  ASSERT_EQ(record.wait(60s), 0) << record.log();
+                                   "--rate 20 --wait-subscribers 2 --wait-timeout 30 " + (dir / "clip" / "img1").string() +
+                                   domainArg(domain) + statsArg(dir / "detector.json"));
+  EXPECT_EQ(detector.exit_code, 0) << detector.output;
+  EXPECT_EQ(reid.wait(60s), 0) << reid.log();
+  EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
+  EXPECT_EQ(record.wait(60s), 0) << record.log();
 
   const auto detected = readStats(dir / "detector.json");
   const auto embedded = readStats(dir / "reid.json");
@@ -126,10 +148,34 @@ TEST(DetectorPipeline, WithReidEveryDetectionGetsItsEmbeddingAndStageTwoRuns) {
   EXPECT_EQ(count(tracked, "frames"), static_cast<std::uint64_t>(kFrames));
   for (const char* bad : {"invalid_embeddings", "stale_embeddings", "mismatched_embeddings", "invalid_frames"})
     EXPECT_EQ(count(tracked, bad), 0u) << bad << ": " << tracked.dump();
+  // Frames tracked without their embeddings (they came too late or the join was full): timing,
+  // so not asserted, but printed: many of them would explain a failing comparison below.
+  std::cout << "frames tracked IoU-only: late " << count(tracked, "iou_only_late") << ", overflow "
+            << count(tracked, "iou_only_overflow") << ", at the run's end " << count(tracked, "iou_only_run_end") << "\n";
   EXPECT_EQ(count(readStats(dir / "record.json"), "frames"), static_cast<std::uint64_t>(kFrames));
-  const nlohmann::json scores = scoresOf(dir);
-  EXPECT_GT(hota(scores, "car"), 0.3);
-  EXPECT_GT(hota(scores, "pedestrian"), 0.3);
+  return scoresOf(dir);
+}
+
+// One clip, rendered once, through both pipelines: each scores as a working pipeline, and re-ID
+// keeps identities across the occlusions and re-entries that IoU alone loses.
+TEST(DetectorPipeline, WithReidFewerIdSwitchesAndAHigherIdf1ThanIouOnlyOnAClipWithOcclusionsAndReentries) {
+  const fs::path iou_dir = scratchDir("detector-pipeline");
+  const auto synth = renderClip(iou_dir);
+  ASSERT_EQ(synth.exit_code, 0) << synth.output;
+  const fs::path reid_dir = scratchDir("reid-pipeline");
+  fs::create_directory_symlink(iou_dir / "clip", reid_dir / "clip");
+
+  const nlohmann::json iou = runIouOnly(iou_dir, 226);
+  const nlohmann::json reid = runWithReid(reid_dir, 228);
+  for (const nlohmann::json* scores : {&iou, &reid}) {
+    EXPECT_GT(hota(*scores, "car"), 0.3);
+    EXPECT_GT(hota(*scores, "pedestrian"), 0.3);
+  }
+  const Identities a = identitiesOf(iou), b = identitiesOf(reid);
+  std::cout << "IoU only: IDF1 " << 100 * a.idf1 << " IDSW " << a.idsw << " ids " << a.ids << "; with cort-reid: IDF1 "
+            << 100 * b.idf1 << " IDSW " << b.idsw << " ids " << b.ids << "\n";
+  EXPECT_LT(b.idsw, a.idsw);
+  EXPECT_GT(b.idf1, a.idf1);
 }
 
 }  // namespace
