@@ -55,8 +55,8 @@ constexpr double kAspectJitter = 0.1;
 constexpr double kHorizonFraction = 0.4;    // the image row far objects stand on, from the top
 // A turning heading turns on the ground plane: its vertical image component is this much smaller.
 constexpr double kGroundVerticalScale = 0.25;
-constexpr double kMinCruiseSpeed = 0.2;     // an accelerating object's cruise speed stays within
-constexpr double kMaxCruiseSpeed = 18.0;
+constexpr double kMinCruiseSpeed = 0.2;     // an accelerating object's cruise speed (on the ground
+constexpr double kMaxCruiseSpeed = 18.0;    // plane, in horizontal pixels per frame) stays within
 constexpr int kMinOcclusionFrames = 5;
 constexpr int kMaxOcclusionFrames = 25;
 constexpr double kTrueScoreMin = 0.5;
@@ -295,8 +295,9 @@ class SceneGenerator {
     return object;
   }
 
-  // Motion stream: 9 uniforms; manoeuvre stream: 2 uniforms. A depth-like "nearness" sets both the size and how low in the
-  // image the object stands, so near objects are big and at the bottom, as in a road scene.
+  // Motion stream: 9 uniforms; manoeuvre stream: 2 uniforms. A depth-like "nearness" sets both
+  // the size and how low in the image the object stands, so near objects are big and at the
+  // bottom, as in a road scene.
   SceneObject createObject(ClassId class_id, bool entering) {
     const SizeRange& range = size_ranges_[static_cast<std::size_t>(class_id)];
     PortableRandom& motion = scene_streams_.motion;

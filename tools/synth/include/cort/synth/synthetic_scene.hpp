@@ -44,7 +44,8 @@ enum class ObjectShape { Vehicle, Person, Cyclist, Generic };
 ObjectShape shapeOf(const std::string& class_name);
 
 struct SceneSpec {
-  std::vector<int> objects_per_class;  // concurrent objects per class id (index = ClassId)
+  // Concurrent objects per class id (index = ClassId); re-entered objects come on top of them.
+  std::vector<int> objects_per_class;
   int frames = 200;
   double width = 1242, height = 375;  // image size (KITTI-like)
   double miss_rate = 0.05;            // probability a visible object is not detected in a frame
@@ -73,7 +74,8 @@ struct SceneSpec {
   // turn_rate] (the sine of the heading change per frame, about radians; the heading turns on
   // the ground plane, so image motion is an ellipse flattened vertically), and its own constant
   // change of cruise speed, uniform in [-acceleration, acceleration] pixels per frame per frame
-  // (the speed kept within [0.2, 18] pixels per frame). 0: straight, constant cruise.
+  // (the speed on the ground plane kept within [0.2, 18] horizontal pixels per frame). 0: straight,
+  // constant cruise.
   double turn_rate = 0.0;
   double acceleration = 0.0;
   std::uint32_t seed = 1;
