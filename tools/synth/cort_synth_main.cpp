@@ -492,8 +492,9 @@ int run(int argc, char** argv) {
   app.add_option("--seed", spec.seed, "Random seed (0..4294967295)")->capture_default_str();
   app.add_option("--output", output, "Output directory (created if missing)")->required();
   app.add_option("--preset", preset,
-                 "Class mix: Car, Pedestrian and Cyclist counts of the paper's experiments, or a crowded "
-                 "scene; sets --classes Car,Pedestrian,Cyclist and --objects (" + presetNames() + ")")
+                 "Class mix: Car, Pedestrian and Cyclist counts of the paper's experiments, a crowded "
+                 "scene, or reentry (2,2,2 with --reentry-rate 0.8 --turn-rate 0.01 --acceleration 0.02 "
+                 "unless given); sets --classes Car,Pedestrian,Cyclist and --objects (" + presetNames() + ")")
       ->check(CLI::IsMember([] {
         std::vector<std::string> names;
         for (const ScenePreset& p : kPresets) names.emplace_back(p.name);
