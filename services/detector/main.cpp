@@ -29,7 +29,10 @@ device /dev/videoN). Every image becomes a cort::msg::DetectionFrame on cort/det
 DDS stream (the source's name, or --stream), frames numbered from 0, stamp_ns the steady clock
 at publication, the image size, and the class table of --config (cort-tracker refuses frames
 whose table is not its own: run both with the same configuration). When the source ends, an
-end_of_stream message ends the stream's run in the tracker.
+end_of_stream message ends the stream's run in the tracker. A source that fails mid-stream (a
+camera that stops delivering, an image that is gone, does not decode or has another size) ends
+the stream the same way after the frames before it; the error names the file or camera and the
+frame, and cort-detector exits 1 (--stats: source_error).
 
 Backends (--backend):
   motion   the embedded default, no file needed: OpenCV's MOG2 background subtraction for a
