@@ -38,6 +38,11 @@ target_link_libraries(cort_io PUBLIC cort_core)
 
 # cort_config: the YAML configuration, kept out of the core so the core stays framework-free.
 add_library(cort_config
+  config/src/yaml_document.cpp
+  config/src/option_table.cpp
+  config/src/option_reference.cpp
+  config/src/detector_option_table.cpp
+  config/src/reid_option_table.cpp
   config/src/tracker_config_yaml.cpp
   config/src/tracker_config_writer.cpp
   config/src/config_reference.cpp
@@ -83,6 +88,7 @@ add_library(cort_app
   app/src/stream_runs.cpp
   app/src/rate_limited_log.cpp
   app/src/stream_limits.cpp
+  app/src/option_config.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/version.cpp"
 )
 target_include_directories(cort_app PUBLIC app/include)

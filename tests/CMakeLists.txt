@@ -94,9 +94,10 @@ if(TARGET cort-tracker)
     CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>"
     CORT_SUBSCRIBER_BIN="$<TARGET_FILE:cort-track-subscriber>"
     CORT_PING_BIN="$<TARGET_FILE:cort-ping>"
-    CORT_DETECTOR_BIN="$<TARGET_FILE:cort-detector>")
+    CORT_DETECTOR_BIN="$<TARGET_FILE:cort-detector>"
+    CORT_REID_BIN="$<TARGET_FILE:cort-reid>")
   add_dependencies(cli_conventions_test cort-replay cort-record cort-tracker cort-solver cort-track-subscriber cort-ping
-                   cort-detector)
+                   cort-detector cort-reid)
 endif()
 
 # Strict numeric options in every binary, and writers on a full device (CORT_DOMAIN_ID 223: only
@@ -157,6 +158,12 @@ if(TARGET cort_dds)
   add_dependencies(yolo_detector_test cort-detector)
   cort_add_test(reid_test unit/reid_test.cpp)
   target_link_libraries(reid_test PRIVATE cort_reid cort_vision_dds cort_synth_render)
+  # The onnx re-ID backend on models the test generates (python3-onnx); per-class limits.
+  cort_add_test(onnx_embedder_test unit/onnx_embedder_test.cpp)
+  target_link_libraries(onnx_embedder_test PRIVATE cort_reid)
+  # cort-detector's and cort-reid's YAML configurations, and their samples in deploy/config.
+  cort_add_test(service_config_test unit/service_config_test.cpp)
+  target_link_libraries(service_config_test PRIVATE cort_detector_node cort_reid_node)
   cort_add_test(cort_view_test integration/cort_view_test.cpp)
   target_link_libraries(cort_view_test PRIVATE cort_detector opencv_imgcodecs opencv_videoio)
   target_compile_definitions(cort_view_test PRIVATE CORT_VIEW_BIN="$<TARGET_FILE:cort-view>")

@@ -9,7 +9,7 @@ target_include_directories(cort_detector SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(cort_detector PUBLIC cort_core cort_io opencv_core opencv_video opencv_videoio opencv_dnn opencv_objdetect
                       PRIVATE opencv_imgproc opencv_imgcodecs)
 
-add_library(cort_detector_node STATIC detector_node.cpp)
+add_library(cort_detector_node STATIC detector_node.cpp detector_config.cpp)
 target_include_directories(cort_detector_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cort_detector_node PUBLIC cort_detector cort_vision_dds cort_dds cort_app)
 add_executable(cort-detector main.cpp)

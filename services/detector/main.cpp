@@ -3,18 +3,23 @@
 // runs and prints.
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "cort/app/common_options.hpp"
-#include "cort/app/effective_config.hpp"
 #include "cort/app/option_checks.hpp"
+#include "cort/app/option_config.hpp"
 #include "cort/app/run_main.hpp"
 #include "cort/app/stats_file.hpp"
+#include "cort/config/presets.hpp"
+#include "cort/config/service_option_tables.hpp"
 #include "cort/dds/shutdown_signal.hpp"
+#include "detector_config.hpp"
 #include "detector_node.hpp"
 
 using namespace cort;
@@ -31,7 +36,14 @@ at publication, the image size, and the class table of --config (cort-tracker re
 whose table is not its own: run both with the same configuration). When the source ends, an
 end_of_stream message ends the stream's run in the tracker.
 
-Backends (--backend):
+The configuration (-c FILE.yaml; deploy/config/README.md has every key, deploy/config/detector/
+has samples) chooses the backend and sets its options; --set KEY=VALUE overrides a key and
+--print-config prints the result. Its `classes` key names the tracker configuration (file or
+preset, default kitti) whose class table the detections carry; -c PRESET, a tracker preset
+name as before, sets just that. The backend options below are shortcuts for --set, applied
+after it.
+
+Backends (`backend`, --backend):
   motion   the embedded default, no file needed: OpenCV's MOG2 background subtraction for a
            static camera, the mask opened and closed, external contours as boxes; a box's class
            comes from its shape (height / width): Pedestrian from 1.6, Cyclist from 1.05, Car
@@ -64,38 +76,66 @@ int main(int argc, char** argv) {
   app.get_formatter()->column_width(34);
   app::CommonOptions common;
   detector::DetectorNodeOptions options;
-  app.add_option("SOURCE", options.source, "A folder of images, a video file, or camera:N")->required();
-  app::addCommonOptions(app, common, app::kConfig | app::kSet | app::kDomain | app::kSecurity | app::kQuiet | app::kStats);
-  app.get_option("--config")->description("YAML file or preset name for the class names (default: kitti)");
+  app.add_option("SOURCE", options.source, "A folder of images, a video file, or camera:N (required unless --print-config)");
+  app::addCommonOptions(app, common,
+                        app::kConfig | app::kSet | app::kPrintConfig | app::kDomain | app::kSecurity | app::kQuiet |
+                            app::kStats);
+  app.get_option("--config")
+      ->description("cort-detector YAML file (deploy/config/README.md); or a tracker preset name: its classes");
+  app.get_option("--set")->description("KEY=VALUE on top of the configuration, e.g. backend=onnx (repeatable; VALUE is YAML)");
   app.get_option("--quiet")->description("No start-up and progress lines (the summary still prints)");
   app.add_option("--stream", options.stream, "Stream name (default: the source's name; at most 80 bytes)");
-  std::string class_map, input_size, layout = "auto";
-  app.add_option("--backend", options.backend, "Detection backend: motion, onnx, hog or cascade")
-      ->capture_default_str()->check(CLI::IsMember({"motion", "onnx", "hog", "cascade"}));
-  app.add_option("--model", options.onnx.model, "onnx: the model file");
-  app.add_option("--model-classes", options.onnx.class_names, "onnx: the model's class names, one per line");
-  app.add_option("--class-map", class_map, "onnx: model class to configuration class, e.g. person=Pedestrian,car=Car");
-  app.add_option("--input-size", input_size, "onnx: the model's input, WxH (default 640x640)");
-  app.add_option("--layout", layout, "onnx: output layout")->capture_default_str()->check(CLI::IsMember({"auto", "v8", "v5"}));
-  app.add_option("--score-threshold", options.onnx.score_threshold, "onnx: lowest score kept")
-      ->capture_default_str()->check(app::numberIn(0.0, 1.0));
-  app.add_option("--nms-threshold", options.onnx.nms_threshold, "onnx: IoU above which the lower-scored box of a class goes")
-      ->capture_default_str()->check(app::numberIn(0.01, 1.0));
-  std::string image_encoding = "jpeg", image_reliability = "reliable";
-  app.add_flag("--publish-images", options.publish_images, "Also publish each image on cort/images (for cort-reid)");
-  app.add_option("--image-encoding", image_encoding, "cort/images encoding: bgr8 (raw) or jpeg")
-      ->capture_default_str()->check(CLI::IsMember({"bgr8", "jpeg"}));
-  app.add_option("--image-reliability", image_reliability, "cort/images: reliable (cort-reid sees every frame) or best-effort")
-      ->capture_default_str()->check(CLI::IsMember({"reliable", "best-effort"}));
-  app.add_option("--cascade", options.classic.cascade, "cascade: the cascade file");
-  app.add_option("--detect-class", options.classic.class_name, "hog, cascade: the class of every detection")
-      ->capture_default_str();
-  app.add_option("--min-area", options.motion.min_area, "motion: smallest box, pixels")
-      ->capture_default_str()->check(app::numberIn(0.0, 1e9));
-  app.add_option("--history", options.motion.history, "motion: frames the background model remembers")
-      ->capture_default_str()->check(CLI::Range(1, 100000));
-  app.add_option("--var-threshold", options.motion.var_threshold, "motion: MOG2 foreground threshold")
-      ->capture_default_str()->check(app::numberIn(0.1, 1e6));
+  // Shortcuts for --set KEY=VALUE: the configuration's reader checks them as it checks the file.
+  std::vector<std::string> shortcuts;
+  const auto shortcut = [&](const std::string& name, const std::string& key, const std::string& help, bool quoted) {
+    return app.add_option_function<std::string>(
+        name, [&shortcuts, key, quoted](const std::string& v) { shortcuts.push_back(key + "=" + (quoted ? app::yamlQuoted(v) : v)); },
+        help + " (--set " + key + ")");
+  };
+  shortcut("--backend", "backend", "Detection backend: motion, onnx, hog or cascade", false);
+  shortcut("--model", "onnx.model", "onnx: the model file", true);
+  shortcut("--model-classes", "onnx.class_names", "onnx: the model's class names, one per line", true);
+  app.add_option_function<std::string>(
+      "--class-map",
+      [&](const std::string& list) {
+        std::string map;
+        for (const std::string& pair : app::splitList(list)) {
+          const auto eq = pair.find('=');
+          if (eq == std::string::npos || eq == 0 || eq + 1 == pair.size())
+            throw CLI::ValidationError("--class-map", "'" + pair + "' is not MODEL=CLASS");
+          map += (map.empty() ? "" : ", ") + app::yamlQuoted(pair.substr(0, eq)) + ": " + app::yamlQuoted(pair.substr(eq + 1));
+        }
+        shortcuts.push_back("onnx.class_map={" + map + "}");
+      },
+      "onnx: model class to configuration class, e.g. person=Pedestrian,car=Car (--set onnx.class_map)");
+  app.add_option_function<std::string>(
+      "--input-size",
+      [&](const std::string& size) {
+        int w = 0, h = 0;
+        char x = 0, rest = 0;
+        if (std::sscanf(size.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X'))
+          throw CLI::ValidationError("--input-size", "must be WxH (got '" + size + "')");
+        shortcuts.push_back("onnx.input_size=[" + std::to_string(w) + ", " + std::to_string(h) + "]");
+      },
+      "onnx: the model's input, WxH (--set onnx.input_size)");
+  shortcut("--layout", "onnx.layout", "onnx: output layout: auto, v8 or v5", false);
+  shortcut("--score-threshold", "onnx.conf_threshold", "onnx: lowest score kept", false);
+  shortcut("--nms-threshold", "onnx.nms_iou", "onnx: IoU above which the lower-scored box of a class goes", false);
+  app.add_flag_callback("--publish-images", [&] { shortcuts.push_back("images.publish=true"); },
+                        "Also publish each image on cort/images, for cort-reid (--set images.publish)");
+  shortcut("--image-encoding", "images.encoding", "cort/images encoding: bgr8 (raw) or jpeg", false);
+  shortcut("--image-reliability", "images.reliability", "cort/images: reliable or best-effort", false);
+  shortcut("--cascade", "cascade.file", "cascade: the cascade file", true);
+  app.add_option_function<std::string>(
+      "--detect-class",
+      [&](const std::string& c) {
+        shortcuts.push_back("hog.class=" + app::yamlQuoted(c));
+        shortcuts.push_back("cascade.class=" + app::yamlQuoted(c));
+      },
+      "hog, cascade: the class of every detection (--set hog.class, cascade.class)");
+  shortcut("--min-area", "motion.min_area", "motion: smallest box, pixels", false);
+  shortcut("--history", "motion.history", "motion: frames the background model remembers", false);
+  shortcut("--var-threshold", "motion.var_threshold", "motion: MOG2 foreground threshold", false);
   app.add_option("--rate", options.rate, "Frames per second for a folder or file (default: as fast as flow control allows)")
       ->check(app::numberIn(0.001, 1e6));
   app.add_option("--frames", options.max_frames, "Stop after N frames (0 = the whole source)")
@@ -105,33 +145,22 @@ int main(int argc, char** argv) {
   return app::runMain(app, argc, argv, [&] {
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
     options.security = common.security;
-    options.classes = ClassNames(app::effectiveConfig(common).config.tracker.classes);
-    app::checkOptions([&] {
-      if (options.backend == "onnx" && (options.onnx.model.empty() || options.onnx.class_names.empty()))
-        throw std::invalid_argument("--backend onnx needs --model and --model-classes");
-      if (options.backend == "cascade" && options.classic.cascade.empty())
-        throw std::invalid_argument("--backend cascade needs --cascade FILE");
-      for (const std::string& pair : app::splitList(class_map)) {
-        const auto eq = pair.find('=');
-        if (eq == std::string::npos || eq == 0 || eq + 1 == pair.size())
-          throw std::invalid_argument("--class-map: '" + pair + "' is not MODEL=CLASS");
-        options.onnx.class_map[pair.substr(0, eq)] = pair.substr(eq + 1);
-      }
-      if (!input_size.empty()) {
-        int w = 0, h = 0;
-        char x = 0, rest = 0;
-        if (std::sscanf(input_size.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X') || w < 8 ||
-            h < 8 || w > 8192 || h > 8192)
-          throw std::invalid_argument("--input-size must be WxH, each in 8..8192 (got '" + input_size + "')");
-        options.onnx.input = {w, h};
-      }
-      options.image_encoding = vision::parseImageEncoding(image_encoding);
-      options.image_reliability =
-          image_reliability == "best-effort" ? cort::dds::Reliability::BestEffort : cort::dds::Reliability::Reliable;
-      options.onnx.layout = layout == "v8" ? detector::YoloLayout::V8
-                            : layout == "v5" ? detector::YoloLayout::V5
-                                             : detector::YoloLayout::Auto;
-    });
+    // -c PRESET: a tracker preset, as cort-detector took before it had a configuration of its own.
+    std::string file = common.config;
+    std::vector<std::string> overrides;
+    if (!file.empty() && !std::filesystem::is_regular_file(file) && config::presetYaml(file)) {
+      overrides.push_back("classes=" + app::yamlQuoted(file));
+      file.clear();
+    }
+    overrides.insert(overrides.end(), common.overrides.begin(), common.overrides.end());
+    overrides.insert(overrides.end(), shortcuts.begin(), shortcuts.end());
+    const config::OptionValues values = app::effectiveOptions(config::detectorOptionTable(), file, overrides);
+    if (common.print_config) {
+      std::cout << config::optionsYaml(config::detectorOptionTable(), values);
+      return 0;
+    }
+    if (options.source.empty()) throw app::UsageError("SOURCE is required");
+    detector::applyDetectorConfig(values, options);
     options.progress = !common.quiet;
     cort::dds::installShutdownHandlers();
     app::StatsFile stats(common.stats_path, "cort-detector");

@@ -4,16 +4,21 @@
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "cort/app/common_options.hpp"
 #include "cort/app/option_checks.hpp"
+#include "cort/app/option_config.hpp"
 #include "cort/app/run_main.hpp"
 #include "cort/app/stats_file.hpp"
 #include "cort/app/stream_limits.hpp"
+#include "cort/config/service_option_tables.hpp"
 #include "cort/dds/shutdown_signal.hpp"
+#include "reid_config.hpp"
 #include "reid_node.hpp"
 
 using namespace cort;
@@ -24,12 +29,19 @@ constexpr const char* kDescription = R"(cort-reid: appearance embeddings for cor
 
 Subscribes cort/detections and cort/images (cort-detector --publish-images), joins them by
 stream and frame, crops each detection from its image and publishes one cort::msg::EmbeddingFrame
-per frame on cort/embeddings: a row per detection, in the frame's order, model "hsv-stripes".
+per frame on cort/embeddings: a row per detection, in the frame's order, and the model's name.
 Run cort-tracker with --embeddings (and a --join-wait-ms that covers this process's delay).
 
-Model: hsv-stripes, the embedded default (no weights): the crop in --stripes horizontal stripes,
-each a hue histogram of its coloured pixels (--hue-bins), a bin for its grey ones and a value
-histogram (--value-bins), L2-normalised: stripes x (hue bins + 1 + value bins) dimensions.
+The configuration (-c FILE.yaml; deploy/config/README.md has every key, deploy/config/reid/ has
+samples) chooses the backend; --set KEY=VALUE overrides a key (--stripes, --hue-bins,
+--value-bins and --image-reliability are shortcuts for it, applied after) and --print-config
+prints the result.
+  hsv-stripes  the embedded default (no weights): the crop in hsv.stripes horizontal stripes,
+               each a hue histogram of its coloured pixels, a bin for its grey ones and a value
+               histogram, L2-normalised: stripes x (hue bins + 1 + value bins) dimensions.
+  onnx         an NCHW re-ID network of yours (OSNet-style) through OpenCV dnn: crops resized
+               to onnx.input_size, normalised by onnx.mean and onnx.std, run onnx.batch at a
+               time; the output [N, D] or [N, D, 1, 1] is L2-normalised here. Model "onnx:FILE".
 
 Bounded: 64 unjoined frames per stream on each side (the oldest go, counted: unjoined), and
 --max-streams streams. An end_of_stream ends a stream here too. --stats FILE writes frames,
@@ -37,8 +49,8 @@ embeddings, unjoined, invalid_images, invalid_detections, refused_streams and th
 frame to decode, crop and embed.
 
 Domain: --domain, else CORT_DOMAIN_ID, else 0. Security: --security DIR, else CORT_SECURITY.
-Exit status: 0 on success (also --help, --version), 1 on a DDS failure, 2 on bad options, 130
-when interrupted (SIGINT/SIGTERM).)";
+Exit status: 0 on success (also --help, --version), 1 on a bad configuration or model or a DDS
+failure, 2 on bad options, 130 when interrupted (SIGINT/SIGTERM).)";
 
 }  // namespace
 
@@ -47,14 +59,22 @@ int main(int argc, char** argv) {
   app.get_formatter()->column_width(34);
   app::CommonOptions common;
   reid::ReidNodeOptions options;
-  std::string reliability = "reliable";
-  app::addCommonOptions(app, common, app::kDomain | app::kSecurity | app::kQuiet | app::kStats);
-  app.add_option("--stripes", options.hsv.stripes, "hsv-stripes: horizontal stripes")->capture_default_str()->check(CLI::Range(1, 64));
-  app.add_option("--hue-bins", options.hsv.hue_bins, "hsv-stripes: hue bins per stripe")->capture_default_str()->check(CLI::Range(1, 64));
-  app.add_option("--value-bins", options.hsv.value_bins, "hsv-stripes: value bins per stripe")
-      ->capture_default_str()->check(CLI::Range(1, 64));
-  app.add_option("--image-reliability", reliability, "cort/images reader: reliable or best-effort")
-      ->capture_default_str()->check(CLI::IsMember({"reliable", "best-effort"}));
+  app::addCommonOptions(app, common,
+                        app::kConfig | app::kSet | app::kPrintConfig | app::kDomain | app::kSecurity | app::kQuiet |
+                            app::kStats);
+  app.get_option("--config")->description("cort-reid YAML file (deploy/config/README.md); none: the defaults");
+  app.get_option("--set")->description("KEY=VALUE on top of the configuration, e.g. backend=onnx (repeatable; VALUE is YAML)");
+  // Shortcuts for --set KEY=VALUE: the configuration's reader checks them as it checks the file.
+  std::vector<std::string> shortcuts;
+  for (const auto& [name, key, help] :
+       {std::tuple{"--stripes", "hsv.stripes", "hsv-stripes: horizontal stripes"},
+        std::tuple{"--hue-bins", "hsv.hue_bins", "hsv-stripes: hue bins per stripe"},
+        std::tuple{"--value-bins", "hsv.value_bins", "hsv-stripes: value bins per stripe"},
+        std::tuple{"--image-reliability", "images.reliability", "cort/images reader: reliable or best-effort"}}) {
+    app.add_option_function<std::string>(
+        name, [&shortcuts, key = std::string(key)](const std::string& v) { shortcuts.push_back(key + "=" + v); },
+        std::string(help) + " (--set " + key + ")");
+  }
   app.add_option("--frames", options.max_frames, "Exit after N frames embedded (0 = run until stopped)")->capture_default_str();
   app.add_option("--idle-timeout", options.idle_timeout_s, "Exit S seconds after the last input, once some came (0 = never)")
       ->capture_default_str()->check(app::seconds());
@@ -64,8 +84,14 @@ int main(int argc, char** argv) {
   return app::runMain(app, argc, argv, [&] {
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
     options.security = common.security;
-    options.image_reliability =
-        reliability == "best-effort" ? cort::dds::Reliability::BestEffort : cort::dds::Reliability::Reliable;
+    std::vector<std::string> overrides = common.overrides;
+    overrides.insert(overrides.end(), shortcuts.begin(), shortcuts.end());
+    const config::OptionValues values = app::effectiveOptions(config::reidOptionTable(), common.config, overrides);
+    if (common.print_config) {
+      std::cout << config::optionsYaml(config::reidOptionTable(), values);
+      return 0;
+    }
+    reid::applyReidConfig(values, options);
     options.max_streams = limits.max_streams;
     options.progress = !common.quiet;
     cort::dds::installShutdownHandlers();

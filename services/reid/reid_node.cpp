@@ -15,14 +15,13 @@ namespace cort::reid {
 namespace {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
-constexpr const char* kModel = "hsv-stripes";
 }  // namespace
 
 ReidNode::ReidNode(ReidNodeOptions options)
     : options_(std::move(options)),
       log_(options_.log ? *options_.log : std::cerr),
       warnings_(log_, "cort-reid: "),
-      embedder_(options_.hsv),
+      embedder_(makeEmbedder(options_.embedder)),
       participant_("cort-reid", options_.domain, options_.security) {
   const auto streams = static_cast<std::int32_t>(options_.max_streams);
   detections_ = std::make_unique<dds::Reader<msg::DetectionFrame, msg::DetectionFramePubSubType>>(
@@ -40,7 +39,7 @@ bool ReidNode::stopping() const { return stop_ || dds::shutdownRequested(); }
 
 void ReidNode::run() {
   if (options_.progress)
-    log_ << "cort-reid: domain " << summary_.domain << ", model " << kModel << " (" << embedder_.dimension()
+    log_ << "cort-reid: domain " << summary_.domain << ", model " << embedder_->model() << " (" << embedder_->dimension()
          << " dimensions), waiting for cort/detections and cort/images\n";
   auto last_input = Clock::now();
   bool any_input = false;
@@ -127,15 +126,17 @@ void ReidNode::join(const std::string& stream, StreamState& s, std::int64_t fram
   msg::EmbeddingFrame out;
   out.stream(stream);
   out.frame(frame);
-  out.model(kModel);
-  const int dim = embedder_.dimension();
-  out.dimension(detections.detections().empty() ? 0u : static_cast<std::uint32_t>(dim));
-  out.values().reserve(detections.detections().size() * static_cast<std::size_t>(dim));
+  out.model(embedder_->model());
+  std::vector<Box> boxes;
+  boxes.reserve(detections.detections().size());
   for (const msg::Detection& det : detections.detections()) {
     const auto& b = det.box();
-    const std::vector<float> v = embedder_.embed(i->second, Box{b.x1(), b.y1(), b.x2(), b.y2()});
-    out.values().insert(out.values().end(), v.begin(), v.end());
+    boxes.push_back(Box{b.x1(), b.y1(), b.x2(), b.y2()});
   }
+  cv::Mat rows;
+  embedder_->embed(i->second, boxes, rows);
+  out.dimension(boxes.empty() ? 0u : static_cast<std::uint32_t>(embedder_->dimension()));
+  out.values().assign(rows.ptr<float>(), rows.ptr<float>() + rows.total());
   embed_ms_total_ += std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   if (!embeddings_->write(out))
     throw std::runtime_error(embeddings_->describeFailure(out, stream) + ", frame " + std::to_string(frame) + " not published");

@@ -1,6 +1,6 @@
 #pragma once
 // ReidNode: cort-reid's process. Subscribes cort/detections and cort/images, joins them by stream
-// and frame, crops each detection, embeds it (HsvStripeEmbedder, the embedded default), and
+// and frame, crops each detection, embeds it (the configured Embedder: hsv-stripes by default), and
 // publishes the frame's embeddings on cort/embeddings, rows in the order of the frame's
 // detections, as cort-tracker --embeddings joins them.
 //
@@ -24,13 +24,13 @@
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/topic_io.hpp"
-#include "cort/reid/hsv_stripe_embedder.hpp"
+#include "cort/reid/make_embedder.hpp"
 #include "cortPubSubTypes.h"
 
 namespace cort::reid {
 
 struct ReidNodeOptions {
-  HsvStripeOptions hsv;
+  EmbedderOptions embedder;
   int domain = -1;
   std::string security;
   dds::Reliability image_reliability = dds::Reliability::Reliable;
@@ -73,7 +73,7 @@ class ReidNode {
   ReidNodeOptions options_;
   std::ostream& log_;
   app::RateLimitedLog warnings_;
-  HsvStripeEmbedder embedder_;
+  std::unique_ptr<Embedder> embedder_;
   dds::Participant participant_;
   std::unique_ptr<dds::Reader<msg::DetectionFrame, msg::DetectionFramePubSubType>> detections_;
   std::unique_ptr<dds::Reader<msg::Image, msg::ImagePubSubType>> images_;

@@ -86,6 +86,7 @@ std::vector<Binary> binaries() {
       {"cort-detector", CORT_DETECTOR_BIN, renderedFrames() + " --wait-subscribers 0",
        renderedFrames() + " --min-area -1", "/nonexistent/frames --wait-subscribers 0",
        renderedFrames() + " -c synthetic --wait-subscribers 0"},
+      {"cort-reid", CORT_REID_BIN, "", "--stripes 0", "-c /nonexistent/reid.yaml", "-q"},
   };
   b.insert(b.end(), dds.begin(), dds.end());
 #endif

@@ -13,7 +13,9 @@
 #include <string>
 
 #include "cort/config/config_reference.hpp"
+#include "cort/config/option_table.hpp"
 #include "cort/config/presets.hpp"
+#include "cort/config/service_option_tables.hpp"
 #include "cort/config/tracker_config_yaml.hpp"
 #include "cort/tracker/config_keys.hpp"
 
@@ -129,6 +131,8 @@ void check(const Json& root, const Json& schema, const Json& v, const std::strin
       if (!ok) fail(v.dump() + " violates " + word + " " + arg.dump());
     } else if (word == "minItems") {
       if (v.is_array() && v.size() < arg.get<std::size_t>()) fail("fewer than " + arg.dump() + " items");
+    } else if (word == "maxItems") {
+      if (v.is_array() && v.size() > arg.get<std::size_t>()) fail("more than " + arg.dump() + " items");
     } else if (word == "minLength") {
       if (v.is_string() && v.get<std::string>().size() < arg.get<std::size_t>()) fail("shorter than " + arg.dump());
     } else if (word == "pattern") {
@@ -167,8 +171,8 @@ void check(const Json& root, const Json& schema, const Json& v, const std::strin
   }
 }
 
-std::vector<std::string> violations(const std::string& yaml) {
-  const Json schema = Json::parse(configSchemaJson());
+std::vector<std::string> violations(const std::string& yaml, const std::string& schema_text = configSchemaJson()) {
+  const Json schema = Json::parse(schema_text);
   std::vector<std::string> errors;
   check(schema, schema, toJson(YAML::Load(yaml)), "$", errors);
   return errors;
@@ -196,6 +200,60 @@ TEST(ConfigDocs, SchemaRejectsWhatTheLoaderRejects) {
         "groups: Car+\n", "groups: 3\n"}) {
     EXPECT_FALSE(violations(bad).empty()) << bad;
   }
+}
+
+// --- cort-detector's and cort-reid's key tables (service_option_tables.hpp) -----------------
+
+const OptionTable* const kServiceTables[] = {&detectorOptionTable(), &reidOptionTable()};
+
+TEST(ServiceConfigDocs, ReadmeReferencesAreWhatTheTablesGenerate) {
+  const std::string readme = readFile(kConfigDir / "README.md");
+  for (const OptionTable* t : kServiceTables) {
+    EXPECT_TRUE(withOptionsReference(*t, readme) == readme)
+        << "deploy/config/README.md's " << t->program << " reference differs from its key table; regenerate it with\n"
+        << "  build/tools/cort-config/cort-config reference " << t->program << " --update deploy/config/README.md";
+    for (const OptionKey& k : t->keys) EXPECT_NE(readme.find("| `" + k.rule.name() + "` |"), std::string::npos) << k.rule.path;
+    EXPECT_THROW(withOptionsReference(*t, "no markers"), ConfigError);
+  }
+}
+
+TEST(ServiceConfigDocs, SchemaFilesAreWhatTheTablesGenerate) {
+  for (const OptionTable* t : kServiceTables) {
+    EXPECT_TRUE(readFile(kConfigDir / (t->program + ".schema.json")) == optionsSchemaJson(*t))
+        << "deploy/config/" << t->program << ".schema.json differs from its key table; regenerate it with\n"
+        << "  build/tools/cort-config/cort-config schema " << t->program << " > deploy/config/" << t->program
+        << ".schema.json";
+    const Json schema = Json::parse(optionsSchemaJson(*t));
+    for (const OptionKey& k : t->keys) {
+      const Json& at = k.rule.section().empty() ? schema.at("properties").at(k.rule.path)
+                                                : schema.at("properties").at(k.rule.section()).at("properties").at(k.rule.name());
+      EXPECT_EQ(at.at("description"), k.rule.doc) << k.rule.path;
+    }
+  }
+}
+
+TEST(ServiceConfigDocs, SamplesAndPrintedDefaultsSatisfyTheSchemaAndBadFilesDoNot) {
+  const std::pair<const OptionTable*, const char*> samples[] = {{&detectorOptionTable(), "detector"},
+                                                               {&reidOptionTable(), "reid"}};
+  for (const auto& [table, folder] : samples) {
+    const std::string schema = optionsSchemaJson(*table);
+    for (const auto& entry : std::filesystem::directory_iterator(kConfigDir / folder)) {
+      const std::string text = readFile(entry.path());
+      const auto errors = violations(text, schema);
+      EXPECT_TRUE(errors.empty()) << entry.path() << ": " << (errors.empty() ? "" : errors.front());
+      EXPECT_EQ(text.rfind(std::string("# yaml-language-server: $schema=../") + table->program + ".schema.json\n", 0), 0u)
+          << entry.path();
+    }
+    const auto errors = violations(optionsYaml(*table, table->defaults()), schema);
+    EXPECT_TRUE(errors.empty()) << table->program << ": " << (errors.empty() ? "" : errors.front());
+  }
+  const std::string detector = optionsSchemaJson(detectorOptionTable()), reid = optionsSchemaJson(reidOptionTable());
+  for (const char* bad : {"colour: red\n", "backend: yolo\n", "onnx: {input_size: [640]}\n",
+                          "onnx: {input_size: [4, 640]}\n", "motion: {histroy: 3}\n", "onnx: {class_map: [a]}\n"})
+    EXPECT_FALSE(violations(bad, detector).empty()) << bad;
+  for (const char* bad : {"onnx: {mean: [1, 2]}\n", "onnx: {std: [1, 0, 1]}\n", "limits: {max_per_class: {Car: -1}}\n",
+                          "hsv: {stripes: 0}\n", "onnx: {rgb: 3}\n"})
+    EXPECT_FALSE(violations(bad, reid).empty()) << bad;
 }
 
 }  // namespace

@@ -155,8 +155,10 @@ TEST(CortDetectorOnnx, PublishesTheModelsDetectionsForEveryImage) {
   EXPECT_NE(stats.find("\"detections\": 6"), std::string::npos) << stats;
   EXPECT_NE(stats.find("\"frames\": 3"), std::string::npos) << stats;
   const auto missing = testing::runCommand(base);
-  EXPECT_EQ(missing.exit_code, 2) << missing.output;
-  EXPECT_NE(missing.output.find("--backend onnx needs --model and --model-classes"), std::string::npos) << missing.output;
+  EXPECT_EQ(missing.exit_code, 1) << missing.output;  // a configuration error, whether from a file or shortcuts
+  EXPECT_NE(missing.output.find("backend onnx needs onnx.model and onnx.class_names (--model, --model-classes)"),
+            std::string::npos)
+      << missing.output;
   const auto bad = testing::runCommand(base + " --model " + (models() / "bad_shape.onnx").string());
   EXPECT_EQ(bad.exit_code, 1) << bad.output;
   EXPECT_NE(bad.output.find("is not a YOLO output for 3 classes"), std::string::npos) << bad.output;

@@ -1,8 +1,9 @@
-// cort-config: what the configuration key table (cort/tracker/config_keys.hpp) generates, and a
-// check of one configuration.
+// cort-config: what the configuration key tables generate (the tracker's, cort/tracker/
+// config_keys.hpp; cort-detector's and cort-reid's, cort/config/service_option_tables.hpp), and a
+// check of one tracker configuration.
 //
-//   cort-config reference [--update README]   the Markdown key reference (deploy/config/README.md)
-//   cort-config schema                        the JSON schema (deploy/config/cort-config.schema.json)
+//   cort-config reference [PROGRAM] [--update README]   a Markdown key reference (deploy/config/README.md)
+//   cort-config schema [PROGRAM]                        a JSON schema (deploy/config/*.schema.json)
 //   cort-config check -c NAME_OR_FILE [--set KEY=VALUE]...
 //                                             validates, prints the effective YAML and its fingerprint
 
@@ -15,18 +16,22 @@
 
 #include "cort/app/output_file.hpp"
 #include "cort/config/config_reference.hpp"
+#include "cort/config/service_option_tables.hpp"
 #include "cort/config/presets.hpp"
 #include "cort/config/tracker_config_yaml.hpp"
 
 namespace {
 
-constexpr const char* kDescription = R"(cort-config: the tracker configuration's key reference, JSON schema and check.
+constexpr const char* kDescription = R"(cort-config: the configurations' key references, JSON schemas and check.
 
-Everything here is made from one table of keys (common/core/src/tracker/config_keys.cpp): the
-reader and writer every binary uses, the validation, the "## Keys" part of
-deploy/config/README.md and deploy/config/cort-config.schema.json. After changing the table:
-  cort-config reference --update deploy/config/README.md
-  cort-config schema > deploy/config/cort-config.schema.json
+Everything here is made from one table of keys per configuration: the tracker's
+(common/core/src/tracker/config_keys.cpp), cort-detector's and cort-reid's
+(common/config/src/detector_option_table.cpp, reid_option_table.cpp). Each table gives its
+reader and writer, the validation, its part of deploy/config/README.md and its schema
+(deploy/config/cort-config.schema.json, cort-detector.schema.json, cort-reid.schema.json).
+PROGRAM is cort-tracker (the default), cort-detector or cort-reid. After changing a table:
+  cort-config reference [PROGRAM] --update deploy/config/README.md
+  cort-config schema [PROGRAM] > deploy/config/<its schema file>
 (a test fails until both are regenerated).
 
 Exit status: 0 on success, 1 on a bad configuration or file, 2 on bad command-line options.)";
@@ -61,12 +66,17 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   std::string update;
+  std::string program = "cort-tracker";
+  const auto programs = CLI::IsMember({"cort-tracker", "cort-detector", "cort-reid"});
   CLI::App* reference = app.add_subcommand("reference", "Print the Markdown key reference");
+  reference->add_option("PROGRAM", program, "Whose configuration: cort-tracker, cort-detector or cort-reid")
+      ->capture_default_str()->check(programs);
   reference->add_option("--update", update,
-                        "Instead, rewrite the generated part of this README (between its cort-config reference "
-                        "markers) in place");
+                        "Instead, rewrite the generated part of this README (between its reference markers) in place");
 
   CLI::App* schema = app.add_subcommand("schema", "Print the JSON schema of the configuration files");
+  schema->add_option("PROGRAM", program, "Whose configuration: cort-tracker, cort-detector or cort-reid")
+      ->capture_default_str()->check(programs);
 
   std::string config_name;
   std::vector<std::string> overrides;
@@ -86,17 +96,21 @@ int main(int argc, char** argv) {
   }
 
   try {
+    const cort::config::OptionTable* table = program == "cort-detector" ? &cort::config::detectorOptionTable()
+                                             : program == "cort-reid"   ? &cort::config::reidOptionTable()
+                                                                        : nullptr;
     if (*reference) {
       if (update.empty()) {
-        std::cout << cort::config::keyReferenceMarkdown();
+        std::cout << (table ? cort::config::optionsReferenceMarkdown(*table) : cort::config::keyReferenceMarkdown());
       } else {
         const std::string before = readFile(update);
-        const std::string after = cort::config::withKeyReference(before);
+        const std::string after =
+            table ? cort::config::withOptionsReference(*table, before) : cort::config::withKeyReference(before);
         if (after != before) cort::app::writeFile(update, [&](std::ostream& out) { out << after; });
         std::cerr << "cort-config: " << update << (after == before ? " is up to date\n" : " updated\n");
       }
     } else if (*schema) {
-      std::cout << cort::config::configSchemaJson();
+      std::cout << (table ? cort::config::optionsSchemaJson(*table) : cort::config::configSchemaJson());
     } else if (*check_command) {
       check(config_name, overrides);
     }

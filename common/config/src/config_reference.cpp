@@ -2,6 +2,7 @@
 
 #include "cort/config/tracker_config_yaml.hpp"
 #include "cort/tracker/config_keys.hpp"
+#include "reference_parts.hpp"
 
 namespace cort::config {
 
@@ -17,7 +18,14 @@ std::string replaceAll(std::string text, const std::string& from, const std::str
   return text;
 }
 
-std::string typeText(const ConfigKey& key) {
+std::string row(const ConfigKey& key) {
+  return "| `" + key.name() + "` | " + keyTypeText(key) + " | `" + key.defaultText() + "` | " +
+         (key.per_group ? "yes" : "") + " | " + markdownCell(key.doc) + " |\n";
+}
+
+}  // namespace
+
+std::string keyTypeText(const ConfigKey& key) {
   std::string range = key.type == ConfigType::Number && key.rangeText() == "finite" ? "" : key.rangeText();
   range = replaceAll(replaceAll(range, ">=", "≥"), "<=", "≤");
   switch (key.type) {
@@ -40,12 +48,7 @@ std::string typeText(const ConfigKey& key) {
   return "?";
 }
 
-std::string row(const ConfigKey& key) {
-  return "| `" + key.name() + "` | " + typeText(key) + " | `" + key.defaultText() + "` | " +
-         (key.per_group ? "yes" : "") + " | " + replaceAll(key.doc, "|", "\\|") + " |\n";
-}
-
-}  // namespace
+std::string markdownCell(const std::string& text) { return replaceAll(text, "|", "\\|"); }
 
 std::string keyReferenceMarkdown() {
   std::string out = "## Keys\n";

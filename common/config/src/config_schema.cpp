@@ -7,6 +7,7 @@
 
 #include "cort/config/config_reference.hpp"
 #include "cort/tracker/config_keys.hpp"
+#include "reference_parts.hpp"
 
 namespace cort::config {
 
@@ -21,33 +22,7 @@ Json toJson(const ConfigValue& v) {
 }
 
 Json keySchema(const ConfigKey& key) {
-  Json s;
-  switch (key.type) {
-    case ConfigType::Boolean:
-      s["type"] = "boolean";
-      break;
-    case ConfigType::Integer:
-      s["type"] = "integer";
-      break;
-    case ConfigType::Number:
-      s["type"] = "number";
-      break;
-    case ConfigType::Choice:
-      s["type"] = "string";
-      s["enum"] = key.choices;
-      break;
-    case ConfigType::Names:
-      s = namesSchema();
-      break;
-    case ConfigType::Groups:
-      s["$ref"] = "#/$defs/groups";
-      break;
-  }
-  const auto bound = [&](double v) {
-    return key.type == ConfigType::Integer ? Json(static_cast<long long>(v)) : Json(v);
-  };
-  if (key.min) s[key.min->inclusive ? "minimum" : "exclusiveMinimum"] = bound(key.min->value);
-  if (key.max) s[key.max->inclusive ? "maximum" : "exclusiveMaximum"] = bound(key.max->value);
+  Json s = keyTypeSchema(key);
   if (key.hasField()) {
     s["default"] = toJson(key.get(TrackerConfig{}));
   } else if (key.type == ConfigType::Names) {
@@ -97,6 +72,37 @@ Json groupEntryProperties(bool list_form) {
 }
 
 }  // namespace
+
+Json keyTypeSchema(const ConfigKey& key) {
+  Json s;
+  switch (key.type) {
+    case ConfigType::Boolean:
+      s["type"] = "boolean";
+      break;
+    case ConfigType::Integer:
+      s["type"] = "integer";
+      break;
+    case ConfigType::Number:
+      s["type"] = "number";
+      break;
+    case ConfigType::Choice:
+      s["type"] = "string";
+      s["enum"] = key.choices;
+      break;
+    case ConfigType::Names:
+      s = namesSchema();
+      break;
+    case ConfigType::Groups:
+      s["$ref"] = "#/$defs/groups";
+      break;
+  }
+  const auto bound = [&](double v) {
+    return key.type == ConfigType::Integer ? Json(static_cast<long long>(v)) : Json(v);
+  };
+  if (key.min) s[key.min->inclusive ? "minimum" : "exclusiveMinimum"] = bound(key.min->value);
+  if (key.max) s[key.max->inclusive ? "maximum" : "exclusiveMaximum"] = bound(key.max->value);
+  return s;
+}
 
 std::string configSchemaJson() {
   Json schema;

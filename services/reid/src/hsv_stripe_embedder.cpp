@@ -21,16 +21,13 @@ HsvStripeEmbedder::HsvStripeEmbedder(HsvStripeOptions options) : options_(option
 std::vector<float> HsvStripeEmbedder::embed(const cv::Mat& image, const Box& box) const {
   if (image.empty() || image.type() != CV_8UC3) throw std::invalid_argument("hsv: an image must be 8-bit BGR");
   std::vector<float> v(static_cast<std::size_t>(dimension_), 0.0f);
-  const int x1 = std::clamp(static_cast<int>(std::floor(box.x1)), 0, image.cols);
-  const int y1 = std::clamp(static_cast<int>(std::floor(box.y1)), 0, image.rows);
-  const int x2 = std::clamp(static_cast<int>(std::ceil(box.x2)), 0, image.cols);
-  const int y2 = std::clamp(static_cast<int>(std::ceil(box.y2)), 0, image.rows);
-  if (x2 <= x1 || y2 <= y1) {
+  const cv::Rect rect = pixelRect(box, image.size());
+  if (rect.empty()) {
     std::fill(v.begin(), v.end(), 1.0f / std::sqrt(static_cast<float>(dimension_)));
     return v;
   }
   cv::Mat hsv;
-  cv::cvtColor(image(cv::Rect(x1, y1, x2 - x1, y2 - y1)), hsv, cv::COLOR_BGR2HSV);
+  cv::cvtColor(image(rect), hsv, cv::COLOR_BGR2HSV);
   const int per_stripe = options_.hue_bins + 1 + options_.value_bins;
   for (int s = 0; s < options_.stripes; ++s) {
     const int top = hsv.rows * s / options_.stripes, bottom = hsv.rows * (s + 1) / options_.stripes;
@@ -53,6 +50,14 @@ std::vector<float> HsvStripeEmbedder::embed(const cv::Mat& image, const Box& box
   const float inv = norm2 > 0 ? static_cast<float>(1.0 / std::sqrt(norm2)) : 0.0f;
   for (float& x : v) x *= inv;
   return v;
+}
+
+void HsvStripeEmbedder::embed(const cv::Mat& image, const std::vector<Box>& boxes, cv::Mat& out) {
+  out.create(static_cast<int>(boxes.size()), dimension_, CV_32F);
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    const std::vector<float> v = embed(image, boxes[i]);
+    std::copy(v.begin(), v.end(), out.ptr<float>(static_cast<int>(i)));
+  }
 }
 
 }  // namespace cort::reid

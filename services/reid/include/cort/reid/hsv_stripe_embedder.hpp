@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include "cort/geometry/box.hpp"
+#include "cort/reid/embedder.hpp"
 
 namespace cort::reid {
 
@@ -21,17 +22,19 @@ struct HsvStripeOptions {
   int min_value = 48;
 };
 
-class HsvStripeEmbedder {
+class HsvStripeEmbedder final : public Embedder {
  public:
   // Throws std::invalid_argument for a count outside [1, 64] or a threshold outside [0, 255].
   explicit HsvStripeEmbedder(HsvStripeOptions options = {});
 
   // stripes x (hue_bins + 1 + value_bins).
-  int dimension() const { return dimension_; }
+  int dimension() const override { return dimension_; }
+  std::string model() const override { return "hsv-stripes"; }
 
   // The embedding of `box` in `image` (8-bit BGR); the box is clipped to the image. A box with no
   // pixel in the image gets the uniform unit vector.
   std::vector<float> embed(const cv::Mat& image, const Box& box) const;
+  void embed(const cv::Mat& image, const std::vector<Box>& boxes, cv::Mat& out) override;
 
  private:
   HsvStripeOptions options_;
