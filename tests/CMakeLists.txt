@@ -176,6 +176,14 @@ if(TARGET cort_dds)
     CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"
     CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>")
   add_dependencies(detector_pipeline_test cort-detector cort-reid cort-record cort-tracker cort-synth cort-eval)
+  # cort-detector and cort-reid configured by YAML, cort-reid's onnx backend on a generated model
+  # (domains 80-81).
+  cort_add_test(reid_onnx_pipeline_test integration/reid_onnx_pipeline_test.cpp)
+  target_link_libraries(reid_onnx_pipeline_test PRIVATE cort_dds)
+  target_compile_definitions(reid_onnx_pipeline_test PRIVATE
+    CORT_DETECTOR_BIN="$<TARGET_FILE:cort-detector>"
+    CORT_REID_BIN="$<TARGET_FILE:cort-reid>")
+  add_dependencies(reid_onnx_pipeline_test cort-detector cort-reid cort-synth)
   # Over-long keys from a peer writing the unbounded types: cort-tracker and cort-record refuse
   # and count them and the good stream beside them equals cort-track; and one peer doing every
   # hostile thing of issue 9 at once (domains 210-212).
