@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include <opencv2/imgproc.hpp>
+
 namespace cort::reid {
 
 namespace {
@@ -48,7 +50,7 @@ OnnxEmbedder::OnnxEmbedder(OnnxEmbedderOptions options) : options_(std::move(opt
   const cv::Mat blank(options_.input, CV_8UC3, cv::Scalar::all(0));
   cv::Mat out;
   try {
-    net_.setInput(cv::dnn::blobFromImages(std::vector<cv::Mat>{blank}, 1.0, options_.input));
+    net_.setInput(toBlob({blank}, false));
     out = net_.forward();
   } catch (const cv::Exception& e) {
     throw std::runtime_error(file + ": the model does not run on a 1x3x" + std::to_string(options_.input.height) + "x" +
@@ -67,7 +69,7 @@ OnnxEmbedder::OnnxEmbedder(OnnxEmbedderOptions options) : options_(std::move(opt
   batch_ = 1;
   if (options_.batch > 1) {
     try {
-      net_.setInput(cv::dnn::blobFromImages(std::vector<cv::Mat>{blank, blank}, 1.0, options_.input));
+      net_.setInput(toBlob({blank, blank}, false));
       const cv::Mat two = net_.forward();
       if (isEmbeddingShape(two, 2) && two.size[1] == dimension_) batch_ = options_.batch;
     } catch (const cv::Exception&) {
@@ -76,18 +78,32 @@ OnnxEmbedder::OnnxEmbedder(OnnxEmbedderOptions options) : options_(std::move(opt
   }
 }
 
-cv::Mat OnnxEmbedder::run(const std::vector<cv::Mat>& crops) {
-  const int n = static_cast<int>(crops.size());
-  cv::Mat blob = cv::dnn::blobFromImages(crops, 1.0 / 255.0, options_.input, cv::Scalar(), options_.rgb, false);
-  // blobFromImages takes one scale for every channel (per-channel std came in OpenCV 4.8), so
-  // (x - mean) / std is applied here, plane by plane.
-  const int plane = options_.input.width * options_.input.height;
-  for (int i = 0; i < n; ++i) {
+cv::Mat OnnxEmbedder::toBlob(const std::vector<cv::Mat>& crops, bool normalise) const {
+  // By hand rather than by cv::dnn::blobFromImages, which takes one scale for every channel
+  // (per-channel std came in OpenCV 4.8) and, in 4.6, costs about 6 ms per 128 x 256 crop here
+  // against 0.3 ms for this: resize, split, then each plane scaled and shifted into the blob.
+  const int w = options_.input.width, h = options_.input.height;
+  const int shape[] = {static_cast<int>(crops.size()), 3, h, w};
+  cv::Mat blob(4, shape, CV_32F);
+  cv::Mat resized;
+  std::vector<cv::Mat> bgr;
+  for (std::size_t i = 0; i < crops.size(); ++i) {
+    cv::resize(crops[i], resized, options_.input, 0, 0, cv::INTER_LINEAR);
+    cv::split(resized, bgr);
     for (int c = 0; c < 3; ++c) {
-      cv::Mat p(1, plane, CV_32F, blob.ptr<float>(i, c));
-      p.convertTo(p, CV_32F, 1.0 / options_.std[c], -options_.mean[c] / options_.std[c]);
+      cv::Mat plane(h, w, CV_32F, blob.ptr<float>(static_cast<int>(i), c));
+      const cv::Mat& source = bgr[static_cast<std::size_t>(options_.rgb ? 2 - c : c)];
+      const double scale = normalise ? 1.0 / (255.0 * options_.std[c]) : 1.0;
+      const double shift = normalise ? -options_.mean[c] / options_.std[c] : 0.0;
+      source.convertTo(plane, CV_32F, scale, shift);
     }
   }
+  return blob;
+}
+
+cv::Mat OnnxEmbedder::run(const std::vector<cv::Mat>& crops) {
+  const int n = static_cast<int>(crops.size());
+  const cv::Mat blob = toBlob(crops, true);
   cv::Mat out;
   try {
     net_.setInput(blob);

@@ -49,6 +49,9 @@ class OnnxEmbedder final : public Embedder {
   // The network's rows for `crops` (8-bit BGR), unnormalised: crops.size() x D.
   cv::Mat forward(const std::vector<cv::Mat>& crops);
   cv::Mat run(const std::vector<cv::Mat>& crops);  // one pass; throws on a wrong shape
+  // N x 3 x H x W: the crops resized, in the model's channel order, (x / 255 - mean) / std when
+  // `normalise` (else the raw values, for the start-up probe).
+  cv::Mat toBlob(const std::vector<cv::Mat>& crops, bool normalise) const;
 
   OnnxEmbedderOptions options_;
   cv::dnn::Net net_;
