@@ -25,15 +25,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using detector::test_support::errorOf;
+namespace test_support = detector::test_support;
+using test_support::errorOf;
 
 const fs::path& models() {
-  static const fs::path dir = [] {
-    const fs::path d = testing::scratchDir("reid-models");
-    const auto r = testing::runCommand("/usr/bin/python3 " + std::string(CORT_SOURCE_DIR) +
-                                       "/tests/support/make_reid_models.py " + d.string());
-    return r.exit_code == 0 ? d : fs::path();
-  }();
+  static const fs::path dir = test_support::generatedModels("make_reid_models.py", "reid-models");
   return dir;
 }
 

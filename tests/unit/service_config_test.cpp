@@ -31,6 +31,18 @@ std::string errorOf(const OptionTable& table, const std::string& yaml, const std
   return "";
 }
 
+// What applying `yaml` (read against `table`) to a default `Options` throws, or "".
+template <typename Options, typename Apply>
+std::string applyError(const OptionTable& table, const std::string& yaml, Apply apply) {
+  Options o;
+  try {
+    apply(parseOptions(table, yaml, "f.yaml"), o);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(DetectorConfig, TheTablesDefaultsAreTheOptionsDefaults) {
   detector::DetectorNodeOptions o;
   detector::applyDetectorConfig(detectorOptionTable().defaults(), o);
@@ -98,14 +110,8 @@ TEST(DetectorConfig, ErrorsNameTheFileLineAndKey) {
   EXPECT_EQ(errorOf(t, "motion:\n  history: 5\nmotion:\n  history: 6\n"),
             "f.yaml:3: duplicate key 'motion' (first at line 1)");
   EXPECT_EQ(errorOf(t, "", {"onnx.nms_iou=0"}), "--set onnx.nms_iou=0: f.yaml: onnx.nms_iou must be in [0.01, 1]");
-  detector::DetectorNodeOptions o;
   const auto applied = [&](const std::string& yaml) {
-    try {
-      detector::applyDetectorConfig(parseOptions(t, yaml, "f.yaml"), o);
-    } catch (const ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
+    return applyError<detector::DetectorNodeOptions>(t, yaml, detector::applyDetectorConfig);
   };
   EXPECT_EQ(applied("backend: onnx\n"), "backend onnx needs onnx.model and onnx.class_names (--model, --model-classes)");
   EXPECT_EQ(applied("backend: cascade\n"), "backend cascade needs cascade.file (--cascade FILE)");
@@ -122,14 +128,8 @@ TEST(ReidConfig, ErrorsNameTheFileLineAndKey) {
   EXPECT_EQ(errorOf(t, "limits:\n  max_per_class: [Car]\n"),
             "f.yaml:2: 'limits.max_per_class' must be a mapping of names to integers");
   EXPECT_EQ(errorOf(t, "hsv: {stripes: 65}\n"), "f.yaml:1: hsv.stripes must be in [1, 64]");
-  reid::ReidNodeOptions o;
   const auto applied = [&](const std::string& yaml) {
-    try {
-      reid::applyReidConfig(parseOptions(t, yaml, "f.yaml"), o);
-    } catch (const ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
+    return applyError<reid::ReidNodeOptions>(t, yaml, reid::applyReidConfig);
   };
   EXPECT_EQ(applied("backend: onnx\n"), "backend onnx needs onnx.model");
   EXPECT_NE(applied("limits: {max_per_class: {Pedestrian: 4}}\n").find("limits.max_per_class is not applied"),

@@ -28,12 +28,7 @@ using test_support::errorOf;
 
 // The generated models' folder, or empty when python3-onnx is missing.
 const fs::path& models() {
-  static const fs::path dir = [] {
-    const fs::path d = testing::scratchDir("yolo-models");
-    const auto r = testing::runCommand("/usr/bin/python3 " + std::string(CORT_SOURCE_DIR) +
-                                       "/tests/support/make_yolo_models.py " + d.string());
-    return r.exit_code == 0 ? d : fs::path();
-  }();
+  static const fs::path dir = test_support::generatedModels("make_yolo_models.py", "yolo-models");
   return dir;
 }
 

@@ -44,6 +44,7 @@ inline OptionKey choice(std::string path, std::vector<std::string> choices, std:
   k.rule.choices = std::move(choices);
   return k;
 }
+// A Text or NameMap key does not read rule.type (Choice with no choices stands in).
 inline OptionKey text(std::string path, std::string value, std::string doc) {
   return make(std::move(path), OptionKind::Text, ConfigType::Choice, std::move(value), std::move(doc));
 }
