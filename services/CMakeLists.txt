@@ -40,6 +40,26 @@ target_link_libraries(cort_idl PUBLIC fastrtps fastcdr)
 target_compile_options(cort_idl PRIVATE -w)
 set_target_properties(cort_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# --- cort_shared_image_idl: the bounded, plain image type for data-sharing (idl/cort_shared_image.idl)
+# Its own file and library, so the other messages' generated code does not change with it.
+set(CORT_SHARED_IMAGE_IDL_FILE ${PROJECT_SOURCE_DIR}/idl/cort_shared_image.idl)
+set(CORT_SHARED_IMAGE_IDL_OUTPUTS
+  ${CORT_IDL_DIR}/cort_shared_image.h
+  ${CORT_IDL_DIR}/cort_shared_image.cxx
+  ${CORT_IDL_DIR}/cort_shared_imagePubSubTypes.h
+  ${CORT_IDL_DIR}/cort_shared_imagePubSubTypes.cxx)
+add_custom_command(
+  OUTPUT ${CORT_SHARED_IMAGE_IDL_OUTPUTS}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CORT_IDL_DIR}
+  COMMAND ${FASTDDSGEN} -replace -d ${CORT_IDL_DIR} ${CORT_SHARED_IMAGE_IDL_FILE}
+  DEPENDS ${CORT_SHARED_IMAGE_IDL_FILE}
+  COMMENT "fastddsgen idl/cort_shared_image.idl"
+  VERBATIM)
+add_library(cort_shared_image_idl STATIC ${CORT_IDL_DIR}/cort_shared_image.cxx ${CORT_IDL_DIR}/cort_shared_imagePubSubTypes.cxx)
+target_include_directories(cort_shared_image_idl PUBLIC ${CORT_IDL_DIR})
+target_link_libraries(cort_shared_image_idl PUBLIC fastrtps fastcdr)
+target_compile_options(cort_shared_image_idl PRIVATE -w)
+
 add_subdirectory(dds)
 add_subdirectory(examples/track_subscriber)
 add_subdirectory(examples/cyclone_peer)

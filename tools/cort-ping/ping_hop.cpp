@@ -9,10 +9,15 @@
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
 #include <nlohmann/json.hpp>
+
+#include "ping_image.hpp"
+#include "ping_shared_image.hpp"
+#include "ping_stamps.hpp"
 
 namespace cort::tools {
 
@@ -37,7 +42,7 @@ struct Pipe {
 };
 
 // The subscriber process: never returns.
-[[noreturn]] void subscriberProcess(const PingHopOptions& options, Pipe& ready, Pipe& result) {
+[[noreturn]] void subscriberProcess(const PingHopOptions& options, const PingStamps* stamps, Pipe& ready, Pipe& result) {
   ready.closeRead();
   result.closeRead();
   int code = 0;
@@ -48,13 +53,28 @@ struct Pipe {
     o.reliability = options.publisher.reliability;
     o.wait_mode = options.subscriber_wait;
     o.count = options.publisher.count;
-    PingSubscriber subscriber(o);
-    const char ok = 1;
-    if (::write(ready.fd[1], &ok, 1) != 1) throw std::runtime_error("cannot tell the publisher it is ready");
-    ready.closeWrite();
-    subscriber.run();
-    const PingReceived& r = subscriber.summary();
-    if (::write(result.fd[1], &r, sizeof r) != static_cast<ssize_t>(sizeof r)) code = 1;
+    o.warmup = options.publisher.warmup;
+    o.payload = options.publisher.payload;
+    o.image = options.publisher.image;
+    o.stamps = stamps;
+    const auto serve = [&](auto& subscriber) {
+      const char ok = 1;
+      if (::write(ready.fd[1], &ok, 1) != 1) throw std::runtime_error("cannot tell the publisher it is ready");
+      ready.closeWrite();
+      subscriber.run();
+      const PingReceived& r = subscriber.summary();
+      if (::write(result.fd[1], &r, sizeof r) != static_cast<ssize_t>(sizeof r)) code = 1;
+    };
+    if (o.payload == PingPayload::Image) {
+      ImagePingSubscriber subscriber(o);
+      serve(subscriber);
+    } else if (o.payload == PingPayload::SharedImage) {
+      SharedImagePingSubscriber subscriber(o);
+      serve(subscriber);
+    } else {
+      PingSubscriber subscriber(o);
+      serve(subscriber);
+    }
   } catch (const std::exception& e) {
     std::cerr << "cort-ping (subscriber): error: " << e.what() << "\n";
     code = 1;
@@ -68,10 +88,14 @@ struct Pipe {
 PingHop::PingHop(PingHopOptions options) { summary_.options = options; }
 
 void PingHop::run() {
+  const PingPublisherOptions& pub = summary_.options.publisher;
+  // Made before the fork: the same memory in both processes.
+  std::unique_ptr<PingStamps> stamps;
+  if (pub.payload == PingPayload::Image) stamps = std::make_unique<PingStamps>(pub.warmup + pub.count);
   Pipe ready, result;
   const pid_t child = ::fork();
   if (child < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-  if (child == 0) subscriberProcess(summary_.options, ready, result);
+  if (child == 0) subscriberProcess(summary_.options, stamps.get(), ready, result);
   ready.closeWrite();
   result.closeWrite();
 
@@ -79,9 +103,19 @@ void PingHop::run() {
   try {
     char byte = 0;
     if (::read(ready.fd[0], &byte, 1) != 1) throw std::runtime_error("the subscriber process failed to start");
-    PingPublisher publisher(summary_.options.publisher);
-    publisher.run();
-    summary_.sent = publisher.summary();
+    if (pub.payload == PingPayload::Image) {
+      ImagePingPublisher publisher(pub, *stamps);
+      publisher.run();
+      summary_.sent = publisher.summary();
+    } else if (pub.payload == PingPayload::SharedImage) {
+      SharedImagePingPublisher publisher(pub);
+      publisher.run();
+      summary_.sent = publisher.summary();
+    } else {
+      PingPublisher publisher(pub);
+      publisher.run();
+      summary_.sent = publisher.summary();
+    }
   } catch (const std::exception& e) {
     error = e.what();
     ::kill(child, SIGTERM);
@@ -95,10 +129,28 @@ void PingHop::run() {
     throw std::runtime_error("the subscriber process failed");
 }
 
+namespace {
+
+nlohmann::json toJson(const PingTimes& t) {
+  return {{"p50", t.p50_us}, {"p99", t.p99_us}, {"max", t.max_us}, {"mean", t.mean_us}};
+}
+
+const char* payloadName(PingPayload payload) {
+  switch (payload) {
+    case PingPayload::Image: return "image";
+    case PingPayload::SharedImage: return "shared-image";
+    case PingPayload::Detections: break;
+  }
+  return "detections";
+}
+
+}  // namespace
+
 nlohmann::json toJson(const PingHopSummary& s) {
   const PingReceived& r = s.received;
-  return {{"sent", s.sent.sent},
+  nlohmann::json out = {{"sent", s.sent.sent},
           {"count", s.options.publisher.count},
+          {"warmup", s.options.publisher.warmup},
           {"received", r.received},
           {"lost", s.options.publisher.count - std::min(r.received, s.options.publisher.count)},
           {"rate_hz", s.options.publisher.rate_hz},
@@ -107,7 +159,22 @@ nlohmann::json toJson(const PingHopSummary& s) {
           {"busy_poll", s.options.subscriber_wait == dds::WaitMode::Spin},
           {"latency_us", {{"p50", r.p50_us}, {"p99", r.p99_us}, {"max", r.max_us}, {"mean", r.mean_us}}},
           {"arrival_fps", r.arrival_fps},
-          {"send_s", s.sent.send_s}};
+          {"send_s", s.sent.send_s},
+          {"payload", payloadName(s.options.publisher.payload)}};
+  if (s.options.publisher.payload != PingPayload::Detections) {
+    const PingImageOptions& image = s.options.publisher.image;
+    const bool shared = s.options.publisher.payload == PingPayload::SharedImage;
+    out["image"] = {{"width", image.width},
+                    {"height", image.height},
+                    {"encoding", image.encoding == vision::ImageEncoding::Jpeg && !shared ? "jpeg" : "bgr8"},
+                    {"jpeg_quality", image.jpeg_quality},
+                    {"data_sharing", shared && image.data_sharing},
+                    {"bytes_mean", s.sent.bytes_mean},
+                    {"bad_images", r.bad_images}};
+    out["prepare_us"] = toJson(s.sent.prepare);
+    out["consume_us"] = toJson(r.consume);
+  }
+  return out;
 }
 
 }  // namespace cort::tools

@@ -7,6 +7,7 @@
 
 #include "cort/dds/shutdown_signal.hpp"
 #include "cort/dds/stamp.hpp"
+#include "ping_pacing.hpp"
 
 namespace cort::tools {
 
@@ -44,25 +45,15 @@ void PingPublisher::run() {
     d.box().y2(120.0);
   }
   const bool reliable = options_.reliability == dds::Reliability::Reliable;
-  const auto period = options_.rate_hz > 0
-                          ? std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / options_.rate_hz))
-                          : Clock::duration::zero();
-  constexpr std::uint64_t kAckEvery = dds::kDetectionsDepth / 2;
   const auto start = Clock::now();
-  auto next = start;
-  for (std::uint64_t i = 0; i < options_.count && !stopping(); ++i) {
-    if (options_.rate_hz > 0) {
-      std::this_thread::sleep_until(next);
-      next += period;
-    } else if (reliable && i > 0 && i % kAckEvery == 0) {
-      writer_->waitForAcknowledgments(10s);
-    }
-    m.frame(static_cast<std::int64_t>(i));
-    m.stamp_ns(dds::stampNs());
-    if (!writer_->write(m)) throw std::runtime_error("write failed at message " + std::to_string(i));
-    ++summary_.sent;
-  }
-  if (reliable) writer_->waitForAcknowledgments(10s);
+  summary_.sent = pacedWrites(
+      options_.warmup, options_.count, options_.rate_hz, reliable, dds::kDetectionsDepth / 2,
+      [&](std::uint64_t i) {
+        m.frame(static_cast<std::int64_t>(i));
+        m.stamp_ns(dds::stampNs());
+        if (!writer_->write(m)) throw std::runtime_error("write failed at message " + std::to_string(i));
+      },
+      [&] { writer_->waitForAcknowledgments(10s); }, [&] { return stopping(); });
   summary_.send_s = std::chrono::duration<double>(Clock::now() - start).count();
 }
 

@@ -12,6 +12,7 @@
 #include "cort/dds/qos.hpp"
 #include "cort/dds/topic_io.hpp"
 #include "cortPubSubTypes.h"
+#include "ping_payload.hpp"
 
 namespace cort::tools {
 
@@ -21,12 +22,20 @@ struct PingPublisherOptions {
   dds::Reliability reliability = dds::Reliability::Reliable;
   double rate_hz = 10.0;  // 0 = as fast as flow control allows
   std::uint64_t count = 300;
+  std::uint64_t warmup = 0;  // messages sent first and not measured (pacing.hpp)
   int detections = 10;
+  PingPayload payload = PingPayload::Detections;
+  PingImageOptions image;  // payload Image or SharedImage
 };
 
+// Plain data.
 struct PingSent {
   std::uint64_t sent = 0;
   double send_s = 0.0;  // first write to the last acknowledgment
+  // Images: making each message before its write (vision::toImageMessage: a copy of the pixels,
+  // or the JPEG encoding; SharedImage: the loan and the copy into it), and its data bytes.
+  PingTimes prepare;
+  double bytes_mean = 0.0;
 };
 
 class PingPublisher {

@@ -31,6 +31,7 @@ void PingSubscriber::run() {
       continue;
     }
     waited_since = now;
+    if (m->frame() < static_cast<std::int64_t>(options_.warmup)) continue;
     latency.add(dds::latencyUs(m->stamp_ns(), now));
     if (r.received++ == 0) first = now;
     last = now;

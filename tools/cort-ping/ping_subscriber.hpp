@@ -11,6 +11,8 @@
 #include "cort/dds/qos.hpp"
 #include "cort/dds/topic_io.hpp"
 #include "cortPubSubTypes.h"
+#include "ping_payload.hpp"
+#include "ping_stamps.hpp"
 
 namespace cort::tools {
 
@@ -19,6 +21,10 @@ struct PingReceived {
   std::uint64_t received = 0;
   double p50_us = 0, p99_us = 0, max_us = 0, mean_us = 0;
   double arrival_fps = 0;
+  // Images: turning each message taken into a cv::Mat (vision::fromImageMessage: a copy of the
+  // pixels, or the JPEG decoding), and messages whose image was not the one sent.
+  PingTimes consume;
+  std::uint64_t bad_images = 0;
 };
 
 struct PingSubscriberOptions {
@@ -26,8 +32,12 @@ struct PingSubscriberOptions {
   std::string security;  // security profile directory; empty: CORT_SECURITY, else none
   dds::Reliability reliability = dds::Reliability::Reliable;
   dds::WaitMode wait_mode = dds::WaitMode::Block;
-  std::uint64_t count = 0;                // stop after this many messages
+  std::uint64_t count = 0;                // stop after this many measured messages
+  std::uint64_t warmup = 0;               // frames 0..warmup-1 are not measured
   std::chrono::milliseconds idle{10000};  // or this long without one
+  PingPayload payload = PingPayload::Detections;
+  PingImageOptions image;
+  const PingStamps* stamps = nullptr;  // payload Image: the write times (the type has no stamp)
 };
 
 class PingSubscriber {

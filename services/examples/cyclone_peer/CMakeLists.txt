@@ -24,7 +24,15 @@ add_custom_command(
   DEPENDS ${PROJECT_SOURCE_DIR}/idl/cort.idl
   COMMENT "idlc idl/cort.idl (Cyclone DDS C types)"
   VERBATIM)
-add_library(cort_cyclone_idl STATIC ${CORT_CYCLONE_IDL_DIR}/cort.c)
+# idl/cort_shared_image.idl too: no peer uses it, but it must stay valid IDL for another vendor.
+add_custom_command(
+  OUTPUT ${CORT_CYCLONE_IDL_DIR}/cort_shared_image.c ${CORT_CYCLONE_IDL_DIR}/cort_shared_image.h
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CORT_CYCLONE_IDL_DIR}
+  COMMAND ${CYCLONE_IDLC} -x final -t -o ${CORT_CYCLONE_IDL_DIR} ${PROJECT_SOURCE_DIR}/idl/cort_shared_image.idl
+  DEPENDS ${PROJECT_SOURCE_DIR}/idl/cort_shared_image.idl
+  COMMENT "idlc idl/cort_shared_image.idl (Cyclone DDS C types)"
+  VERBATIM)
+add_library(cort_cyclone_idl STATIC ${CORT_CYCLONE_IDL_DIR}/cort.c ${CORT_CYCLONE_IDL_DIR}/cort_shared_image.c)
 target_include_directories(cort_cyclone_idl PUBLIC ${CORT_CYCLONE_IDL_DIR})
 target_link_libraries(cort_cyclone_idl PUBLIC CycloneDDS::ddsc)
 # Generated code is not ours to fix.

@@ -1,0 +1,193 @@
+#include "ping_shared_image.hpp"
+
+#include <chrono>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include <fastdds/dds/core/LoanableSequence.hpp>
+#include <fastdds/dds/core/condition/StatusCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+
+#include "cort/dds/shutdown_signal.hpp"
+#include "cort/dds/stamp.hpp"
+#include "cort_shared_imagePubSubTypes.h"
+#include "ping_image.hpp"
+#include "ping_pacing.hpp"
+
+namespace cort::tools {
+
+namespace {
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+double usBetween(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::micro>(b - a).count();
+}
+
+template <class Qos>
+void setSharing(Qos& qos, bool data_sharing) {
+  if (data_sharing)
+    qos.data_sharing().on("/dev/shm");
+  else
+    qos.data_sharing().off();
+  // A bounded type: every sample of the history preallocated at its fixed size.
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_MEMORY_MODE;
+}
+
+std::string sharingName(bool on) { return on ? "data-sharing on" : "data-sharing off"; }
+
+}  // namespace
+
+dds::EndpointQos sharedImagesTable(dds::Reliability reliability) {
+  return dds::imagesQos(reliability).withMaxStreams(1);
+}
+
+struct SharedImagePingPublisher::Listener : fdds::DataWriterListener {
+  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& status) override {
+    matches.update(status.current_count);
+  }
+  dds::detail::MatchCounter matches;
+};
+
+SharedImagePingPublisher::SharedImagePingPublisher(const PingPublisherOptions& options)
+    : options_(options), participant_("cort-ping-pub", options.domain, options.security), listener_(new Listener) {
+  const std::size_t bytes = std::size_t{3} * static_cast<std::size_t>(options_.image.width) * static_cast<std::size_t>(options_.image.height);
+  if (bytes > msg::kSharedImageMaxBytes)
+    throw std::invalid_argument(std::to_string(options_.image.width) + "x" + std::to_string(options_.image.height) +
+                                " bgr8 is " + std::to_string(bytes) + " bytes; cort::msg::SharedImage holds " +
+                                std::to_string(msg::kSharedImageMaxBytes));
+  fdds::Topic& topic = participant_.topic<msg::SharedImagePubSubType>(kPingSharedImagesTopic);
+  publisher_ = participant_.get().create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  if (publisher_ == nullptr) throw std::runtime_error("cannot create a publisher");
+  fdds::DataWriterQos qos = dds::writerQos(*publisher_, kPingSharedImagesTopic, sharedImagesTable(options_.reliability));
+  setSharing(qos, options_.image.data_sharing);
+  writer_ = publisher_->create_datawriter(&topic, qos, listener_.get());
+  if (writer_ == nullptr)
+    throw std::runtime_error(std::string("cannot create the writer of ") + kPingSharedImagesTopic + " with " +
+                             sharingName(options_.image.data_sharing));
+}
+
+SharedImagePingPublisher::~SharedImagePingPublisher() {
+  if (writer_ != nullptr) publisher_->delete_datawriter(writer_);
+  if (publisher_ != nullptr) participant_.get().delete_publisher(publisher_);
+}
+
+void SharedImagePingPublisher::run() {
+  if (!listener_->matches.waitFor(1, 20s))
+    throw std::runtime_error(std::string("the subscriber never matched ") + kPingSharedImagesTopic);
+  std::this_thread::sleep_for(300ms);  // matching is seen by each side separately
+  const cv::Mat image = pingImage(options_.image.width, options_.image.height);
+  const std::size_t bytes = image.total() * image.elemSize();
+  app::LatencyHistogram prepare;
+  const bool reliable = options_.reliability == dds::Reliability::Reliable;
+  const auto start = Clock::now();
+  summary_.sent = pacedWrites(
+      options_.warmup, options_.count, options_.rate_hz, reliable, dds::kImagesDepth / 2,
+      [&](std::uint64_t i) {
+        const auto t0 = Clock::now();
+        void* loaned = nullptr;
+        // NO_LOAN_INITIALIZATION: every field is set below, the pixels by the copy.
+        if (writer_->loan_sample(loaned, fdds::DataWriter::LoanInitializationKind::NO_LOAN_INITIALIZATION) !=
+            ReturnCode_t::RETCODE_OK)
+          throw std::runtime_error("loan_sample failed at image " + std::to_string(i));
+        auto* m = static_cast<msg::SharedImage*>(loaned);
+        m->frame(static_cast<std::int64_t>(i));
+        m->width(static_cast<std::uint32_t>(image.cols));
+        m->height(static_cast<std::uint32_t>(image.rows));
+        m->size(static_cast<std::uint32_t>(bytes));
+        std::memcpy(m->data().data(), image.data, bytes);
+        if (i >= options_.warmup) prepare.add(usBetween(t0, Clock::now()));
+        m->stamp_ns(dds::stampNs());
+        if (!writer_->write(loaned)) {
+          writer_->discard_loan(loaned);
+          throw std::runtime_error("write failed at image " + std::to_string(i));
+        }
+      },
+      [&] { writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0)); },
+      [&] { return dds::shutdownRequested(); });
+  summary_.send_s = std::chrono::duration<double>(Clock::now() - start).count();
+  summary_.prepare = timesOf(prepare);
+  summary_.bytes_mean = static_cast<double>(bytes);
+}
+
+SharedImagePingSubscriber::SharedImagePingSubscriber(const PingSubscriberOptions& options)
+    : options_(options), participant_("cort-ping-sub", options.domain, options.security) {
+  fdds::Topic& topic = participant_.topic<msg::SharedImagePubSubType>(kPingSharedImagesTopic);
+  subscriber_ = participant_.get().create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (subscriber_ == nullptr) throw std::runtime_error("cannot create a subscriber");
+  fdds::DataReaderQos qos = dds::readerQos(*subscriber_, kPingSharedImagesTopic, sharedImagesTable(options_.reliability));
+  setSharing(qos, options_.image.data_sharing);
+  reader_ = subscriber_->create_datareader(&topic, qos);
+  if (reader_ == nullptr)
+    throw std::runtime_error(std::string("cannot create the reader of ") + kPingSharedImagesTopic + " with " +
+                             sharingName(options_.image.data_sharing));
+}
+
+SharedImagePingSubscriber::~SharedImagePingSubscriber() {
+  if (reader_ != nullptr) subscriber_->delete_datareader(reader_);
+  if (subscriber_ != nullptr) participant_.get().delete_subscriber(subscriber_);
+}
+
+void SharedImagePingSubscriber::run() {
+  app::LatencyHistogram latency, consume;
+  Clock::time_point first, last;
+  auto waited_since = Clock::now();
+  PingReceived& r = summary_;
+  fdds::WaitSet waitset;
+  fdds::StatusCondition& condition = reader_->get_statuscondition();
+  condition.set_enabled_statuses(fdds::StatusMask::data_available());
+  waitset.attach_condition(condition);
+  const std::size_t expected = std::size_t{3} * static_cast<std::size_t>(options_.image.width) * static_cast<std::size_t>(options_.image.height);
+  while (r.received < options_.count && !dds::shutdownRequested()) {
+    fdds::LoanableSequence<msg::SharedImage> data;
+    fdds::SampleInfoSeq infos;
+    if (reader_->take(data, infos) != ReturnCode_t::RETCODE_OK) {
+      fdds::ConditionSeq active;
+      waitset.wait(active, eprosima::fastrtps::Duration_t(0, 100000000));
+      if (Clock::now() - waited_since > options_.idle) break;
+      continue;
+    }
+    const auto now = Clock::now();
+    waited_since = now;
+    for (fdds::LoanableCollection::size_type i = 0; i < data.length(); ++i) {
+      if (!infos[i].valid_data) continue;
+      const msg::SharedImage& m = data[i];
+      if (m.frame() < static_cast<std::int64_t>(options_.warmup)) continue;
+      latency.add(dds::latencyUs(m.stamp_ns(), now));
+      const auto t0 = Clock::now();
+      if (m.width() != static_cast<std::uint32_t>(options_.image.width) ||
+          m.height() != static_cast<std::uint32_t>(options_.image.height) || m.size() != expected) {
+        ++r.bad_images;
+      } else {
+        const cv::Mat image = cv::Mat(static_cast<int>(m.height()), static_cast<int>(m.width()), CV_8UC3,
+                                      const_cast<std::uint8_t*>(m.data().data()))
+                                  .clone();
+        // Data-sharing: the writer may have reused the sample while it was copied.
+        if (!reader_->is_sample_valid(&m, &infos[i])) ++r.bad_images;
+      }
+      consume.add(usBetween(t0, Clock::now()));
+      if (r.received++ == 0) first = now;
+      last = now;
+    }
+    reader_->return_loan(data, infos);
+  }
+  r.p50_us = latency.percentile(50);
+  r.p99_us = latency.percentile(99);
+  r.max_us = latency.max();
+  r.mean_us = latency.mean();
+  r.consume = timesOf(consume);
+  r.arrival_fps = arrivalRate(r.received, first, last);
+}
+
+}  // namespace cort::tools
