@@ -246,7 +246,8 @@ if(TARGET cort_dds)
     message(STATUS "cyclone_interop_test not built: Eclipse Cyclone DDS not found (see services/examples/cyclone_peer)")
   endif()
   # Fast DDS XML profiles reach participants and endpoints, and the loopback profile keeps the
-  # traffic on 127.0.0.1 (cort-ping and this test process, domains 130-133).
+  # traffic on 127.0.0.1 (cort-ping and this test process, domains 130-133); raw 1280x720 images
+  # cross each deploy profile's shared memory alone (65-67).
   cort_add_test(dds_profile_test integration/dds_profile_test.cpp)
   target_link_libraries(dds_profile_test PRIVATE cort_dds)
   target_compile_definitions(dds_profile_test PRIVATE CORT_PING_BIN="$<TARGET_FILE:cort-ping>")

@@ -11,6 +11,10 @@
     with Fast DDS's default transports: over UDP alone one hop took about 75 us more at p50 at
     10 Hz (cort-ping, deploy/dds/README.md). SHM never leaves the host. Fast DDS uses it only
     for data here: the discovery locators are the UDP ones below.
+  - segment_size 8 MiB: each participant's shared-memory segment, allocated in full in
+    /dev/shm. A raw 1280x720 bgr8 image (cort/images, 2.76 MB) needs one of at least that size
+    and a few in flight: with Fast DDS's 512 KiB a hop took 32-42 ms at p50, with 8 MiB about
+    2 ms (cort-ping --payload image, deploy/dds/README.md). Small messages do not care.
   - No multicast: a user-given metatraffic unicast locator replaces Fast DDS's default discovery
     locators (which include the multicast group 239.255.0.1), and the initial peers replace its
     default multicast peer. Participants find each other by unicast to 127.0.0.1.
@@ -33,6 +37,7 @@
     <transport_descriptor>
       <transport_id>cort_shm</transport_id>
       <type>SHM</type>
+      <segment_size>8388608</segment_size>
     </transport_descriptor>
   </transport_descriptors>
 

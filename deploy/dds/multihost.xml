@@ -11,9 +11,9 @@
     (on loopback). Small messages are not affected. The kernel silently caps the sizes at
     net.core.wmem_max / net.core.rmem_max: on each host
         sysctl -w net.core.rmem_max=4194304 net.core.wmem_max=4194304
-  - SHM with a 4 MiB segment (shm.xml says why) for the processes on the same host: Fast DDS
-    picks it by itself for a peer on the same host, as with its default transports. Remove it
-    (and its transport_id below) to send everything over UDP.
+  - SHM with an 8 MiB segment (shm.xml says why: raw 1280x720 images) for the processes on
+    the same host: Fast DDS picks it by itself for a peer on the same host, as with its default
+    transports. Remove it (and its transport_id below) to send everything over UDP.
   - Discovery: Fast DDS's simple discovery, multicast 239.255.0.1 on the allowed interfaces. On
     networks without multicast (most clouds) list the hosts instead: uncomment initialPeersList
     below and put one locator per host, this one included (its address, no port).
@@ -38,7 +38,7 @@
     <transport_descriptor>
       <transport_id>cort_shm</transport_id>
       <type>SHM</type>
-      <segment_size>4194304</segment_size>
+      <segment_size>8388608</segment_size>
     </transport_descriptor>
   </transport_descriptors>
 

@@ -8,11 +8,13 @@
   - One transport, SHM. Discovery uses its locators too (Fast DDS's SHM transport emulates the
     discovery multicast inside /dev/shm), so nothing is sent on any interface, loopback
     included, and processes on other hosts never see these participants.
-  - segment_size 4 MiB: each participant's receive segment. Fast DDS's default (512 KiB) is
-    enough for detections and tracks (a few KB a message) but slow for 1 MB messages
-    (cort/images): cort-ping with 20000 boxes (about 1 MB) at 10 Hz took 12.7-16.4 ms at p50
-    with 512 KiB, 2.4-2.5 ms with 4 MiB. Each segment is a file of that size in /dev/shm,
-    allocated in full: 4 MiB per participant (a container's /dev/shm is often 64 MB).
+  - segment_size 8 MiB: each participant's receive segment. Fast DDS's default (512 KiB) is
+    enough for detections and tracks (a few KB a message) but slow for large messages: cort-ping
+    with 20000 boxes (about 1 MB) at 10 Hz took 12.7-16.4 ms at p50 with 512 KiB, 2.4-2.5 ms with
+    4 MiB; a raw 1280x720 bgr8 image (cort/images, 2.76 MB) 32-42 ms with 512 KiB, about 2 ms
+    with 8 MiB, which holds it with a few in flight. Each segment is a file of that size in
+    /dev/shm, allocated in full: 8 MiB per participant (a container's /dev/shm is often 64 MB:
+    docker run --shm-size).
   - A process that is killed (SIGKILL) leaves its fastrtps_* files in /dev/shm; CORT processes
     remove theirs on SIGINT/SIGTERM. `fastdds shm clean` removes leftovers.
 -->
@@ -21,7 +23,7 @@
     <transport_descriptor>
       <transport_id>cort_shm</transport_id>
       <type>SHM</type>
-      <segment_size>4194304</segment_size>
+      <segment_size>8388608</segment_size>
     </transport_descriptor>
   </transport_descriptors>
 

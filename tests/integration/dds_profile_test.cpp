@@ -7,7 +7,7 @@
 // socket inodes -> /proc/net/udp, udp6), its shared-memory mappings (/proc/<pid>/maps) and the
 // multicast memberships of the network namespace (/proc/net/igmp).
 //
-// Domains 130-133, this file's alone.
+// Domains 130-133 and 65-67, this file's alone.
 
 #include <arpa/inet.h>
 #include <unistd.h>
@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -28,6 +29,7 @@
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
@@ -176,11 +178,14 @@ struct Observed {
 
 // cort-ping (publisher + forked subscriber) with FASTRTPS_DEFAULT_PROFILES_FILE = `profile`, or
 // unset when empty, sampling its processes every 20 ms until it exits.
-Observed runPing(const std::string& name, const std::string& profile, int domain) {
+Observed runPing(const std::string& name, const std::string& profile, int domain,
+                 const std::vector<std::string>& ping_args = {"--rate", "20", "--count", "40"}) {
   const fs::path dir = cort::testing::scratchDir(name);
   std::vector<std::string> argv{"/usr/bin/env", "-u", "FASTRTPS_DEFAULT_PROFILES_FILE"};
   if (!profile.empty()) argv.push_back("FASTRTPS_DEFAULT_PROFILES_FILE=" + profile);
-  for (const char* a : {CORT_PING_BIN, "--rate", "20", "--count", "40", "--domain"}) argv.emplace_back(a);
+  argv.emplace_back(CORT_PING_BIN);
+  argv.insert(argv.end(), ping_args.begin(), ping_args.end());
+  argv.emplace_back("--domain");
   argv.push_back(std::to_string(domain));
   Observed seen;
   seen.group_members_before = discoveryGroupMembers();
@@ -331,6 +336,67 @@ TEST(DdsProfile, ProfileSettingsReachParticipantAndEndpointsExceptTheForcedPolic
   const auto received = reader.take(10s);
   ASSERT_TRUE(received.has_value());
   EXPECT_EQ(received->frame(), 5);
+}
+
+// The segment_size of the SHM transport descriptor of a deploy/dds profile (0: none given, Fast
+// DDS's 512 KiB).
+std::size_t shmSegmentSize(const fs::path& profile) {
+  std::ifstream in(profile);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::smatch match;
+  static const std::regex shm(R"(<type>SHM</type>\s*<segment_size>([0-9]+)</segment_size>)");
+  return std::regex_search(text, match, shm) ? std::stoul(match[1]) : 0;
+}
+
+// A profile with shared memory alone (as deploy/dds/shm.xml): no UDP, discovery through /dev/shm.
+std::string shmOnlyProfile(std::size_t segment_size) {
+  return R"(<?xml version="1.0" encoding="UTF-8"?>
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <transport_descriptors>
+    <transport_descriptor>
+      <transport_id>shm_only</transport_id>
+      <type>SHM</type>
+      <segment_size>)" + std::to_string(segment_size) + R"(</segment_size>
+    </transport_descriptor>
+  </transport_descriptors>
+  <participant profile_name="shm_only" is_default_profile="true">
+    <rtps>
+      <userTransports><transport_id>shm_only</transport_id></userTransports>
+      <useBuiltinTransports>false</useBuiltinTransports>
+    </rtps>
+  </participant>
+</profiles>
+)";
+}
+
+// Raw images fit each deploy profile's shared memory: its segment holds three 1280x720 bgr8
+// images (cort/images), and such images cross from one process to another with that segment
+// and nothing else (no UDP to fall back on). cort-ping at full speed waits for acknowledgments
+// every 2 images, so its KEEP_LAST 4 writer never replaces one unacknowledged: all arrive.
+TEST(DdsProfile, Raw1280x720ImagesCrossEachDeployProfilesSharedMemoryAlone) {
+  constexpr std::size_t kImageBytes = 1280 * 720 * 3;
+  const fs::path deploy = fs::path(CORT_DDS_TEST_PROFILE).parent_path();
+  int domain = 65;
+  for (const char* name : {"loopback.xml", "shm.xml", "multihost.xml"}) {
+    SCOPED_TRACE(name);
+    const std::size_t segment = shmSegmentSize(deploy / name);
+    EXPECT_GE(segment, 3 * kImageBytes) << "the SHM segment of deploy/dds/" << name << " is " << segment << " bytes";
+    const fs::path dir = cort::testing::scratchDir(std::string("dds-profile-images-") + name);
+    const fs::path profile = dir / "shm-only.xml";
+    cort::testing::writeFile(profile, shmOnlyProfile(segment));
+    const fs::path stats = dir / "ping.json";
+    const Observed seen = runPing(std::string("dds-profile-images-run-") + name, profile.string(), domain++,
+                                  {"--payload", "image", "--size", "1280x720", "--encoding", "bgr8", "--rate", "0",
+                                   "--count", "8", "--stats", stats.string()});
+    ASSERT_EQ(seen.exit_code, 0) << seen.log;
+    EXPECT_TRUE(seen.udp_addresses.empty()) << joined(seen.udp_addresses);
+    EXPECT_TRUE(seen.shared_memory);
+    std::ifstream in(stats);
+    const nlohmann::json json = nlohmann::json::parse(in);
+    EXPECT_EQ(json.at("received"), 8) << json;
+    EXPECT_EQ(json.at("image").at("bytes_mean"), double(kImageBytes)) << json;
+    EXPECT_EQ(json.at("image").at("bad_images"), 0) << json;
+  }
 }
 
 // A profiles file that cannot be read or that Fast DDS rejects stops the process with an error
