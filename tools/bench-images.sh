@@ -153,22 +153,25 @@ for size in sizes.split(","):
                 "consume_p50_us": med([r["consume_us"]["p50"] for r in rs]),
                 "consume_p99_us": med([r["consume_us"]["p99"] for r in rs]),
             }
+            # What an image costs from the publisher's cv::Mat to the subscriber's: a sum of medians.
+            row["total_p50_us"] = row["prepare_p50_us"] + row["hop_p50_us"] + row["consume_p50_us"]
             rows.append(row)
             ms = lambda us: "%.2f" % (us / 1000.0)
             rng = "" if len(rs) == 1 else " [%s-%s]" % (ms(row["hop_p50_range_us"][0]), ms(row["hop_p50_range_us"][1]))
-            table.append("| %s | %s | %s | %d/%d | %s%s | %s | %.0f | %s | %s / %s | %s / %s |" % (
+            table.append("| %s | %s | %s | %d/%d | %s%s | %s | %.0f | %s | %s / %s | %s / %s | %s |" % (
                 size, payload, pace, row["received"], row["sent"], ms(row["hop_p50_us"]), rng, ms(row["hop_p99_us"]),
                 row["images_per_s"], "{:,}".format(int(round(row["bytes"]))), ms(row["prepare_p50_us"]), ms(row["prepare_p99_us"]),
-                ms(row["consume_p50_us"]), ms(row["consume_p99_us"])))
+                ms(row["consume_p50_us"]), ms(row["consume_p99_us"]), ms(row["total_p50_us"])))
 now = datetime.datetime.now(datetime.timezone.utc)
 load = os.getloadavg()[0]
 head = [
     "CORT images over DDS, %s, %s cores (load %.1f), build %s, profile %s." % (now.strftime("%Y-%m-%dT%H:%MZ"), cores, load, build_type, profile),
     "One hop = publisher write -> subscriber take, same host, RELIABLE, %s measured images per run after %s warm-up, %s round(s) (medians; p50 range in brackets)." % (count, warmup, rounds),
-    "prepare = making the message (bgr8: copy in; jpeg: encode q%s; shared: loan + copy in); consume = back to a cv::Mat (copy out; jpeg: decode). Times in ms." % quality,
+    "prepare = making the message (bgr8: copy in; jpeg: encode q%s; shared: loan + copy in); consume = back to a cv::Mat (copy out; jpeg: decode);" % quality,
+    "total = prepare + hop + consume p50 (cv::Mat to cv::Mat). Times in ms. At max speed a hop includes waiting behind a slower subscriber (JPEG decoding).",
     "",
-    "| size | payload | pace | received | hop p50 ms | hop p99 ms | images/s | bytes | prepare p50 / p99 ms | consume p50 / p99 ms |",
-    "|---|---|---|---|---|---|---|---|---|---|",
+    "| size | payload | pace | received | hop p50 ms | hop p99 ms | images/s | bytes | prepare p50 / p99 ms | consume p50 / p99 ms | total p50 ms |",
+    "|---|---|---|---|---|---|---|---|---|---|---|",
 ]
 text = "\n".join(head + table) + "\n"
 open(os.path.join(out, "images.md"), "w").write(text)

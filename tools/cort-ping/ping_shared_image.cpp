@@ -19,6 +19,7 @@
 
 #include "cort/dds/shutdown_signal.hpp"
 #include "cort/dds/stamp.hpp"
+#include "cort/vision/shared_image.hpp"
 #include "cort_shared_imagePubSubTypes.h"
 #include "ping_image.hpp"
 #include "ping_pacing.hpp"
@@ -35,23 +36,9 @@ double usBetween(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::micro>(b - a).count();
 }
 
-template <class Qos>
-void setSharing(Qos& qos, bool data_sharing) {
-  if (data_sharing)
-    qos.data_sharing().on("/dev/shm");
-  else
-    qos.data_sharing().off();
-  // A bounded type: every sample of the history preallocated at its fixed size.
-  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_MEMORY_MODE;
-}
-
 std::string sharingName(bool on) { return on ? "data-sharing on" : "data-sharing off"; }
 
 }  // namespace
-
-dds::EndpointQos sharedImagesTable(dds::Reliability reliability) {
-  return dds::imagesQos(reliability).withMaxStreams(1);
-}
 
 struct SharedImagePingPublisher::Listener : fdds::DataWriterListener {
   void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& status) override {
@@ -62,17 +49,12 @@ struct SharedImagePingPublisher::Listener : fdds::DataWriterListener {
 
 SharedImagePingPublisher::SharedImagePingPublisher(const PingPublisherOptions& options)
     : options_(options), participant_("cort-ping-pub", options.domain, options.security), listener_(new Listener) {
-  const std::size_t bytes = std::size_t{3} * static_cast<std::size_t>(options_.image.width) * static_cast<std::size_t>(options_.image.height);
-  if (bytes > msg::kSharedImageMaxBytes)
-    throw std::invalid_argument(std::to_string(options_.image.width) + "x" + std::to_string(options_.image.height) +
-                                " bgr8 is " + std::to_string(bytes) + " bytes; cort::msg::SharedImage holds " +
-                                std::to_string(msg::kSharedImageMaxBytes));
   fdds::Topic& topic = participant_.topic<msg::SharedImagePubSubType>(kPingSharedImagesTopic);
   publisher_ = participant_.get().create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   if (publisher_ == nullptr) throw std::runtime_error("cannot create a publisher");
-  fdds::DataWriterQos qos = dds::writerQos(*publisher_, kPingSharedImagesTopic, sharedImagesTable(options_.reliability));
-  setSharing(qos, options_.image.data_sharing);
-  writer_ = publisher_->create_datawriter(&topic, qos, listener_.get());
+  writer_ = publisher_->create_datawriter(
+      &topic, vision::sharedImageWriterQos(*publisher_, kPingSharedImagesTopic, options_.reliability, options_.image.data_sharing),
+      listener_.get());
   if (writer_ == nullptr)
     throw std::runtime_error(std::string("cannot create the writer of ") + kPingSharedImagesTopic + " with " +
                              sharingName(options_.image.data_sharing));
@@ -88,7 +70,6 @@ void SharedImagePingPublisher::run() {
     throw std::runtime_error(std::string("the subscriber never matched ") + kPingSharedImagesTopic);
   std::this_thread::sleep_for(300ms);  // matching is seen by each side separately
   const cv::Mat image = pingImage(options_.image.width, options_.image.height);
-  const std::size_t bytes = image.total() * image.elemSize();
   app::LatencyHistogram prepare;
   const bool reliable = options_.reliability == dds::Reliability::Reliable;
   const auto start = Clock::now();
@@ -102,11 +83,12 @@ void SharedImagePingPublisher::run() {
             ReturnCode_t::RETCODE_OK)
           throw std::runtime_error("loan_sample failed at image " + std::to_string(i));
         auto* m = static_cast<msg::SharedImage*>(loaned);
-        m->frame(static_cast<std::int64_t>(i));
-        m->width(static_cast<std::uint32_t>(image.cols));
-        m->height(static_cast<std::uint32_t>(image.rows));
-        m->size(static_cast<std::uint32_t>(bytes));
-        std::memcpy(m->data().data(), image.data, bytes);
+        try {
+          vision::toSharedImage(image, static_cast<std::int64_t>(i), 0, *m);
+        } catch (...) {
+          writer_->discard_loan(loaned);
+          throw;
+        }
         if (i >= options_.warmup) prepare.add(usBetween(t0, Clock::now()));
         m->stamp_ns(dds::stampNs());
         if (!writer_->write(loaned)) {
@@ -118,7 +100,7 @@ void SharedImagePingPublisher::run() {
       [&] { return dds::shutdownRequested(); });
   summary_.send_s = std::chrono::duration<double>(Clock::now() - start).count();
   summary_.prepare = timesOf(prepare);
-  summary_.bytes_mean = static_cast<double>(bytes);
+  summary_.bytes_mean = static_cast<double>(image.total() * image.elemSize());
 }
 
 SharedImagePingSubscriber::SharedImagePingSubscriber(const PingSubscriberOptions& options)
@@ -126,9 +108,8 @@ SharedImagePingSubscriber::SharedImagePingSubscriber(const PingSubscriberOptions
   fdds::Topic& topic = participant_.topic<msg::SharedImagePubSubType>(kPingSharedImagesTopic);
   subscriber_ = participant_.get().create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (subscriber_ == nullptr) throw std::runtime_error("cannot create a subscriber");
-  fdds::DataReaderQos qos = dds::readerQos(*subscriber_, kPingSharedImagesTopic, sharedImagesTable(options_.reliability));
-  setSharing(qos, options_.image.data_sharing);
-  reader_ = subscriber_->create_datareader(&topic, qos);
+  reader_ = subscriber_->create_datareader(
+      &topic, vision::sharedImageReaderQos(*subscriber_, kPingSharedImagesTopic, options_.reliability, options_.image.data_sharing));
   if (reader_ == nullptr)
     throw std::runtime_error(std::string("cannot create the reader of ") + kPingSharedImagesTopic + " with " +
                              sharingName(options_.image.data_sharing));
@@ -148,7 +129,6 @@ void SharedImagePingSubscriber::run() {
   fdds::StatusCondition& condition = reader_->get_statuscondition();
   condition.set_enabled_statuses(fdds::StatusMask::data_available());
   waitset.attach_condition(condition);
-  const std::size_t expected = std::size_t{3} * static_cast<std::size_t>(options_.image.width) * static_cast<std::size_t>(options_.image.height);
   while (r.received < options_.count && !dds::shutdownRequested()) {
     fdds::LoanableSequence<msg::SharedImage> data;
     fdds::SampleInfoSeq infos;
@@ -166,15 +146,13 @@ void SharedImagePingSubscriber::run() {
       if (m.frame() < static_cast<std::int64_t>(options_.warmup)) continue;
       latency.add(dds::latencyUs(m.stamp_ns(), now));
       const auto t0 = Clock::now();
-      if (m.width() != static_cast<std::uint32_t>(options_.image.width) ||
-          m.height() != static_cast<std::uint32_t>(options_.image.height) || m.size() != expected) {
-        ++r.bad_images;
-      } else {
-        const cv::Mat image = cv::Mat(static_cast<int>(m.height()), static_cast<int>(m.width()), CV_8UC3,
-                                      const_cast<std::uint8_t*>(m.data().data()))
-                                  .clone();
+      try {
+        const cv::Mat image = vision::fromSharedImage(m);
+        if (image.cols != options_.image.width || image.rows != options_.image.height) ++r.bad_images;
         // Data-sharing: the writer may have reused the sample while it was copied.
         if (!reader_->is_sample_valid(&m, &infos[i])) ++r.bad_images;
+      } catch (const std::invalid_argument&) {
+        ++r.bad_images;
       }
       consume.add(usBetween(t0, Clock::now()));
       if (r.received++ == 0) first = now;

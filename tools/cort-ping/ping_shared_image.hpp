@@ -5,7 +5,7 @@
 // type over the SHM transport). The publisher loans each sample (loan_sample) and copies the
 // bgr8 pixels into it, which is the whole of its "serialization"; the subscriber takes with loans
 // (no copy into a sample of its own) and copies the pixels into a cv::Mat, as
-// vision::fromImageMessage does for bgr8. QoS: imagesQos for one stream, PREALLOCATED memory.
+// vision::fromImageMessage does for bgr8. QoS and conversions: cort/vision/shared_image.hpp.
 
 #include <memory>
 
@@ -26,13 +26,10 @@ namespace cort::tools {
 
 inline constexpr const char* kPingSharedImagesTopic = "cort/ping_shared_images";
 
-// The QoS of both ends: imagesQos(reliability) for one stream, with data-sharing on or off.
-dds::EndpointQos sharedImagesTable(dds::Reliability reliability);
-
 class SharedImagePingPublisher {
  public:
-  // Throws std::invalid_argument for an image larger than SharedImage holds, std::runtime_error
-  // when the writer cannot be made (data-sharing refused: the error says so).
+  // Throws std::runtime_error when the writer cannot be made (data-sharing refused: the error
+  // says so); run() throws std::invalid_argument for an image larger than SharedImage holds.
   explicit SharedImagePingPublisher(const PingPublisherOptions& options);
   ~SharedImagePingPublisher();
   void run();
