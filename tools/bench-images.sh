@@ -125,7 +125,10 @@ for path in sorted(glob.glob(os.path.join(out, "runs", "*.json"))):
     # SIZE-PAYLOAD-PACE-ROUND.json; PAYLOAD may hold a dash (shared-on).
     size, rest = os.path.basename(path)[:-5].split("-", 1)
     payload, pace, _round = rest.rsplit("-", 2)
-    runs.setdefault((size, payload, pace), []).append(json.load(open(path)))
+    try:
+        runs.setdefault((size, payload, pace), []).append(json.load(open(path)))
+    except ValueError:
+        pass  # a failed run (reported below): no figures
 
 def med(values):
     values = [v for v in values if v is not None]

@@ -53,7 +53,8 @@ Security: --security DIR, else the CORT_SECURITY environment variable: DDS Secur
 profile (deploy/security/README.md: authenticated, access-controlled, encrypted); a missing or
 bad file of it is an error naming the file (exit 1). Without either: unsecured.
 Exit status: 0 when every message arrived
-(also --help, --version), 1 on a DDS failure or a lost message, 2 on bad options.)";
+(also --help, --version), 1 on a DDS failure, a lost message or an image that did not arrive
+as sent, 2 on bad options.)";
 
 }  // namespace
 

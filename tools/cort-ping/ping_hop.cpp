@@ -100,33 +100,46 @@ void PingHop::run() {
   result.closeWrite();
 
   std::string error;
+  bool got = false;
+  // The publisher outlives the subscriber's run: it is destroyed only once the subscriber has
+  // reported. A data-sharing reader reads the writer's sample pool, and Fast DDS 2.9.1 unmaps
+  // that pool when the writer goes away, even with samples of it not yet taken: taking one then
+  // read unmapped memory (SIGSEGV in the subscriber, 3 of about 70 shared-on runs before this).
+  const auto awaitSubscriber = [&] {
+    got = ::read(result.fd[0], &summary_.received, sizeof summary_.received) ==
+          static_cast<ssize_t>(sizeof summary_.received);
+  };
+  const auto publish = [&](auto& publisher) {
+    publisher.run();
+    summary_.sent = publisher.summary();
+    awaitSubscriber();
+  };
   try {
     char byte = 0;
     if (::read(ready.fd[0], &byte, 1) != 1) throw std::runtime_error("the subscriber process failed to start");
     if (pub.payload == PingPayload::Image) {
       ImagePingPublisher publisher(pub, *stamps);
-      publisher.run();
-      summary_.sent = publisher.summary();
+      publish(publisher);
     } else if (pub.payload == PingPayload::SharedImage) {
       SharedImagePingPublisher publisher(pub);
-      publisher.run();
-      summary_.sent = publisher.summary();
+      publish(publisher);
     } else {
       PingPublisher publisher(pub);
-      publisher.run();
-      summary_.sent = publisher.summary();
+      publish(publisher);
     }
   } catch (const std::exception& e) {
     error = e.what();
     ::kill(child, SIGTERM);
+    awaitSubscriber();
   }
-  const bool got = ::read(result.fd[0], &summary_.received, sizeof summary_.received) ==
-                   static_cast<ssize_t>(sizeof summary_.received);
   int status = 0;
   ::waitpid(child, &status, 0);
   if (!error.empty()) throw std::runtime_error(error);
+  if (WIFSIGNALED(status))
+    throw std::runtime_error("the subscriber process was killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
+                             strsignal(WTERMSIG(status)) + ")");
   if (!got || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error("the subscriber process failed");
+    throw std::runtime_error("the subscriber process failed (exit status " + std::to_string(WEXITSTATUS(status)) + ")");
 }
 
 namespace {

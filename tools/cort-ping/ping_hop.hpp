@@ -1,8 +1,8 @@
 #pragma once
 // PingHop: one bare DDS hop between two processes. run() forks the subscriber process
-// (PingSubscriber) before any DDS entity exists (Fast DDS threads do not survive a fork), waits
-// until its reader exists, runs the publisher (PingPublisher) here, and collects the
-// subscriber's figures through a pipe.
+// (PingSubscriber, or the image ones) before any DDS entity exists (Fast DDS threads do not
+// survive a fork), waits until its reader exists, runs the publisher (PingPublisher, or the image
+// ones) here, and collects the subscriber's figures through a pipe before the publisher goes.
 
 #include <nlohmann/json_fwd.hpp>
 
