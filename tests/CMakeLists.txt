@@ -163,6 +163,9 @@ if(TARGET cort_dds)
   target_link_libraries(yolo_detector_test PRIVATE cort_detector opencv_imgcodecs)
   target_compile_definitions(yolo_detector_test PRIVATE CORT_DETECTOR_BIN="$<TARGET_FILE:cort-detector>")
   add_dependencies(yolo_detector_test cort-detector)
+  # The bounded SharedImage to and from cv::Mat (data-sharing images, services/vision).
+  cort_add_test(shared_image_test unit/shared_image_test.cpp)
+  target_link_libraries(shared_image_test PRIVATE cort_vision_dds)
   cort_add_test(reid_test unit/reid_test.cpp)
   target_link_libraries(reid_test PRIVATE cort_reid cort_vision_dds cort_synth_render)
   # The onnx re-ID backend on models the test generates (python3-onnx); per-class limits.
@@ -277,7 +280,8 @@ if(TARGET cort_dds)
     message(STATUS "cyclone_interop_test not built: Eclipse Cyclone DDS not found (see services/examples/cyclone_peer)")
   endif()
   # Fast DDS XML profiles reach participants and endpoints, and the loopback profile keeps the
-  # traffic on 127.0.0.1 (cort-ping and this test process, domains 130-133).
+  # traffic on 127.0.0.1 (cort-ping and this test process, domains 130-133); raw 1280x720 images
+  # cross each deploy profile's shared memory alone (65-67).
   cort_add_test(dds_profile_test integration/dds_profile_test.cpp)
   target_link_libraries(dds_profile_test PRIVATE cort_dds)
   target_compile_definitions(dds_profile_test PRIVATE CORT_PING_BIN="$<TARGET_FILE:cort-ping>")
