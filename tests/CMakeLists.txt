@@ -161,6 +161,16 @@ if(TARGET cort_dds)
   target_link_libraries(cort_view_test PRIVATE cort_detector opencv_imgcodecs opencv_videoio)
   target_compile_definitions(cort_view_test PRIVATE CORT_VIEW_BIN="$<TARGET_FILE:cort-view>")
   add_dependencies(cort_view_test cort-view cort-synth)
+  # cort-view --live over DDS equals the offline cort-view on the recorded file (domains 70-72).
+  cort_add_test(cort_view_live_test integration/cort_view_live_test.cpp)
+  target_link_libraries(cort_view_live_test PRIVATE cort_vision_dds opencv_imgcodecs opencv_videoio)
+  target_compile_definitions(cort_view_live_test PRIVATE
+    CORT_VIEW_BIN="$<TARGET_FILE:cort-view>"
+    CORT_DETECTOR_BIN="$<TARGET_FILE:cort-detector>"
+    CORT_REPLAY_BIN="$<TARGET_FILE:cort-replay>"
+    CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"
+    CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>")
+  add_dependencies(cort_view_live_test cort-view cort-detector cort-replay cort-record cort-tracker cort-synth)
   cort_add_test(detector_pipeline_test integration/detector_pipeline_test.cpp)
   target_link_libraries(detector_pipeline_test PRIVATE cort_dds)
   target_compile_definitions(detector_pipeline_test PRIVATE
