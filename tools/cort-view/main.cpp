@@ -161,7 +161,7 @@ int main(int argc, char** argv) {
     tools::LiveView view(std::move(live_options), std::move(source), output);
     view.run();
     const tools::LiveViewSummary& s = view.summary();
-    std::printf("drew %llu tracks over %llu frames of stream '%s' (%.1f fps)%s; dropped %llu images, %llu track frames; "
+    std::printf("drew %llu boxes over %llu frames of stream '%s' (%.1f fps)%s; dropped %llu images, %llu track frames; "
                 "%llu frames without tracks\n",
                 static_cast<unsigned long long>(s.rows), static_cast<unsigned long long>(s.frames), s.stream.c_str(), s.fps,
                 output.describe().c_str(), static_cast<unsigned long long>(s.dropped_images),
