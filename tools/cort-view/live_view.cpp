@@ -142,19 +142,27 @@ std::vector<io::TrackedBox> LiveView::rowsOf(const msg::TrackFrame& message) {
                                    [](const msg::Track& t) { return t.reported(); });
   std::vector<io::TrackedBox> rows;
   if (!any_row) return rows;
-  auto table = tables_.find(message.config_fingerprint());
-  // The configuration is TRANSIENT_LOCAL and comes at matching; a frame may still beat it.
-  for (const auto deadline = Clock::now() + kConfigurationWait; table == tables_.end() && Clock::now() < deadline;) {
-    if (stop_ || dds::shutdownRequested()) break;
-    takeConfigurations(50ms);
-    table = tables_.find(message.config_fingerprint());
+  const std::uint64_t fingerprint = message.config_fingerprint();
+  auto table = tables_.find(fingerprint);
+  // The configuration is TRANSIENT_LOCAL and comes at matching; a frame may still beat it. Each
+  // fingerprint is waited for once: after that, its frames are drawn at once, unnamed.
+  if (table == tables_.end() && given_up_.count(fingerprint) == 0) {
+    for (const auto deadline = Clock::now() + kConfigurationWait; table == tables_.end() && Clock::now() < deadline;) {
+      if (stop_ || dds::shutdownRequested()) break;
+      takeConfigurations(50ms);
+      table = tables_.find(fingerprint);
+    }
+    if (table == tables_.end()) {
+      if (given_up_.size() >= kMaxConfigurations) given_up_.erase(given_up_.begin());
+      given_up_.insert(fingerprint);
+    }
   }
   if (table == tables_.end()) {
     ++summary_.unnamed_frames;
     warnings_.print("unnamed", [&] {
       return dds::printable(message.stream().c_str()) + " frame " + std::to_string(message.frame()) + ": no " +
              dds::topic::kTrackerConfig + " with its fingerprint " +
-             config::formatFingerprint(message.config_fingerprint()) +
+             config::formatFingerprint(fingerprint) +
              " arrived, so its tracks are drawn without class names (counted: unnamed_frames)";
     });
   }

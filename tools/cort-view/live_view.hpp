@@ -15,7 +15,8 @@
 //
 // One stream is drawn: `stream`, or else the first one whose tracks arrive; the others' messages
 // are counted (other_streams). A frame whose tracker configuration has not arrived waits for it
-// at most kConfigurationWait, then is drawn without class names (counted: unnamed_frames).
+// at most kConfigurationWait (once per configuration), then is drawn without class names
+// (counted: unnamed_frames), as are the later frames of that configuration until it comes.
 //
 // run() ends on the stream's end_of_stream, after `max_frames` frames drawn, after
 // `idle_timeout_s` without input (once some came), at the end of the FrameSource, on stop() or
@@ -27,6 +28,7 @@
 #include <iosfwd>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -119,6 +121,7 @@ class LiveView {
   std::unique_ptr<dds::Reader<msg::TrackerConfiguration, msg::TrackerConfigurationPubSubType>> configs_;
   std::unique_ptr<dds::Reader<msg::Image, msg::ImagePubSubType>> images_;
   std::map<std::uint64_t, ClassNames> tables_;  // by configuration fingerprint
+  std::set<std::uint64_t> given_up_;            // fingerprints waited for in vain (bounded)
   std::map<std::int64_t, std::vector<io::TrackedBox>> pending_tracks_;
   std::map<std::int64_t, cv::Mat> pending_images_;
   std::int64_t last_drawn_ = -1;
