@@ -161,7 +161,8 @@ if(TARGET cort_dds)
   target_link_libraries(cort_view_test PRIVATE cort_detector opencv_imgcodecs opencv_videoio)
   target_compile_definitions(cort_view_test PRIVATE CORT_VIEW_BIN="$<TARGET_FILE:cort-view>")
   add_dependencies(cort_view_test cort-view cort-synth)
-  # cort-view --live over DDS equals the offline cort-view on the recorded file (domains 70-72).
+  # cort-view --live over DDS equals the offline cort-view on the recorded file; bad images
+  # (domains 70-73).
   cort_add_test(cort_view_live_test integration/cort_view_live_test.cpp)
   target_link_libraries(cort_view_live_test PRIVATE cort_vision_dds opencv_imgcodecs opencv_videoio)
   target_compile_definitions(cort_view_live_test PRIVATE

@@ -3,7 +3,8 @@
 //   - images from the clip's PNG folder: cort-replay of the clip's detections -> cort-tracker
 //     -> cort-record and cort-view --live (domain 70);
 //   - images from cort/images: cort-detector --publish-images (raw bgr8) -> cort-tracker ->
-//     cort-record and cort-view --live without FRAMES (domain 71).
+//     cort-record and cort-view --live without FRAMES (domain 71);
+//   - bad images from this test process are refused, counted, and the good one drawn (domain 73).
 // Each process is a child stopped by its destructor; the DDS traffic stays on the loopback profile.
 
 #include <filesystem>
@@ -14,6 +15,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "cort/dds/participant.hpp"
+#include "cort/dds/qos.hpp"
+#include "cort/dds/topic_io.hpp"
+#include "cort/vision/image_message.hpp"
+#include "cortPubSubTypes.h"
 #include "integration/child_process.hpp"
 #include "integration/dds_pipeline.hpp"
 #include "integration/run_command.hpp"
@@ -146,6 +152,53 @@ TEST(CortViewLive, OverPublishedImagesDrawsWhatTheOfflineViewerDrawsFromTheRecor
   for (const char* none : {"dropped_images", "dropped_tracks", "invalid_images", "invalid_tracks", "unnamed_frames"})
     EXPECT_EQ(count(stats, none), 0u) << none << ": " << stats.dump();
   expectLiveEqualsOffline(dir);
+}
+
+// An image whose data disagrees with its header, and JPEG bytes that do not decode: each refused
+// with a line naming the topic and frame, counted; the good frame after them is drawn, and the
+// stream's end_of_stream ends the viewer once that frame's image has come.
+TEST(CortViewLive, BadImagesAreCountedAndTheGoodFrameIsDrawn) {
+  constexpr int kDomain = 73;
+  ShmCleanup cleanup(kDomain);
+  const fs::path dir = scratchDir("cort-view-live-bad-images");
+  ChildProcess view(std::string(CORT_VIEW_BIN) + " --live -o " + (dir / "v.avi").string() + " --idle-timeout 20" +
+                        domainArg(kDomain) + statsArg(dir / "view.json"),
+                    dir / "view.log");
+  namespace msg = cort::msg;
+  cort::dds::Participant participant("cort-view-live-test", kDomain);
+  cort::dds::Writer<msg::Image, msg::ImagePubSubType> images(participant, cort::dds::topic::kImages,
+                                                             cort::dds::imagesQos(cort::dds::Reliability::Reliable));
+  cort::dds::Writer<msg::TrackFrame, msg::TrackFramePubSubType> tracks(participant, cort::dds::topic::kTracks,
+                                                                       cort::dds::tracksQos());
+  ASSERT_TRUE(images.waitForReaders(1, 30s));
+  ASSERT_TRUE(tracks.waitForReaders(1, 30s));
+  msg::Image short_data = cort::vision::toImageMessage(cv::Mat(40, 60, CV_8UC3, cv::Scalar(10, 20, 30)), "s", 0,
+                                                       cort::vision::ImageEncoding::Bgr8);
+  short_data.data().resize(100);
+  msg::Image bad_jpeg = cort::vision::toImageMessage(cv::Mat(40, 60, CV_8UC3, cv::Scalar(10, 20, 30)), "s", 1,
+                                                     cort::vision::ImageEncoding::Jpeg);
+  bad_jpeg.data().assign(64, 0x55);
+  const msg::Image good = cort::vision::toImageMessage(cv::Mat(40, 60, CV_8UC3, cv::Scalar(10, 20, 30)), "s", 2,
+                                                       cort::vision::ImageEncoding::Bgr8);
+  for (const msg::Image* m : std::vector<const msg::Image*>{&short_data, &bad_jpeg, &good}) ASSERT_TRUE(images.write(*m));
+  ASSERT_TRUE(images.waitForAcknowledgments(10s));
+  msg::TrackFrame frame;  // frame 2 without tracks, then the end of the stream
+  frame.stream("s");
+  frame.frame(2);
+  ASSERT_TRUE(tracks.write(frame));
+  frame.frame(3);
+  frame.end_of_stream(true);
+  ASSERT_TRUE(tracks.write(frame));
+  ASSERT_TRUE(tracks.waitForAcknowledgments(10s));
+  ASSERT_EQ(view.wait(30s), 0) << view.log();
+  const auto stats = readStats(dir / "view.json");
+  EXPECT_EQ(count(stats, "invalid_images"), 2u) << stats.dump();
+  EXPECT_EQ(count(stats, "images"), 1u);
+  EXPECT_EQ(count(stats, "frames"), 1u);
+  EXPECT_TRUE(stats.value("ended", false));
+  EXPECT_NE(view.log().find("cort/images frame 0: bgr8 data of 100 bytes"), std::string::npos) << view.log();
+  EXPECT_NE(view.log().find("cort/images stream 's' frame 1"), std::string::npos) << view.log();
+  EXPECT_EQ(framesOf(dir / "v.avi").size(), 1u);
 }
 
 TEST(CortViewLive, ATracksFileWithLiveIsAUsageError) {

@@ -111,6 +111,13 @@ void LiveView::onTracks(const msg::TrackFrame& message) {
   if (!ownStream(message.stream().to_string())) return;
   ++summary_.track_messages;
   if (message.end_of_stream()) {
+    // The images of the frames still waiting were published before their tracks; those queued
+    // behind this message are drawn before the end.
+    while (images_ && !pending_tracks_.empty() && !stop_ && !dds::shutdownRequested()) {
+      auto image = images_->take(kEndOfStreamImageWait);
+      if (!image) break;
+      onImage(*image);
+    }
     summary_.ended = true;
     return;
   }

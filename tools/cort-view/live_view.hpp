@@ -18,7 +18,8 @@
 // at most kConfigurationWait (once per configuration), then is drawn without class names
 // (counted: unnamed_frames), as are the later frames of that configuration until it comes.
 //
-// run() ends on the stream's end_of_stream, after `max_frames` frames drawn, after
+// run() ends on the stream's end_of_stream (with cort/images: once the images its waiting
+// frames await have come, each within kEndOfStreamImageWait), after `max_frames` frames drawn, after
 // `idle_timeout_s` without input (once some came), at the end of the FrameSource, on stop() or
 // SIGINT/SIGTERM.
 
@@ -96,6 +97,8 @@ class LiveView {
 
   static constexpr std::chrono::milliseconds kConfigurationWait{2000};
   static constexpr std::size_t kMaxConfigurations = 64;
+  // At end_of_stream, how long each image still awaited by a frame's tracks may take to come.
+  static constexpr std::chrono::milliseconds kEndOfStreamImageWait{500};
 
  private:
   using Clock = std::chrono::steady_clock;
