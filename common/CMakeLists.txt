@@ -20,6 +20,7 @@ add_library(cort_core
   core/src/tracker/worker_pool.cpp
   core/src/tracker/failover_solver.cpp
   core/src/tracker/tracker.cpp
+  core/src/tracker/lazy_reid.cpp
   core/src/offline/offline_track_buffer.cpp
 )
 target_include_directories(cort_core PUBLIC core/include)

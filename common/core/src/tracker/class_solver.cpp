@@ -71,6 +71,23 @@ std::size_t ClassSolver::positionInGroup(ClassId id) const {
 
 const std::vector<TrackReport>& ClassSolver::step(const Frame& frame,
                                                   const std::vector<int>& detections) {
+  if (!mid_frame_) beginFrame(frame, detections);
+  mid_frame_ = false;
+  endFrame(frame);
+  return reports_;
+}
+
+const std::vector<int>* ClassSolver::matchFirstStage(const Frame& frame, const std::vector<int>& detections) {
+  beginFrame(frame, detections);
+  mid_frame_ = true;
+  open_frame_detections_.clear();
+  if (stage2_.enabled) {
+    for (int j : open_detections_) open_frame_detections_.push_back(high_[static_cast<std::size_t>(j)]);
+  }
+  return &open_frame_detections_;
+}
+
+void ClassSolver::beginFrame(const Frame& frame, const std::vector<int>& detections) {
   checkDetectionCount(limits_, frame.number, detections.size());
   checkCostCells(limits_, assignment_kind_, frame.number, group_.name, tracks_.size(), detections.size());
   for (int d : detections) {
@@ -98,10 +115,12 @@ const std::vector<TrackReport>& ClassSolver::step(const Frame& frame,
   start = Clock::now();
   matchGeometry(frame, high_);
   timings_.stage1_us = microsecondsSince(start);
+}
 
+void ClassSolver::endFrame(const Frame& frame) {
+  auto start = Clock::now();
   if (stage2_.enabled && frame.hasEmbeddings() && !open_tracks_.empty() &&
       !open_detections_.empty()) {
-    start = Clock::now();
     matchAppearance(frame, high_);
     timings_.stage2_us = microsecondsSince(start);
   }
@@ -117,7 +136,6 @@ const std::vector<TrackReport>& ClassSolver::step(const Frame& frame,
                        [](const TrackReport& a, const TrackReport& b) { return a.id < b.id; });
   }
   timings_.lifecycle_us = microsecondsSince(start);
-  return reports_;
 }
 
 void ClassSolver::bridgeGap(std::int64_t number) {
@@ -191,13 +209,19 @@ void ClassSolver::matchGeometry(const Frame& frame, const std::vector<int>& dete
 }
 
 void ClassSolver::matchAppearance(const Frame& frame, const std::vector<int>& detections) {
+  // Only detections whose embedding is there take part (lazy re-ID leaves the others absent).
+  appearance_cols_.clear();
+  for (int j : open_detections_) {
+    if (frame.hasEmbedding(static_cast<std::size_t>(detections[static_cast<std::size_t>(j)]))) appearance_cols_.push_back(j);
+  }
+  if (appearance_cols_.empty()) return;
   const int dim = static_cast<int>(frame.embeddings.cols());
   const int rows = static_cast<int>(open_tracks_.size());
-  const int cols = static_cast<int>(open_detections_.size());
+  const int cols = static_cast<int>(appearance_cols_.size());
 
   normalized_.resize(cols, dim);
   for (int j = 0; j < cols; ++j) {
-    const int det = detections[static_cast<std::size_t>(open_detections_[static_cast<std::size_t>(j)])];
+    const int det = detections[static_cast<std::size_t>(appearance_cols_[static_cast<std::size_t>(j)])];
     normalizeEmbedding(frame.embeddings.row(det).data(), normalized_.row(j).data(), dim);
   }
 
@@ -213,10 +237,11 @@ void ClassSolver::matchAppearance(const Frame& frame, const std::vector<int>& de
   }
   const Assignment result = assignment_->solve(cost_, stage2_.max_cost);
   for (const auto& [row, col] : result.matches) {
-    const int det = detections[static_cast<std::size_t>(open_detections_[static_cast<std::size_t>(col)])];
+    const int position = appearance_cols_[static_cast<std::size_t>(col)];
+    const int det = detections[static_cast<std::size_t>(position)];
     applyMatch(tracks_[static_cast<std::size_t>(open_tracks_[static_cast<std::size_t>(row)])], frame, det,
                MatchStage::Appearance);
-    detection_taken_[static_cast<std::size_t>(open_detections_[static_cast<std::size_t>(col)])] = 1;
+    detection_taken_[static_cast<std::size_t>(position)] = 1;
   }
   timings_.stage2_matches = static_cast<int>(result.matches.size());
 }
@@ -265,7 +290,8 @@ void ClassSolver::applyMatch(Track& track, const Frame& frame, int detection, Ma
   track.last_score = det.score;
   track.detection_index = detection;
   track.stage = stage;
-  if (frame.hasEmbeddings()) {
+  // An absent embedding (lazy re-ID did not ask for it) leaves the history as it was.
+  if (frame.hasEmbedding(static_cast<std::size_t>(detection))) {
     const int dim = static_cast<int>(frame.embeddings.cols());
     if (track.appearance.dimension() != dim) track.appearance = EmbeddingHistory(stage2_.history, dim);
     track.appearance.push(frame.embeddings.row(detection).data());
@@ -298,7 +324,9 @@ void ClassSolver::finishFrame(const Frame& frame, const std::vector<int>& detect
     t.last_score = det.score;
     t.detection_index = index;
     t.stage = MatchStage::None;
-    if (frame.hasEmbeddings()) {
+    // Born without an embedding (IoU-only frame, or absent), the history stays empty and sized
+    // on the first embedding a match brings; until then stage 2 scores it cost 1 (no match).
+    if (frame.hasEmbedding(static_cast<std::size_t>(index))) {
       t.appearance = EmbeddingHistory(stage2_.history, static_cast<int>(frame.embeddings.cols()));
       t.appearance.push(frame.embeddings.row(index).data());
     }

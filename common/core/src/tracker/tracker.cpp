@@ -95,7 +95,7 @@ void Tracker::retire(std::size_t g, const std::vector<TrackReport>& ended) {
   ids_[g].clear();  // the next backend's local ids are new tracks, whatever their values
 }
 
-void Tracker::validateFrame(const Frame& frame) const {
+void Tracker::validateDetections(const Frame& frame) const {
   const auto refuse = [&](const std::string& message) {
     throw FrameRefused(FrameRefused::Reason::Invalid, frame.number, message);
   };
@@ -109,15 +109,58 @@ void Tracker::validateFrame(const Frame& frame) const {
     if (const auto problem = findBoxProblem(d.box)) refuse(where(frame, i) + ": " + problem->describe("box"));
     if (!std::isfinite(d.score)) refuse(where(frame, i) + ": score is not finite");
   }
-  if (frame.hasEmbeddings()) {
-    if (static_cast<std::size_t>(frame.embeddings.rows()) != frame.detections.size()) {
-      refuse("frame " + std::to_string(frame.number) + ": " + std::to_string(frame.embeddings.rows()) +
-             " embeddings for " + std::to_string(frame.detections.size()) + " detections");
-    }
-    if (!frame.embeddings.allFinite()) {
-      refuse("frame " + std::to_string(frame.number) + ": an embedding has a NaN or infinite value");
-    }
+}
+
+void Tracker::validateEmbeddings(const Frame& frame) const {
+  const auto refuse = [&](const std::string& message) {
+    throw FrameRefused(FrameRefused::Reason::Invalid, frame.number, "frame " + std::to_string(frame.number) + ": " + message);
+  };
+  if (!frame.embedded.empty() && frame.embedded.size() != frame.detections.size()) {
+    refuse("an embedding presence mask of " + std::to_string(frame.embedded.size()) + " entries for " +
+           std::to_string(frame.detections.size()) + " detections");
   }
+  if (!frame.hasEmbeddings()) return;
+  if (static_cast<std::size_t>(frame.embeddings.rows()) != frame.detections.size()) {
+    refuse(std::to_string(frame.embeddings.rows()) + " embeddings for " + std::to_string(frame.detections.size()) +
+           " detections");
+  }
+  if (frame.embedded.empty()) {
+    if (!frame.embeddings.allFinite()) refuse("an embedding has a NaN or infinite value");
+    return;
+  }
+  for (std::size_t i = 0; i < frame.detections.size(); ++i) {  // absent rows are never read
+    if (frame.embedded[i] && !frame.embeddings.row(static_cast<Eigen::Index>(i)).allFinite())
+      refuse("an embedding has a NaN or infinite value");
+  }
+}
+
+const Frame& Tracker::usableAfterPrepare(const Frame& frame) {
+  result_.invalid_embeddings = 0;
+  const bool mask_fits = frame.embedded.empty() || frame.embedded.size() == frame.detections.size();
+  const bool rows_fit =
+      !frame.hasEmbeddings() || static_cast<std::size_t>(frame.embeddings.rows()) == frame.detections.size();
+  if (!mask_fits || !rows_fit) {
+    // Nothing can say which row is whose: the frame goes on IoU-only.
+    sanitized_.number = frame.number;
+    sanitized_.detections = frame.detections;
+    sanitized_.embeddings.resize(0, 0);
+    sanitized_.embedded.clear();
+    result_.invalid_embeddings = static_cast<int>(frame.embeddings.rows());
+    return sanitized_;
+  }
+  if (!frame.hasEmbeddings()) return frame;
+  int invalid = 0;
+  for (std::size_t i = 0; i < frame.detections.size(); ++i) {
+    if (frame.hasEmbedding(i) && !frame.embeddings.row(static_cast<Eigen::Index>(i)).allFinite()) ++invalid;
+  }
+  if (invalid == 0) return frame;
+  sanitized_ = frame;
+  if (sanitized_.embedded.empty()) sanitized_.embedded.assign(frame.detections.size(), 1);
+  for (std::size_t i = 0; i < frame.detections.size(); ++i) {
+    if (!frame.embeddings.row(static_cast<Eigen::Index>(i)).allFinite()) sanitized_.embedded[i] = 0;
+  }
+  result_.invalid_embeddings = invalid;
+  return sanitized_;
 }
 
 int Tracker::splitByGroup(const Frame& frame) {
@@ -141,12 +184,78 @@ int Tracker::splitByGroup(const Frame& frame) {
   return ignored;
 }
 
-const FrameResult& Tracker::step(const Frame& frame) {
+std::size_t Tracker::findActiveGroups() {
+  // Only groups with tracks or detections have work; an idle group is not worth a task (and
+  // with one busy group the executor runs it inline, with no thread hand-off at all).
+  active_.clear();
+  std::size_t pairs = 0;
+  for (std::size_t g = 0; g < solvers_.size(); ++g) {
+    const std::size_t tracks = solvers_[g]->trackCount(), dets = group_detections_[g].size();
+    if (tracks == 0 && dets == 0) continue;
+    active_.push_back(static_cast<int>(g));
+    pairs += (tracks + 1) * (dets + 1);
+  }
+  return pairs;
+}
+
+const std::vector<int>& Tracker::prepare(const Frame& frame, EmbeddingNeed need) {
   const auto start = Clock::now();
-  // Everything that can refuse the frame comes first: until both have passed, nothing (solvers,
-  // ids, the last result) has changed. group_detections_ is scratch.
-  validateFrame(frame);
-  const int ignored = splitByGroup(frame);
+  // As in step(): everything that can refuse the frame first. A second prepare() without a
+  // step() is refused too: its solvers are mid-frame.
+  if (prepared_) throw std::logic_error("Tracker::prepare: frame " + std::to_string(prepared_frame_) + " is prepared and not stepped yet");
+  validateDetections(frame);
+  prepared_ignored_ = splitByGroup(frame);
+  prepared_pairs_ = findActiveGroups();
+  open_.assign(active_.size(), nullptr);
+  const auto first_stage = [&](int task) {
+    const auto g = static_cast<std::size_t>(active_[static_cast<std::size_t>(task)]);
+    open_[static_cast<std::size_t>(task)] = solvers_[g]->matchFirstStage(frame, group_detections_[g]);
+  };
+  const auto match_start = Clock::now();
+  if (prepared_pairs_ >= static_cast<std::size_t>(config_.parallel_min_pairs)) {
+    executor_->run(static_cast<int>(active_.size()), first_stage);
+  } else {
+    for (std::size_t task = 0; task < active_.size(); ++task) first_stage(static_cast<int>(task));
+  }
+  prepare_match_us_ = microseconds(match_start, Clock::now());
+  prepared_ = true;
+  prepared_frame_ = frame.number;
+
+  needed_.clear();
+  for (std::size_t task = 0; task < active_.size(); ++task) {
+    const auto g = static_cast<std::size_t>(active_[task]);
+    const std::vector<int>* open = open_[task];
+    const std::vector<int>& wanted = (need == EmbeddingNeed::All || open == nullptr) ? group_detections_[g] : *open;
+    needed_.insert(needed_.end(), wanted.begin(), wanted.end());
+  }
+  std::sort(needed_.begin(), needed_.end());
+  prepare_us_ = microseconds(start, Clock::now());
+  return needed_;
+}
+
+const FrameResult& Tracker::step(const Frame& given) {
+  const auto start = Clock::now();
+  const bool prepared = prepared_;
+  int ignored = 0;
+  std::size_t pairs = 0;
+  const Frame* usable = &given;
+  if (prepared) {
+    if (given.number != prepared_frame_)
+      throw std::logic_error("Tracker::step: frame " + std::to_string(given.number) + " is not the prepared frame " +
+                             std::to_string(prepared_frame_));
+    usable = &usableAfterPrepare(given);
+    ignored = prepared_ignored_;
+    pairs = prepared_pairs_;
+    prepared_ = false;
+  } else {
+    // Everything that can refuse the frame comes first: until both have passed, nothing (solvers,
+    // ids, the last result) has changed. group_detections_ is scratch.
+    validateDetections(given);
+    validateEmbeddings(given);
+    ignored = splitByGroup(given);
+    result_.invalid_embeddings = 0;
+  }
+  const Frame& frame = *usable;
 
   result_.frame = frame.number;
   result_.tracks.clear();
@@ -160,29 +269,27 @@ const FrameResult& Tracker::step(const Frame& frame) {
     removed_pending_[g] = 0;
   }
 
-  // Only groups with tracks or detections have work; an idle group is not worth a task (and
-  // with one busy group the executor runs it inline, with no thread hand-off at all).
-  active_.clear();
-  std::size_t pairs = 0;
-  for (std::size_t g = 0; g < solvers_.size(); ++g) {
-    const std::size_t tracks = solvers_[g]->trackCount(), dets = group_detections_[g].size();
-    if (tracks == 0 && dets == 0) continue;
-    active_.push_back(static_cast<int>(g));
-    pairs += (tracks + 1) * (dets + 1);
-  }
+  // After prepare() the active groups are prepare()'s: a group mid-frame must finish it even if
+  // its gap deleted every track.
+  if (!prepared) pairs = findActiveGroups();
   const auto solve = [&](int task) {
     const auto g = static_cast<std::size_t>(active_[static_cast<std::size_t>(task)]);
     reports_[g] = &solvers_[g]->step(frame, group_detections_[g]);
   };
   const auto match_start = Clock::now();
-  for (int g : active_) solvers_[static_cast<std::size_t>(g)]->submit(frame, group_detections_[static_cast<std::size_t>(g)]);
+  // A solver that did not split its step (prepare() got null from it) starts its frame now.
+  for (std::size_t task = 0; task < active_.size(); ++task) {
+    if (prepared && open_[task] != nullptr) continue;
+    const auto g = static_cast<std::size_t>(active_[task]);
+    solvers_[g]->submit(frame, group_detections_[g]);
+  }
   if (pairs >= static_cast<std::size_t>(config_.parallel_min_pairs)) {
     executor_->run(static_cast<int>(active_.size()), solve);
   } else {
     for (std::size_t task = 0; task < active_.size(); ++task) solve(static_cast<int>(task));
   }
   const auto match_end = Clock::now();
-  result_.match_wall_us = microseconds(match_start, match_end);
+  result_.match_wall_us = microseconds(match_start, match_end) + (prepared ? prepare_match_us_ : 0.0);
 
   // Serial merge: translate local ids to global ones, handing out new ids in group order.
   for (int active : active_) {
@@ -202,7 +309,7 @@ const FrameResult& Tracker::step(const Frame& frame) {
   }
   std::sort(result_.tracks.begin(), result_.tracks.end(),
             [](const TrackReport& a, const TrackReport& b) { return a.id < b.id; });
-  result_.total_us = microseconds(start, Clock::now());
+  result_.total_us = microseconds(start, Clock::now()) + (prepared ? prepare_us_ : 0.0);
   return result_;
 }
 

@@ -44,7 +44,16 @@ class ClassSolver final : public GroupSolver {
   // limits.max_cost_cells, or a detection's class is not in the group (the Tracker checks whole
   // frames first; this guards a cort-solver's frames, which come from the network). Boxes and
   // scores are the caller's to check (Tracker::step, cort_dds's validate()).
+  // After matchFirstStage(frame, detections), step() must get the same frame (its embeddings
+  // filled) and the same detections: it skips the half already done.
   const std::vector<TrackReport>& step(const Frame& frame, const std::vector<int>& detections) override;
+
+  // Lazy re-ID (GroupSolver::matchFirstStage): gap bridging, predict and stage 1 now; returns the
+  // detections stage 1 left open (frame-level indices, ascending), which are the only ones whose
+  // embeddings stage 2 and births read; none when stage 2 is disabled in this group. Throws
+  // step()'s FrameRefused before any state changes.
+  const std::vector<int>* matchFirstStage(const Frame& frame, const std::vector<int>& detections) override;
+  bool midFrame() const { return mid_frame_; }
 
   const std::vector<TrackReport>& reports() const { return reports_; }  // of the last step
   const StageTimings& timings() const override { return timings_; }
@@ -57,6 +66,9 @@ class ClassSolver final : public GroupSolver {
   // Steps the frames between the previous frame and `number` as frames without detections;
   // collects the tracks they delete in gap_deleted_.
   void bridgeGap(std::int64_t number);
+  // The two halves of step(): checks, gap, predict and stage 1; then stage 2, recovery, lifecycle.
+  void beginFrame(const Frame& frame, const std::vector<int>& detections);
+  void endFrame(const Frame& frame);
   void predict();
   void matchGeometry(const Frame& frame, const std::vector<int>& detections);
   void matchAppearance(const Frame& frame, const std::vector<int>& detections);
@@ -87,12 +99,15 @@ class ClassSolver final : public GroupSolver {
   std::int64_t last_frame_ = 0;    // number of the last frame stepped
   std::int64_t gap_frames_ = 0;
   std::vector<TrackReport> gap_deleted_;  // tracks the gap deleted, ascending local id
+  bool mid_frame_ = false;  // matchFirstStage ran: the next step() does only endFrame
 
   // Per-frame scratch, kept to avoid allocating on the hot path.
   CostMatrix cost_;
   std::vector<Box> track_boxes_, detection_boxes_;  // stage-1 rows and columns
   std::vector<int> open_tracks_;      // track positions still unmatched
   std::vector<int> open_detections_;  // positions in `detections` still unmatched
+  std::vector<int> appearance_cols_;  // positions in open_detections_ whose embedding is there
+  std::vector<int> open_frame_detections_;  // matchFirstStage's answer
   std::vector<char> detection_taken_;
   std::vector<int> stage_rows_;
   std::vector<int> high_, low_;  // this frame's detections at or above / below min_score

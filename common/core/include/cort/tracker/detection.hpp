@@ -33,8 +33,15 @@ struct Frame {
   // Either empty (0 rows: the frame is tracked IoU-only, stage 2 is skipped) or exactly one row
   // per detection.
   EmbeddingMatrix embeddings;
+  // Which rows of `embeddings` hold their detection's embedding: empty means every row does;
+  // otherwise one entry per detection, 0 for an absent row. Lazy re-ID (Tracker::prepare) fills
+  // only the rows it asked for: an absent row is never read (it may hold anything), stage 2 and
+  // births skip its detection, and a track matched to it keeps its appearance history unchanged.
+  std::vector<char> embedded;
 
   bool hasEmbeddings() const { return embeddings.rows() > 0; }
+  // Whether detection i's embedding is there (i < detections.size(), the mask validated).
+  bool hasEmbedding(std::size_t i) const { return hasEmbeddings() && (embedded.empty() || embedded[i] != 0); }
 };
 
 }  // namespace cort

@@ -28,6 +28,16 @@ class GroupSolver {
   // up. In-process solvers do nothing. step() must also work without a preceding submit().
   virtual void submit(const Frame& /*frame*/, const std::vector<int>& /*detections*/) {}
 
+  // Lazy re-ID's first half of a frame: a solver that can split its step runs everything up to
+  // and including stage 1 now and returns the frame-level detection indices (ascending, a subset
+  // of `detections`) whose embeddings the rest of the frame can use; the next step() with the
+  // same frame continues from there. Null (the default): the solver cannot split its step (a
+  // remote one), step() does the whole frame and may use every one of `detections`' embeddings.
+  // Throws what step() throws for the frame, before any state changes.
+  virtual const std::vector<int>* matchFirstStage(const Frame& /*frame*/, const std::vector<int>& /*detections*/) {
+    return nullptr;
+  }
+
   // Tracks one frame. `detections` are the indices (ascending) into frame.detections that belong
   // to this group. Returns a report for every track alive after the frame plus those deleted in
   // it (state Deleted), in ascending local id; a backend never reuses a local id. The reference

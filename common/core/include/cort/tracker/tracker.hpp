@@ -39,6 +39,15 @@ struct FrameResult {
   double match_wall_us = 0.0;    // wall time of the per-group phase (what parallelism shortens)
   double total_us = 0.0;         // the whole step
   int ignored_detections = 0;    // scored below detection.min_score (and recovery.min_score)
+  // Embedding rows step() treated as absent after prepare() because they were invalid (NaN or
+  // infinite values; every row when the row count was wrong). Always 0 without prepare().
+  int invalid_embeddings = 0;
+};
+
+// Which embeddings Tracker::prepare asks for.
+enum class EmbeddingNeed {
+  Unmatched,  // the detections stage 1 left open (all of a group that cannot split its step)
+  All,        // every detection a solver gets: matched tracks refresh their appearance history
 };
 
 // Whether a track belongs in the output for this frame under `output` (the tentative and
@@ -61,7 +70,21 @@ class Tracker {
   // infinite value, more detections than limits.max_detections, or a class group whose
   // sub-problem exceeds limits.max_cost_cells. A refused frame changes nothing: the tracks, the
   // ids and the last FrameResult stay as they were.
+  //
+  // Lazy re-ID splits the step in two. prepare(frame) validates and refuses the frame as step()
+  // does, except its embeddings (a refused frame changes nothing), and runs, per group, gap
+  // bridging, predict and stage 1; it returns the frame-level detection indices (ascending)
+  // whose embeddings the rest of the frame can use, valid until the next prepare() or step().
+  // The caller then fills those rows of frame.embeddings (frame.embedded marks which rows are
+  // there; an unfilled row is never read) and calls step(frame) with the same frame, which
+  // finishes it. After prepare(), step() refuses nothing: an invalid present row (NaN or
+  // infinite) or a mask or row count that does not fit the detections makes those rows absent,
+  // counted in FrameResult::invalid_embeddings. step() with another frame number than the
+  // prepared one is a programming error (std::logic_error, nothing changed). With every row
+  // present, prepare() + step() gives exactly step()'s tracks.
+  const std::vector<int>& prepare(const Frame& frame, EmbeddingNeed need = EmbeddingNeed::Unmatched);
   const FrameResult& step(const Frame& frame);
+  bool prepared() const { return prepared_; }
 
   const TrackerConfig& config() const { return config_; }
   const ClassNames& classes() const { return classes_; }
@@ -81,8 +104,15 @@ class Tracker {
 
  private:
   Tracker(const TrackerConfig& config, Executor* executor);
-  // Throws FrameRefused for an invalid frame, or one over limits.max_detections.
-  void validateFrame(const Frame& frame) const;
+  // Throw FrameRefused for an invalid frame (its detections, or one over limits.max_detections;
+  // its embeddings and presence mask).
+  void validateDetections(const Frame& frame) const;
+  void validateEmbeddings(const Frame& frame) const;
+  // Groups with tracks or detections this frame into active_; returns their summed pairs.
+  std::size_t findActiveGroups();
+  // The frame step() finishes after prepare(): `frame` itself, or a copy in sanitized_ with its
+  // invalid rows marked absent (counted in result_.invalid_embeddings).
+  const Frame& usableAfterPrepare(const Frame& frame);
   // Fills group_detections_ (the detections each group's solver gets) and returns the count of
   // those scored too low for any; throws FrameRefused when a group is over limits.max_cost_cells.
   int splitByGroup(const Frame& frame);
@@ -106,6 +136,15 @@ class Tracker {
   std::vector<std::vector<std::pair<std::uint64_t, std::uint64_t>>> ids_;
   std::vector<std::vector<int>> group_detections_;
   std::vector<int> active_;  // groups with work this frame, ascending
+  // prepare()'s state: which frame, its groups' pairs and ignored count, its answer.
+  bool prepared_ = false;
+  std::int64_t prepared_frame_ = 0;
+  std::size_t prepared_pairs_ = 0;
+  int prepared_ignored_ = 0;
+  double prepare_us_ = 0.0, prepare_match_us_ = 0.0;
+  std::vector<const std::vector<int>*> open_;  // per active group: matchFirstStage's answer
+  std::vector<int> needed_;
+  Frame sanitized_;
   std::vector<std::pair<std::uint64_t, std::uint64_t>> ids_scratch_;
   FrameResult result_;
 };
