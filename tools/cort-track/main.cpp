@@ -48,8 +48,13 @@ without it the preset matching the input: mot for MOT input, else kitti (the rul
 tool follows). --set, --groups, --threads and --mode apply on top, in that order;
 deploy/config/README.md documents every key. --print-config prints the result and exits.
 
+Lazy re-ID (--set reid.mode=lazy, --set reid.refresh_period=N): stage 2 and new tracks use
+only the embedding rows the tracker asks for (the detections stage 1 left unmatched, and every
+detection on frames that are multiples of N), as cort-tracker asks cort-reid over DDS; the
+embeddings file still holds every row.
+
 --stats FILE (or --json FILE) writes the per-sequence and per-mode figures as JSON, with the
-tool and its version.
+tool and its version, including the embedding rows used (embeddings, embeddings_per_frame).
 
 Exit status: 0 on success (also --help, --version), 1 on bad input or configuration or an
 unwritable file, 2 on bad command-line options.)";

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cort/offline/offline_track_buffer.hpp"
+#include "cort/tracker/lazy_reid.hpp"
 #include "cort/tracker/tracker.hpp"
 
 namespace fs = std::filesystem;
@@ -45,11 +46,22 @@ OfflineRun::Timing OfflineRun::trackSequence(const TrackerConfig& config, const 
   const bool offline = out != nullptr && config.offline.enabled();
   OfflineTrackBuffer buffer(config.offline, config.output);
   Timing t;
+  const bool lazy = config.reid.mode == ReidMode::Lazy;
+  Frame lazy_frame;  // lazy: the frame with only the asked-for embedding rows present
+  std::uint64_t embeddings = 0;
   for (std::size_t f = 0; f < seq.frames.size() && !stop_; ++f) {
     const Frame& frame = seq.frames[f];
     const FrameResult* stepped = nullptr;
     try {
-      stepped = &tracker.step(frame);
+      if (lazy) {
+        lazy_frame = frame;
+        std::size_t used = 0;
+        stepped = &stepLazily(tracker, lazy_frame, config.reid.refresh_period, &used);
+        embeddings += used;
+      } else {
+        stepped = &tracker.step(frame);
+        if (frame.hasEmbeddings()) embeddings += frame.detections.size();
+      }
     } catch (const FrameRefused& e) {
       // The readers refuse bad rows at their line; what is left (a frame over limits.*) is a frame
       // of this file: "FILE: frame 2: 100000 detections, more than limits.max_detections (4096)".
@@ -69,6 +81,7 @@ OfflineRun::Timing OfflineRun::trackSequence(const TrackerConfig& config, const 
   if (offline) {
     for (const auto& [frame, rows] : buffer.finish()) out->writeRows(frame, rows);
   }
+  stats.embeddings = embeddings;
   return t;
 }
 
@@ -164,6 +177,7 @@ void OfflineRun::run() {
       t.detections += s.detections;
       t.tracks += s.tracks;
       t.rows += s.rows;
+      t.embeddings += s.embeddings;
       weighted += s.us_per_frame * static_cast<double>(s.frames);
       weighted_match += s.match_us_per_frame * static_cast<double>(s.frames);
     }
@@ -186,6 +200,12 @@ void printTotals(const OfflineRunSummary& summary, std::FILE* out) {
   }
 }
 
+namespace {
+double perFrame(std::uint64_t n, std::uint64_t frames) {
+  return frames ? static_cast<double>(n) / static_cast<double>(frames) : 0.0;
+}
+}  // namespace
+
 nlohmann::json toJson(const OfflineRunSummary& summary) {
   nlohmann::json j{{"input", summary.input}, {"threads", summary.threads}, {"repeat", summary.repeat},
                    {"output", summary.output}, {"stopped", summary.stopped},
@@ -195,11 +215,13 @@ nlohmann::json toJson(const OfflineRunSummary& summary) {
       if (s.mode == t.mode)
         j["sequences"].push_back({{"sequence", s.sequence}, {"mode", s.mode}, {"frames", s.frames},
                               {"detections", s.detections}, {"tracks", s.tracks}, {"rows", s.rows},
+                              {"embeddings", s.embeddings}, {"embeddings_per_frame", perFrame(s.embeddings, s.frames)},
                               {"us_per_frame", s.us_per_frame}, {"match_us_per_frame", s.match_us_per_frame},
                               {"max_us", s.max_us}, {"output", s.output}});
   for (const auto& t : summary.modes)
     j["modes"].push_back({{"mode", t.mode}, {"frames", t.frames}, {"detections", t.detections}, {"tracks", t.tracks},
-                          {"rows", t.rows}, {"us_per_frame", t.us_per_frame},
+                          {"rows", t.rows}, {"embeddings", t.embeddings},
+                          {"embeddings_per_frame", perFrame(t.embeddings, t.frames)}, {"us_per_frame", t.us_per_frame},
                           {"match_us_per_frame", t.match_us_per_frame}, {"frames_per_second", t.frames_per_second},
                           {"time_ratio_to_first_mode", t.time_ratio_to_first_mode}});
   return j;

@@ -36,6 +36,9 @@ struct SequenceRun {
   std::uint64_t frames = 0, detections = 0;
   std::uint64_t tracks = 0;  // distinct ids written
   std::uint64_t rows = 0;
+  // Embedding rows the tracker used: every row of the embeddings file in reid.mode eager, only
+  // those Tracker::prepare asked for in lazy (what a re-ID service would have computed).
+  std::uint64_t embeddings = 0;
   double us_per_frame = 0.0;  // median over repeats of the mean Tracker::step time
   double match_us_per_frame = 0.0;
   double max_us = 0.0;
@@ -44,7 +47,7 @@ struct SequenceRun {
 
 struct ModeTotals {
   std::string mode;
-  std::uint64_t frames = 0, detections = 0, tracks = 0, rows = 0;
+  std::uint64_t frames = 0, detections = 0, tracks = 0, rows = 0, embeddings = 0;
   double us_per_frame = 0.0;  // frame-weighted over the sequences
   double match_us_per_frame = 0.0;
   double frames_per_second = 0.0;

@@ -197,6 +197,20 @@ std::vector<ConfigKey> makeTable() {
       "Cost 1 − max_k cos(f_track_k, f_det) must be below this: 0.3 means a cosine similarity "
       "above 0.7 to at least one stored view."));
 
+  t.push_back(choiceKey<ReidMode>(
+      "reid.mode", kShared, {{"eager", ReidMode::Eager}, {"lazy", ReidMode::Lazy}},
+      [](auto& c) -> auto& { return c.reid.mode; },
+      "`eager` embeds every detection of every frame. `lazy` (the paper's re-ID only when needed) asks, per "
+      "frame, only for the embeddings of the detections stage 1 left unmatched, which are the only ones stage 2 "
+      "and new tracks use; a track matched in stage 1 then keeps its appearance history as it was, except on "
+      "refresh frames. `cort-track` uses only those rows of its embeddings file; `cort-tracker` asks `cort-reid` "
+      "for them on `cort/embedding_requests` (docs/dds-interface.md)."));
+  t.push_back(integerKey(
+      "reid.refresh_period", kShared, [](auto& c) -> auto& { return c.reid.refresh_period; }, atLeast(0),
+      atMost(1000000),
+      "In `lazy` mode, frames whose number is a multiple of this ask for every detection's embedding, so that "
+      "tracks matched on geometry refresh their appearance history. 0 never refreshes; 1 is eager."));
+
   t.push_back(boolKey(
       "recovery.enabled", kPerGroup, [](auto& c) -> auto& { return c.recovery.enabled; },
       "After stages 1 and 2, match effective tracks that are still unmatched against detections "
@@ -293,6 +307,7 @@ std::vector<ConfigSection> makeSections() {
        "A tentative track that misses a frame is deleted at once: it gets no stage 2 and no dead reckoning."},
       {"stage1", "geometry", "", ""},
       {"stage2", "appearance", "", "Only *effective* tracks enter stage 2."},
+      {"reid", "when the re-ID model runs", "", ""},
       {"recovery", "low-score recovery, optional",
        "Partly occluded objects often score low. ByteTrack's second association lets the tracks they belong to "
        "survive, without letting clutter start tracks of its own.",

@@ -33,6 +33,17 @@ struct StageTwoParams {
   double max_cost = 0.3;   // admissible when 1 - max cos < max_cost
 };
 
+// When the re-ID model runs (lazy_reid.hpp). Eager embeds every detection; lazy asks, per frame,
+// only for the detections stage 1 leaves unmatched (Tracker::prepare), and every refresh_period
+// frames for all of them, so that tracks matched on geometry keep refreshing their history. The
+// tracker core does not read these: the callers (cort-track, cort-tracker) do.
+enum class ReidMode { Eager, Lazy };
+
+struct ReidParams {
+  ReidMode mode = ReidMode::Eager;
+  int refresh_period = 10;  // 0: never refresh
+};
+
 // Low-score recovery (ByteTrack's second association): detections scoring in
 // [min_score, detection.min_score) never start tracks, but an effective track left unmatched
 // by both stages may take one on geometry. Partly occluded objects score low, and this keeps their
@@ -103,6 +114,7 @@ struct TrackerConfig {
   LifecycleParams lifecycle;
   StageOneParams stage1;
   StageTwoParams stage2;
+  ReidParams reid;
   RecoveryParams recovery;
   MotionNoise motion;
   // Observation-centric re-update (OC-SORT): when a track is matched again after misses, replay
