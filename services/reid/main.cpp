@@ -27,14 +27,20 @@ stream and frame, crops each detection from its image and publishes one cort::ms
 per frame on cort/embeddings: a row per detection, in the frame's order, model "hsv-stripes".
 Run cort-tracker with --embeddings (and a --join-wait-ms that covers this process's delay).
 
+--mode lazy (re-ID only when needed, as in the paper): joined frames wait here (64 per stream)
+and only the detections cort-tracker asks for on cort/embedding_requests (reid.mode: lazy) are
+embedded; the answer lists them in detection_index. A request whose frame is not here and never
+will be, or whose indices do not fit it, is answered with an empty EmbeddingFrame (counted:
+requests_without_frame, invalid_requests). docs/dds-interface.md has the protocol.
+
 Model: hsv-stripes, the embedded default (no weights): the crop in --stripes horizontal stripes,
 each a hue histogram of its coloured pixels (--hue-bins), a bin for its grey ones and a value
 histogram (--value-bins), L2-normalised: stripes x (hue bins + 1 + value bins) dimensions.
 
 Bounded: 64 unjoined frames per stream on each side (the oldest go, counted: unjoined), and
 --max-streams streams. An end_of_stream ends a stream here too. --stats FILE writes frames,
-embeddings, unjoined, invalid_images, invalid_detections, refused_streams and the mean ms per
-frame to decode, crop and embed.
+embeddings, unjoined, invalid_images, invalid_detections, refused_streams, the request counts
+(lazy) and the mean ms per frame to decode, crop and embed.
 
 Domain: --domain, else CORT_DOMAIN_ID, else 0. Security: --security DIR, else CORT_SECURITY.
 Exit status: 0 on success (also --help, --version), 1 on a DDS failure, 2 on bad options, 130
@@ -58,6 +64,9 @@ int main(int argc, char** argv) {
   app.add_option("--frames", options.max_frames, "Exit after N frames embedded (0 = run until stopped)")->capture_default_str();
   app.add_option("--idle-timeout", options.idle_timeout_s, "Exit S seconds after the last input, once some came (0 = never)")
       ->capture_default_str()->check(app::seconds());
+  std::string mode = "eager";
+  app.add_option("--mode", mode, "eager: embed every detection; lazy: only those cort-tracker asks for on cort/embedding_requests")
+      ->capture_default_str()->check(CLI::IsMember({"eager", "lazy"}));
   app::StreamLimits limits;
   app::addMaxStreamsOption(app, limits, "more are refused and counted");
 
@@ -67,15 +76,22 @@ int main(int argc, char** argv) {
     options.image_reliability =
         reliability == "best-effort" ? cort::dds::Reliability::BestEffort : cort::dds::Reliability::Reliable;
     options.max_streams = limits.max_streams;
+    options.mode = mode == "lazy" ? reid::ReidMode::Lazy : reid::ReidMode::Eager;
     options.progress = !common.quiet;
     cort::dds::installShutdownHandlers();
     app::StatsFile stats(common.stats_path, "cort-reid");
+    const bool options_mode_lazy = options.mode == reid::ReidMode::Lazy;
     reid::ReidNode node(std::move(options));
     node.run();
     const reid::ReidSummary& s = node.summary();
-    std::printf("embedded %llu detections in %llu frames (%.2f ms per frame); %llu unjoined, %llu invalid images\n",
+    std::printf("embedded %llu detections in %llu frames (%.2f ms per frame); %llu unjoined, %llu invalid images",
                 static_cast<unsigned long long>(s.embeddings), static_cast<unsigned long long>(s.frames), s.embed_ms,
                 static_cast<unsigned long long>(s.unjoined), static_cast<unsigned long long>(s.invalid_images));
+    if (options_mode_lazy)
+      std::printf("; %llu requests (%llu answered, %llu without frame, %llu invalid)",
+                  static_cast<unsigned long long>(s.requests), static_cast<unsigned long long>(s.requests_answered),
+                  static_cast<unsigned long long>(s.requests_without_frame), static_cast<unsigned long long>(s.invalid_requests));
+    std::printf("\n");
     std::fflush(stdout);
     stats.write(reid::toJson(s));
     if (s.interrupted) {

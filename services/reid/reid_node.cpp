@@ -31,6 +31,9 @@ ReidNode::ReidNode(ReidNodeOptions options)
       participant_, dds::topic::kImages, dds::imagesQos(options_.image_reliability).withMaxStreams(streams));
   embeddings_ = std::make_unique<dds::Writer<msg::EmbeddingFrame, msg::EmbeddingFramePubSubType>>(
       participant_, dds::topic::kEmbeddings, dds::embeddingsQos().withMaxStreams(streams));
+  if (options_.mode == ReidMode::Lazy)
+    requests_ = std::make_unique<dds::Reader<msg::EmbeddingRequest, msg::EmbeddingRequestPubSubType>>(
+        participant_, dds::topic::kEmbeddingRequests, dds::embeddingRequestsQos().withMaxStreams(streams));
   summary_.domain = participant_.domainId();
 }
 
@@ -41,7 +44,8 @@ bool ReidNode::stopping() const { return stop_ || dds::shutdownRequested(); }
 void ReidNode::run() {
   if (options_.progress)
     log_ << "cort-reid: domain " << summary_.domain << ", model " << kModel << " (" << embedder_.dimension()
-         << " dimensions), waiting for cort/detections and cort/images\n";
+         << " dimensions), " << (options_.mode == ReidMode::Lazy ? "lazy (on cort/embedding_requests)" : "eager")
+         << ", waiting for cort/detections and cort/images\n";
   auto last_input = Clock::now();
   bool any_input = false;
   while (!stopping()) {
@@ -49,6 +53,8 @@ void ReidNode::run() {
     bool got = false;
     if (auto d = detections_->take(2ms)) onDetections(std::move(*d)), got = true;
     if (auto i = images_->take(got ? 0ms : 2ms)) onImage(*i), got = true;
+    if (requests_)
+      while (auto r = requests_->take(0ms)) onRequest(*r), got = true;
     const auto now = Clock::now();
     if (got) {
       last_input = now;
@@ -122,25 +128,13 @@ void ReidNode::join(const std::string& stream, StreamState& s, std::int64_t fram
   const auto d = s.detections.find(frame);
   const auto i = s.images.find(frame);
   if (d == s.detections.end() || i == s.images.end()) return;
-  const auto start = Clock::now();
-  const msg::DetectionFrame& detections = d->second;
-  msg::EmbeddingFrame out;
-  out.stream(stream);
-  out.frame(frame);
-  out.model(kModel);
-  const int dim = embedder_.dimension();
-  out.dimension(detections.detections().empty() ? 0u : static_cast<std::uint32_t>(dim));
-  out.values().reserve(detections.detections().size() * static_cast<std::size_t>(dim));
-  for (const msg::Detection& det : detections.detections()) {
-    const auto& b = det.box();
-    const std::vector<float> v = embedder_.embed(i->second, Box{b.x1(), b.y1(), b.x2(), b.y2()});
-    out.values().insert(out.values().end(), v.begin(), v.end());
+  if (options_.mode == ReidMode::Lazy) {
+    s.joined[frame] = StreamState::Joined{std::move(d->second), std::move(i->second)};
+    s.last_joined = frame;  // by arrival: a restarted stream starts again lower
+    if (s.joined.size() > options_.max_pending) s.joined.erase(s.joined.begin()), ++summary_.joined_dropped;
+  } else {
+    publish(stream, frame, d->second, i->second, nullptr);
   }
-  embed_ms_total_ += std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-  if (!embeddings_->write(out))
-    throw std::runtime_error(embeddings_->describeFailure(out, stream) + ", frame " + std::to_string(frame) + " not published");
-  ++summary_.frames;
-  summary_.embeddings += detections.detections().size();
   // Everything older on either side will never join: each topic arrives in order.
   const auto older = [&](auto& map) {
     const auto end = map.upper_bound(frame);
@@ -149,6 +143,108 @@ void ReidNode::join(const std::string& stream, StreamState& s, std::int64_t fram
   };
   older(s.detections);
   older(s.images);
+  if (options_.mode == ReidMode::Lazy) {
+    // Requests for older frames that are not held never will be answerable.
+    while (!s.requests.empty() && s.requests.begin()->first < frame) {
+      const std::int64_t old = s.requests.begin()->first;
+      if (s.joined.count(old) != 0) break;  // cannot be: answered when it joined; keeps the loop safe
+      s.requests.erase(s.requests.begin());
+      ++summary_.requests_without_frame;
+      publishEmpty(stream, old);
+    }
+    answer(stream, s, frame);
+  }
+}
+
+void ReidNode::onRequest(const msg::EmbeddingRequest& request) {
+  ++summary_.requests;
+  try {
+    dds::validate(request);
+  } catch (const std::invalid_argument& e) {
+    ++summary_.invalid_requests;
+    warnings_.print("invalid_requests", [&] { return std::string("skipped: ") + e.what() + " (counted: invalid_requests)"; });
+    return;
+  }
+  const std::string stream = request.stream().to_string();
+  StreamState* s = stateOf(stream, request.frame());
+  if (s == nullptr) return;
+  const std::int64_t frame = request.frame();
+  // Requests come in frame order: older joined frames will not be asked for.
+  while (!s->joined.empty() && s->joined.begin()->first < frame) s->joined.erase(s->joined.begin());
+  if (s->joined.count(frame) == 0 && frame <= s->last_joined) {
+    ++summary_.requests_without_frame;
+    warnings_.print("requests_without_frame", [&] {
+      return "answered empty: cort/embedding_requests stream '" + dds::printable(stream) + "' frame " +
+             std::to_string(frame) + ": the frame's detections and image are not here (counted: requests_without_frame)";
+    });
+    publishEmpty(stream, frame);
+    return;
+  }
+  s->requests[frame] = request;
+  if (s->requests.size() > options_.max_pending) {
+    const std::int64_t old = s->requests.begin()->first;
+    s->requests.erase(s->requests.begin());
+    ++summary_.requests_without_frame;
+    publishEmpty(stream, old);
+  }
+  answer(stream, *s, frame);
+}
+
+void ReidNode::answer(const std::string& stream, StreamState& s, std::int64_t frame) {
+  const auto r = s.requests.find(frame);
+  const auto j = s.joined.find(frame);
+  if (r == s.requests.end() || j == s.joined.end()) return;
+  try {
+    dds::validate(r->second, j->second.detections.detections().size());
+  } catch (const std::invalid_argument& e) {
+    ++summary_.invalid_requests;
+    warnings_.print("invalid_requests", [&] { return std::string("answered empty: ") + e.what() + " (counted: invalid_requests)"; });
+    publishEmpty(stream, frame);
+    s.requests.erase(r);
+    return;
+  }
+  publish(stream, frame, j->second.detections, j->second.image, &r->second.detection_index());
+  ++summary_.requests_answered;
+  s.requests.erase(r);
+  s.joined.erase(j);
+}
+
+void ReidNode::publish(const std::string& stream, std::int64_t frame, const msg::DetectionFrame& detections,
+                       const cv::Mat& image, const std::vector<std::int32_t>* rows) {
+  const auto start = Clock::now();
+  msg::EmbeddingFrame out;
+  out.stream(stream);
+  out.frame(frame);
+  out.model(kModel);
+  const int dim = embedder_.dimension();
+  const std::size_t count = rows ? rows->size() : detections.detections().size();
+  out.dimension(count == 0 ? 0u : static_cast<std::uint32_t>(dim));
+  out.values().reserve(count * static_cast<std::size_t>(dim));
+  const auto embed = [&](const msg::Detection& det) {
+    const auto& b = det.box();
+    const std::vector<float> v = embedder_.embed(image, Box{b.x1(), b.y1(), b.x2(), b.y2()});
+    out.values().insert(out.values().end(), v.begin(), v.end());
+  };
+  if (rows) {
+    for (std::int32_t r : *rows) embed(detections.detections()[static_cast<std::size_t>(r)]);
+    if (count > 0) out.detection_index(*rows);
+  } else {
+    for (const msg::Detection& det : detections.detections()) embed(det);
+  }
+  embed_ms_total_ += std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  if (!embeddings_->write(out))
+    throw std::runtime_error(embeddings_->describeFailure(out, stream) + ", frame " + std::to_string(frame) + " not published");
+  ++summary_.frames;
+  summary_.embeddings += count;
+}
+
+void ReidNode::publishEmpty(const std::string& stream, std::int64_t frame) {
+  msg::EmbeddingFrame out;
+  out.stream(stream);
+  out.frame(frame);
+  out.model(kModel);
+  if (!embeddings_->write(out))
+    throw std::runtime_error(embeddings_->describeFailure(out, stream) + ", frame " + std::to_string(frame) + " not published");
 }
 
 nlohmann::json toJson(const ReidSummary& s) {
@@ -161,6 +257,11 @@ nlohmann::json toJson(const ReidSummary& s) {
           {"refused_streams", s.refused_streams},
           {"ends", s.ends},
           {"embed_ms", s.embed_ms},
+          {"requests", s.requests},
+          {"requests_answered", s.requests_answered},
+          {"requests_without_frame", s.requests_without_frame},
+          {"invalid_requests", s.invalid_requests},
+          {"joined_dropped", s.joined_dropped},
           {"interrupted", s.interrupted}};
 }
 

@@ -67,6 +67,16 @@ Embeddings: with --embeddings a frame waits at most --join-wait-ms for its Embed
 (stage 2 skipped, TrackFrame.iou_only true) and counted. Without --embeddings every frame is
 tracked IoU-only as soon as it arrives.
 
+Lazy re-ID (--embeddings with the configuration's reid.mode: lazy, e.g. --set reid.mode=lazy):
+per frame the tracker runs stage 1, publishes an EmbeddingRequest on cort/embedding_requests
+for the detections stage 1 left unmatched (all of them on frames that are multiples of
+reid.refresh_period; none sent when none is needed) and waits at most --reid-wait-ms for
+cort-reid --mode lazy's answer on cort/embeddings, then finishes the frame. Frames are then
+stepped one at a time, so each frame blocks the tracker for at most --reid-wait-ms. A frame
+whose answer does not come in time, or does not list exactly the asked-for detections, runs
+stage 2 without embeddings (TrackFrame.iou_only true), counted (reid_timeouts, reid_mismatched).
+docs/dds-interface.md has the protocol.
+
 Invalid input (a NaN or negative-size box, a non-finite score, an unknown class id, embeddings
 of the wrong size...) is reported on stderr with its topic, stream, frame and field, counted,
 and skipped; the service keeps running. Such lines are rate-limited per kind (20 at once, then
@@ -149,8 +159,12 @@ void describe(const service::TrackerNode& node, const app::EffectiveConfig& effe
             << (options.limits.expires() ? " (idle " + app::formatSeconds(options.limits.idle_timeout_s) + " s: expired)"
                                          : std::string(" (never expired)"))
             << ", "
-            << (embeddings ? "embeddings (join wait " + std::to_string(join_wait_ms) + " ms)"
-                           : std::string("IoU-only (no --embeddings)"))
+            << (!embeddings ? std::string("IoU-only (no --embeddings)")
+                : config.reid.mode == ReidMode::Lazy
+                    ? "lazy re-ID (wait " +
+                          std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(options.reid_wait).count()) +
+                          " ms, refresh every " + std::to_string(config.reid.refresh_period) + " frames)"
+                    : "embeddings (join wait " + std::to_string(join_wait_ms) + " ms)")
             << ", " << reliability << ", configuration " << config::formatFingerprint(node.configFingerprint())
             << " on " << cort::dds::topic::kTrackerConfig << "\n";
   if (!node.remoteGroups().empty()) {
@@ -169,7 +183,7 @@ void describe(const service::TrackerNode& node, const app::EffectiveConfig& effe
 // in command-line units (milliseconds, seconds, names) until apply().
 struct TrackerCli {
   std::string reliability = "reliable", remote_groups;
-  int join_wait_ms = 20, solver_timeout_ms = 500;
+  int join_wait_ms = 20, solver_timeout_ms = 500, reid_wait_ms = 50;
   std::int64_t max_frame_gap = 1000;
   double wait_solvers = 10.0, wait_timeout = 10.0;
 
@@ -179,6 +193,9 @@ struct TrackerCli {
     app.get_option("--quiet")->description("No start-up line and no summary (errors still go to stderr)");
     app.add_flag("-e,--embeddings", options.expect_embeddings, "Subscribe cort/embeddings and join them with the detections");
     app.add_option("--join-wait-ms", join_wait_ms, "Longest wait for a frame's embeddings before tracking it IoU-only")
+        ->capture_default_str()->check(CLI::Range(0, 60000));
+    app.add_option("--reid-wait-ms", reid_wait_ms,
+                   "Lazy re-ID (reid.mode: lazy): longest wait for cort-reid's answer before a frame's stage 2 runs without embeddings")
         ->capture_default_str()->check(CLI::Range(0, 60000));
     app.add_option("--reliability", reliability, "QoS of cort/detections and cort/embeddings: reliable or best-effort")
         ->capture_default_str()->check(CLI::IsMember({"reliable", "best-effort"}));
@@ -208,6 +225,7 @@ struct TrackerCli {
 
   void apply(service::TrackerNodeOptions& options) const {
     options.join_wait = std::chrono::milliseconds(join_wait_ms);
+    options.reid_wait = std::chrono::milliseconds(reid_wait_ms);
     options.reliability =
         reliability == "best-effort" ? cort::dds::Reliability::BestEffort : cort::dds::Reliability::Reliable;
     options.remote_groups = app::splitList(remote_groups);

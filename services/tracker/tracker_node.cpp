@@ -15,6 +15,7 @@
 #include "cort/dds/message_keys.hpp"
 #include "cort/dds/shutdown_signal.hpp"
 #include "cort/dds/tracker_configuration.hpp"
+#include "cort/tracker/lazy_reid.hpp"
 
 namespace cort::service {
 
@@ -65,7 +66,8 @@ TrackerNode::TrackerNode(TrackerNodeOptions options)
       log_(options_.log != nullptr ? *options_.log : std::cerr),
       pool_(resolveThreadCount(options_.config.threads)),
       participant_("cort-tracker", options_.domain, options_.security),
-      joiner_(options_.expect_embeddings, options_.join_wait),
+      // Lazy re-ID asks for embeddings after stage 1 instead of joining them on arrival.
+      joiner_(options_.expect_embeddings && options_.config.reid.mode != ReidMode::Lazy, options_.join_wait),
       errors_(log_, "cort-tracker: skipped: ", options_.log_burst) {
   static_assert(app::StreamLimits::kDefaultMaxStreams == static_cast<std::size_t>(dds::kDefaultMaxStreams),
                 "one default stream limit");
@@ -75,6 +77,11 @@ TrackerNode::TrackerNode(TrackerNodeOptions options)
   validate(options_.config);
   classes_ = ClassNames(options_.config.classes);
   config_fingerprint_ = dds::pipelineFingerprint(options_.config, options_.mode);
+  lazy_ = options_.expect_embeddings && options_.config.reid.mode == ReidMode::Lazy;
+  if (lazy_)
+    requests_ = std::make_unique<RequestsWriter>(
+        participant_, dds::topic::kEmbeddingRequests,
+        dds::embeddingRequestsQos().withMaxStreams(static_cast<std::int32_t>(2 * options_.limits.max_streams)));
   // Writers first: a subscriber that matched cort/tracks before the first detection arrives
   // gets every frame.
   tracks_ = std::make_unique<TracksWriter>(
@@ -304,6 +311,7 @@ void TrackerNode::reportDdsRejections() {
 }
 
 void TrackerNode::drainEmbeddings() {
+  if (lazy_) return;  // lazy re-ID takes its answers itself (awaitAnswer)
   for (std::size_t i = 0; embeddings_ && i < kQueueCapacity; ++i) {
     auto m = embeddings_->take(std::chrono::nanoseconds(0));
     if (!m) break;
@@ -410,7 +418,7 @@ bool TrackerNode::ingest(Clock::time_point until) {
   };
   bool any = false;
   // Block on the queue whose message we are most likely waiting for, then drain both.
-  const bool joining = embeddings_ && joiner_.nextDeadline() != Clock::time_point::max();
+  const bool joining = embeddings_ && !lazy_ && joiner_.nextDeadline() != Clock::time_point::max();
   if (joining) {
     if (auto m = embeddings_->take(wait(kJoinSlice))) {
       onEmbeddings(*m, Clock::now());
@@ -426,7 +434,7 @@ bool TrackerNode::ingest(Clock::time_point until) {
     onDetections(*m, Clock::now());
     any = true;
   }
-  for (int i = 0; embeddings_ && i < kDrainBatch; ++i) {
+  for (int i = 0; embeddings_ && !lazy_ && i < kDrainBatch; ++i) {
     auto m = embeddings_->take(std::chrono::nanoseconds(0));
     if (!m) break;
     onEmbeddings(*m, Clock::now());
@@ -468,6 +476,77 @@ void TrackerNode::solve(FrameJob& job) {
     if (joined.frame.number != job.number)
       job.error += " (frame " + std::to_string(joined.frame.number) + " on the stream's tracking clock is frame " +
                    std::to_string(job.number) + ")";
+  }
+}
+
+void TrackerNode::askForEmbeddings(FrameJob& job) {
+  Frame& frame = job.joined->frame;
+  frame.embeddings.resize(0, 0);
+  frame.embedded.clear();
+  const std::vector<int>* rows = nullptr;
+  try {
+    rows = &job.stream->tracker->prepare(frame, embeddingNeed(job.number, options_.config.reid.refresh_period));
+  } catch (const std::invalid_argument&) {
+    return;  // refused, nothing changed: solve()'s step() refuses it again and reports it
+  }
+  ++reid_frames_;
+  if (rows->empty()) return;  // stage 1 took every detection: no re-ID at all for this frame
+  const std::string& stream = job.joined->stream;
+  const auto start = Clock::now();
+  ++reid_requests_;
+  reid_requested_ += rows->size();
+  std::optional<msg::EmbeddingFrame> answer;
+  if (requests_->write(dds::toEmbeddingRequest(stream, job.number, *rows)))
+    answer = awaitAnswer(stream, job.number, start + options_.reid_wait);
+  reid_wait_us_.add(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+  if (!answer) {
+    ++reid_timeouts_;
+    job.joined->iou_only = true;  // the TrackFrame says stage 2 had no embeddings
+    return;
+  }
+  // Usable only when it lists exactly the asked-for rows, in a dimension the stream keeps: more
+  // rows would refresh the history of tracks stage 1 matched, and then differ from cort-track.
+  const auto& index = answer->detection_index();
+  const bool same_rows = index.size() == rows->size() && std::equal(index.begin(), index.end(), rows->begin());
+  std::uint32_t& dimension = job.stream->embedding_dimension;
+  if (answer->dimension() > 0 && dimension == 0) dimension = answer->dimension();
+  if (!same_rows || answer->dimension() == 0 || answer->dimension() != dimension) {
+    ++reid_mismatched_;
+    errors_.print("reid_mismatched", [&] {
+      return std::string(dds::topic::kEmbeddings) + " frame " + std::to_string(job.number) + " (stream '" +
+             dds::printable(stream) + "'): the answer holds " + std::to_string(index.size()) + " rows of dimension " +
+             std::to_string(answer->dimension()) + " for " + std::to_string(rows->size()) +
+             " asked-for detections; stepped without embeddings (counted: reid_mismatched)";
+    });
+    job.joined->iou_only = true;
+    return;
+  }
+  const auto dim = static_cast<Eigen::Index>(dimension);
+  frame.embeddings = EmbeddingMatrix::Zero(static_cast<Eigen::Index>(frame.detections.size()), dim);
+  frame.embedded.assign(frame.detections.size(), 0);
+  for (std::size_t k = 0; k < index.size(); ++k) {
+    frame.embeddings.row(index[k]) =
+        Eigen::Map<const Eigen::Matrix<float, 1, Eigen::Dynamic>>(answer->values().data() + k * static_cast<std::size_t>(dim), dim);
+    frame.embedded[static_cast<std::size_t>(index[k])] = 1;
+  }
+}
+
+std::optional<msg::EmbeddingFrame> TrackerNode::awaitAnswer(const std::string& stream, std::int64_t frame,
+                                                            Clock::time_point deadline) {
+  // One request is outstanding at a time, so any other answer is one that came too late.
+  for (;;) {
+    const auto now = Clock::now();
+    if (now >= deadline || stopping()) return std::nullopt;
+    auto m = embeddings_->take(std::min<Clock::duration>(deadline - now, kPollSlice));
+    if (!m) continue;
+    try {
+      dds::validate(*m);
+    } catch (const std::invalid_argument& e) {
+      error(invalid_embeddings_, std::string(e.what()) + " (stream '" + dds::printable(m->stream().c_str()) + "')");
+      continue;
+    }
+    if (m->frame() == frame && m->stream() == stream) return m;
+    ++reid_stale_answers_;
   }
 }
 
@@ -535,7 +614,15 @@ void TrackerNode::track(std::vector<JoinedFrame>& released) {
         s.stamps.pop_front();
       }
     }
-    solveInParallel(begin, end);
+    if (lazy_) {
+      // Lazy re-ID: one frame at a time, each blocking at most reid_wait for its embeddings.
+      for (std::size_t i = begin; i < end; ++i) {
+        askForEmbeddings(jobs_[i]);
+        solve(jobs_[i]);
+      }
+    } else {
+      solveInParallel(begin, end);
+    }
     for (std::size_t i = begin; i < end; ++i) {
       const FrameJob& job = jobs_[i];
       if (!job.error.empty()) {
@@ -656,6 +743,16 @@ TrackerNodeSummary TrackerNode::summary() const {
   s.publish_failures = publish_failures_;
   s.step_mean_us = step_us_.mean();
   s.step_p99_us = step_us_.percentile(99.0);
+  s.step_p50_us = step_us_.percentile(50.0);
+  s.lazy_reid = lazy_;
+  s.reid_frames = reid_frames_;
+  s.reid_requests = reid_requests_;
+  s.reid_requested = reid_requested_;
+  s.reid_timeouts = reid_timeouts_;
+  s.reid_mismatched = reid_mismatched_;
+  s.reid_stale_answers = reid_stale_answers_;
+  s.reid_wait_p50_us = reid_wait_us_.percentile(50.0);
+  s.reid_wait_p99_us = reid_wait_us_.percentile(99.0);
   s.step_max_us = step_us_.max();
   if (remote_stats_) {
     s.failovers = remote_stats_->failovers.load();

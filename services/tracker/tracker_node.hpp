@@ -99,6 +99,9 @@ struct TrackerNodeOptions {
   std::string security;                 // security profile directory; empty: CORT_SECURITY, else none
   bool expect_embeddings = false;       // subscribe cort/embeddings and join them
   std::chrono::microseconds join_wait{20000};
+  // Lazy re-ID (config.reid.mode lazy, with expect_embeddings): the longest wait for the answer
+  // to a frame's EmbeddingRequest; then the frame's stage 2 runs without embeddings (counted).
+  std::chrono::microseconds reid_wait{50000};
   dds::Reliability reliability = dds::Reliability::Reliable;  // cort/detections and cort/embeddings
   std::uint64_t max_frames = 0;         // stop after this many tracked frames; 0 = never
   double idle_timeout_s = 0.0;          // stop this long after the last input (once some came); 0 = never
@@ -166,6 +169,15 @@ struct TrackerNodeSummary {
   std::uint64_t failovers = 0;          // switches of a remote group to a local solver (failover_log.hpp)
   std::uint64_t handbacks = 0;
   std::uint64_t remote_frames = 0;      // group frames answered by a remote solver
+  // Lazy re-ID: frames stepped lazily, requests sent, detections asked for, frames whose answer
+  // did not come within reid_wait (stepped without embeddings), answers that did not list the
+  // asked-for detections or did not fit the frame (stepped without embeddings), answers that came
+  // too late or for no waiting frame (dropped), and the wait per request (p50, p99, µs).
+  bool lazy_reid = false;
+  std::uint64_t reid_frames = 0, reid_requests = 0, reid_requested = 0, reid_timeouts = 0, reid_mismatched = 0;
+  std::uint64_t reid_stale_answers = 0;
+  double reid_wait_p50_us = 0.0, reid_wait_p99_us = 0.0;
+  double step_p50_us = 0.0;
 };
 
 class TrackerNode {
@@ -176,6 +188,7 @@ class TrackerNode {
   using TracksWriter = dds::Writer<msg::TrackFrame, msg::TrackFramePubSubType>;
   using StatusWriter = dds::Writer<msg::SolverStatus, msg::SolverStatusPubSubType>;
   using ConfigWriter = dds::Writer<msg::TrackerConfiguration, msg::TrackerConfigurationPubSubType>;
+  using RequestsWriter = dds::Writer<msg::EmbeddingRequest, msg::EmbeddingRequestPubSubType>;
 
   // Creates the participant, the writers and the remote groups' links, publishes the
   // configuration on cort/tracker_config and announces one SolverStatus per local class group.
@@ -288,6 +301,12 @@ class TrackerNode {
   // The tracking itself: Tracker::step (remote groups through their FailoverSolver), on a pool
   // thread. Fills job.message, or job.error when the frame is rejected.
   void solve(FrameJob& job);
+  // Lazy re-ID (on the run() thread, one frame at a time): prepare, ask cort-reid for the rows
+  // prepare() names, wait at most reid_wait for the answer, fill those rows. Returns the frame to
+  // step (the joined one with its rows filled, or without embeddings after a timeout).
+  void askForEmbeddings(FrameJob& job);
+  // The answer to (stream, frame) from cort/embeddings within `deadline`, or null.
+  std::optional<msg::EmbeddingFrame> awaitAnswer(const std::string& stream, std::int64_t frame, Clock::time_point deadline);
   void publish(const msg::TrackFrame& message);
   // Counts and logs (rate-limited per `kind`) a skipped message; make_line builds the text after
   // "cort-tracker: skipped: " only when it is printed.
@@ -314,6 +333,11 @@ class TrackerNode {
   std::unique_ptr<TracksWriter> tracks_;
   std::unique_ptr<StatusWriter> status_;
   std::unique_ptr<ConfigWriter> config_writer_;
+  std::unique_ptr<RequestsWriter> requests_;  // lazy re-ID only
+  bool lazy_ = false;                         // config.reid.mode lazy and expect_embeddings
+  std::uint64_t reid_frames_ = 0, reid_requests_ = 0, reid_requested_ = 0, reid_timeouts_ = 0, reid_mismatched_ = 0;
+  std::uint64_t reid_stale_answers_ = 0;
+  app::LatencyHistogram reid_wait_us_;
   ClassNames classes_;                   // the configured class table
   std::uint64_t config_fingerprint_ = 0;  // of the published configuration
   StreamJoiner joiner_;

@@ -42,6 +42,16 @@ nlohmann::json toJson(const TrackerNodeSummary& s) {
           {"step_mean_us", s.step_mean_us},
           {"step_p99_us", s.step_p99_us},
           {"step_max_us", s.step_max_us},
+          {"step_p50_us", s.step_p50_us},
+          {"lazy_reid", s.lazy_reid},
+          {"reid_frames", s.reid_frames},
+          {"reid_requests", s.reid_requests},
+          {"reid_requested", s.reid_requested},
+          {"reid_timeouts", s.reid_timeouts},
+          {"reid_mismatched", s.reid_mismatched},
+          {"reid_stale_answers", s.reid_stale_answers},
+          {"reid_wait_p50_us", s.reid_wait_p50_us},
+          {"reid_wait_p99_us", s.reid_wait_p99_us},
           {"remote_frames", s.remote_frames},
           {"failovers", s.failovers},
           {"handbacks", s.handbacks}};
@@ -73,6 +83,14 @@ void printSummary(const TrackerNodeSummary& s, bool remote_groups, std::FILE* ou
   line("lost", s.lost);
   line("refused_samples", s.refused_samples);
   std::fprintf(out, "step_mean_us %.2f\nstep_p99_us %.2f\n", s.step_mean_us, s.step_p99_us);
+  if (s.lazy_reid) {
+    line("reid_requests", s.reid_requests);
+    line("reid_requested", s.reid_requested);
+    line("reid_timeouts", s.reid_timeouts);
+    line("reid_mismatched", s.reid_mismatched);
+    line("reid_stale_answers", s.reid_stale_answers);
+    std::fprintf(out, "reid_wait_p50_us %.2f\nreid_wait_p99_us %.2f\n", s.reid_wait_p50_us, s.reid_wait_p99_us);
+  }
   if (remote_groups) {
     line("remote_frames", s.remote_frames);
     line("failovers", s.failovers);

@@ -8,8 +8,12 @@
 // And the same with cort-reid between them: cort-detector --publish-images, cort-reid embeds
 // every detection from its image (hsv-stripes), cort-tracker --embeddings runs stage 2 on them.
 //
-// DDS domains 226 and 228, on the loopback profile; every process is a child stopped by its
-// destructor.
+// And lazy re-ID against eager on the same clip: cort-tracker (reid.mode lazy) asks cort-reid
+// --mode lazy for the detections stage 1 left unmatched only; far fewer embeddings, about the
+// same identities.
+//
+// DDS domains 226, 228, 60 and 61, on the loopback profile; every process is a child stopped by
+// its destructor.
 
 #include <filesystem>
 #include <fstream>
@@ -30,6 +34,8 @@ using namespace cort::testing;
 namespace {
 
 constexpr int kFrames = 200;
+// Lazy re-ID may lose at most this much IDF1 (a fraction) per class against eager on the clip.
+constexpr double kLazyIdf1Margin = 0.03;
 
 // The KITTI scores of DIR/out against DIR/clip/gt.txt (cort-eval --json).
 nlohmann::json scoresOf(const fs::path& dir) {
@@ -132,4 +138,77 @@ TEST(DetectorPipeline, WithReidEveryDetectionGetsItsEmbeddingAndStageTwoRuns) {
   EXPECT_GT(hota(scores, "pedestrian"), 0.3);
 }
 
+// cort-detector --publish-images -> cort-reid -> cort-tracker --embeddings -> cort-record on
+// DIR/clip, eager or lazy (--set reid.mode=lazy, cort-reid --mode lazy); the stats in DIR.
+void runReidPipeline(const fs::path& dir, int domain, bool lazy) {
+  ChildProcess record(recordCommand(dir, domain), dir / "record.log");
+  const std::string lazy_tracker = lazy ? " --set reid.mode=lazy --set reid.refresh_period=10 --reid-wait-ms 2000" : "";
+  ChildProcess tracker(std::string(CORT_TRACKER_BIN) + " -q -c synthetic --embeddings --join-wait-ms 2000" + lazy_tracker +
+                           " --wait-subscribers 1 --wait-timeout 30 --frames " + std::to_string(kFrames) +
+                           domainArg(domain) + statsArg(dir / "tracker.json"),
+                       dir / "tracker.log");
+  // Lazy cort-reid publishes only the answers: it ends on its idle timeout, not a frame count.
+  ChildProcess reid(std::string(CORT_REID_BIN) + " -q" +
+                        (lazy ? std::string(" --mode lazy --idle-timeout 5") : " --frames " + std::to_string(kFrames)) +
+                        domainArg(domain) + statsArg(dir / "reid.json"),
+                    dir / "reid.log");
+  const auto detector = runCommand(std::string(CORT_DETECTOR_BIN) + " -q -c synthetic --stream clip --publish-images "
+                                   "--wait-subscribers 2 --wait-timeout 30 " + (dir / "clip" / "img1").string() +
+                                   domainArg(domain) + statsArg(dir / "detector.json"));
+  ASSERT_EQ(detector.exit_code, 0) << detector.output;
+  ASSERT_EQ(tracker.wait(60s), 0) << tracker.log();
+  ASSERT_EQ(reid.wait(60s), 0) << reid.log();
+  ASSERT_EQ(record.wait(60s), 0) << record.log();
+}
+
+double idf1(const nlohmann::json& scores, const char* cls) {
+  return scores["classes"][cls]["COMBINED_SEQ"]["Identity"]["IDF1"].get<double>();
+}
+
 }  // namespace
+
+// The margin of the last assertion: lazy re-ID keeps a track's history at its birth and stage-2
+// views between refreshes (every 10 frames), so its stage 2 compares against older views than
+// eager's; measured on this clip (docs/results.md): eager and lazy IDF1 within 1 point.
+TEST(DetectorPipeline, LazyReidComputesFarFewerEmbeddingsThanEagerAndKeepsTheIdentities) {
+  const fs::path eager_dir = scratchDir("reid-eager"), lazy_dir = scratchDir("reid-lazy");
+  for (const fs::path& dir : {eager_dir, lazy_dir}) {
+    const auto synth = renderClip(dir);
+    ASSERT_EQ(synth.exit_code, 0) << synth.output;
+  }
+  {
+    ShmCleanup cleanup(60);
+    runReidPipeline(eager_dir, 60, false);
+  }
+  {
+    ShmCleanup cleanup(61);
+    runReidPipeline(lazy_dir, 61, true);
+  }
+  const auto eager = readStats(eager_dir / "reid.json"), lazy = readStats(lazy_dir / "reid.json");
+  const auto eager_tracked = readStats(eager_dir / "tracker.json"), lazy_tracked = readStats(lazy_dir / "tracker.json");
+  // The motion detector is deterministic: both runs see the same detections.
+  EXPECT_EQ(count(readStats(eager_dir / "detector.json"), "detections"),
+            count(readStats(lazy_dir / "detector.json"), "detections"));
+  EXPECT_EQ(count(lazy_tracked, "frames"), static_cast<std::uint64_t>(kFrames));
+  EXPECT_EQ(count(readStats(lazy_dir / "record.json"), "frames"), static_cast<std::uint64_t>(kFrames));
+  EXPECT_TRUE(lazy_tracked.value("lazy_reid", false));
+  // Every request answered in time with exactly the rows asked for.
+  for (const char* bad : {"reid_timeouts", "reid_mismatched", "invalid_embeddings", "invalid_frames"})
+    EXPECT_EQ(count(lazy_tracked, bad), 0u) << bad << ": " << lazy_tracked.dump();
+  EXPECT_EQ(count(lazy, "requests"), count(lazy_tracked, "reid_requests")) << lazy.dump();
+  EXPECT_EQ(count(lazy, "requests_answered"), count(lazy, "requests"));
+  EXPECT_EQ(count(lazy, "embeddings"), count(lazy_tracked, "reid_requested"));
+  // Far fewer embeddings computed.
+  EXPECT_GT(count(lazy, "embeddings"), 0u);
+  EXPECT_LT(2 * count(lazy, "embeddings"), count(eager, "embeddings")) << "eager " << eager.dump() << "\nlazy " << lazy.dump();
+  const nlohmann::json eager_scores = scoresOf(eager_dir), lazy_scores = scoresOf(lazy_dir);
+  std::cout << "embeddings: eager " << count(eager, "embeddings") << ", lazy " << count(lazy, "embeddings") << "\n"
+            << "IDF1 car eager " << idf1(eager_scores, "car") << " lazy " << idf1(lazy_scores, "car")
+            << ", pedestrian eager " << idf1(eager_scores, "pedestrian") << " lazy " << idf1(lazy_scores, "pedestrian")
+            << "\nstep p50/p99 us eager " << eager_tracked.value("step_p50_us", 0.0) << "/" << eager_tracked.value("step_p99_us", 0.0)
+            << " lazy " << lazy_tracked.value("step_p50_us", 0.0) << "/" << lazy_tracked.value("step_p99_us", 0.0)
+            << ", reid wait p50/p99 us " << lazy_tracked.value("reid_wait_p50_us", 0.0) << "/"
+            << lazy_tracked.value("reid_wait_p99_us", 0.0) << "\n";
+  for (const char* cls : {"car", "pedestrian"})
+    EXPECT_GT(idf1(lazy_scores, cls), idf1(eager_scores, cls) - kLazyIdf1Margin) << cls;
+}

@@ -150,6 +150,64 @@ msg::EmbeddingFrame toEmbeddingsMessage(const Frame& frame, const std::string& s
   return m;
 }
 
+msg::EmbeddingFrame toEmbeddingsMessage(const Frame& frame, const std::string& stream, const std::string& model,
+                                        const std::vector<int>& rows) {
+  checkStreamName(stream);
+  msg::EmbeddingFrame m;
+  m.stream(stream);
+  m.frame(frame.number);
+  m.model(model);
+  if (frame.hasEmbeddings()) {
+    const auto dim = static_cast<std::size_t>(frame.embeddings.cols());
+    m.dimension(static_cast<std::uint32_t>(dim));
+    m.values().reserve(rows.size() * dim);
+    for (int r : rows) {
+      const float* row = frame.embeddings.row(r).data();
+      m.values().insert(m.values().end(), row, row + dim);
+    }
+    m.detection_index().assign(rows.begin(), rows.end());
+  }
+  return m;
+}
+
+msg::EmbeddingRequest toEmbeddingRequest(const std::string& stream, std::int64_t frame, const std::vector<int>& rows) {
+  checkStreamName(stream);
+  msg::EmbeddingRequest m;
+  m.stream(stream);
+  m.frame(frame);
+  m.detection_index().assign(rows.begin(), rows.end());
+  return m;
+}
+
+namespace {
+// A detection_index: at most kMaxDetections, ascending, unique, non-negative, below `count`.
+void checkDetectionIndex(const std::string& prefix, const std::vector<std::int32_t>& index, std::size_t count) {
+  checkSize(prefix, "detection_index", index.size(), kMaxDetections);
+  for (std::size_t i = 0; i < index.size(); ++i) {
+    const std::int32_t v = index[i];
+    if (v < 0) throw std::invalid_argument(prefix + "detection_index[" + std::to_string(i) + "] is negative (" + std::to_string(v) + ")");
+    if (i > 0 && v <= index[i - 1])
+      throw std::invalid_argument(prefix + "detection_index[" + std::to_string(i) + "] (" + std::to_string(v) +
+                                  ") is not above the one before (" + std::to_string(index[i - 1]) +
+                                  "): indices must be ascending and unique");
+    if (static_cast<std::size_t>(v) >= count)
+      throw std::invalid_argument(prefix + "detection_index[" + std::to_string(i) + "] is " + std::to_string(v) +
+                                  ", not below the " + std::to_string(count) + " detections");
+  }
+}
+}  // namespace
+
+void validate(const msg::EmbeddingRequest& request) {
+  const std::string prefix = where(topic::kEmbeddingRequests, request.frame());
+  checkStream(prefix, request.stream());
+  checkDetectionIndex(prefix, request.detection_index(), kMaxDetections);
+}
+
+void validate(const msg::EmbeddingRequest& request, std::size_t detections) {
+  validate(request);
+  checkDetectionIndex(where(topic::kEmbeddingRequests, request.frame()), request.detection_index(), detections);
+}
+
 void validate(const msg::DetectionFrame& message) {
   const std::string prefix = where(topic::kDetections, message.frame());
   checkStream(prefix, message.stream());
@@ -176,6 +234,13 @@ void validate(const msg::EmbeddingFrame& m) {
                                 " elements, not a multiple of dimension " + std::to_string(dimension));
   if (values.size() / dimension > kMaxDetections)
     throw std::invalid_argument(prefix + "more than " + std::to_string(kMaxDetections) + " rows");
+  const auto& index = m.detection_index();
+  if (!index.empty()) {
+    checkDetectionIndex(prefix, index, kMaxDetections);
+    if (values.size() / dimension != index.size())
+      throw std::invalid_argument(prefix + "values has " + std::to_string(values.size() / dimension) + " rows for " +
+                                  std::to_string(index.size()) + " detection_index entries");
+  }
   for (std::size_t i = 0; i < values.size(); ++i)
     if (const char* problem = nonFinite(values[i]))
       throw std::invalid_argument(prefix + "values[" + std::to_string(i) + "]" + problem);
@@ -198,10 +263,17 @@ void validate(const msg::EmbeddingFrame& embeddings, const msg::DetectionFrame& 
                                 std::to_string(kMaxEmbeddingDimension));
   if (dimension == 0 && count > 0 && !embeddings.values().empty())
     throw std::invalid_argument(prefix + "dimension is 0 but values is not empty");
-  const std::size_t expected = count * dimension;
+  const auto& index = embeddings.detection_index();
+  if (!index.empty()) {
+    if (dimension == 0) throw std::invalid_argument(prefix + "detection_index is not empty but dimension is 0");
+    checkDetectionIndex(prefix, index, count);
+  }
+  const std::size_t rows = index.empty() ? count : index.size();
+  const std::size_t expected = rows * dimension;
   if (embeddings.values().size() != expected)
     throw std::invalid_argument(prefix + "values has " + std::to_string(embeddings.values().size()) +
-                                " elements, expected " + std::to_string(count) + " detections x " +
+                                " elements, expected " + std::to_string(rows) +
+                                (index.empty() ? " detections x " : " indexed detections x ") +
                                 std::to_string(dimension) + " = " + std::to_string(expected));
   const auto& values = embeddings.values();
   for (std::size_t i = 0; i < values.size(); ++i)
@@ -219,7 +291,18 @@ Frame toFrame(const msg::DetectionFrame& detections, const msg::EmbeddingFrame* 
   if (embeddings != nullptr) {
     validate(*embeddings, detections);
     // dimension 0 means "no embeddings for this frame": track it IoU-only.
-    if (embeddings->dimension() > 0 && !frame.detections.empty()) {
+    const auto& index = embeddings->detection_index();
+    if (embeddings->dimension() > 0 && !frame.detections.empty() && !index.empty()) {
+      // Lazy re-ID: the listed rows are there, the others absent (zero, never read).
+      const auto dim = static_cast<Eigen::Index>(embeddings->dimension());
+      frame.embeddings = EmbeddingMatrix::Zero(static_cast<Eigen::Index>(frame.detections.size()), dim);
+      frame.embedded.assign(frame.detections.size(), 0);
+      for (std::size_t k = 0; k < index.size(); ++k) {
+        frame.embeddings.row(index[k]) =
+            Eigen::Map<const Eigen::Matrix<float, 1, Eigen::Dynamic>>(embeddings->values().data() + k * static_cast<std::size_t>(dim), dim);
+        frame.embedded[static_cast<std::size_t>(index[k])] = 1;
+      }
+    } else if (embeddings->dimension() > 0 && !frame.detections.empty()) {
       frame.embeddings = Eigen::Map<const EmbeddingMatrix>(embeddings->values().data(),
                                                            static_cast<Eigen::Index>(frame.detections.size()),
                                                            static_cast<Eigen::Index>(embeddings->dimension()));

@@ -108,6 +108,8 @@ EndpointQos detectionsQos(Reliability reliability) { return sensorQos(reliabilit
 
 EndpointQos embeddingsQos(Reliability reliability) { return sensorQos(reliability); }
 
+EndpointQos embeddingRequestsQos() { return sensorQos(Reliability::Reliable); }
+
 EndpointQos tracksQos(SlowReader slow_reader) {
   EndpointQos qos;
   qos.depth = kTracksDepth;

@@ -51,6 +51,12 @@ struct StreamInfo {
 msg::DetectionFrame toDetectionsMessage(const Frame& frame, const StreamInfo& info);
 // Empty values (dimension 0) when the frame has no embeddings.
 msg::EmbeddingFrame toEmbeddingsMessage(const Frame& frame, const std::string& stream, const std::string& model);
+// Lazy re-ID's answer: only the rows `rows` (ascending, unique, < the detection count) of
+// frame.embeddings, with detection_index = rows. Empty values when the frame has no embeddings.
+msg::EmbeddingFrame toEmbeddingsMessage(const Frame& frame, const std::string& stream, const std::string& model,
+                                        const std::vector<int>& rows);
+// Lazy re-ID's request for the embeddings of `rows` (ascending) of frame `frame` of `stream`.
+msg::EmbeddingRequest toEmbeddingRequest(const std::string& stream, std::int64_t frame, const std::vector<int>& rows);
 
 // Throws std::invalid_argument (see the header comment) for a stream that is not a stream name,
 // more than kMaxDetections detections, a class_names table of more than kMaxClassNames names or
@@ -60,13 +66,19 @@ msg::EmbeddingFrame toEmbeddingsMessage(const Frame& frame, const std::string& s
 void validate(const msg::DetectionFrame& message);
 // What needs no detections: the stream, the model (kMaxName), the dimension (at most
 // kMaxEmbeddingDimension), values a whole number of rows (at most kMaxDetections) of finite
-// values.
+// values; a non-empty detection_index ascending, unique, non-negative, with one row per index.
 void validate(const msg::EmbeddingFrame& embeddings);
 // Also checks that `embeddings` belongs to `detections` (stream and frame) and holds exactly
-// count x dimension finite values.
+// count x dimension finite values, or, with a detection_index, one row per index, every index
+// below the detection count.
 void validate(const msg::EmbeddingFrame& embeddings, const msg::DetectionFrame& detections);
+// The stream; detection_index at most kMaxDetections indices, ascending, unique, non-negative.
+void validate(const msg::EmbeddingRequest& request);
+// Also: every index below `detections` (the DetectionFrame's detection count).
+void validate(const msg::EmbeddingRequest& request, std::size_t detections);
 
-// Validates, then converts. `embeddings` may be null: the frame is then tracked IoU-only.
+// Validates, then converts. `embeddings` may be null: the frame is then tracked IoU-only. With
+// a detection_index, the listed rows are present and the others absent (Frame::embedded).
 Frame toFrame(const msg::DetectionFrame& detections, const msg::EmbeddingFrame* embeddings = nullptr);
 
 // --- cort::TrackReport / FrameResult <-> msg::Track / msg::TrackFrame ----------------------------

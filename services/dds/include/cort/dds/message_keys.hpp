@@ -41,6 +41,7 @@ struct MessageKey {
   }
 CORT_DDS_MESSAGE_KEY(DetectionFrame, stream);
 CORT_DDS_MESSAGE_KEY(EmbeddingFrame, stream);
+CORT_DDS_MESSAGE_KEY(EmbeddingRequest, stream);
 CORT_DDS_MESSAGE_KEY(TrackFrame, stream);
 CORT_DDS_MESSAGE_KEY(Image, stream);
 CORT_DDS_MESSAGE_KEY(GroupFrame, stream);
@@ -52,6 +53,7 @@ CORT_DDS_MESSAGE_KEY(SolverStatus, solver_id);
 // The longest stream name, in bytes (80; idl/cort.idl says why).
 inline constexpr std::size_t kMaxStreamName = MessageKey<msg::DetectionFrame>::bound;
 static_assert(MessageKey<msg::EmbeddingFrame>::bound == kMaxStreamName &&
+                  MessageKey<msg::EmbeddingRequest>::bound == kMaxStreamName &&
                   MessageKey<msg::TrackFrame>::bound == kMaxStreamName &&
                   MessageKey<msg::Image>::bound == kMaxStreamName &&
                   MessageKey<msg::GroupFrame>::bound == kMaxStreamName &&

@@ -27,6 +27,8 @@ namespace cort::dds {
 namespace topic {
 inline constexpr const char* kDetections = "cort/detections";
 inline constexpr const char* kEmbeddings = "cort/embeddings";
+// Lazy re-ID: the tracker's EmbeddingRequests to the re-ID service (docs/dds-interface.md).
+inline constexpr const char* kEmbeddingRequests = "cort/embedding_requests";
 inline constexpr const char* kTracks = "cort/tracks";
 inline constexpr const char* kImages = "cort/images";
 inline constexpr const char* kSolverStatus = "cort/solver_status";
@@ -121,6 +123,9 @@ eprosima::fastdds::dds::DataReaderQos readerQos(const eprosima::fastdds::dds::Su
 // reader KEEP_ALL up to 256 (back-pressure: a replay at full speed waits for the tracker).
 EndpointQos detectionsQos(Reliability reliability = Reliability::Reliable);
 EndpointQos embeddingsQos(Reliability reliability = Reliability::Reliable);
+// cort/embedding_requests: as cort/detections, always RELIABLE: a lost request costs the frame
+// its stage 2 (the tracker waits for the answer until --reid-wait-ms).
+EndpointQos embeddingRequestsQos();
 // What a cort/tracks writer does when a RELIABLE reader falls a whole history (1024 frames per
 // stream) behind. LosesOldest (the real-time default): that reader misses the oldest frames and
 // the tracker never waits for anyone. BlocksWriter (cort-tracker --lossless, for recording a
