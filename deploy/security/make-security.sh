@@ -54,9 +54,9 @@ declare -A PUBLISH SUBSCRIBE
 ROLES=(camera detector reid replay tracker solver recorder viewer ping)
 PUBLISH[camera]="cort/images";                         SUBSCRIBE[camera]=""
 PUBLISH[detector]="cort/detections";                   SUBSCRIBE[detector]="cort/images"
-PUBLISH[reid]="cort/embeddings";                       SUBSCRIBE[reid]="cort/images"
+PUBLISH[reid]="cort/embeddings";                       SUBSCRIBE[reid]="cort/images cort/detections cort/embedding_requests"
 PUBLISH[replay]="cort/detections cort/embeddings";     SUBSCRIBE[replay]=""
-PUBLISH[tracker]="cort/tracks cort/tracker_config cort/solver_status cort/group/*/frames"
+PUBLISH[tracker]="cort/tracks cort/tracker_config cort/solver_status cort/group/*/frames cort/embedding_requests"
 SUBSCRIBE[tracker]="cort/detections cort/embeddings cort/solver_status cort/group/*/tracks"
 PUBLISH[solver]="cort/group/*/tracks cort/solver_status"
 SUBSCRIBE[solver]="cort/tracker_config cort/group/*/frames"

@@ -15,6 +15,13 @@
 // Tracks message per frame is published with the Detections message's stamp_ns, so a subscriber
 // can measure end-to-end latency. Results do not depend on the thread count.
 //
+// Lazy re-ID (config.reid.mode lazy, with expect_embeddings; docs/dds-interface.md): the joiner
+// releases frames without waiting for embeddings, and track() steps them one at a time on the
+// run() thread: Tracker::prepare (stage 1), an EmbeddingRequest on cort/embedding_requests for
+// the rows it names (none sent when none is needed), a wait of at most reid_wait for cort-reid's
+// EmbeddingFrame (taken from the embeddings reader directly), those rows filled, Tracker::step.
+// One request is outstanding at a time, so the wait bounds each frame and nothing else waits.
+//
 // The steps are separate on purpose: solve() is the only place that produces a FrameResult from
 // a frame. With --remote-groups, each new stream's Tracker gets a cort::FailoverSolver for every
 // remote group, in front of a DdsGroupSolver (dds_group_solver.hpp: send a GroupFrame, wait for

@@ -209,6 +209,48 @@ TEST(DdsSmoke, EmbeddingsRoundTrip) {
   EXPECT_EQ(back.embeddings, frame.embeddings);
 }
 
+// Lazy re-ID: an answer lists its rows; toFrame marks them present and the others absent.
+TEST(DdsSmoke, LazyEmbeddingsCarryTheirDetectionIndices) {
+  cort::Frame frame = makeFrame(12);
+  ASSERT_EQ(frame.detections.size(), 5u);
+  frame.embeddings.resize(5, 3);
+  for (int r = 0; r < 5; ++r)
+    for (int c = 0; c < 3; ++c) frame.embeddings(r, c) = static_cast<float>(r * 3 + c) * 0.5f;
+  const auto detections = cort::dds::toDetectionsMessage(frame, {"cam0", 0, 0, 0});
+  const auto answer = cort::dds::toEmbeddingsMessage(frame, "cam0", "test-model", {1, 4});
+  EXPECT_EQ(answer.detection_index(), (std::vector<std::int32_t>{1, 4}));
+  EXPECT_EQ(answer.values().size(), 6u);
+  const cort::Frame back = cort::dds::toFrame(detections, &answer);
+  EXPECT_EQ(back.embedded, (std::vector<char>{0, 1, 0, 0, 1}));
+  EXPECT_EQ(back.embeddings.row(1), frame.embeddings.row(1));
+  EXPECT_EQ(back.embeddings.row(4), frame.embeddings.row(4));
+  EXPECT_TRUE(back.hasEmbedding(4));
+  EXPECT_FALSE(back.hasEmbedding(0));
+
+  auto bad = answer;
+  bad.detection_index({4, 1});
+  EXPECT_EQ(errorOf([&] { cort::dds::validate(bad); }),
+            "cort/embeddings frame 12: detection_index[1] (1) is not above the one before (4): indices must be ascending and unique");
+  bad.detection_index({1, 5});
+  EXPECT_EQ(errorOf([&] { cort::dds::validate(bad, detections); }),
+            "cort/embeddings frame 12: detection_index[1] is 5, not below the 5 detections");
+  bad.detection_index({1, 2, 3});
+  EXPECT_EQ(errorOf([&] { cort::dds::validate(bad); }),
+            "cort/embeddings frame 12: values has 2 rows for 3 detection_index entries");
+
+  const auto request = cort::dds::toEmbeddingRequest("cam0", 12, {0, 3});
+  EXPECT_NO_THROW(cort::dds::validate(request, 5));
+  EXPECT_EQ(errorOf([&] { cort::dds::validate(request, 3); }),
+            "cort/embedding_requests frame 12: detection_index[1] is 3, not below the 3 detections");
+  auto negative = request;
+  negative.detection_index({-1});
+  EXPECT_EQ(errorOf([&] { cort::dds::validate(negative); }),
+            "cort/embedding_requests frame 12: detection_index[0] is negative (-1)");
+  auto unnamed = request;
+  unnamed.stream("");
+  EXPECT_THROW(cort::dds::validate(unnamed), std::invalid_argument);
+}
+
 TEST(DdsSmoke, ValidationErrorsNameTopicAndField) {
   auto detections = cort::dds::toDetectionsMessage(makeFrame(12), {"cam0", 0, 0, 0});
   ASSERT_EQ(detections.detections().size(), 5u);

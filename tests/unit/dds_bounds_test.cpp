@@ -246,6 +246,16 @@ TEST(GuardedType, ValidSamplesOfEveryTypeRoundTrip) {
     embeddings.dimension(3);
     embeddings.values(std::vector<float>(3 * n, 0.5f));
     EXPECT_EQ(roundTrip<msg::EmbeddingFramePubSubType>(embeddings), embeddings);
+    std::vector<std::int32_t> index(n);
+    for (std::size_t k = 0; k < index.size(); ++k) index[k] = static_cast<std::int32_t>(2 * k);
+    embeddings.detection_index(index);  // a lazy answer
+    EXPECT_EQ(roundTrip<msg::EmbeddingFramePubSubType>(embeddings), embeddings);
+
+    msg::EmbeddingRequest request;
+    request.stream(key);
+    request.frame(-5);
+    request.detection_index(index);
+    EXPECT_EQ(roundTrip<msg::EmbeddingRequestPubSubType>(request), request);
 
     msg::TrackFrame tracks;
     tracks.stream(std::string(80 - n, 's'));
