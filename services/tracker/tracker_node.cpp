@@ -647,6 +647,18 @@ void TrackerNode::startUp() {
       log_ << "cort-tracker: warning: no cort-solver for group " << link->group() << " within "
            << options_.wait_solvers.count() << " ms; its frames are solved locally until one appears\n";
   }
+  // Lazy re-ID: a request written before cort-reid's reader matched would be lost (VOLATILE), so
+  // the input waits (bounded, as for the tracks subscribers) for one.
+  if (lazy_) {
+    const auto deadline = Clock::now() + options_.wait_subscribers_timeout;
+    while (!stopping() && !requests_->waitForReaders(1, std::chrono::milliseconds(50)))
+      if (Clock::now() >= deadline) {
+        log_ << "cort-tracker: warning: no " << dds::topic::kEmbeddingRequests << " subscriber (cort-reid --mode lazy) after "
+             << options_.wait_subscribers_timeout.count() << " ms; starting anyway (frames without an answer wait "
+             << std::chrono::duration_cast<std::chrono::milliseconds>(options_.reid_wait).count() << " ms each)\n";
+        break;
+      }
+  }
   if (options_.wait_subscribers > 0) {
     const auto deadline = Clock::now() + options_.wait_subscribers_timeout;
     while (!stopping() && !tracks_->waitForReaders(options_.wait_subscribers, std::chrono::milliseconds(50)))

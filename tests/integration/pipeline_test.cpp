@@ -7,9 +7,11 @@
 // --wait-subscribers 1 subscribes to detections only once the recorder (or this test's reader)
 // is matched, and cort-replay waits for the tracker's readers.
 //
-// Each test has its own DDS domain (114, 115, 120, 126, 127).
+// Each test has its own DDS domain (114, 115, 120, 126, 127; 62 for lazy re-ID).
 
 #include <algorithm>
+#include <atomic>
+#include <map>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -21,6 +23,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cort/config/presets.hpp"
+#include "cort/config/tracker_config_yaml.hpp"
+#include "cort/dds/convert.hpp"
+#include "cort/tracker/lazy_reid.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/topic_io.hpp"
@@ -70,6 +76,88 @@ TEST(Pipeline, ReplayTrackerRecordEqualsCortTrack) {
     EXPECT_EQ(count(tracked, "iou_only_late"), 0u);
     EXPECT_EQ(count(readStats(dir / ("record" + n + ".json")), "frames"), seq.frames.size());
   }
+}
+
+// Lazy re-ID over DDS gives cort-track's lazy file byte for byte: cort-replay publishes the
+// detections only, cort-tracker (reid.mode lazy) asks for embeddings on cort/embedding_requests,
+// and this test answers as cort-reid --mode lazy would, from the scene's embeddings file, with
+// exactly the rows asked for. The same rows reach the same Tracker::prepare + step offline.
+TEST(Pipeline, LazyReidOverDdsEqualsCortTrackLazy) {
+  constexpr int kDomain = 62;
+  const fs::path dir = scratchDir("pipeline-lazy");
+  const auto seq = makeScene(dir / "scene", 150, 23);
+  const std::string lazy = " --set reid.mode=lazy --set reid.refresh_period=10";
+  const auto track = runCommand(std::string(CORT_TRACK_BIN) + " " + sceneArgs(dir / "scene") + lazy + " -q -o " +
+                                (dir / "track.txt").string() + " --stats " + (dir / "track.json").string());
+  ASSERT_EQ(track.exit_code, 0) << track.output;
+  const std::string frames = std::to_string(seq.frames.size());
+
+  // The stand-in for cort-reid --mode lazy.
+  cort::dds::Participant participant("lazy-reid-stand-in", kDomain);
+  cort::dds::Reader<cort::msg::EmbeddingRequest, cort::msg::EmbeddingRequestPubSubType> requests(
+      participant, cort::dds::topic::kEmbeddingRequests, cort::dds::embeddingRequestsQos());
+  cort::dds::Writer<cort::msg::EmbeddingFrame, cort::msg::EmbeddingFramePubSubType> answers(
+      participant, cort::dds::topic::kEmbeddings, cort::dds::embeddingsQos());
+  std::atomic<bool> done{false};
+  std::uint64_t asked = 0, requests_seen = 0;
+  std::map<std::int64_t, std::vector<int>> asked_rows;  // frame -> rows, as requested over DDS
+  std::thread reid([&] {
+    while (!done) {
+      auto r = requests.take(20ms);
+      if (!r) continue;
+      ++requests_seen;
+      // The tracker's embeddings reader exists before its first request; make sure it is matched
+      // (a VOLATILE sample written before the match would never reach it).
+      EXPECT_TRUE(answers.waitForReaders(1, 10s));
+      const std::vector<int> rows(r->detection_index().begin(), r->detection_index().end());
+      asked += rows.size();
+      asked_rows[r->frame()] = rows;
+      const auto& frame = seq.frames.at(static_cast<std::size_t>(r->frame()));
+      EXPECT_EQ(frame.number, r->frame());
+      EXPECT_TRUE(answers.write(cort::dds::toEmbeddingsMessage(frame, r->stream().to_string(), "synthetic", rows)));
+    }
+  });
+
+  Child record(std::string(CORT_RECORD_BIN) + " -q -o " + (dir / "out").string() + " --expect-frames " + frames +
+                   domainArg(kDomain) + statsArg(dir / "record.json"),
+               dir / "record.log");
+  Child tracker(std::string(CORT_TRACKER_BIN) + " -q -c synthetic --embeddings" + lazy +
+                    " --reid-wait-ms 10000 --wait-subscribers 1 --wait-timeout 30 --frames " + frames +
+                    domainArg(kDomain) + statsArg(dir / "tracker.json"),
+                dir / "tracker.log");
+  const auto replay = runCommand(std::string(CORT_REPLAY_BIN) + " " + (dir / "scene" / "detections.txt").string() +
+                                 " -c synthetic -q --max-speed --wait-timeout 30" + domainArg(kDomain));
+  EXPECT_EQ(replay.exit_code, 0) << replay.output;
+  EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
+  EXPECT_EQ(record.wait(60s), 0) << record.log();
+  done = true;
+  reid.join();
+  EXPECT_EQ(readFile(dir / "out" / "scene.txt"), readFile(dir / "track.txt")) << tracker.log();
+  const auto tracked = readStats(dir / "tracker.json");
+  EXPECT_EQ(count(tracked, "frames"), seq.frames.size());
+  EXPECT_EQ(count(tracked, "reid_timeouts"), 0u) << tracked.dump();
+  EXPECT_EQ(count(tracked, "reid_mismatched"), 0u);
+  EXPECT_EQ(count(tracked, "reid_requests"), requests_seen);
+  // The rows asked for over DDS, frame by frame, are those the core asks for offline.
+  auto config = cort::config::parseConfig(*cort::config::presetYaml("synthetic"), "preset synthetic",
+                                          {"reid.mode=lazy", "reid.refresh_period=10"});
+  cort::applyMode(config.tracker, config.mode);
+  cort::Tracker offline_tracker(config.tracker);
+  for (cort::Frame f : seq.frames) {
+    const std::vector<int> rows = offline_tracker.prepare(f, cort::embeddingNeed(f.number, 10));
+    if (!rows.empty() || asked_rows.count(f.number)) {
+      EXPECT_EQ(asked_rows[f.number], rows) << "frame " << f.number;
+      if (asked_rows[f.number] != rows) break;
+    }
+    cort::keepOnlyEmbeddings(f, rows);
+    offline_tracker.step(f);
+  }
+  // The rows asked for over DDS are those cort-track used.
+  const auto offline = readStats(dir / "track.json");
+  EXPECT_EQ(asked, offline["modes"][0]["embeddings"].get<std::uint64_t>());
+  std::uint64_t detections = 0;
+  for (const auto& f : seq.frames) detections += f.detections.size();
+  EXPECT_LT(2 * asked, detections);
 }
 
 // A 3000-frame scene replayed at full speed into cort-tracker (plus `tracker_args`), whose tracks

@@ -77,11 +77,13 @@ Tracks lazy(const TrackerConfig& c, const io::DetectionSequence& seq, int refres
   Tracker t(c);
   Tracks out;
   std::size_t used_sum = 0;
-  for (Frame f : seq.frames) {
+  for (const Frame& given : seq.frames) {
+    // As over DDS: no embedding is there before prepare(); then only the asked-for rows are.
+    Frame f = given;
+    f.embeddings.setConstant(absent_value);
     const std::vector<int>& rows = t.prepare(f, embeddingNeed(f.number, refresh));
+    for (int r : rows) f.embeddings.row(r) = given.embeddings.row(r);
     keepOnlyEmbeddings(f, rows);
-    for (std::size_t i = 0; i < f.detections.size(); ++i)
-      if (!f.hasEmbedding(i)) f.embeddings.row(static_cast<Eigen::Index>(i)).setConstant(absent_value);
     used_sum += rows.size();
     out.push_back(t.step(f).tracks);
   }
@@ -229,6 +231,17 @@ TEST(LazyReid, AfterPrepareBadEmbeddingsAreAbsentNotRefused) {
   u.prepare(g);
   g.number = 7;
   EXPECT_THROW(u.step(g), std::logic_error);
+}
+
+TEST(LazyReid, AGroupWithoutStageTwoAsksForNothing) {
+  const auto scene = busyScene(6, 30);
+  TrackerConfig c = baseConfig();
+  applyMode(c, TrackerMode::IouOnly);
+  Tracker t(c);
+  for (const Frame& f : scene.detections.frames) {
+    EXPECT_TRUE(t.prepare(f, EmbeddingNeed::All).empty());
+    t.step(f);
+  }
 }
 
 TEST(LazyReid, RefreshFramesAreMultiplesOfThePeriod) {

@@ -119,6 +119,10 @@ void ClassSolver::beginFrame(const Frame& frame, const std::vector<int>& detecti
 
 void ClassSolver::endFrame(const Frame& frame) {
   auto start = Clock::now();
+  // Stage 1's matches take their embeddings now (after prepare the frame has them only now).
+  // Stage 2 reads only unmatched tracks' histories, so this order changes nothing eagerly.
+  for (Track& t : tracks_)
+    if (t.stage == MatchStage::Geometry) pushEmbedding(t, frame, t.detection_index);
   if (stage2_.enabled && frame.hasEmbeddings() && !open_tracks_.empty() &&
       !open_detections_.empty()) {
     matchAppearance(frame, high_);
@@ -192,8 +196,9 @@ void ClassSolver::matchGeometry(const Frame& frame, const std::vector<int>& dete
     fillBoxCosts(stage1_.metric, track_boxes_, detection_boxes_, cost_);
     const Assignment result = assignment_->solve(cost_, stage1_.max_cost);
     for (const auto& [row, col] : result.matches) {
+      // The embedding comes in endFrame: with lazy re-ID it is not there yet.
       applyMatch(tracks_[static_cast<std::size_t>(row)], frame, detections[static_cast<std::size_t>(col)],
-                 MatchStage::Geometry);
+                 MatchStage::Geometry, /*push_embedding=*/false);
       detection_taken_[static_cast<std::size_t>(col)] = 1;
     }
     timings_.stage1_matches = static_cast<int>(result.matches.size());
@@ -266,7 +271,7 @@ void ClassSolver::recoverWithLowScores(const Frame& frame) {
   timings_.recovery_matches = static_cast<int>(result.matches.size());
 }
 
-void ClassSolver::applyMatch(Track& track, const Frame& frame, int detection, MatchStage stage) {
+void ClassSolver::applyMatch(Track& track, const Frame& frame, int detection, MatchStage stage, bool push_embedding) {
   const Detection& det = frame.detections[static_cast<std::size_t>(detection)];
   const std::uint32_t missed = track.lifecycle.misses();
   if (reupdate_ && missed > 0) {
@@ -290,6 +295,10 @@ void ClassSolver::applyMatch(Track& track, const Frame& frame, int detection, Ma
   track.last_score = det.score;
   track.detection_index = detection;
   track.stage = stage;
+  if (push_embedding) pushEmbedding(track, frame, detection);
+}
+
+void ClassSolver::pushEmbedding(Track& track, const Frame& frame, int detection) {
   // An absent embedding (lazy re-ID did not ask for it) leaves the history as it was.
   if (frame.hasEmbedding(static_cast<std::size_t>(detection))) {
     const int dim = static_cast<int>(frame.embeddings.cols());

@@ -46,7 +46,9 @@ Tracker::Tracker(const TrackerConfig& config, Executor* executor)
   executor_ = executor;
   // Each group's solver runs with the group's own parameters (its overrides applied).
   for (std::size_t g = 0; g < groups_.size(); ++g) {
-    lowest_scores_.push_back(lowestSolvedScore(groupConfig(config_, groups_.groups()[g])));
+    const TrackerConfig group_config = groupConfig(config_, groups_.groups()[g]);
+    lowest_scores_.push_back(lowestSolvedScore(group_config));
+    uses_embeddings_.push_back(group_config.stage2.enabled ? 1 : 0);
     solvers_.push_back(makeLocalSolver(g));
   }
   reports_.resize(groups_.size(), nullptr);
@@ -224,6 +226,7 @@ const std::vector<int>& Tracker::prepare(const Frame& frame, EmbeddingNeed need)
   needed_.clear();
   for (std::size_t task = 0; task < active_.size(); ++task) {
     const auto g = static_cast<std::size_t>(active_[task]);
+    if (!uses_embeddings_[g]) continue;  // stage 2 off: its embeddings would never be read
     const std::vector<int>* open = open_[task];
     const std::vector<int>& wanted = (need == EmbeddingNeed::All || open == nullptr) ? group_detections_[g] : *open;
     needed_.insert(needed_.end(), wanted.begin(), wanted.end());

@@ -73,7 +73,9 @@ class ClassSolver final : public GroupSolver {
   void matchGeometry(const Frame& frame, const std::vector<int>& detections);
   void matchAppearance(const Frame& frame, const std::vector<int>& detections);
   void recoverWithLowScores(const Frame& frame);
-  void applyMatch(Track& track, const Frame& frame, int detection, MatchStage stage);
+  void applyMatch(Track& track, const Frame& frame, int detection, MatchStage stage, bool push_embedding = true);
+  // Appends detection's embedding to the track's history when the frame has it.
+  void pushEmbedding(Track& track, const Frame& frame, int detection);
   void finishFrame(const Frame& frame, const std::vector<int>& detections);
   TrackReport report(const Track& track) const;
   std::size_t positionInGroup(ClassId id) const;

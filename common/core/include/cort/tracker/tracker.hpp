@@ -74,7 +74,7 @@ class Tracker {
   // Lazy re-ID splits the step in two. prepare(frame) validates and refuses the frame as step()
   // does, except its embeddings (a refused frame changes nothing), and runs, per group, gap
   // bridging, predict and stage 1; it returns the frame-level detection indices (ascending)
-  // whose embeddings the rest of the frame can use, valid until the next prepare() or step().
+  // whose embeddings the rest of the frame can use (none of a group whose stage 2 is off), valid until the next prepare() or step().
   // The caller then fills those rows of frame.embeddings (frame.embedded marks which rows are
   // there; an unfilled row is never read) and calls step(frame) with the same frame, which
   // finishes it. After prepare(), step() refuses nothing: an invalid present row (NaN or
@@ -124,6 +124,7 @@ class Tracker {
   ClassGroups groups_;
   std::vector<std::unique_ptr<GroupSolver>> solvers_;
   std::vector<double> lowest_scores_;  // per group: lowestSolvedScore() of its parameters
+  std::vector<char> uses_embeddings_;  // per group: stage 2 on (prepare() asks for nothing otherwise)
   std::vector<const std::vector<TrackReport>*> reports_;  // per group: of its last step
   // Per group: tracks of a solver replaceGroupSolver removed, reported Deleted in the next step.
   std::vector<std::vector<TrackReport>> removed_;
