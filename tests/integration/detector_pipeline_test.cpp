@@ -36,6 +36,9 @@ namespace {
 constexpr int kFrames = 200;
 // Lazy re-ID may lose at most this much IDF1 (a fraction) per class against eager on the clip.
 constexpr double kLazyIdf1Margin = 0.03;
+// No refresh: on this clip refreshed histories (periods 5 and 10) cost 15 pedestrian IDF1
+// points (docs/results.md); refresh period 1 is eager exactly.
+constexpr int kLazyRefresh = 0;
 
 // The KITTI scores of DIR/out against DIR/clip/gt.txt (cort-eval --json).
 nlohmann::json scoresOf(const fs::path& dir) {
@@ -142,7 +145,8 @@ TEST(DetectorPipeline, WithReidEveryDetectionGetsItsEmbeddingAndStageTwoRuns) {
 // DIR/clip, eager or lazy (--set reid.mode=lazy, cort-reid --mode lazy); the stats in DIR.
 void runReidPipeline(const fs::path& dir, int domain, bool lazy) {
   ChildProcess record(recordCommand(dir, domain), dir / "record.log");
-  const std::string lazy_tracker = lazy ? " --set reid.mode=lazy --set reid.refresh_period=10 --reid-wait-ms 2000" : "";
+  const std::string lazy_tracker =
+      lazy ? " --set reid.mode=lazy --set reid.refresh_period=" + std::to_string(kLazyRefresh) + " --reid-wait-ms 2000" : "";
   ChildProcess tracker(std::string(CORT_TRACKER_BIN) + " -q -c synthetic --embeddings --join-wait-ms 2000" + lazy_tracker +
                            " --wait-subscribers 1 --wait-timeout 30 --frames " + std::to_string(kFrames) +
                            domainArg(domain) + statsArg(dir / "tracker.json"),
@@ -167,9 +171,9 @@ double idf1(const nlohmann::json& scores, const char* cls) {
 
 }  // namespace
 
-// The margin of the last assertion: lazy re-ID keeps a track's history at its birth and stage-2
-// views between refreshes (every 10 frames), so its stage 2 compares against older views than
-// eager's; measured on this clip (docs/results.md): eager and lazy IDF1 within 1 point.
+// The margin of the last assertion: lazy re-ID without refresh keeps a track's history at its
+// birth and stage-2 views, so its stage 2 compares against older views than eager's; measured on
+// this clip (docs/results.md): eager and lazy IDF1 within 0.4 points.
 TEST(DetectorPipeline, LazyReidComputesFarFewerEmbeddingsThanEagerAndKeepsTheIdentities) {
   const fs::path eager_dir = scratchDir("reid-eager"), lazy_dir = scratchDir("reid-lazy");
   for (const fs::path& dir : {eager_dir, lazy_dir}) {
