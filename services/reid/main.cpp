@@ -43,10 +43,18 @@ prints the result.
                to onnx.input_size, normalised by onnx.mean and onnx.std, run onnx.batch at a
                time; the output [N, D] or [N, D, 1, 1] is L2-normalised here. Model "onnx:FILE".
 
+mode: lazy (--mode lazy; re-ID only when needed, as in the paper): joined frames wait here (64
+per stream) and only the detections cort-tracker asks for on cort/embedding_requests (its key
+reid.mode: lazy) are embedded; the answer lists them in detection_index. A request whose frame
+is not here and never will be is answered with an empty EmbeddingFrame (counted:
+requests_without_frame); one whose indices do not fit it is not answered (invalid_requests).
+docs/dds-interface.md has the protocol. limits.max_per_class embeds at most N detections of a
+class per frame, its highest scores, in either mode (the others counted: limited).
+
 Bounded: 64 unjoined frames per stream on each side (the oldest go, counted: unjoined), and
 --max-streams streams. An end_of_stream ends a stream here too. --stats FILE writes frames,
-embeddings, unjoined, invalid_images, invalid_detections, refused_streams and the mean ms per
-frame to decode, crop and embed.
+embeddings, unjoined, invalid_images, invalid_detections, refused_streams, the request counts
+(lazy) and the mean ms per frame to decode, crop and embed.
 
 Domain: --domain, else CORT_DOMAIN_ID, else 0. Security: --security DIR, else CORT_SECURITY.
 Exit status: 0 on success (also --help, --version), 1 on a bad configuration or model or a DDS
@@ -70,7 +78,8 @@ int main(int argc, char** argv) {
        {std::tuple{"--stripes", "hsv.stripes", "hsv-stripes: horizontal stripes"},
         std::tuple{"--hue-bins", "hsv.hue_bins", "hsv-stripes: hue bins per stripe"},
         std::tuple{"--value-bins", "hsv.value_bins", "hsv-stripes: value bins per stripe"},
-        std::tuple{"--image-reliability", "images.reliability", "cort/images reader: reliable or best-effort"}}) {
+        std::tuple{"--image-reliability", "images.reliability", "cort/images reader: reliable or best-effort"},
+        std::tuple{"--mode", "mode", "eager: embed every detection; lazy: only those cort-tracker asks for"}}) {
     app.add_option_function<std::string>(
         name, [&shortcuts, key = std::string(key)](const std::string& v) { shortcuts.push_back(key + "=" + v); },
         std::string(help) + " (--set " + key + ")");
@@ -96,12 +105,19 @@ int main(int argc, char** argv) {
     options.progress = !common.quiet;
     cort::dds::installShutdownHandlers();
     app::StatsFile stats(common.stats_path, "cort-reid");
+    const bool lazy = options.mode == reid::ReidMode::Lazy;
     reid::ReidNode node(std::move(options));
     node.run();
     const reid::ReidSummary& s = node.summary();
-    std::printf("embedded %llu detections in %llu frames (%.2f ms per frame); %llu unjoined, %llu invalid images\n",
+    std::printf("embedded %llu detections in %llu frames (%.2f ms per frame); %llu unjoined, %llu invalid images",
                 static_cast<unsigned long long>(s.embeddings), static_cast<unsigned long long>(s.frames), s.embed_ms,
                 static_cast<unsigned long long>(s.unjoined), static_cast<unsigned long long>(s.invalid_images));
+    if (lazy)
+      std::printf("; %llu requests (%llu answered, %llu without frame, %llu invalid)",
+                  static_cast<unsigned long long>(s.requests), static_cast<unsigned long long>(s.requests_answered),
+                  static_cast<unsigned long long>(s.requests_without_frame), static_cast<unsigned long long>(s.invalid_requests));
+    if (s.limited > 0) std::printf("; %llu over limits.max_per_class", static_cast<unsigned long long>(s.limited));
+    std::printf("\n");
     std::fflush(stdout);
     stats.write(reid::toJson(s));
     if (s.interrupted) {

@@ -22,11 +22,8 @@ void applyReidConfig(const config::OptionValues& v, ReidNodeOptions& o) {
   o.image_reliability =
       textOption(v, "images.reliability") == "best-effort" ? dds::Reliability::BestEffort : dds::Reliability::Reliable;
   if (e.backend == "onnx" && e.onnx.model.empty()) throw ConfigError("backend onnx needs onnx.model");
-  // A frame's embeddings have a row per detection (EmbeddingFrame), so a limit cannot leave rows
-  // out until the message can say which detections its rows are for.
-  if (!embeddingLimits(v).empty())
-    throw ConfigError("limits.max_per_class is not applied by this cort-reid yet (an EmbeddingFrame has a row per "
-                      "detection); leave it empty");
+  o.mode = textOption(v, "mode") == "lazy" ? ReidMode::Lazy : ReidMode::Eager;
+  o.limits = embeddingLimits(v);
 }
 
 ClassEmbeddingLimits embeddingLimits(const config::OptionValues& v) {

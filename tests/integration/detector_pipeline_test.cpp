@@ -10,10 +10,12 @@
 //
 // One clip, with occlusions and objects that leave and come back, goes through both; with re-ID
 // there must be fewer ID switches and a higher IDF1 (the figures are in docs/results.md, "The
-// camera pipeline on pixels").
+// camera pipeline on pixels"). And lazy re-ID against eager on a clip: cort-tracker (reid.mode
+// lazy) asks cort-reid --mode lazy for the detections stage 1 left unmatched only; far fewer
+// embeddings, about the same identities.
 //
-// DDS domains 226 and 228, on the loopback profile; every process is a child stopped by its
-// destructor.
+// DDS domains 226, 228, 60 and 61, on the loopback profile; every process is a child stopped by
+// its destructor.
 
 #include <algorithm>
 #include <filesystem>
@@ -35,6 +37,12 @@ using namespace cort::testing;
 namespace {
 
 constexpr int kFrames = 200;
+// Lazy re-ID may lose at most this much IDF1 (a fraction, pooled over car and pedestrian)
+// against eager on the clip.
+constexpr double kLazyIdf1Margin = 0.03;
+// No refresh: on this clip refreshed histories (periods 5 and 10) cost 15 pedestrian IDF1
+// points (docs/results.md); refresh period 1 is eager exactly.
+constexpr int kLazyRefresh = 0;
 
 // The KITTI scores of DIR/out against DIR/clip/gt.txt (cort-eval --json).
 nlohmann::json scoresOf(const fs::path& dir) {
@@ -112,17 +120,21 @@ nlohmann::json runIouOnly(const fs::path& dir, int domain) {
   return scoresOf(dir);
 }
 
-// The same with cort-reid: cort-detector --publish-images -> cort-reid -> cort-tracker
-// --embeddings -> cort-record, scored.
-nlohmann::json runWithReid(const fs::path& dir, int domain) {
+// cort-detector --publish-images -> cort-reid -> cort-tracker --embeddings -> cort-record on
+// DIR/clip, eager or lazy (--set reid.mode=lazy, cort-reid --mode lazy); the stats in DIR.
+void runReidPipeline(const fs::path& dir, int domain, bool lazy) {
   ShmCleanup cleanup(domain);
   ChildProcess record(recordCommand(dir, domain), dir / "record.log");
-  ChildProcess tracker(std::string(CORT_TRACKER_BIN) + " -q -c synthetic --embeddings --join-wait-ms 10000 "
-                           "--wait-subscribers 1 --wait-timeout 30 --frames " + std::to_string(kFrames) +
+  const std::string lazy_tracker =
+      lazy ? " --set reid.mode=lazy --set reid.refresh_period=" + std::to_string(kLazyRefresh) + " --reid-wait-ms 2000" : "";
+  ChildProcess tracker(std::string(CORT_TRACKER_BIN) + " -q -c synthetic --embeddings --join-wait-ms 10000" + lazy_tracker +
+                           " --wait-subscribers 1 --wait-timeout 30 --frames " + std::to_string(kFrames) +
                            domainArg(domain) + statsArg(dir / "tracker.json"),
                        dir / "tracker.log");
-  ChildProcess reid(std::string(CORT_REID_BIN) + " -q --frames " + std::to_string(kFrames) + domainArg(domain) +
-                        statsArg(dir / "reid.json"),
+  // Lazy cort-reid publishes only the answers: it ends on its idle timeout, not a frame count.
+  ChildProcess reid(std::string(CORT_REID_BIN) + " -q" +
+                        (lazy ? std::string(" --mode lazy --idle-timeout 5") : " --frames " + std::to_string(kFrames)) +
+                        domainArg(domain) + statsArg(dir / "reid.json"),
                     dir / "reid.log");
   // Two readers of cort/detections (the tracker and cort-reid) and cort-reid's of cort/images.
   // At a camera's pace (20 frames/s): unpaced on a loaded machine, the detector ran ahead of
@@ -136,7 +148,11 @@ nlohmann::json runWithReid(const fs::path& dir, int domain) {
   EXPECT_EQ(reid.wait(60s), 0) << reid.log();
   EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
   EXPECT_EQ(record.wait(60s), 0) << record.log();
+}
 
+// The eager pipeline, run, checked and scored.
+nlohmann::json runWithReid(const fs::path& dir, int domain) {
+  runReidPipeline(dir, domain, /*lazy=*/false);
   const auto detected = readStats(dir / "detector.json");
   const auto embedded = readStats(dir / "reid.json");
   const auto tracked = readStats(dir / "tracker.json");
@@ -178,4 +194,51 @@ TEST(DetectorPipeline, WithReidFewerIdSwitchesAndAHigherIdf1ThanIouOnlyOnAClipWi
   EXPECT_GT(b.idf1, a.idf1);
 }
 
+double idf1(const nlohmann::json& scores, const char* cls) {
+  return scores["classes"][cls]["COMBINED_SEQ"]["Identity"]["IDF1"].get<double>();
+}
+
 }  // namespace
+
+// The margin of the last assertion: lazy re-ID without refresh keeps a track's history at its
+// birth and stage-2 views, so its stage 2 compares against older views than eager's; measured on
+// the re-entry clip (docs/results.md): pooled IDF1 eager 59.5, lazy 57.5.
+TEST(DetectorPipeline, LazyReidComputesFarFewerEmbeddingsThanEagerAndKeepsTheIdentities) {
+  const fs::path eager_dir = scratchDir("reid-eager"), lazy_dir = scratchDir("reid-lazy");
+  const auto synth = renderClip(eager_dir);
+  ASSERT_EQ(synth.exit_code, 0) << synth.output;
+  fs::create_directory_symlink(eager_dir / "clip", lazy_dir / "clip");
+  runReidPipeline(eager_dir, 60, /*lazy=*/false);
+  runReidPipeline(lazy_dir, 61, /*lazy=*/true);
+  const auto eager = readStats(eager_dir / "reid.json"), lazy = readStats(lazy_dir / "reid.json");
+  const auto eager_tracked = readStats(eager_dir / "tracker.json"), lazy_tracked = readStats(lazy_dir / "tracker.json");
+  // The motion detector is deterministic: both runs see the same detections.
+  EXPECT_EQ(count(readStats(eager_dir / "detector.json"), "detections"),
+            count(readStats(lazy_dir / "detector.json"), "detections"));
+  EXPECT_EQ(count(lazy_tracked, "frames"), static_cast<std::uint64_t>(kFrames));
+  EXPECT_EQ(count(readStats(lazy_dir / "record.json"), "frames"), static_cast<std::uint64_t>(kFrames));
+  EXPECT_TRUE(lazy_tracked.value("lazy_reid", false));
+  // Every request answered in time with exactly the rows asked for.
+  for (const char* bad : {"reid_timeouts", "reid_mismatched", "invalid_embeddings", "invalid_frames"})
+    EXPECT_EQ(count(lazy_tracked, bad), 0u) << bad << ": " << lazy_tracked.dump();
+  EXPECT_EQ(count(lazy, "requests"), count(lazy_tracked, "reid_requests")) << lazy.dump();
+  EXPECT_EQ(count(lazy, "requests_answered"), count(lazy, "requests"));
+  EXPECT_EQ(count(lazy, "embeddings"), count(lazy_tracked, "reid_requested"));
+  // Far fewer embeddings computed.
+  EXPECT_GT(count(lazy, "embeddings"), 0u);
+  EXPECT_LT(2 * count(lazy, "embeddings"), count(eager, "embeddings")) << "eager " << eager.dump() << "\nlazy " << lazy.dump();
+  const nlohmann::json eager_scores = scoresOf(eager_dir), lazy_scores = scoresOf(lazy_dir);
+  std::cout << "embeddings: eager " << count(eager, "embeddings") << ", lazy " << count(lazy, "embeddings") << "\n"
+            << "IDF1 car eager " << idf1(eager_scores, "car") << " lazy " << idf1(lazy_scores, "car")
+            << ", pedestrian eager " << idf1(eager_scores, "pedestrian") << " lazy " << idf1(lazy_scores, "pedestrian")
+            << "\nstep p50/p99 us eager " << eager_tracked.value("step_p50_us", 0.0) << "/" << eager_tracked.value("step_p99_us", 0.0)
+            << " lazy " << lazy_tracked.value("step_p50_us", 0.0) << "/" << lazy_tracked.value("step_p99_us", 0.0)
+            << ", reid wait p50/p99 us " << lazy_tracked.value("reid_wait_p50_us", 0.0) << "/"
+            << lazy_tracked.value("reid_wait_p99_us", 0.0) << "\n";
+  // Pooled over both classes: per class, lazy moved identity errors between the classes (on the
+  // re-entry clip: car IDF1 +8.8, pedestrian -8.6 points), the total barely.
+  const Identities e = identitiesOf(eager_scores), l = identitiesOf(lazy_scores);
+  std::cout << "IDF1 pooled eager " << 100 * e.idf1 << " lazy " << 100 * l.idf1 << "; IDSW eager " << e.idsw << " lazy "
+            << l.idsw << "\n";
+  EXPECT_GT(l.idf1, e.idf1 - kLazyIdf1Margin);
+}

@@ -132,9 +132,8 @@ TEST(ReidConfig, ErrorsNameTheFileLineAndKey) {
     return applyError<reid::ReidNodeOptions>(t, yaml, reid::applyReidConfig);
   };
   EXPECT_EQ(applied("backend: onnx\n"), "backend onnx needs onnx.model");
-  EXPECT_NE(applied("limits: {max_per_class: {Pedestrian: 4}}\n").find("limits.max_per_class is not applied"),
-            std::string::npos);
-  // What it will be applied as, once it is (selectForEmbedding):
+  EXPECT_EQ(applied("limits: {max_per_class: {Pedestrian: 4}}\n"), "");  // applied (reid_limits_test)
+  // What it is applied as (selectForEmbedding's limits):
   EXPECT_EQ(reid::embeddingLimits(parseOptions(t, "limits: {max_per_class: {Pedestrian: 4, Car: 0}}\n", "f.yaml")),
             (reid::ClassEmbeddingLimits{{"Car", 0}, {"Pedestrian", 4}}));
 }

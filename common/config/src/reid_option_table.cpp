@@ -33,6 +33,10 @@ OptionTable makeTable() {
   };
   t.keys = {
       choice("backend", {"hsv-stripes", "onnx"}, "The embedding backend: its section below."),
+      choice("mode", {"eager", "lazy"},
+             "`eager`: every detection of every frame is embedded; `lazy` (re-ID only when needed, as in the paper): "
+             "only the detections cort-tracker asks for on cort/embedding_requests (its `reid.mode: lazy`), "
+             "docs/dds-interface.md \"Lazy re-ID\"."),
 
       integer("hsv.stripes", 6, atLeast(1), atMost(64), "Horizontal stripes."),
       integer("hsv.hue_bins", 8, atLeast(1), atMost(64), "Hue bins per stripe."),
@@ -56,8 +60,9 @@ OptionTable makeTable() {
       counts("limits.max_per_class", atLeast(0), kNone,
              "Class → the most embeddings of that class per frame, e.g. `{Pedestrian: 20}`: its highest-scored "
              "detections are embedded and the others are not, so the tracker matches those on geometry alone. "
-             "Classes not named are not limited. Not applied by cort-reid yet (an EmbeddingFrame has a row per "
-             "detection): a non-empty value is an error."),
+             "Classes not named are not limited; names are those of the frame's class table. In lazy mode the "
+             "limit applies to the detections asked for. The frame's EmbeddingFrame lists its rows "
+             "(detection_index); those left out are counted (`limited`)."),
   };
   return t;
 }
