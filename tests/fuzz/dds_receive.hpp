@@ -26,6 +26,7 @@ namespace cort::fuzz {
 template <typename Message> struct GeneratedType;
 template <> struct GeneratedType<msg::DetectionFrame> { using type = msg::DetectionFramePubSubType; };
 template <> struct GeneratedType<msg::EmbeddingFrame> { using type = msg::EmbeddingFramePubSubType; };
+template <> struct GeneratedType<msg::EmbeddingRequest> { using type = msg::EmbeddingRequestPubSubType; };
 template <> struct GeneratedType<msg::TrackFrame> { using type = msg::TrackFramePubSubType; };
 template <> struct GeneratedType<msg::TrackerConfiguration> { using type = msg::TrackerConfigurationPubSubType; };
 template <> struct GeneratedType<msg::GroupFrame> { using type = msg::GroupFramePubSubType; };

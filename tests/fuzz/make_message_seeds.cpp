@@ -135,6 +135,11 @@ int main(int argc, char** argv) {
     status.frames_solved(42);
     status.active(true);
     writeSeed("msg_solver_status_fuzz", "active", serialize<msg::SolverStatusPubSubType>(status));
+
+    // A lazy tracker's request for detections 0, 2 and 5 of a frame of 8 (the first byte).
+    writeSeed("msg_embedding_request_fuzz", "three-of-eight",
+              std::string(1, '\x08') +
+                  serialize<msg::EmbeddingRequestPubSubType>(dds::toEmbeddingRequest("cam", 7, {0, 2, 5})));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "make_message_seeds: %s\n", e.what());
     return 1;
