@@ -63,8 +63,6 @@ target_link_libraries(scene_reentry_test PRIVATE cort_synth_render)
 add_dependencies(scene_reentry_test cort-synth)
 cort_add_test(fuzz_findings_test unit/fuzz_findings_test.cpp)
 # Class groups against per-class splitting on a scene whose classes flicker (cort-synth, cort-track, cort-eval).
-cort_add_test(class_groups_flicker_test integration/class_groups_flicker_test.cpp)
-add_dependencies(class_groups_flicker_test cort-track cort-synth cort-eval)
 cort_add_test(golden_test integration/golden_test.cpp)
 cort_add_test(cort_track_cli_test integration/cort_track_cli_test.cpp)
 add_dependencies(cort_track_cli_test cort-track cort-synth)
@@ -180,6 +178,15 @@ if(TARGET cort_dds)
   target_compile_definitions(cort_view_test PRIVATE CORT_VIEW_BIN="$<TARGET_FILE:cort-view>")
   add_dependencies(cort_view_test cort-view cort-synth)
   # Bad input to the camera pipeline over DDS: a source dying mid-stream (cort-detector ->
+  # Class groups against per-class splitting under class flicker, offline (cort-track) and over
+  # DDS processes (cort-replay -> cort-tracker -> cort-record, domains 78 and 79).
+  cort_add_test(class_groups_flicker_test integration/class_groups_flicker_test.cpp)
+  target_link_libraries(class_groups_flicker_test PRIVATE cort_dds)
+  target_compile_definitions(class_groups_flicker_test PRIVATE
+    CORT_REPLAY_BIN="$<TARGET_FILE:cort-replay>"
+    CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"
+    CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>")
+  add_dependencies(class_groups_flicker_test cort-track cort-synth cort-eval cort-replay cort-record cort-tracker)
   # cort-reid's limits.max_per_class over DDS (domain 64).
   cort_add_test(reid_limits_test integration/reid_limits_test.cpp)
   target_link_libraries(reid_limits_test PRIVATE cort_vision_dds opencv_core)

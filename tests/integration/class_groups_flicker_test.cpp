@@ -6,6 +6,11 @@
 // dies); the group keeps one track and reports the voted class. So for cars the group gives fewer
 // ID switches and a higher IDF1. Tracking is deterministic: the figures are exact (printed, and in
 // docs/results.md "Class groups under class flicker").
+//
+// The same over DDS processes (cort-replay -> cort-tracker --groups -> cort-record, domains 78
+// and 79, on the loopback profile): the recorded tracks score as the offline ones do. (On
+// rendered pixels the motion detector's Pedestrian/Cyclist flicker gave no such gain: measured,
+// docs/results.md.)
 
 #include <filesystem>
 #include <fstream>
@@ -15,9 +20,12 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "integration/child_process.hpp"
+#include "integration/dds_pipeline.hpp"
 #include "integration/run_command.hpp"
 
 namespace fs = std::filesystem;
+using namespace std::chrono_literals;
 using namespace cort::testing;
 
 namespace {
@@ -35,13 +43,9 @@ struct Scores {
   long idsw, ids;
 };
 
-// cort-track on DIR/scene with `options`, scored against DIR/scene/gt.txt.
-Scores trackAndScore(const fs::path& dir, const std::string& name, const std::string& options) {
+// DIR/NAME/scene.txt scored for cars against DIR/gt (cort-eval, KITTI).
+Scores score(const fs::path& dir, const std::string& name) {
   const fs::path out = dir / name;
-  fs::create_directories(out);
-  const auto track = runCommand(std::string(CORT_TRACK_BIN) + " " + (dir / "scene" / "detections.txt").string() +
-                                " -c kitti " + kOnline + " -q " + options + " -o " + (out / "scene.txt").string());
-  EXPECT_EQ(track.exit_code, 0) << track.output;
   const auto eval = runCommand(std::string(CORT_EVAL_BIN) + " --benchmark kitti --gt " + (dir / "gt").string() +
                                " --tracker " + out.string() + " -q --json " + (out / "eval.json").string());
   EXPECT_EQ(eval.exit_code, 0) << eval.output;
@@ -54,8 +58,39 @@ Scores trackAndScore(const fs::path& dir, const std::string& name, const std::st
   return s;
 }
 
-TEST(ClassGroupsUnderFlicker, ACarVanGroupKeepsMoreIdentitiesThanPerClassSplitting) {
-  const fs::path dir = scratchDir("class-groups-flicker");
+// cort-track on DIR/scene with `options` into DIR/NAME, scored.
+Scores trackAndScore(const fs::path& dir, const std::string& name, const std::string& options) {
+  const fs::path out = dir / name;
+  fs::create_directories(out);
+  const auto track = runCommand(std::string(CORT_TRACK_BIN) + " " + (dir / "scene" / "detections.txt").string() +
+                                " -c kitti " + kOnline + " -q " + options + " -o " + (out / "scene.txt").string());
+  EXPECT_EQ(track.exit_code, 0) << track.output;
+  return score(dir, name);
+}
+
+// The same over DDS: cort-replay of DIR/scene -> cort-tracker with `options` -> cort-record into
+// DIR/NAME (stream 'scene': DIR/NAME/scene.txt), scored.
+Scores trackOverDdsAndScore(const fs::path& dir, const std::string& name, const std::string& options, int domain) {
+  const fs::path out = dir / name;
+  ShmCleanup cleanup(domain);
+  const std::string frames = std::to_string(kFrames);
+  ChildProcess record(std::string(CORT_RECORD_BIN) + " -q -o " + out.string() + " --expect-frames " + frames +
+                          domainArg(domain) + statsArg(dir / (name + "-record.json")),
+                      dir / (name + "-record.log"));
+  ChildProcess tracker(std::string(CORT_TRACKER_BIN) + " -q -c kitti " + kOnline + " " + options +
+                           " --wait-subscribers 1 --wait-timeout 30 --frames " + frames + domainArg(domain),
+                       dir / (name + "-tracker.log"));
+  const auto replay = runCommand(std::string(CORT_REPLAY_BIN) + " " + (dir / "scene" / "detections.txt").string() +
+                                 " -c kitti -q --max-speed --wait-timeout 30" + domainArg(domain));
+  EXPECT_EQ(replay.exit_code, 0) << replay.output;
+  EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
+  EXPECT_EQ(record.wait(60s), 0) << record.log();
+  EXPECT_EQ(count(readStats(dir / (name + "-record.json")), "frames"), static_cast<std::uint64_t>(kFrames));
+  return score(dir, name);
+}
+
+// DIR/scene (the flickering scene) and DIR/gt (its ground truth, KITTI layout).
+void writeScene(const fs::path& dir) {
   const auto synth = runCommand(std::string(CORT_SYNTH_BIN) + " --classes Car,Van,Pedestrian --objects 4,2,3 --frames " +
                                 std::to_string(kFrames) + " --flicker Car:Van,Van:Car --flicker-rate 0.3 "
                                 "--embedding-dim 0 --seed 7 --output " + (dir / "scene").string());
@@ -63,15 +98,32 @@ TEST(ClassGroupsUnderFlicker, ACarVanGroupKeepsMoreIdentitiesThanPerClassSplitti
   fs::create_directories(dir / "gt");
   fs::copy_file(dir / "scene" / "gt.txt", dir / "gt" / "scene.txt", fs::copy_options::overwrite_existing);
   std::ofstream(dir / "gt" / "evaluate_tracking.seqmap.training") << "scene empty 0 " << kFrames << "\n";
+}
 
-  const Scores per_class = trackAndScore(dir, "per-class", "--groups per-class");
-  const Scores grouped = trackAndScore(dir, "car-van", "--groups Car+Van");
-  // Measured: per class IDF1 63.3, HOTA 49.8, IDSW 7, 13 ids; Car+Van IDF1 80.3, HOTA 73.1,
-  // IDSW 2, 9 ids (the scene has 7 cars).
+// The group keeps more identities than per-class splitting, by far.
+void expectGroupKeepsMoreIdentities(const Scores& per_class, const Scores& grouped) {
   EXPECT_LT(grouped.idsw, per_class.idsw);
   EXPECT_LT(grouped.ids, per_class.ids);
   EXPECT_GT(grouped.idf1, per_class.idf1 + 10.0);
   EXPECT_GT(grouped.hota, per_class.hota + 10.0);
+}
+
+TEST(ClassGroupsUnderFlicker, ACarVanGroupKeepsMoreIdentitiesThanPerClassSplitting) {
+  const fs::path dir = scratchDir("class-groups-flicker");
+  writeScene(dir);
+  const Scores per_class = trackAndScore(dir, "per-class", "--groups per-class");
+  const Scores grouped = trackAndScore(dir, "car-van", "--groups Car+Van");
+  // Measured: per class IDF1 63.3, HOTA 49.8, IDSW 7, 13 ids; Car+Van IDF1 80.3, HOTA 73.1,
+  // IDSW 2, 9 ids (the scene has 7 cars).
+  expectGroupKeepsMoreIdentities(per_class, grouped);
+}
+
+TEST(ClassGroupsUnderFlicker, OverDdsProcessesTheGroupKeepsMoreIdentitiesToo) {
+  const fs::path dir = scratchDir("class-groups-flicker-dds");
+  writeScene(dir);
+  const Scores per_class = trackOverDdsAndScore(dir, "per-class", "--groups per-class", 78);
+  const Scores grouped = trackOverDdsAndScore(dir, "car-van", "--groups Car+Van", 79);
+  expectGroupKeepsMoreIdentities(per_class, grouped);
 }
 
 }  // namespace
