@@ -163,7 +163,10 @@ void describe(const service::TrackerNode& node, const app::EffectiveConfig& effe
                 : config.reid.mode == ReidMode::Lazy
                     ? "lazy re-ID (wait " +
                           std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(options.reid_wait).count()) +
-                          " ms, refresh every " + std::to_string(config.reid.refresh_period) + " frames)"
+                          " ms, " +
+                          (config.reid.refresh_period > 0
+                               ? "refresh every " + std::to_string(config.reid.refresh_period) + " frames)"
+                               : std::string("no refresh)"))
                     : "embeddings (join wait " + std::to_string(join_wait_ms) + " ms)")
             << ", " << reliability << ", configuration " << config::formatFingerprint(node.configFingerprint())
             << " on " << cort::dds::topic::kTrackerConfig << "\n";
