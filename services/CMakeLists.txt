@@ -15,50 +15,33 @@ if(NOT fastcdr_FOUND OR NOT fastrtps_FOUND OR NOT FASTDDSGEN)
   return()
 endif()
 
-# --- cort_idl: the generated message types ---------------------------------------------------
-set(CORT_IDL_FILE ${PROJECT_SOURCE_DIR}/idl/cort.idl)
+# --- the generated message types: idl/NAME.idl -> library LIBRARY ---------------------------
 set(CORT_IDL_DIR ${CMAKE_CURRENT_BINARY_DIR}/idl)
-set(CORT_IDL_OUTPUTS
-  ${CORT_IDL_DIR}/cort.h
-  ${CORT_IDL_DIR}/cort.cxx
-  ${CORT_IDL_DIR}/cortPubSubTypes.h
-  ${CORT_IDL_DIR}/cortPubSubTypes.cxx)
-# -replace: without it fastddsgen keeps stale files and still exits 0.
-# No -typeobject: peers lacking the same type objects (the discovery server too) crash.
-add_custom_command(
-  OUTPUT ${CORT_IDL_OUTPUTS}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${CORT_IDL_DIR}
-  COMMAND ${FASTDDSGEN} -replace -d ${CORT_IDL_DIR} ${CORT_IDL_FILE}
-  DEPENDS ${CORT_IDL_FILE}
-  COMMENT "fastddsgen idl/cort.idl"
-  VERBATIM)
+function(cort_generate_idl name library)
+  set(idl ${PROJECT_SOURCE_DIR}/idl/${name}.idl)
+  set(out ${CORT_IDL_DIR}/${name})
+  # -replace: without it fastddsgen keeps stale files and still exits 0.
+  # No -typeobject: peers lacking the same type objects (the discovery server too) crash.
+  add_custom_command(
+    OUTPUT ${out}.h ${out}.cxx ${out}PubSubTypes.h ${out}PubSubTypes.cxx
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CORT_IDL_DIR}
+    COMMAND ${FASTDDSGEN} -replace -d ${CORT_IDL_DIR} ${idl}
+    DEPENDS ${idl}
+    COMMENT "fastddsgen idl/${name}.idl"
+    VERBATIM)
+  add_library(${library} STATIC ${out}.cxx ${out}PubSubTypes.cxx)
+  target_include_directories(${library} PUBLIC ${CORT_IDL_DIR})
+  target_link_libraries(${library} PUBLIC fastrtps fastcdr)
+  # Generated code is not ours to fix; keep our -Wall -Wextra -Wpedantic output about our code.
+  target_compile_options(${library} PRIVATE -w)
+  set_target_properties(${library} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
 
-add_library(cort_idl STATIC ${CORT_IDL_DIR}/cort.cxx ${CORT_IDL_DIR}/cortPubSubTypes.cxx)
-target_include_directories(cort_idl PUBLIC ${CORT_IDL_DIR})
-target_link_libraries(cort_idl PUBLIC fastrtps fastcdr)
-# Generated code is not ours to fix; keep our -Wall -Wextra -Wpedantic output about our code.
-target_compile_options(cort_idl PRIVATE -w)
-set_target_properties(cort_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
-
-# --- cort_shared_image_idl: the bounded, plain image type for data-sharing (idl/cort_shared_image.idl)
-# Its own file and library, so the other messages' generated code does not change with it.
-set(CORT_SHARED_IMAGE_IDL_FILE ${PROJECT_SOURCE_DIR}/idl/cort_shared_image.idl)
-set(CORT_SHARED_IMAGE_IDL_OUTPUTS
-  ${CORT_IDL_DIR}/cort_shared_image.h
-  ${CORT_IDL_DIR}/cort_shared_image.cxx
-  ${CORT_IDL_DIR}/cort_shared_imagePubSubTypes.h
-  ${CORT_IDL_DIR}/cort_shared_imagePubSubTypes.cxx)
-add_custom_command(
-  OUTPUT ${CORT_SHARED_IMAGE_IDL_OUTPUTS}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${CORT_IDL_DIR}
-  COMMAND ${FASTDDSGEN} -replace -d ${CORT_IDL_DIR} ${CORT_SHARED_IMAGE_IDL_FILE}
-  DEPENDS ${CORT_SHARED_IMAGE_IDL_FILE}
-  COMMENT "fastddsgen idl/cort_shared_image.idl"
-  VERBATIM)
-add_library(cort_shared_image_idl STATIC ${CORT_IDL_DIR}/cort_shared_image.cxx ${CORT_IDL_DIR}/cort_shared_imagePubSubTypes.cxx)
-target_include_directories(cort_shared_image_idl PUBLIC ${CORT_IDL_DIR})
-target_link_libraries(cort_shared_image_idl PUBLIC fastrtps fastcdr)
-target_compile_options(cort_shared_image_idl PRIVATE -w)
+# cort_idl: CORT's messages (idl/cort.idl).
+cort_generate_idl(cort cort_idl)
+# cort_shared_image_idl: the bounded, plain image type for data-sharing, in its own file and
+# library, so the other messages' generated code does not change with it.
+cort_generate_idl(cort_shared_image cort_shared_image_idl)
 
 add_subdirectory(dds)
 add_subdirectory(examples/track_subscriber)

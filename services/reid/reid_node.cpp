@@ -218,8 +218,10 @@ void ReidNode::publish(const std::string& stream, std::int64_t frame, const msg:
     if (rows) chosen = *rows;
     else for (std::size_t k = 0; k < detections.detections().size(); ++k) chosen.push_back(static_cast<std::int32_t>(k));
   } else {
-    std::vector<Detection> candidates;
-    std::vector<std::int32_t> where;
+    std::vector<Detection>& candidates = candidates_scratch_;
+    std::vector<std::int32_t>& where = where_scratch_;
+    candidates.clear();
+    where.clear();
     const auto add = [&](std::size_t k) {
       const msg::Detection& d = detections.detections()[k];
       candidates.push_back(Detection{d.class_id(), d.score(), Box{}});
@@ -232,8 +234,8 @@ void ReidNode::publish(const std::string& stream, std::int64_t frame, const msg:
       chosen.push_back(where[c]);
     summary_.limited += skipped;
   }
-  std::vector<Box> boxes;
-  boxes.reserve(chosen.size());
+  std::vector<Box>& boxes = boxes_scratch_;
+  boxes.clear();
   for (std::int32_t r : chosen) {
     const auto& b = detections.detections()[static_cast<std::size_t>(r)].box();
     boxes.push_back(Box{b.x1(), b.y1(), b.x2(), b.y2()});

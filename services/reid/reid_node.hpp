@@ -123,7 +123,11 @@ class ReidNode {
   std::map<std::string, StreamState> streams_;
   ReidSummary summary_;
   double embed_ms_total_ = 0.0;
-  std::vector<std::int32_t> chosen_scratch_;  // publish(): the rows it embeds
+  // publish()'s per-frame scratch, kept to avoid allocating per frame: the rows it embeds, their
+  // boxes, and (with limits) the candidates for selectForEmbedding and their rows.
+  std::vector<std::int32_t> chosen_scratch_, where_scratch_;
+  std::vector<Box> boxes_scratch_;
+  std::vector<Detection> candidates_scratch_;
   std::atomic<bool> stop_{false};
 };
 

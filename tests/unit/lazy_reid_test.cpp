@@ -8,22 +8,14 @@
 #include <gtest/gtest.h>
 
 #include "cort/synth/synthetic_scene.hpp"
+#include "busy_scene.hpp"
 #include "cort/tracker/tracker.hpp"
 
 namespace cort {
 namespace {
 
-const std::vector<std::string> kClasses = {"Car", "Van", "Pedestrian", "Cyclist"};
-
-synth::Scene busyScene(std::uint32_t seed, int frames = 150) {
-  synth::SceneSpec spec;
-  spec.objects_per_class = {6, 2, 5, 3};
-  spec.frames = frames;
-  spec.flicker_rate = 0.05;
-  spec.flicker_to = {1, 0, -1, -1};
-  spec.seed = seed;
-  return synth::generateScene(spec, ClassNames(kClasses));
-}
+const std::vector<std::string>& kClasses = test_support::kBusyClasses;
+using test_support::busyScene;
 
 TrackerConfig baseConfig(int threads = 1, int min_pairs = 300) {
   TrackerConfig c;
