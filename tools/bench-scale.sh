@@ -21,7 +21,7 @@ FIGURE (any of them, or all):
   overlap      the same scene on a 1242x375 image, where nearly every box overlaps many
   threads      3 classes x 300 objects (1242x375, 128-d), 2 threads over 1
   rss-track    cort-track's peak memory (max RSS) tracking 100,000 and 1,000,000 frames of the
-               3-class demo mix (6 cars, 4 pedestrians, 2 cyclists; no embeddings)
+               3-class demo mix (4 cars, 3 pedestrians, 2 cyclists; no embeddings)
   rss-replay   cort-replay's peak memory publishing the same 1,000,000 frames as fast as it can
                (no subscriber), inside a private network namespace (loopback only)
   all          every one of them
@@ -78,7 +78,8 @@ scene() {
   if [[ ! -f "$dir/scene.txt" ]]; then
     echo "bench-scale: writing scene $name" >&2
     rm -rf "$dir"
-    "$synth" "$@" --seed 1 --output "$dir" >/dev/null
+    "$synth" "$@" --seed 1 --output "$dir" >/dev/null ||
+      { echo "bench-scale: cort-synth $* failed" >&2; exit 1; }
   fi
   echo "$dir"
 }
@@ -116,7 +117,7 @@ rss() {
 }
 
 long_scene() {
-  scene "mix-$1" --classes Car,Pedestrian,Cyclist --objects 6,4,2 --frames "$1" --embedding-dim 0
+  scene "mix-$1" --classes Car,Pedestrian,Cyclist --objects 4,3,2 --frames "$1" --embedding-dim 0
 }
 
 for figure in "${figures[@]}"; do
