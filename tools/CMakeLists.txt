@@ -7,8 +7,13 @@ target_link_libraries(cort-track PRIVATE cort_app)
 if(CORT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(cort-bench
+    cort-bench/main.cpp
     cort-bench/assignment_bench.cpp
-    cort-bench/tracker_bench.cpp
+    cort-bench/assignment_variant.cpp
+    cort-bench/bench_scene.cpp
+    cort-bench/paper_bench.cpp
+    cort-bench/sweep_bench.cpp
+    cort-bench/tracker_run.cpp
   )
   target_link_libraries(cort-bench PRIVATE cort_app cort_synth benchmark::benchmark)
   target_compile_definitions(cort-bench PRIVATE CORT_SHARED_DATA="${CORT_SHARED_DATA}")

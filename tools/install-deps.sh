@@ -20,6 +20,7 @@ PACKAGES=(
   openssl libssl-dev             # DDS Security: deploy/security/make-security.sh, profile checks in cort_dds
   libopencv-dev                  # OpenCV 4.6 (find_package(OpenCV)): cort-synth's rendered frames and video, cort-detector
   python3-onnx                   # the tests' tiny ONNX models (tests/support/make_yolo_models.py, /usr/bin/python3)
+  python3-matplotlib             # benchmark plots (tools/plot-bench.py, /usr/bin/python3; docs/benchmarks.md)
 )
 
 missing=()
