@@ -330,3 +330,11 @@ if(TARGET cort_dds)
   target_compile_definitions(dds_incompatible_qos_test PRIVATE CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>")
   add_dependencies(dds_incompatible_qos_test cort-tracker)
 endif()
+# The benchmark chain on a few tiny benchmarks: cort-bench's JSON -> tools/plot-bench.py -> PNGs
+# and tables.md (files checked, no time); skipped without python3-matplotlib.
+if(TARGET cort-bench)
+  add_test(NAME cort_bench_plot_smoke
+           COMMAND ${PROJECT_SOURCE_DIR}/tools/cort-bench/plot_smoke_test.sh $<TARGET_FILE:cort-bench>
+                   ${PROJECT_SOURCE_DIR}/tools/plot-bench.py ${CMAKE_CURRENT_BINARY_DIR}/cort_bench_plot_smoke)
+  set_tests_properties(cort_bench_plot_smoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

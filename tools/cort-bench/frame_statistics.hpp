@@ -7,8 +7,11 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <string>
+#include <vector>
 
 #include "cort/tracker/tracker.hpp"
 
@@ -43,6 +46,7 @@ class FrameStatistics {
     match_.add(r.timings.stage1_us + r.timings.stage2_us);
     match_wall_.add(r.match_wall_us);
     step_.add(r.total_us);
+    if (step_samples_.size() < kMaxSamples) step_samples_.push_back(r.total_us);
     detections_.add(r.timings.detections);
     tracks_.add(r.timings.tracks);
   }
@@ -51,8 +55,9 @@ class FrameStatistics {
   // groups: CPU time, which 2 threads do not shorten), match_us (stage 1 + stage 2: what the
   // paper's table times), match_wall_us (the per-group phase's wall time: what parallelism
   // shortens), step_us (the whole Tracker::step), each with a *_sd_us; dets_per_frame and
-  // tracks_per_frame.
-  void writeCounters(benchmark::State& state) const {
+  // tracks_per_frame; step_p50_us and step_p99_us (of the first kMaxSamples frames), which a
+  // preempted frame on a busy machine moves less than it moves the standard deviation.
+  void writeCounters(benchmark::State& state) {
     put(state, "predict", predict_);
     put(state, "stage1", stage1_);
     put(state, "stage2", stage2_);
@@ -62,15 +67,28 @@ class FrameStatistics {
     put(state, "step", step_);
     state.counters["dets_per_frame"] = detections_.mean();
     state.counters["tracks_per_frame"] = tracks_.mean();
+    state.counters["step_p50_us"] = quantile(0.50);
+    state.counters["step_p99_us"] = quantile(0.99);
   }
 
  private:
+  static constexpr std::size_t kMaxSamples = 1 << 20;  // 8 MiB: bounded however long the run
+
+  double quantile(double q) {
+    if (step_samples_.empty()) return 0.0;
+    const auto k = static_cast<std::size_t>(q * static_cast<double>(step_samples_.size() - 1));
+    std::nth_element(step_samples_.begin(), step_samples_.begin() + static_cast<std::ptrdiff_t>(k),
+                     step_samples_.end());
+    return step_samples_[k];
+  }
+
   static void put(benchmark::State& state, const std::string& name, const RunningStatistic& s) {
     state.counters[name + "_us"] = s.mean();
     state.counters[name + "_sd_us"] = s.sd();
   }
 
   RunningStatistic predict_, stage1_, stage2_, lifecycle_, match_, match_wall_, step_, detections_, tracks_;
+  std::vector<double> step_samples_;
 };
 
 }  // namespace cort::bench
