@@ -19,7 +19,8 @@ Options:
   --motion-gate G   also the sparse variants with stage2.motion_gate G (needs the core's key)
   --filter REGEX    only the benchmarks matching REGEX (Google Benchmark's --benchmark_filter)
   --no-build        use the cort-bench already built
-  --docs            copy the PNGs to docs/images/ (the figures docs/benchmarks.md shows)
+  --docs            copy the PNGs to docs/images/ and the tables into docs/benchmarks.md (between
+                    its bench-tables marks): what docs/benchmarks.md shows
   --out DIR         result folder (default out/bench-sweeps)
   -h, --help        this text
 
@@ -75,7 +76,9 @@ echo "bench-sweeps: $bench ${args[*]}"
 start=$SECONDS
 "$bench" --benchmark_color=false "${args[@]}" >"$out/bench.txt"
 echo "bench-sweeps: cort-bench took $((SECONDS - start)) s; console in $out/bench.txt"
-/usr/bin/python3 "$root/tools/plot-bench.py" "$out/bench.json" --out "$out"
+doc_args=()
+((docs)) && doc_args=(--update-doc "$root/docs/benchmarks.md")
+/usr/bin/python3 "$root/tools/plot-bench.py" "$out/bench.json" --out "$out" "${doc_args[@]}"
 if ((docs)); then
   mkdir -p "$root/docs/images"
   cp "$out"/bench-*.png "$root/docs/images/"

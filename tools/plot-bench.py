@@ -1,12 +1,13 @@
 #!/usr/bin/python3
 """Plots and tables from one cort-bench JSON file (--benchmark_out).
 
-    tools/plot-bench.py BENCH.json --out DIR
+    tools/plot-bench.py BENCH.json --out DIR [--update-doc docs/benchmarks.md]
 
 writes, into DIR, one PNG per sweep (bench-objects.png, bench-stages.png, bench-classes.png,
 bench-threads.png, bench-sparse.png, bench-paper.png) and tables.md: the paper's execution-time
 table beside ours, and each sweep's figures and ratios. Every ratio comes from variants that ran
-back to back in the one cort-bench run the file holds. Runs offline (matplotlib's Agg backend,
+back to back in the one cort-bench run the file holds. --update-doc replaces the part of a
+Markdown file between the lines BEGIN_MARK and END_MARK with tables.md. Runs offline (matplotlib's Agg backend,
 no network); exits 1 when the file cannot be read or holds no cort-bench results.
 """
 
@@ -400,7 +401,7 @@ def paper_section(benchmarks, out, written, md):
     order = [names[k] for k in sorted(names)]
 
     md.append("## The paper's scenarios (Table I) beside ours\n")
-    md.append("The paper: milliseconds, mean of 50 executions (Python, i7), filling the cost matrices and "
+    md.append("The paper: milliseconds, mean of 50 executions on an i7, filling the cost matrices and "
               "solving. Ours: microseconds, mean ± sd over frames of stage 1 + stage 2 (the same work) of "
               "each class's solver alone (BM_PaperClasses), the largest class, the 2-thread tracker's "
               "per-group phase (wall), and the monolithic baseline's stage 1 + stage 2 (BM_TrackerFrame).\n")
@@ -455,7 +456,7 @@ def paper_section(benchmarks, out, written, md):
     ax1.set_xticks(list(xs))
     ax1.set_xticklabels(labels, rotation=45, fontsize=7)
     ax1.set_ylabel("match time (ms)")
-    ax1.set_title("The paper (Table I, Python, i7)")
+    ax1.set_title("The paper (Table I, i7 CPU)")
     ax1.legend(fontsize=7)
     ax2.bar([x - 0.27 for x in xs], [r[2] or 0 for r in rows], width=0.27, color="tab:blue",
             label="largest class (stage 1 + 2)")
@@ -471,10 +472,31 @@ def paper_section(benchmarks, out, written, md):
     save(fig, out, "bench-paper.png", written)
 
 
+BEGIN_MARK = "<!-- bench-tables: begin (tools/bench-sweeps.sh --docs writes this part) -->"
+END_MARK = "<!-- bench-tables: end -->"
+
+
+def update_doc(path, tables):
+    try:
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+    except OSError as e:
+        sys.exit(f"plot-bench: error: {path}: {e}")
+    begin, end = text.find(BEGIN_MARK), text.find(END_MARK)
+    if begin < 0 or end < begin:
+        sys.exit(f"plot-bench: error: {path}: no '{BEGIN_MARK}' line followed by '{END_MARK}'")
+    body = tables.split("\n", 1)[1].lstrip("\n")  # without tables.md's title
+    text = text[:begin + len(BEGIN_MARK)] + "\n\n" + body.rstrip("\n") + "\n\n" + text[end:]
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(text)
+    return path
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("json", help="cort-bench --benchmark_out file")
     parser.add_argument("--out", required=True, help="directory for the PNGs and tables.md")
+    parser.add_argument("--update-doc", metavar="FILE", help="put tables.md into FILE between the bench-tables marks")
     args = parser.parse_args()
     data = load(args.json)
     benchmarks = results(data["benchmarks"])
@@ -482,7 +504,7 @@ def main():
     runs = sweep_runs(benchmarks)
     written, md = [], []
     ctx = data.get("context", {})
-    md.append(f"# cort-bench results\n\n{ctx.get('cort_version', '?')}, {ctx.get('date', '?')}, "
+    md.append(f"# cort-bench results\n\nRun: {ctx.get('cort_version', '?')}, {ctx.get('date', '?')}, "
               f"{ctx.get('num_cpus', '?')} CPUs, load average {ctx.get('load_avg', '?')}, "
               f"quick: {ctx.get('cort_bench_quick', '?')}, sparse association in the core: "
               f"{ctx.get('cort_sparse_association', '?')}, motion gate: {ctx.get('cort_motion_gate', '?')}.\n")
@@ -498,6 +520,8 @@ def main():
     tables = os.path.join(args.out, "tables.md")
     with open(tables, "w", encoding="utf-8") as f:
         f.write("\n".join(md) + "\n")
+    if args.update_doc:
+        written.append(update_doc(args.update_doc, "\n".join(md) + "\n"))
     for path in written + [tables]:
         print(path)
 

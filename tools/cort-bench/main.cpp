@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "cort/app/version.hpp"
 #include "cort/tracker/config_keys.hpp"
 #include "paper_bench.hpp"
@@ -48,7 +50,11 @@ int main(int argc, char** argv) {
   std::string ratios_out = "cort-bench-ratios.json";
   cort::bench::SweepOptions sweeps;
   std::vector<char*> args;
+  // The console reporter is ours, so Google Benchmark's --benchmark_color does not reach it:
+  // colour only on a terminal, and never when asked not to.
+  bool color = isatty(STDOUT_FILENO) != 0;
   for (int i = 0; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--benchmark_color=false") == 0) color = false;
     if (std::strncmp(argv[i], "--ratios_out=", 13) == 0) {
       ratios_out = argv[i] + 13;
     } else if (std::strcmp(argv[i], "--quick") == 0) {
@@ -81,7 +87,8 @@ int main(int argc, char** argv) {
   int n = static_cast<int>(args.size());
   benchmark::Initialize(&n, args.data());
   if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 2;
-  cort::bench::PaperRatioReporter reporter;
+  cort::bench::PaperRatioReporter reporter(color ? benchmark::ConsoleReporter::OO_ColorTabular
+                                                 : benchmark::ConsoleReporter::OO_Tabular);
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   if (reporter.empty()) return 0;

@@ -17,6 +17,7 @@ namespace cort::bench {
 // side, and passes every run on to the console.
 class PaperRatioReporter : public benchmark::ConsoleReporter {
  public:
+  explicit PaperRatioReporter(OutputOptions options) : ConsoleReporter(options) {}
   void ReportRuns(const std::vector<Run>& runs) override;
   bool empty() const { return real_us_.empty(); }
   // Prints the ratio table and writes it to `path` as JSON; throws when the file cannot be written.
