@@ -139,11 +139,17 @@ def plot_time_lines(ax, runs, x_key, group_keys):
                      key=lambda r: r[x_key])
         fields = dict(zip(group_keys, combo))
         colour, line = style(fields.get("assoc"), fields.get("threads"))
-        if "geometry" in fields and fields["geometry"] == "crowded":
+        if fields.get("geometry") == "crowded":
             colour = {"tab:blue": "navy", "tab:orange": "darkred", "tab:green": "darkgreen"}.get(colour, colour)
+        if fields.get("dist") == "skewed":
+            colour = {"tab:blue": "tab:red", "tab:orange": "tab:purple", "tab:green": "tab:olive"}.get(colour, colour)
         label = ", ".join(f"{v}" if k != "threads" else f"{v} thr" for k, v in fields.items())
-        ax.errorbar([r[x_key] for r in sel], [r["real_us"] / 1e3 for r in sel],
-                    yerr=[r["bench"].get("step_sd_us", 0.0) / 1e3 for r in sel],
+        # Bars from the frames' median to their 99th percentile: on a shared machine a few
+        # preempted frames make the standard deviation larger than the mean.
+        means = [r["real_us"] / 1e3 for r in sel]
+        low = [max(0.0, m - r["bench"].get("step_p50_us", r["real_us"]) / 1e3) for m, r in zip(means, sel)]
+        high = [max(0.0, r["bench"].get("step_p99_us", r["real_us"]) / 1e3 - m) for m, r in zip(means, sel)]
+        ax.errorbar([r[x_key] for r in sel], means, yerr=[low, high],
                     color=colour, linestyle=line, marker="o", markersize=3, capsize=2, label=label)
 
 
@@ -170,7 +176,7 @@ def objects_section(runs, out, written, md):
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("objects per frame (20 balanced classes)")
-    ax.set_ylabel("Tracker::step per frame (ms), ± sd over frames")
+    ax.set_ylabel("Tracker::step per frame (ms): mean, bar p50 to p99")
     ax.set_title("Objects: spread (15360x8640 at 10,000, same density below) and crowded (1242x375)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
@@ -243,7 +249,7 @@ def classes_section(runs, out, written, md):
     ax.set_xticks(sorted({r["classes"] for r in sel}))
     ax.get_xaxis().set_major_formatter(matplotlib.ticker.ScalarFormatter())
     ax.set_xlabel(f"classes ({n:,} objects; skewed: half of them in one class)")
-    ax.set_ylabel("Tracker::step per frame (ms), ± sd over frames")
+    ax.set_ylabel("Tracker::step per frame (ms): mean, bar p50 to p99")
     ax.set_title("Classes: the class split, balanced and skewed")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
@@ -453,8 +459,8 @@ def paper_section(benchmarks, out, written, md):
     ax1.bar([x - 0.2 for x in px], [r[1][6] for r in paper_rows], width=0.4, color="tab:blue", label="CORT")
     ax1.bar([x + 0.2 for x in px], [r[1][7] for r in paper_rows], width=0.4, color="tab:gray",
             yerr=[r[1][8] for r in paper_rows], capsize=2, label="DeepSORT (monolithic)")
-    ax1.set_xticks(list(xs))
-    ax1.set_xticklabels(labels, rotation=45, fontsize=7)
+    ax1.set_xticks(px)
+    ax1.set_xticklabels([r[0] for r in paper_rows], rotation=45, fontsize=7)
     ax1.set_ylabel("match time (ms)")
     ax1.set_title("The paper (Table I, i7 CPU)")
     ax1.legend(fontsize=7)
