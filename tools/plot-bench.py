@@ -125,6 +125,11 @@ def ratio(a, b):
     return a / b if a and b else None
 
 
+def p50_ratio(a, b):
+    """a's median frame over b's, or None."""
+    return ratio(a["bench"].get("step_p50_us"), b["bench"].get("step_p50_us")) if a and b else None
+
+
 def style(assoc, threads):
     colour = {"dense": "tab:blue", "sparse": "tab:orange", "sparse-gated": "tab:green"}.get(assoc, "tab:gray")
     line = {"1": "-", "2": "--", "2-always-pool": ":"}.get(threads, "-.")
@@ -184,9 +189,9 @@ def objects_section(runs, out, written, md):
     save(fig, out, "bench-objects.png", written)
 
     md.append("## Objects (20 balanced classes)\n")
-    md.append("| geometry | objects | dense 1 thr (ms) | dense 2 thr (ms) | 1/2 thr | sparse 1 thr (ms) | "
+    md.append("| geometry | objects | dense 1 thr (ms) | dense 2 thr (ms) | 1/2 thr | 1/2 thr, p50 | sparse 1 thr (ms) | "
               "sparse 2 thr (ms) | dense/sparse (1 thr) |")
-    md.append("|---|---:|---:|---:|---:|---:|---:|---:|")
+    md.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for geometry in ("spread", "crowded"):
         for n in sorted({r["n"] for r in sel if r["geometry"] == geometry}):
             d1 = one(sel, geometry=geometry, n=n, assoc="dense", threads="1")
@@ -195,7 +200,7 @@ def objects_section(runs, out, written, md):
             s2 = one(sel, geometry=geometry, n=n, assoc="sparse", threads="2")
             t = [x["real_us"] / 1e3 if x else None for x in (d1, d2, s1, s2)]
             md.append(f"| {geometry} | {n:,} | {fmt(t[0], 3)} | {fmt(t[1], 3)} | {fmt(ratio(t[0], t[1]), 2)} | "
-                      f"{fmt(t[2], 3)} | {fmt(t[3], 3)} | {fmt(ratio(t[0], t[2]), 2)} |")
+                      f"{fmt(p50_ratio(d1, d2), 2)} | {fmt(t[2], 3)} | {fmt(t[3], 3)} | {fmt(ratio(t[0], t[2]), 2)} |")
     note = skip_note(sel, "sparse")
     if note:
         md.append(f"\nSparse variants: {note}.")
@@ -248,7 +253,7 @@ def classes_section(runs, out, written, md):
     ax.set_yscale("log")
     ax.set_xticks(sorted({r["classes"] for r in sel}))
     ax.get_xaxis().set_major_formatter(matplotlib.ticker.ScalarFormatter())
-    ax.set_xlabel(f"classes ({n:,} objects; skewed: half of them in one class)")
+    ax.set_xlabel(f"classes ({n:,} objects; skewed: Zipf, class k gets 1/k)")
     ax.set_ylabel("Tracker::step per frame (ms): mean, bar p50 to p99")
     ax.set_title("Classes: the class split, balanced and skewed")
     ax.grid(True, which="both", alpha=0.3)
@@ -257,9 +262,9 @@ def classes_section(runs, out, written, md):
     save(fig, out, "bench-classes.png", written)
 
     md.append(f"## Classes ({n:,} objects, spread)\n")
-    md.append("| distribution | classes | dense 1 thr (ms) | dense 2 thr (ms) | 1/2 thr | 1 class / this (1 thr) | "
-              "sparse 1 thr (ms) | dense/sparse (1 thr) |")
-    md.append("|---|---:|---:|---:|---:|---:|---:|---:|")
+    md.append("| distribution | classes | dense 1 thr (ms) | dense 2 thr (ms) | 1/2 thr | 1/2 thr, p50 | "
+              "1 class / this (1 thr) | sparse 1 thr (ms) | dense/sparse (1 thr) |")
+    md.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for dist in ("balanced", "skewed"):
         one_class = one(sel, dist=dist, classes=1, assoc="dense", threads="1")
         for c in sorted({r["classes"] for r in sel if r["dist"] == dist}):
@@ -269,14 +274,20 @@ def classes_section(runs, out, written, md):
             t = [x["real_us"] / 1e3 if x else None for x in (d1, d2, s1)]
             base = one_class["real_us"] / 1e3 if one_class else None
             md.append(f"| {dist} | {c} | {fmt(t[0], 3)} | {fmt(t[1], 3)} | {fmt(ratio(t[0], t[1]), 2)} | "
-                      f"{fmt(ratio(base, t[0]), 2)} | {fmt(t[2], 3)} | {fmt(ratio(t[0], t[2]), 2)} |")
+                      f"{fmt(p50_ratio(d1, d2), 2)} | {fmt(ratio(base, t[0]), 2)} | {fmt(t[2], 3)} | {fmt(ratio(t[0], t[2]), 2)} |")
     md.append("")
 
 
 def counts_of(n, classes, dist):
-    if dist == "skewed" and classes > 1:
-        first = n // 2
-        return [first] + counts_of(n - first, classes - 1, "balanced")
+    """The objects per class, as cort-bench's bench_scene.cpp makes them."""
+    if dist == "skewed":
+        weights = sum(1.0 / k for k in range(1, classes + 1))
+        shares = [n * (1.0 / k) / weights for k in range(1, classes + 1)]
+        counts = [int(x) for x in shares]
+        order = sorted(range(classes), key=lambda i: (-(shares[i] - counts[i]), i))
+        for i in order[:n - sum(counts)]:
+            counts[i] += 1
+        return counts
     counts = [n // classes] * classes
     for c in range(n % classes):
         counts[c] += 1
@@ -303,13 +314,13 @@ def threads_section(runs, out, written, md):
         return
     fig, ax = plt.subplots(figsize=(8, 5))
     md.append("## Threads (3 classes): 2 threads over 1, side by side\n")
-    md.append("| distribution | association | objects | 1 thr (µs) | 2 thr (µs) | 1/2 thr | 1/2 thr always pool | "
-              "whole-group cap |")
-    md.append("|---|---|---:|---:|---:|---:|---:|---:|")
+    md.append("| distribution | association | objects | 1 thr (µs) | 2 thr (µs) | 1/2 thr | 1/2 thr, p50 | "
+              "1/2 thr always pool | whole-group cap |")
+    md.append("|---|---|---:|---:|---:|---:|---:|---:|---:|")
     for dist, colour in (("balanced", "tab:blue"), ("skewed", "tab:red")):
         for assoc in ("dense", "sparse", "sparse-gated"):
             ns = sorted({r["n"] for r in sel if r["dist"] == dist and r["assoc"] == assoc and not r["skipped"]})
-            xs, ys, ys_pool, caps = [], [], [], []
+            xs, ys, ys_p50, ys_pool, caps = [], [], [], [], []
             for n in ns:
                 t1 = one(sel, dist=dist, assoc=assoc, n=n, threads="1")
                 t2 = one(sel, dist=dist, assoc=assoc, n=n, threads="2")
@@ -318,15 +329,19 @@ def threads_section(runs, out, written, md):
                     continue
                 xs.append(n)
                 ys.append(t1["real_us"] / t2["real_us"])
+                p1, p2 = t1["bench"].get("step_p50_us"), t2["bench"].get("step_p50_us")
+                ys_p50.append(p1 / p2 if p1 and p2 else math.nan)
                 ys_pool.append(t1["real_us"] / tp["real_us"] if tp else math.nan)
                 caps.append(two_thread_cap(counts_of(n, 3, dist)))
                 md.append(f"| {dist} | {assoc} | {n:,} | {fmt(t1['real_us'])} | {fmt(t2['real_us'])} | "
-                          f"{fmt(ys[-1], 2)} | {fmt(ys_pool[-1], 2)} | {fmt(caps[-1], 2)} |")
+                          f"{fmt(ys[-1], 2)} | {fmt(ys_p50[-1], 2)} | {fmt(ys_pool[-1], 2)} | {fmt(caps[-1], 2)} |")
             if not xs:
                 continue
             line = "-" if assoc == "dense" else "--"
             ax.plot(xs, ys, color=colour, linestyle=line, marker="o", markersize=3,
                     label=f"{dist}, {assoc}: 1 thr / 2 thr")
+            ax.plot(xs, ys_p50, color=colour, linestyle=line, linewidth=0.8, alpha=0.5, marker=".",
+                    label=f"{dist}, {assoc}: the same on the frames' p50")
             ax.plot(xs, ys_pool, color=colour, linestyle=":", marker="x", markersize=3,
                     label=f"{dist}, {assoc}: 1 thr / 2 thr always pool")
             if assoc == "dense":
@@ -335,14 +350,15 @@ def threads_section(runs, out, written, md):
     ax.axhline(1.0, color="black", linewidth=0.8)
     ax.axhline(2.0, color="gray", linewidth=0.8, linestyle="--")
     ax.set_xscale("log")
-    ax.set_xlabel("objects per frame (3 classes; skewed: half in one class)")
+    ax.set_xlabel("objects per frame (3 classes; skewed: Zipf, 6 objects are (3,2,1))")
     ax.set_ylabel("speed-up, 2 threads over 1 (same run)")
     ax.set_title("Where the parallel speed-up stops")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
     note_skips(ax, sel)
     save(fig, out, "bench-threads.png", written)
-    md.append("\nThe cap: the groups' work by cort-bench's cost model (0.5 µs per object + 0.0165 µs per "
+    md.append("\n1/2 thr: of the mean frame times (Google Benchmark's); p50: of the median frames, which a "
+              "frame preempted by another process does not move. The cap: the groups' work by cort-bench's cost model (0.5 µs per object + 0.0165 µs per "
               "track-detection pair of a class), total over the best split of whole groups onto 2 threads.\n")
 
 

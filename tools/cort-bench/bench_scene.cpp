@@ -1,5 +1,6 @@
 #include "bench_scene.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <deque>
 #include <utility>
@@ -9,7 +10,7 @@
 namespace cort::bench {
 namespace {
 
-constexpr std::size_t kCachedScenes = 2;
+constexpr std::size_t kCachedScenes = 1;  // the variants of a point run back to back
 constexpr int kEmbeddingDim = 128;
 
 bool sameShape(const SceneShape& a, const SceneShape& b) {
@@ -53,10 +54,20 @@ std::vector<int> balancedCounts(int total, int classes) {
 }
 
 std::vector<int> skewedCounts(int total, int classes) {
-  if (classes == 1) return {total};
-  const int first = total / 2;
-  std::vector<int> counts = balancedCounts(total - first, classes - 1);
-  counts.insert(counts.begin(), first);
+  // Zipf: class k (from 1) weighs 1/k. Largest remainder rounding, ties to the lower class.
+  double weights = 0.0;
+  for (int k = 1; k <= classes; ++k) weights += 1.0 / k;
+  std::vector<int> counts(static_cast<std::size_t>(classes));
+  std::vector<std::pair<double, int>> remainders;
+  int given = 0;
+  for (int k = 1; k <= classes; ++k) {
+    const double share = total * (1.0 / k) / weights;
+    counts[static_cast<std::size_t>(k - 1)] = static_cast<int>(share);
+    given += static_cast<int>(share);
+    remainders.emplace_back(-(share - static_cast<int>(share)), k - 1);
+  }
+  std::sort(remainders.begin(), remainders.end());
+  for (int i = 0; i < total - given; ++i) ++counts[static_cast<std::size_t>(remainders[static_cast<std::size_t>(i)].second)];
   return counts;
 }
 

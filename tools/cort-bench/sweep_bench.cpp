@@ -80,9 +80,11 @@ SceneShape shapeFor(const Point& p, int frames) {
   shape.counts = countsOf(p);
   imageSize(p.geometry, p.objects, shape.width, shape.height);
   shape.frames = std::min(kMaxSceneFrames, kWarmupFrames + frames);
-  // Deterministic, and different for each point's objects and classes.
-  shape.seed = static_cast<std::uint32_t>(7000 + p.objects * 31 + p.classes * 7 + (p.skewed ? 3 : 0) +
-                                          (p.geometry == Geometry::Crowded ? 1 : 0));
+  // Deterministic, different for each point's counts, and the same for equal counts (one class
+  // skewed is one class balanced).
+  std::uint32_t seed = 7000 + (p.geometry == Geometry::Crowded ? 1 : 0);
+  for (int c : shape.counts) seed = seed * 31 + static_cast<std::uint32_t>(c);
+  shape.seed = seed;
   return shape;
 }
 
