@@ -508,6 +508,8 @@ def update_doc(path, tables):
     if begin < 0 or end < begin:
         sys.exit(f"plot-bench: error: {path}: no '{BEGIN_MARK}' line followed by '{END_MARK}'")
     body = tables.split("\n", 1)[1].lstrip("\n")  # without tables.md's title
+    # One heading level down: the part sits under a heading of the page.
+    body = "\n".join("#" + line if line.startswith("##") else line for line in body.split("\n"))
     text = text[:begin + len(BEGIN_MARK)] + "\n\n" + body.rstrip("\n") + "\n\n" + text[end:]
     with open(path, "w", encoding="utf-8") as f:
         f.write(text)
@@ -527,9 +529,15 @@ def main():
     written, md = [], []
     ctx = data.get("context", {})
     md.append(f"# cort-bench results\n\nRun: {ctx.get('cort_version', '?')}, {ctx.get('date', '?')}, "
-              f"{ctx.get('num_cpus', '?')} CPUs, load average {ctx.get('load_avg', '?')}, "
+              f"{ctx.get('num_cpus', '?')} CPUs, load average "
+              f"{', '.join(f'{x:.2f}' for x in ctx.get('load_avg', []))}, "
               f"quick: {ctx.get('cort_bench_quick', '?')}, sparse association in the core: "
               f"{ctx.get('cort_sparse_association', '?')}, motion gate: {ctx.get('cort_motion_gate', '?')}.\n")
+    load_avg, cpus = ctx.get("load_avg") or [0.0], ctx.get("num_cpus") or 1
+    if load_avg[0] > cpus:
+        md.append(f"**Not for quoting: load average {load_avg[0]:.1f} on {cpus} CPUs at the start of this run.** Other "
+                  "processes held the cores, which shows in every 2-thread ratio (and in the standard deviations); "
+                  "run `tools/bench-sweeps.sh --docs` again on a quiet machine.\n")
     paper_section(benchmarks, args.out, written, md)
     objects_section(runs, args.out, written, md)
     classes_section(runs, args.out, written, md)
