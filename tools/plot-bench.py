@@ -314,17 +314,19 @@ def threads_section(runs, out, written, md):
         return
     fig, ax = plt.subplots(figsize=(8, 5))
     md.append("## Threads (3 classes): 2 threads over 1, side by side\n")
-    md.append("| distribution | association | objects | 1 thr (µs) | 2 thr (µs) | 1/2 thr | 1/2 thr, p50 | "
+    md.append("| geometry | distribution | association | objects | 1 thr (µs) | 2 thr (µs) | 1/2 thr | 1/2 thr, p50 | "
               "1/2 thr always pool | whole-group cap |")
-    md.append("|---|---|---:|---:|---:|---:|---:|---:|---:|")
-    for dist, colour in (("balanced", "tab:blue"), ("skewed", "tab:red")):
+    md.append("|---|---|---|---:|---:|---:|---:|---:|---:|---:|")
+    for geometry, dist, colour in (("spread", "balanced", "tab:blue"), ("spread", "skewed", "tab:red"),
+                                   ("crowded", "balanced", "navy")):
         for assoc in ("dense", "sparse", "sparse-gated"):
-            ns = sorted({r["n"] for r in sel if r["dist"] == dist and r["assoc"] == assoc and not r["skipped"]})
+            here = [r for r in sel if r.get("geometry") == geometry and r["dist"] == dist and r["assoc"] == assoc]
+            ns = sorted({r["n"] for r in here if not r["skipped"]})
             xs, ys, ys_p50, ys_pool, caps = [], [], [], [], []
             for n in ns:
-                t1 = one(sel, dist=dist, assoc=assoc, n=n, threads="1")
-                t2 = one(sel, dist=dist, assoc=assoc, n=n, threads="2")
-                tp = one(sel, dist=dist, assoc=assoc, n=n, threads="2-always-pool")
+                t1 = one(here, n=n, threads="1")
+                t2 = one(here, n=n, threads="2")
+                tp = one(here, n=n, threads="2-always-pool")
                 if not t1 or not t2:
                     continue
                 xs.append(n)
@@ -333,13 +335,15 @@ def threads_section(runs, out, written, md):
                 ys_p50.append(p1 / p2 if p1 and p2 else math.nan)
                 ys_pool.append(t1["real_us"] / tp["real_us"] if tp else math.nan)
                 caps.append(two_thread_cap(counts_of(n, 3, dist)))
-                md.append(f"| {dist} | {assoc} | {n:,} | {fmt(t1['real_us'])} | {fmt(t2['real_us'])} | "
+                md.append(f"| {geometry} | {dist} | {assoc} | {n:,} | {fmt(t1['real_us'])} | {fmt(t2['real_us'])} | "
                           f"{fmt(ys[-1], 2)} | {fmt(ys_p50[-1], 2)} | {fmt(ys_pool[-1], 2)} | {fmt(caps[-1], 2)} |")
             if not xs:
                 continue
             line = "-" if assoc == "dense" else "--"
             ax.plot(xs, ys, color=colour, linestyle=line, marker="o", markersize=3,
-                    label=f"{dist}, {assoc}: 1 thr / 2 thr")
+                    label=f"{geometry}, {dist}, {assoc}: 1 thr / 2 thr")
+            if geometry == "crowded":
+                continue  # its cap is the balanced one; fewer lines
             ax.plot(xs, ys_p50, color=colour, linestyle=line, linewidth=0.8, alpha=0.5, marker=".",
                     label=f"{dist}, {assoc}: the same on the frames' p50")
             ax.plot(xs, ys_pool, color=colour, linestyle=":", marker="x", markersize=3,
@@ -350,7 +354,7 @@ def threads_section(runs, out, written, md):
     ax.axhline(1.0, color="black", linewidth=0.8)
     ax.axhline(2.0, color="gray", linewidth=0.8, linestyle="--")
     ax.set_xscale("log")
-    ax.set_xlabel("objects per frame (3 classes; skewed: Zipf, 6 objects are (3,2,1))")
+    ax.set_xlabel("objects per frame (3 classes; skewed: Zipf, 6 objects are (3,2,1); crowded: 1242x375)")
     ax.set_ylabel("speed-up, 2 threads over 1 (same run)")
     ax.set_title("Where the parallel speed-up stops")
     ax.grid(True, which="both", alpha=0.3)

@@ -148,12 +148,12 @@ void registerSweeps(const SweepOptions& options) {
   }
   // Threads: 2 threads over 1 with 3 classes (the paper's), balanced and skewed, from the frames
   // the pool does not pay for to 3 x 1000; always-pool shows what the hand-off costs small frames.
+  // Balanced also crowded: the 3 x 300 at 1242x375 (tools/bench-scale.sh threads).
+  const std::vector<ThreadSetup> all_threads = {kOneThread, kTwoThreads, kTwoThreadsAlwaysPool};
   for (bool skewed : {false, true}) {
-    for (int n : speedup_objects) {
-      registerPoint({"threads", Geometry::Spread, n, 3, skewed}, {kOneThread, kTwoThreads, kTwoThreadsAlwaysPool},
-                    options);
-    }
+    for (int n : speedup_objects) registerPoint({"threads", Geometry::Spread, n, 3, skewed}, all_threads, options);
   }
+  for (int n : speedup_objects) registerPoint({"threads", Geometry::Crowded, n, 3, false}, all_threads, options);
 }
 
 }  // namespace cort::bench
