@@ -26,7 +26,7 @@ Options:
 
 Writes DIR/bench.json (Google Benchmark's JSON: per frame, each stage's mean and standard
 deviation as counters), DIR/bench.txt (the console), DIR/ratios.json (the paper scenarios' mode
-ratios), DIR/bench-*.png and DIR/tables.md. The full run takes about 5 minutes on 2 quiet cores.
+ratios), DIR/bench-*.png and DIR/tables.md. The full run takes 4 to 6 minutes on 2 cores.
 Quote figures from a quiet machine: other processes on the cores show up in the ratios.
 EOF2
 }
