@@ -12,8 +12,15 @@ tools/bench-pipeline.sh: end-to-end latency and throughput of the CORT DDS pipel
   cort-replay --(detections published)--> cort-tracker [--> cort-solver x3] --(tracks)--> cort-record
 
 For each pace (10 Hz, and as fast as RELIABLE flow control allows) it runs, one after another:
+  ddsperf  (10 Hz only) Eclipse Cyclone DDS's ddsperf ping-pong: a 2 kB round trip (two hops,
+           reliable, taken in the listener) between two processes: the floor another DDS reaches
+           on this machine. On loopback only (services/examples/cyclone_peer/cyclonedds-loopback.xml:
+           lo, no multicast). Needs ddsperf (Debian cyclonedds-tools, tools/install-deps.sh); skipped
+           with a warning when it is missing
   ping     cort-ping: one bare DDS hop with the same message type and QoS, no tracking (the floor;
-           the pipeline has two such hops)
+           the pipeline has two such hops). Its notes split the hop at the reader's listener:
+           "dds" is stamp -> the listener took the sample (transport and Fast DDS), "hand-off"
+           the listener -> the consumer thread has it (the queue)
   threads  the pipeline, every class group solved by threads in cort-tracker
   remote   the pipeline, each class group solved by its own cort-solver process
 At full speed, cort-replay --max-speed and cort-tracker --lossless give back-pressure end to end
@@ -34,7 +41,7 @@ Options:
   --embeddings      also publish 16-d embeddings; the tracker joins them (stage 2 on)
   --busy-poll       tracker, solvers, recorder and the ping subscriber poll instead of sleeping
                     (--busy-poll on each: no wake-up latency, cores kept busy)
-  --only LIST       comma list of scenarios to run: ping,threads,remote (default: all)
+  --only LIST       comma list of scenarios to run: ddsperf,ping,threads,remote (default: all)
   --domain N        DDS domain id (default 77); every process of the run uses it
   --security DIR    DDS Security: every process runs with its role's profile DIR/ROLE, DIR being
                     what deploy/security/make-security.sh made (authenticated, encrypted);
@@ -48,7 +55,10 @@ no DDS traffic leaves this host). deploy/dds/README.md describes the profiles.
 
 Writes DIR/bench.json and DIR/bench.md (the table it prints). Every figure comes from the
 processes' --stats JSON files (DIR/ping-PACE.json, DIR/SCENARIO-PACE/record.json and
-tracker.json, kept with the logs), never from their printed lines; python3 reads them. Build first (tools/build.sh); this
+tracker.json, kept with the logs), never from their printed lines; python3 reads them. ddsperf
+has no such file: its figures come from its per-second lines (DIR/ddsperf-ping.log): p50 is the
+median of the per-second medians (weighted by count), max the largest round trip, and p99 the
+k-th largest of the per-second maxima (k = 1 % of the pings), a lower bound of the true p99. Build first (tools/build.sh); this
 script does not install or build. Figures are only meaningful from a Release (-O3) build on an
 otherwise idle machine.
 EOF
@@ -58,7 +68,7 @@ frames_10hz=600
 frames_max=20000
 embeddings=0
 busy=()
-only="ping,threads,remote"
+only="ddsperf,ping,threads,remote"
 domain=77
 security=""
 out="$root/out/bench-pipeline"
@@ -86,6 +96,7 @@ track="$build/tools/cort-track"
 replay="$build/tools/cort-replay/cort-replay"
 record="$build/tools/cort-record/cort-record"
 ping="$build/tools/cort-ping/cort-ping"
+cyclone_config="$root/services/examples/cyclone_peer/cyclonedds-loopback.xml"
 tracker="$build/services/tracker/cort-tracker"
 solver="$build/services/solver/cort-solver"
 for b in "$synth" "$track" "$replay" "$record" "$ping" "$tracker" "$solver"; do
@@ -152,12 +163,12 @@ scene() {  # scene DIR FRAMES
 
 rows=()
 json_rows=()
-fmt() { [[ -n "$1" ]] && printf '%.0f' "$1" || printf '?'; }
+fmt() { [[ "$1" == - ]] && { printf -- '-'; return; }; [[ -n "$1" ]] && printf '%.0f' "$1" || printf '?'; }
 fmt2() { [[ -n "$1" ]] && printf '%.2f' "$1" || printf '?'; }
 add_row() {  # scenario pace frames received p50 p99 max fps extra
   rows+=("| $1 | $2 | $3 | $4 | $(fmt "$5") | $(fmt "$6") | $(fmt "$7") | $(fmt "$8") | $9 |")
   local j=() v
-  for v in "$3" "$4" "$5" "$6" "$7" "$8"; do j+=("${v:-null}"); done
+  for v in "$3" "$4" "$5" "$6" "$7" "$8"; do [[ "$v" == - ]] && v=""; j+=("${v:-null}"); done
   json_rows+=("{\"scenario\":\"$1\",\"pace\":\"$2\",\"frames\":${j[0]},\"received\":${j[1]},\"p50_us\":${j[2]},\"p99_us\":${j[3]},\"max_us\":${j[4]},\"fps\":${j[5]},\"notes\":\"$9\"}")
 }
 
@@ -167,7 +178,55 @@ run_ping() {  # pace_name rate frames
   "$ping" --rate "$rate" --count "$n" --detections 10 --domain "$domain" --stats "$j" "${busy[@]}" "${sec_ping[@]}" >"$out/ping-$name.log" 2>&1 ||
     { echo "bench-pipeline: cort-ping failed:" >&2; cat "$out/ping-$name.log" >&2; exit 1; }
   add_row ping "$name" "$n" "$(json_num "$j" received)" "$(json_num "$j" latency_us.p50)" "$(json_num "$j" latency_us.p99)" \
-    "$(json_num "$j" latency_us.max)" "$(json_num "$j" arrival_fps)" "one hop, no tracking"
+    "$(json_num "$j" latency_us.max)" "$(json_num "$j" arrival_fps)" \
+    "one hop, no tracking; dds p50 $(fmt "$(json_num "$j" dds_hop_us.p50)") p99 $(fmt "$(json_num "$j" dds_hop_us.p99)"), hand-off p50 $(fmt "$(json_num "$j" handoff_us.p50)") p99 $(fmt "$(json_num "$j" handoff_us.p99)") us"
+}
+
+# ddsperf's ping-pong (Cyclone DDS, another vendor) at 10 Hz with 2 kB samples: the floor. Both
+# processes on loopback only (lo, no multicast: the cyclone_peer example's configuration).
+run_ddsperf() {  # pings
+  local n="$1" log="$out/ddsperf-ping.log"
+  if ! command -v ddsperf >/dev/null; then
+    echo "bench-pipeline: warning: ddsperf is missing (Debian cyclonedds-tools: tools/install-deps.sh); no floor row" >&2
+    return 0
+  fi
+  echo "bench-pipeline: ddsperf ping-pong 10 Hz ($n round trips)..." >&2
+  local seconds=$(( (n + 9) / 10 ))
+  CYCLONEDDS_URI="file://$cyclone_config" ddsperf -i "$domain" -D $((seconds + 15)) pong >"$out/ddsperf-pong.log" 2>&1 &
+  local pong=$!
+  pids=("$pong")
+  CYCLONEDDS_URI="file://$cyclone_config" ddsperf -i "$domain" -D "$seconds" -Qminmatch:1 -Qinitwait:10 \
+    ping 10Hz size 2k >"$log" 2>&1 || { echo "bench-pipeline: ddsperf ping failed:" >&2; cat "$log" >&2; kill "$pong" 2>/dev/null; exit 1; }
+  kill -INT "$pong" 2>/dev/null || true
+  wait "$pong" 2>/dev/null || true
+  pids=()
+  local figures
+  figures=$(python3 - "$log" <<'PY'
+import math, re, sys
+rows = []
+for line in open(sys.argv[1]):
+    m = re.search(r" size \d+ mean [\d.]+us min [\d.]+us 50% ([\d.]+)us .* max ([\d.]+)us cnt (\d+)", line)
+    if m:
+        rows.append((float(m.group(1)), float(m.group(2)), int(m.group(3))))
+total = sum(c for _, _, c in rows)
+if total == 0:
+    print("0 null null null"); sys.exit()
+medians = sorted((p50, c) for p50, _, c in rows)
+acc, p50 = 0, medians[-1][0]
+for v, c in medians:
+    acc += c
+    if 2 * acc >= total:
+        p50 = v; break
+maxima = sorted((mx for _, mx, _ in rows), reverse=True)
+k = max(1, math.ceil(total / 100))
+print(total, p50, maxima[min(k, len(maxima)) - 1], maxima[0])
+PY
+)
+  local count p50 p99 max
+  read -r count p50 p99 max <<<"$figures"
+  [[ "$p50" == null ]] && p50="" && p99="" && max=""
+  add_row ddsperf 10hz "$n" "$count" "$p50" "$p99" "$max" - \
+    "Cyclone DDS round trip (two hops), 2 kB, listener; p99 from per-second maxima (a lower bound)"
 }
 
 run_pipeline() {  # mode(threads|remote) pace_name replay_pace_args frames
@@ -232,6 +291,7 @@ failed=()
 want() { [[ ",$only," == *",$1,"* ]]; }
 scene "$out/scene-$frames_10hz" "$frames_10hz"
 scene "$out/scene-$frames_max" "$frames_max"
+want ddsperf && run_ddsperf "$frames_10hz"
 want ping && run_ping 10hz 10 "$frames_10hz"
 want threads && run_pipeline threads 10hz "--rate 10" "$frames_10hz"
 want remote && run_pipeline remote 10hz "--rate 10" "$frames_10hz"
@@ -243,7 +303,7 @@ want remote && run_pipeline remote max "--max-speed" "$frames_max"
   echo "CORT pipeline benchmark, $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, build $build_type,"
   echo "synthetic scene ~10 detections/frame, $( (( embeddings )) && echo "with 16-d embeddings" || echo "no embeddings (IoU-only)"), $( (( ${#busy[@]} )) && echo "busy polling" || echo "blocking waits")."
   echo "DDS profile: $FASTRTPS_DEFAULT_PROFILES_FILE; DDS Security: ${security:-none}."
-  echo "Latency = detections published -> tracks received (ping: one bare DDS hop), microseconds."
+  echo "Latency = detections published -> tracks received (ping: one bare DDS hop; ddsperf: a Cyclone DDS round trip), microseconds."
   echo
   echo "| scenario | pace | frames | received | p50 us | p99 us | max us | frames/s | notes |"
   echo "|---|---|---|---|---|---|---|---|---|"

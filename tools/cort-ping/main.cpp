@@ -45,7 +45,9 @@ tools/bench-images.sh runs them all.
 
 Prints one line: messages received/sent, p50/p99/max latency in microseconds and the arrival
 rate; --stats FILE (or --json FILE) writes them as JSON (sent, received, lost, latency_us p50
-p99 max mean, arrival_fps, send_s and the options). Nothing is tracked: this is what DDS alone costs
+p99 max mean, arrival_fps, send_s and the options; for detections also dds_hop_us, stamp -> the
+reader's listener took the sample on the Fast DDS receive thread, and handoff_us, listener -> the
+consumer thread has it: the hop split in two). Nothing is tracked: this is what DDS alone costs
 between two processes on this host, the floor of the tracking pipeline (two hops).
 
 Domain: --domain, else CORT_DOMAIN_ID, else 0.
@@ -122,7 +124,11 @@ int main(int argc, char** argv) {
     std::printf("cort-ping: %llu/%llu messages, %s, %s: latency us p50 %.1f p99 %.1f max %.1f; %.0f messages/s\n",
                 static_cast<unsigned long long>(s.received.received), static_cast<unsigned long long>(pub.count),
                 what.c_str(), pace, s.received.p50_us, s.received.p99_us, s.received.max_us, s.received.arrival_fps);
-    if (pub.payload != tools::PingPayload::Detections)
+    if (pub.payload == tools::PingPayload::Detections)
+      std::printf("cort-ping: of which DDS to the reader's listener p50 %.1f p99 %.1f, listener to consumer p50 %.1f p99 %.1f\n",
+                  s.received.dds_hop.p50_us, s.received.dds_hop.p99_us, s.received.handoff.p50_us,
+                  s.received.handoff.p99_us);
+    else
       std::printf("cort-ping: %.0f bytes a message; prepare us p50 %.1f p99 %.1f, consume us p50 %.1f p99 %.1f\n",
                   s.sent.bytes_mean, s.sent.prepare.p50_us, s.sent.prepare.p99_us, s.received.consume.p50_us,
                   s.received.consume.p99_us);

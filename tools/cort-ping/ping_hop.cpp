@@ -186,6 +186,9 @@ nlohmann::json toJson(const PingHopSummary& s) {
                     {"bad_images", r.bad_images}};
     out["prepare_us"] = toJson(s.sent.prepare);
     out["consume_us"] = toJson(r.consume);
+  } else {
+    out["dds_hop_us"] = toJson(r.dds_hop);
+    out["handoff_us"] = toJson(r.handoff);
   }
   return out;
 }

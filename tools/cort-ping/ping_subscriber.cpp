@@ -19,20 +19,22 @@ PingSubscriber::PingSubscriber(const PingSubscriberOptions& options)
 PingSubscriber::~PingSubscriber() = default;
 
 void PingSubscriber::run() {
-  app::LatencyHistogram latency;
+  app::LatencyHistogram latency, dds_hop, handoff;
   Clock::time_point first, last;
   auto waited_since = Clock::now();
   PingReceived& r = summary_;
   while (r.received < options_.count && !stop_ && !dds::shutdownRequested()) {
-    auto m = reader_->take(std::chrono::milliseconds(100));
+    auto m = reader_->takeReceived(std::chrono::milliseconds(100));
     const auto now = Clock::now();
     if (!m) {
       if (now - waited_since > options_.idle) break;
       continue;
     }
     waited_since = now;
-    if (m->frame() < static_cast<std::int64_t>(options_.warmup)) continue;
-    latency.add(dds::latencyUs(m->stamp_ns(), now));
+    if (m->sample.frame() < static_cast<std::int64_t>(options_.warmup)) continue;
+    latency.add(dds::latencyUs(m->sample.stamp_ns(), now));
+    dds_hop.add(dds::latencyUs(m->sample.stamp_ns(), m->taken));
+    handoff.add(std::chrono::duration<double, std::micro>(now - m->taken).count());
     if (r.received++ == 0) first = now;
     last = now;
   }
@@ -40,6 +42,8 @@ void PingSubscriber::run() {
   r.p99_us = latency.percentile(99);
   r.max_us = latency.max();
   r.mean_us = latency.mean();
+  r.dds_hop = timesOf(dds_hop);
+  r.handoff = timesOf(handoff);
   const double span = std::chrono::duration<double>(last - first).count();
   r.arrival_fps = r.received > 1 && span > 0 ? static_cast<double>(r.received - 1) / span : 0.0;
 }

@@ -25,6 +25,10 @@ struct PingReceived {
   // pixels, or the JPEG decoding), and messages whose image was not the one sent.
   PingTimes consume;
   std::uint64_t bad_images = 0;
+  // Detections: the hop split at the moment the reader's listener took the sample from DDS (on
+  // the Fast DDS receive thread): stamp -> taken (the transport and Fast DDS) and taken -> the
+  // consumer has it (the queue hand-off: a thread wake-up). latency = their sum, per message.
+  PingTimes dds_hop, handoff;
 };
 
 struct PingSubscriberOptions {

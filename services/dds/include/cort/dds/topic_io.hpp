@@ -258,11 +258,14 @@ class Writer {
 // process is a new writer.
 using WriterId = eprosima::fastrtps::rtps::InstanceHandle_t;
 
-// A sample and the writer that wrote it (Reader::takeReceived).
+// A sample, the writer that wrote it and when it was taken from DDS (Reader::takeReceived).
+// `taken` is the moment the listener moved it out of the DDS history (on the Fast DDS receive
+// thread, or in take() for a back-pressure backlog): now - taken is the hand-off to the consumer.
 template <class T>
 struct Received {
   T sample;
   WriterId writer;
+  std::chrono::steady_clock::time_point taken;
 };
 
 template <class T, class PubSubType>
@@ -372,7 +375,7 @@ class Reader {
       while (!(full = back_pressure_ && listener_.queue.size() >= listener_.queue.capacity()) &&
              reader.take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
         // valid_data false: dispose/unregister
-        if (info.valid_data) listener_.queue.push(Received<T>{std::move(sample), info.publication_handle});
+        if (info.valid_data) listener_.queue.push(Received<T>{std::move(sample), info.publication_handle, std::chrono::steady_clock::now()});
         sample = T();
       }
       backlog_.store(full);  // stopped for room, not for lack of samples: take() comes back
