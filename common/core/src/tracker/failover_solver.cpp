@@ -1,6 +1,7 @@
 #include "cort/tracker/failover_solver.hpp"
 
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace cort {
@@ -39,34 +40,62 @@ void FailoverSolver::failover(const Frame& frame, const std::string& reason) {
 }
 
 void FailoverSolver::submit(const Frame& frame, const std::vector<int>& detections) {
-  submitted_ = frame.number;
+  if (submitted_.size() >= kMaxSubmitted)
+    throw std::logic_error("FailoverSolver::submit: more than " + std::to_string(kMaxSubmitted) + " frames in flight");
+  Submitted s;
+  s.frame = frame.number;
+  if (!remote_next_ && remote_->ready()) {
+    s.hand_back = true;
+    remote_next_ = true;
+  }
+  if (remote_next_) {
+    s.remote = true;
+    try {
+      remote_->submit(frame, detections);
+    } catch (const SolverUnavailable& e) {
+      s.failure = e.what();
+      remote_next_ = false;  // the frames after it are solved locally (until ready())
+    }
+  }
+  submitted_.push_back(std::move(s));
+}
+
+const std::vector<TrackReport>& FailoverSolver::step(const Frame& frame, const std::vector<int>& detections) {
+  if (submitted_.empty()) submit(frame, detections);
+  if (submitted_.front().frame != frame.number)
+    throw std::logic_error("FailoverSolver::step: frame " + std::to_string(frame.number) +
+                           " is not the next submitted frame " + std::to_string(submitted_.front().frame));
+  const Submitted s = std::move(submitted_.front());
+  submitted_.pop_front();
   replaced_ = false;
   ended_.clear();
-  if (local_) {
-    if (!remote_->ready()) return;  // step() solves it locally
+  if (s.hand_back && local_) {
     retireBackend();  // reads the local solver's last reports: before it goes
     local_.reset();
     if (observer_) observer_->onHandBack(frame.number);
   }
-  try {
-    remote_->submit(frame, detections);
-  } catch (const SolverUnavailable& e) {
-    failover(frame, e.what());
-  }
-}
-
-const std::vector<TrackReport>& FailoverSolver::step(const Frame& frame, const std::vector<int>& detections) {
-  if (submitted_ != frame.number) submit(frame, detections);
-  submitted_.reset();
-  if (!local_) {
-    try {
-      last_ = &remote_->step(frame, detections);
-      if (observer_) observer_->onRemoteFrame(frame.number);
-      return *last_;
-    } catch (const SolverUnavailable& e) {
-      failover(frame, e.what());
+  if (s.remote && local_ == nullptr) {
+    if (!s.failure.empty()) {
+      failover(frame, s.failure);
+    } else {
+      try {
+        last_ = &remote_->step(frame, detections);
+        if (observer_) observer_->onRemoteFrame(frame.number);
+        return *last_;
+      } catch (const SolverUnavailable& e) {
+        std::size_t later = 0;
+        for (const Submitted& f : submitted_) later += f.remote ? 1 : 0;
+        if (observer_ && later > 0) observer_->onFailoverInFlight(frame.number, later);
+        failover(frame, e.what());
+        // The frames in flight after this one were sent to the failed remote, whose tracks are
+        // lost: they are solved locally, in order, when stepped (the remote dropped them).
+        for (Submitted& later : submitted_) later = Submitted{later.frame, false, false, {}};
+        remote_next_ = false;
+      }
     }
   }
+  // (Always set here: a frame given to the local solver follows the failure that created it.)
+  if (!local_) failover(frame, "the remote solver failed earlier");
   last_ = &local_->step(frame, detections);
   return *last_;
 }

@@ -76,6 +76,7 @@ std::unique_ptr<ClassSolver> Tracker::makeLocalSolver(std::size_t g) const {
 void Tracker::replaceGroupSolver(std::size_t g, std::unique_ptr<GroupSolver> solver) {
   group(g);  // range check
   if (!solver) throw std::invalid_argument("replaceGroupSolver: null solver");
+  if (!in_flight_.empty()) throw std::logic_error("replaceGroupSolver: frames are in flight (collect them first)");
   // The old solver's live tracks end with it (its last reports are readable until it goes).
   if (reports_[g] != nullptr) {
     for (const TrackReport& r : *reports_[g])
@@ -165,9 +166,11 @@ const Frame& Tracker::usableAfterPrepare(const Frame& frame) {
   return sanitized_;
 }
 
-int Tracker::splitByGroup(const Frame& frame) {
-  for (auto& d : group_detections_) d.clear();
-  int ignored = 0;
+void Tracker::split(const Frame& frame, const std::vector<std::size_t>& tracks,
+                    std::vector<std::vector<int>>& detections, int& ignored) const {
+  detections.resize(solvers_.size());
+  for (auto& d : detections) d.clear();
+  ignored = 0;
   // Low scorers reach the solvers only as recovery candidates; ClassSolver splits them off.
   for (std::size_t i = 0; i < frame.detections.size(); ++i) {
     const Detection& d = frame.detections[i];
@@ -176,13 +179,20 @@ int Tracker::splitByGroup(const Frame& frame) {
       ++ignored;
       continue;
     }
-    group_detections_[g].push_back(static_cast<int>(i));
+    detections[g].push_back(static_cast<int>(i));
   }
   // Every group's sub-problem within limits.max_cost_cells, or nothing is stepped at all.
   for (std::size_t g = 0; g < solvers_.size(); ++g) {
-    checkCostCells(config_.limits, config_.assignment.algorithm, frame.number, groups_.groups()[g].name,
-                   solvers_[g]->trackCount(), group_detections_[g].size());
+    checkCostCells(config_.limits, config_.assignment.algorithm, frame.number, groups_.groups()[g].name, tracks[g],
+                   detections[g].size());
   }
+}
+
+int Tracker::splitByGroup(const Frame& frame) {
+  tracks_scratch_.resize(solvers_.size());
+  for (std::size_t g = 0; g < solvers_.size(); ++g) tracks_scratch_[g] = solvers_[g]->trackCount();
+  int ignored = 0;
+  split(frame, tracks_scratch_, group_detections_, ignored);
   return ignored;
 }
 
@@ -205,6 +215,7 @@ const std::vector<int>& Tracker::prepare(const Frame& frame, EmbeddingNeed need)
   // As in step(): everything that can refuse the frame first. A second prepare() without a
   // step() is refused too: its solvers are mid-frame.
   if (prepared_) throw std::logic_error("Tracker::prepare: frame " + std::to_string(prepared_frame_) + " is prepared and not stepped yet");
+  if (!in_flight_.empty()) throw std::logic_error("Tracker::prepare: frames are in flight (collect them first)");
   validateDetections(frame);
   prepared_ignored_ = splitByGroup(frame);
   prepared_pairs_ = findActiveGroups();
@@ -236,34 +247,103 @@ const std::vector<int>& Tracker::prepare(const Frame& frame, EmbeddingNeed need)
   return needed_;
 }
 
-const FrameResult& Tracker::step(const Frame& given) {
-  const auto start = Clock::now();
-  const bool prepared = prepared_;
-  int ignored = 0;
-  std::size_t pairs = 0;
-  const Frame* usable = &given;
-  if (prepared) {
-    if (given.number != prepared_frame_)
-      throw std::logic_error("Tracker::step: frame " + std::to_string(given.number) + " is not the prepared frame " +
-                             std::to_string(prepared_frame_));
-    usable = &usableAfterPrepare(given);
-    ignored = prepared_ignored_;
-    pairs = prepared_pairs_;
-    prepared_ = false;
-  } else {
-    // Everything that can refuse the frame comes first: until both have passed, nothing (solvers,
-    // ids, the last result) has changed. group_detections_ is scratch.
-    validateDetections(given);
-    validateEmbeddings(given);
-    ignored = splitByGroup(given);
-    result_.invalid_embeddings = 0;
-  }
-  const Frame& frame = *usable;
+void Tracker::setMaxInFlight(std::size_t depth) {
+  if (depth < 1 || depth > kMaxInFlight)
+    throw std::invalid_argument("Tracker: a pipeline depth of " + std::to_string(depth) + " frames (1 to " +
+                                std::to_string(kMaxInFlight) + ")");
+  max_in_flight_ = depth;
+}
 
+bool Tracker::submit(const Frame& frame) {
+  const auto start = Clock::now();
+  if (prepared_) throw std::logic_error("Tracker::submit: frame " + std::to_string(prepared_frame_) + " is prepared and not stepped yet");
+  if (in_flight_.size() >= max_in_flight_) return false;
+  // Everything that can refuse the frame comes first: until it has passed, nothing has changed.
+  validateDetections(frame);
+  validateEmbeddings(frame);
+  // A group's tracks when this frame reaches it: those after the last collected frame, plus at
+  // most one new track per detection of each frame in flight. Exact with nothing in flight.
+  tracks_scratch_.resize(solvers_.size());
+  for (std::size_t g = 0; g < solvers_.size(); ++g) tracks_scratch_[g] = solvers_[g]->trackCount();
+  for (const InFlight& f : in_flight_)
+    for (int g : f.active) tracks_scratch_[static_cast<std::size_t>(g)] += f.detections[static_cast<std::size_t>(g)].size();
+  InFlight slot;
+  if (!spare_.empty()) {
+    slot = std::move(spare_.back());
+    spare_.pop_back();
+  }
+  try {
+    split(frame, tracks_scratch_, slot.detections, slot.ignored);
+  } catch (const FrameRefused&) {
+    spare_.push_back(std::move(slot));
+    if (!in_flight_.empty()) return false;  // over the limit with the bound: decide on the exact counts
+    throw;
+  }
+  // Active: the groups with tracks or detections. With frames in flight the bound may count a
+  // group whose tracks all end before this frame: it is stepped with nothing, which changes nothing.
+  slot.active.clear();
+  slot.pairs = 0;
+  for (std::size_t g = 0; g < solvers_.size(); ++g) {
+    const std::size_t tracks = tracks_scratch_[g], dets = slot.detections[g].size();
+    if (tracks == 0 && dets == 0) continue;
+    slot.active.push_back(static_cast<int>(g));
+    slot.pairs += (tracks + 1) * (dets + 1);
+  }
+  slot.frame = &frame;
+  for (int g : slot.active) {
+    const auto group = static_cast<std::size_t>(g);
+    solvers_[group]->submit(frame, slot.detections[group]);
+  }
+  slot.submit_us = microseconds(start, Clock::now());
+  in_flight_.push_back(std::move(slot));
+  return true;
+}
+
+const FrameResult& Tracker::collect() {
+  if (in_flight_.empty()) throw std::logic_error("Tracker::collect: no frame in flight");
+  const auto start = Clock::now();
+  InFlight& f = in_flight_.front();
+  result_.ignored_detections = f.ignored;
+  result_.invalid_embeddings = 0;
+  finish(*f.frame, f.detections, f.active, f.pairs);
+  result_.total_us = microseconds(start, Clock::now()) + f.submit_us;
+  spare_.push_back(std::move(f));
+  in_flight_.pop_front();
+  return result_;
+}
+
+const FrameResult& Tracker::step(const Frame& given) {
+  if (!in_flight_.empty()) throw std::logic_error("Tracker::step: frames are in flight (collect them first)");
+  if (!prepared_) {
+    submit(given);  // with nothing in flight it takes the frame or throws
+    return collect();
+  }
+  const auto start = Clock::now();
+  if (given.number != prepared_frame_)
+    throw std::logic_error("Tracker::step: frame " + std::to_string(given.number) + " is not the prepared frame " +
+                           std::to_string(prepared_frame_));
+  const Frame& frame = usableAfterPrepare(given);
+  prepared_ = false;
+  result_.ignored_detections = prepared_ignored_;
+  // After prepare() the active groups are prepare()'s: a group mid-frame must finish it even if
+  // its gap deleted every track. A solver that did not split its step (prepare() got null from
+  // it) starts its frame now.
+  for (std::size_t task = 0; task < active_.size(); ++task) {
+    if (open_[task] != nullptr) continue;
+    const auto g = static_cast<std::size_t>(active_[task]);
+    solvers_[g]->submit(frame, group_detections_[g]);
+  }
+  finish(frame, group_detections_, active_, prepared_pairs_);
+  result_.match_wall_us += prepare_match_us_;
+  result_.total_us = microseconds(start, Clock::now()) + prepare_us_;
+  return result_;
+}
+
+void Tracker::finish(const Frame& frame, const std::vector<std::vector<int>>& detections,
+                     const std::vector<int>& active, std::size_t pairs) {
   result_.frame = frame.number;
   result_.tracks.clear();
   result_.timings = StageTimings{};
-  result_.ignored_detections = ignored;
 
   for (std::size_t g = 0; g < removed_pending_.size(); ++g) {
     if (!removed_pending_[g]) continue;
@@ -272,31 +352,21 @@ const FrameResult& Tracker::step(const Frame& given) {
     removed_pending_[g] = 0;
   }
 
-  // After prepare() the active groups are prepare()'s: a group mid-frame must finish it even if
-  // its gap deleted every track.
-  if (!prepared) pairs = findActiveGroups();
   const auto solve = [&](int task) {
-    const auto g = static_cast<std::size_t>(active_[static_cast<std::size_t>(task)]);
-    reports_[g] = &solvers_[g]->step(frame, group_detections_[g]);
+    const auto g = static_cast<std::size_t>(active[static_cast<std::size_t>(task)]);
+    reports_[g] = &solvers_[g]->step(frame, detections[g]);
   };
   const auto match_start = Clock::now();
-  // A solver that did not split its step (prepare() got null from it) starts its frame now.
-  for (std::size_t task = 0; task < active_.size(); ++task) {
-    if (prepared && open_[task] != nullptr) continue;
-    const auto g = static_cast<std::size_t>(active_[task]);
-    solvers_[g]->submit(frame, group_detections_[g]);
-  }
   if (pairs >= static_cast<std::size_t>(config_.parallel_min_pairs)) {
-    executor_->run(static_cast<int>(active_.size()), solve);
+    executor_->run(static_cast<int>(active.size()), solve);
   } else {
-    for (std::size_t task = 0; task < active_.size(); ++task) solve(static_cast<int>(task));
+    for (std::size_t task = 0; task < active.size(); ++task) solve(static_cast<int>(task));
   }
-  const auto match_end = Clock::now();
-  result_.match_wall_us = microseconds(match_start, match_end) + (prepared ? prepare_match_us_ : 0.0);
+  result_.match_wall_us = microseconds(match_start, Clock::now());
 
   // Serial merge: translate local ids to global ones, handing out new ids in group order.
-  for (int active : active_) {
-    const auto g = static_cast<std::size_t>(active);
+  for (int a : active) {
+    const auto g = static_cast<std::size_t>(a);
     result_.timings += solvers_[g]->timings();
     if (const std::vector<TrackReport>* ended = solvers_[g]->replaced()) retire(g, *ended);
     auto& ids = ids_[g];
@@ -312,8 +382,6 @@ const FrameResult& Tracker::step(const Frame& given) {
   }
   std::sort(result_.tracks.begin(), result_.tracks.end(),
             [](const TrackReport& a, const TrackReport& b) { return a.id < b.id; });
-  result_.total_us = microseconds(start, Clock::now()) + (prepared ? prepare_us_ : 0.0);
-  return result_;
 }
 
 }  // namespace cort

@@ -26,6 +26,12 @@ class GroupSolver {
   // a solver that waits on something outside the process (a remote one sends the frame here and
   // waits for the answer in step()) starts it now, so the groups' waits overlap instead of adding
   // up. In-process solvers do nothing. step() must also work without a preceding submit().
+  //
+  // Pipelining (Tracker::submit / collect): several frames may be submitted before the first of
+  // them is stepped, so a remote solver works on frame N+1 while frame N's answer travels. The
+  // steps then come in submission order, each with the arguments of its submit(), which stay
+  // valid (and unchanged) until that step() returns. A frame may be submitted to a solver that
+  // turns out to have no tracks and gets no detections: stepping it changes nothing.
   virtual void submit(const Frame& /*frame*/, const std::vector<int>& /*detections*/) {}
 
   // Lazy re-ID's first half of a frame: a solver that can split its step runs everything up to

@@ -13,7 +13,9 @@
 // forgotten, so the new backend's local ids, even when they restart at 1, get fresh global ids:
 // global ids stay unique and are never reused.
 
+#include <chrono>
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -86,6 +88,30 @@ class Tracker {
   const FrameResult& step(const Frame& frame);
   bool prepared() const { return prepared_; }
 
+  // Pipelining, for remote groups: submit() starts a frame (validates it, splits it by group and
+  // submits it to the groups' solvers: a remote one sends it), and collect() finishes the oldest
+  // frame started (steps its groups, merges, hands out ids) and returns its result, so frames
+  // N+1.. travel to the remote solvers while frame N's answers are on their way, and results come
+  // out in frame order. The tracks are exactly step()'s, frame by frame, at any depth.
+  //
+  // submit() throws FrameRefused as step() does (nothing changes), and returns false without
+  // taking the frame when maxInFlight() frames are in flight, or when the frame's limits check
+  // needs the exact track counts the frames in flight will leave (limits.max_cost_cells): then
+  // collect() and submit it again. With nothing in flight it always takes a valid frame. The
+  // frame must stay alive and unchanged until collect() has returned its result. collect() with
+  // nothing in flight is a programming error (std::logic_error); its result is valid until the
+  // next submit(), collect(), prepare() or step(). step() is submit() + collect(); it, prepare()
+  // and replaceGroupSolver() need nothing in flight (std::logic_error otherwise).
+  bool submit(const Frame& frame);
+  const FrameResult& collect();
+  std::size_t inFlight() const { return in_flight_.size(); }
+  std::size_t maxInFlight() const { return max_in_flight_; }
+  // The depth: at least 1 (the default; then submit() + collect() is step()), at most
+  // kMaxInFlight (std::invalid_argument otherwise). Memory in flight: the group split of that many
+  // frames (the frames themselves are the caller's).
+  void setMaxInFlight(std::size_t depth);
+  static constexpr std::size_t kMaxInFlight = 64;
+
   const TrackerConfig& config() const { return config_; }
   const ClassNames& classes() const { return classes_; }
   const ClassGroups& groups() const { return groups_; }
@@ -118,6 +144,22 @@ class Tracker {
   int splitByGroup(const Frame& frame);
   // Reports the tracks of `ended` that group g's map knows as Deleted, then forgets the map.
   void retire(std::size_t g, const std::vector<TrackReport>& ended);
+  // A frame submitted and not yet collected: the group split submit() made.
+  struct InFlight {
+    const Frame* frame = nullptr;
+    std::vector<std::vector<int>> detections;  // per group
+    std::vector<int> active;                   // groups submitted, ascending
+    std::size_t pairs = 0;
+    int ignored = 0;
+    double submit_us = 0.0;
+  };
+  // Splits `frame` into `slot` (detections per group, low scorers counted) and checks every
+  // group's sub-problem against limits.max_cost_cells with `tracks` per group (throws FrameRefused).
+  void split(const Frame& frame, const std::vector<std::size_t>& tracks, std::vector<std::vector<int>>& detections,
+             int& ignored) const;
+  // Steps `active` groups of `frame` (already submitted) and merges them into result_.
+  void finish(const Frame& frame, const std::vector<std::vector<int>>& detections, const std::vector<int>& active,
+              std::size_t pairs);
 
   TrackerConfig config_;
   ClassNames classes_;
@@ -148,6 +190,10 @@ class Tracker {
   Frame sanitized_;
   std::vector<std::pair<std::uint64_t, std::uint64_t>> ids_scratch_;
   FrameResult result_;
+  std::deque<InFlight> in_flight_;  // submitted, oldest first
+  std::vector<InFlight> spare_;     // collected slots, kept for their vectors
+  std::size_t max_in_flight_ = 1;
+  std::vector<std::size_t> tracks_scratch_;  // per group: track counts for split()
 };
 
 }  // namespace cort
