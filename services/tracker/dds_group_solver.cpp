@@ -20,9 +20,6 @@ namespace {
 // Matching is discovered separately on each side: a new solver seen matched from here may not
 // have matched us yet, and its first answers would be lost. Wait this long before handing back.
 constexpr auto kHandBackDelay = std::chrono::milliseconds(1500);
-// Answers kept per stream. One request per stream and group is outstanding at a time, so
-// anything beyond the newest answer is late; a few cover a burst of late answers.
-constexpr std::size_t kMailboxCapacity = 8;
 constexpr std::size_t kMaxReported = 1024;
 }  // namespace
 
@@ -180,18 +177,42 @@ std::int32_t GroupLink::writerGeneration() const {
 
 bool GroupLink::send(msg::GroupFrame& message) {
   message.config_fingerprint(monitor_.fingerprint());
+  const std::string stream = message.stream().to_string();
   {
+    // In flight before the answer can come (another stream's waiter may take it at once).
     std::lock_guard<std::mutex> lock(mutex_);
-    mailboxes_.try_emplace(message.stream().to_string());  // before the answer can come
+    Mailbox& box = mailboxes_[stream];
+    if (box.run != message.run()) box = Mailbox{message.run(), {}, {}};
+    if (box.unanswered.size() + box.answers.size() >= kMaxInFlight) return false;
+    box.unanswered.push_back(message.frame());
   }
-  return frames_.write(message);
+  if (frames_.write(message)) return true;
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto box = mailboxes_.find(stream);
+  if (box != mailboxes_.end() && !box->second.unanswered.empty() && box->second.unanswered.back() == message.frame())
+    box->second.unanswered.pop_back();
+  return false;
 }
 
 void GroupLink::deliver(msg::GroupTracks&& message) {
   const auto box = mailboxes_.find(message.stream().to_string());
-  if (box == mailboxes_.end()) return;  // a stream this tracker never asked about
-  box->second.push_back(std::move(message));
-  while (box->second.size() > kMailboxCapacity) box->second.pop_front();
+  // Only the answer to the stream's oldest frame in flight, of its run: anything else is late, a
+  // duplicate, out of order or made up, and holding it could grow without bound.
+  if (box == mailboxes_.end() || box->second.run != message.run() || box->second.unanswered.empty() ||
+      box->second.unanswered.front() != message.frame()) {
+    ++refused_answers_;
+    return;
+  }
+  box->second.unanswered.pop_front();
+  box->second.answers.push_back(std::move(message));
+}
+
+void GroupLink::abandon(const std::string& stream) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto box = mailboxes_.find(stream);
+  if (box == mailboxes_.end()) return;
+  box->second.unanswered.clear();
+  box->second.answers.clear();
 }
 
 void GroupLink::endStream(const std::string& stream, std::uint32_t run, std::int64_t frame) {
@@ -214,13 +235,18 @@ void GroupLink::endStream(const std::string& stream, std::uint32_t run, std::int
 std::optional<msg::GroupTracks> GroupLink::await(const std::string& stream, std::uint32_t run, std::int64_t frame,
                                                  std::chrono::steady_clock::time_point deadline) {
   std::unique_lock<std::mutex> lock(mutex_);
-  std::deque<msg::GroupTracks>& box = mailboxes_[stream];
   for (;;) {
-    while (!box.empty()) {
+    // Looked up each time: endStream may erase it (the stream's run ended meanwhile).
+    const auto it = mailboxes_.find(stream);
+    if (it == mailboxes_.end() || it->second.run != run) return std::nullopt;
+    std::deque<msg::GroupTracks>& box = it->second.answers;
+    if (!box.empty()) {
+      // The answers come in send order, and the caller awaits its oldest frame in flight.
       msg::GroupTracks m = std::move(box.front());
       box.pop_front();
-      if (m.frame() == frame && m.run() == run) return m;
-      // A late answer to a frame that was already solved locally (or of an earlier run): drop it.
+      if (m.frame() == frame) return m;
+      ++refused_answers_;  // (not the awaited frame: the caller skipped one; cannot happen)
+      continue;
     }
     const auto now = std::chrono::steady_clock::now();
     if (now >= deadline) return std::nullopt;
@@ -253,7 +279,6 @@ DdsGroupSolver::DdsGroupSolver(GroupLink& link, std::string stream, std::uint32_
     : link_(link), stream_(std::move(stream)), run_(run), timeout_(timeout) {}
 
 void DdsGroupSolver::fail(const std::string& reason) {
-  submitted_frame_.reset();
   generation_at_failure_ = link_.generation();
   writer_generation_at_failure_ = link_.writerGeneration();
   back_since_.reset();
@@ -273,19 +298,27 @@ bool DdsGroupSolver::ready() {
 }
 
 void DdsGroupSolver::submit(const Frame& frame, const std::vector<int>& detections) {
-  submitted_frame_.reset();
   if (!link_.alive()) fail(link_.unavailableReason());
   msg::GroupFrame message = dds::toGroupFrameMessage(frame, detections, stream_, link_.group());
   message.run(run_);
   if (!link_.send(message)) fail("cannot publish " + dds::topic::groupFrames(link_.group()));
-  submitted_frame_ = frame.number;
+  in_flight_.push_back(frame.number);
+}
+
+void DdsGroupSolver::failStep(const std::string& reason) {
+  in_flight_.clear();  // the solver's tracks are lost, and with them the frames in flight
+  link_.abandon(stream_);
+  fail(reason);
 }
 
 const std::vector<TrackReport>& DdsGroupSolver::step(const Frame& frame, const std::vector<int>& detections) {
-  if (submitted_frame_ != frame.number) submit(frame, detections);
-  submitted_frame_.reset();
+  if (in_flight_.empty()) submit(frame, detections);
+  if (in_flight_.front() != frame.number)
+    throw std::logic_error("DdsGroupSolver::step: frame " + std::to_string(frame.number) +
+                           " is not the oldest frame in flight " + std::to_string(in_flight_.front()));
+  in_flight_.pop_front();
   auto answer = link_.await(stream_, run_, frame.number, std::chrono::steady_clock::now() + timeout_);
-  if (!answer) fail("no answer within " + std::to_string(timeout_.count()) + " ms");
+  if (!answer) failStep("no answer within " + std::to_string(timeout_.count()) + " ms");
   StageTimings timings;
   std::vector<TrackReport> checked;
   try {
@@ -306,7 +339,7 @@ const std::vector<TrackReport>& DdsGroupSolver::step(const Frame& frame, const s
                                     " is not one of the group's detections");
     }
   } catch (const std::invalid_argument& e) {
-    fail(std::string("invalid answer: ") + e.what());
+    failStep(std::string("invalid answer: ") + e.what());
   }
   // Only a valid answer replaces the last one (a failure leaves it for the FailoverSolver).
   reports_ = std::move(checked);

@@ -15,8 +15,16 @@
 //
 // Streams are tracked in parallel, so several streams' requests for one group can be
 // outstanding: GroupLink routes the answers to per-stream mailboxes. Each DdsGroupSolver serves
-// one run of one stream (GroupFrame.run): answers of another run are dropped, and when the run
-// ends GroupLink::endStream tells the solver (GroupFrame.end_of_stream) and drops the mailbox.
+// one run of one stream (GroupFrame.run), and when the run ends GroupLink::endStream tells the
+// solver (GroupFrame.end_of_stream) and drops the mailbox.
+//
+// Pipelining (Tracker::submit / collect): a stream may have several frames in flight (sent, not
+// yet answered), at most kMaxInFlight. A solver answers a stream's frames in the order they were
+// sent, so the mailbox takes only the answer to the oldest frame in flight: an answer for a frame
+// not in flight (late, for a frame already solved locally; a duplicate; another run; a stream
+// this tracker never asked about) or out of order (a later frame in flight, before the oldest) is
+// refused and counted (refusedAnswers()). What a mailbox holds is therefore bounded by the frames
+// in flight, whatever a peer sends.
 //
 // Configuration: a solver is used only when its SolverStatus.config_fingerprint is the
 // tracker's (tracker_configuration.hpp). One that announces another configuration is refused: it
@@ -124,15 +132,22 @@ class GroupLink {
   std::int32_t generation() const;
   // Counts group-tracks writers ever matched.
   std::int32_t writerGeneration() const;
-  // Publishes a request with the tracker's configuration fingerprint; from now on answers for
-  // its stream are kept for await().
+  // Frames in flight per stream, at most (the Tracker's pipeline depth is at most this).
+  static constexpr std::size_t kMaxInFlight = 64;
+
+  // Publishes a request with the tracker's configuration fingerprint; the frame is then in flight
+  // for its stream and run (a new run forgets the previous run's frames in flight). False, nothing
+  // in flight added, when it cannot be published or kMaxInFlight frames are in flight already.
   bool send(msg::GroupFrame& message);
-  // The answer for (stream, run, frame), or nothing by `deadline`. Safe from several threads at
-  // once (one per stream): whichever waits takes the answers off the reader and routes each to
-  // its stream's mailbox. Answers for another frame or run of the stream (late ones, for frames
-  // already solved locally) are dropped.
+  // The answer for (stream, run, frame), the oldest frame in flight, or nothing by `deadline`
+  // (the frame stays in flight). Safe from several threads at once (one per stream): whichever
+  // waits takes the answers off the reader and routes each to its stream's mailbox.
   std::optional<msg::GroupTracks> await(const std::string& stream, std::uint32_t run, std::int64_t frame,
                                         std::chrono::steady_clock::time_point deadline);
+  // The stream's frames in flight are given up (their answers, if they still come, are refused).
+  void abandon(const std::string& stream);
+  // Answers refused: for no frame in flight, or out of order (see the header comment).
+  std::uint64_t refusedAnswers() const { return refused_answers_.load(); }
   // The stream's run ended (no request of the stream outstanding): tells the solver with a
   // GroupFrame whose end_of_stream is true (`frame`: the run's last, on the tracking clock) and
   // forgets the stream's mailbox.
@@ -152,20 +167,28 @@ class GroupLink {
   std::mutex mutex_;
   std::condition_variable mail_;
   bool taking_ = false;  // a waiter is taking from tracks_
-  // Per stream that sent a request: answers not yet awaited, at most kMailboxCapacity (the
-  // oldest go first; only one request per stream is outstanding, so older ones are late).
-  std::map<std::string, std::deque<msg::GroupTracks>> mailboxes_;
+  // Per stream that sent a request: its run, the frames in flight not yet answered (in send
+  // order) and the answers taken for them, not yet awaited (in the same order).
+  struct Mailbox {
+    std::uint32_t run = 0;
+    std::deque<std::int64_t> unanswered;
+    std::deque<msg::GroupTracks> answers;
+  };
+  std::map<std::string, Mailbox> mailboxes_;
+  std::atomic<std::uint64_t> refused_answers_{0};
 };
 
 class DdsGroupSolver final : public RemoteGroupSolver {
  public:
   DdsGroupSolver(GroupLink& link, std::string stream, std::uint32_t run, std::chrono::milliseconds timeout);
 
-  // Publishes the GroupFrame. Throws SolverUnavailable when the solver is gone or the frame
-  // cannot be published.
+  // Publishes the GroupFrame; several frames may be in flight (pipelining). Throws
+  // SolverUnavailable when the solver is gone or the frame cannot be published (the frames
+  // already in flight stay so).
   void submit(const Frame& frame, const std::vector<int>& detections) override;
-  // Waits for the answer (submitting first if submit() was not called for this frame). Throws
-  // SolverUnavailable on timeout or an invalid answer.
+  // Waits for the answer to the oldest frame in flight, which must be `frame` (std::logic_error
+  // otherwise); submits it first when nothing is in flight. Throws SolverUnavailable on timeout
+  // or an invalid answer, and then gives up every frame in flight.
   const std::vector<TrackReport>& step(const Frame& frame, const std::vector<int>& detections) override;
   std::size_t trackCount() const override { return live_; }
   const StageTimings& timings() const override { return timings_; }
@@ -174,12 +197,14 @@ class DdsGroupSolver final : public RemoteGroupSolver {
  private:
   // Remembers which solver generation failed (ready() waits for a newer one) and throws.
   [[noreturn]] void fail(const std::string& reason);
+  // A step failed: gives up the frames in flight, then fail().
+  [[noreturn]] void failStep(const std::string& reason);
 
   GroupLink& link_;
   std::string stream_;
   std::uint32_t run_;
   std::chrono::milliseconds timeout_;
-  std::optional<std::int64_t> submitted_frame_;  // sent, answer not yet awaited
+  std::deque<std::int64_t> in_flight_;  // sent, answer not yet awaited, in send order
   std::int32_t generation_at_failure_ = 0;
   std::int32_t writer_generation_at_failure_ = 0;
   std::optional<std::chrono::steady_clock::time_point> back_since_;  // when a new solver was first seen

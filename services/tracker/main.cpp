@@ -109,7 +109,12 @@ the result is identical to solving locally. At start the tracker waits up to --w
 seconds for each remote group's solver. Failover: when a solver does not answer within
 --solver-timeout-ms or loses liveliness, the frame (and the following ones) are solved by a
 fresh local solver, so no frame is missing; that group's tracks restart empty (new ids). A
-solver that comes back gets the group back from the next frame, again starting empty. Each
+solver that comes back gets the group back from the next frame, again starting empty.
+--pipeline-depth N (default 16) frames of a stream are in flight to the solvers at once, so a
+solver works on the next frames while an answer travels (1: one round trip per frame); the
+tracks are the same at any depth, and the frames in flight when a solver fails are solved here,
+in order. Answers for no frame in flight, duplicates and out-of-order ones are refused and
+counted (refused_answers). Each
 failover prints a line on stderr (services/solver/README.md). A solver that announces another
 configuration's fingerprint (cort-solver run with a different -c or --set) is never used: one
 error line names it and both fingerprints, and its group is solved here. Start cort-solver
@@ -174,7 +179,7 @@ void describe(const service::TrackerNode& node, const app::EffectiveConfig& effe
     std::string names;
     for (const auto& n : node.remoteGroups()) names += (names.empty() ? "" : ",") + n;
     std::cerr << "cort-tracker: remote groups " << names << " (solver timeout " << options.solver_timeout.count()
-              << " ms)\n";
+              << " ms, pipeline depth " << options.pipeline_depth << ")\n";
   }
   if (config.offline.enabled())
     std::cerr << "cort-tracker: note: offline.* refinement does not apply to the real-time service; ignored\n";
@@ -210,6 +215,10 @@ struct TrackerCli {
                    "Class groups solved by cort-solver processes: all or NAME,NAME (default: none, all local)");
     app.add_option("--solver-timeout-ms", solver_timeout_ms, "Longest wait for a remote solver's answer before failover")
         ->capture_default_str()->check(CLI::Range(1, 600000));
+    app.add_option("--pipeline-depth", options.pipeline_depth,
+                   "Remote groups: frames of a stream in flight to the solvers at once (1 = one round trip per frame); "
+                   "the tracks are the same at any depth")
+        ->type_name("N")->capture_default_str()->check(CLI::Range(std::size_t{1}, cort::Tracker::kMaxInFlight));
     app.add_option("--wait-solvers", wait_solvers, "Start-up wait for every remote group's solver, seconds")
         ->type_name("S")->capture_default_str()->check(app::seconds());
     app.add_option("--wait-subscribers", options.wait_subscribers,

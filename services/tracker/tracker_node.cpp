@@ -453,30 +453,64 @@ std::unique_ptr<Tracker> TrackerNode::makeTracker(const std::string& stream, std
                                             [t, group] { return t->makeLocalSolver(group); },
                                             std::make_unique<FailoverLog>(*remote_stats_, link->group(), stream)));
   }
+  // Pipelining pays only where a group waits for a remote answer; lazy re-ID steps one frame at
+  // a time (a remote group cannot split its step).
+  if (!links_.empty() && !lazy_) tracker->setMaxInFlight(options_.pipeline_depth);
   return tracker;
 }
 
-void TrackerNode::solve(FrameJob& job) {
+void TrackerNode::fill(FrameJob& job, const FrameResult& result) {
   const JoinedFrame& joined = *job.joined;
+  job.step_us = result.total_us;
+  // Per-stream state only: this stream's task is the only one touching it.
+  job.stream->reported.add(result.tracks, options_.config.output);
+  job.message = dds::toTracksMessage(result, joined.stream, job.stamp_ns, joined.iou_only, options_.config.output);
+  job.message.config_fingerprint(config_fingerprint_);
+  // The Tracker counted on the tracking clock; subscribers see the DetectionFrame's number.
+  job.message.frame(job.number);
+  job.message.run(job.stream->run);
+  job.stream->last = &result;
+  job.stream->last_tracked = job.number;
+}
+
+void TrackerNode::refuse(FrameJob& job, const std::invalid_argument& e) {
+  // The Tracker validates before it changes any state, so the stream continues unharmed.
+  const JoinedFrame& joined = *job.joined;
+  job.error = std::string(dds::topic::kDetections) + " stream '" + joined.stream + "': " + e.what();
+  if (joined.frame.number != job.number)
+    job.error += " (frame " + std::to_string(joined.frame.number) + " on the stream's tracking clock is frame " +
+                 std::to_string(job.number) + ")";
+}
+
+void TrackerNode::solve(FrameJob& job) {
   try {
-    const FrameResult& result = job.stream->tracker->step(joined.frame);
-    job.step_us = result.total_us;
-    // Per-stream state only: this stream's task is the only one touching it.
-    job.stream->reported.add(result.tracks, options_.config.output);
-    job.message = dds::toTracksMessage(result, joined.stream, job.stamp_ns, joined.iou_only, options_.config.output);
-    job.message.config_fingerprint(config_fingerprint_);
-    // The Tracker counted on the tracking clock; subscribers see the DetectionFrame's number.
-    job.message.frame(job.number);
-    job.message.run(job.stream->run);
-    job.stream->last = &result;
-    job.stream->last_tracked = job.number;
+    fill(job, job.stream->tracker->step(job.joined->frame));
   } catch (const std::invalid_argument& e) {
-    // Tracker::step validates before it changes any state, so the stream continues unharmed.
-    job.error = std::string(dds::topic::kDetections) + " stream '" + joined.stream + "': " + e.what();
-    if (joined.frame.number != job.number)
-      job.error += " (frame " + std::to_string(joined.frame.number) + " on the stream's tracking clock is frame " +
-                   std::to_string(job.number) + ")";
+    refuse(job, e);
   }
+}
+
+void TrackerNode::solvePipelined(std::size_t first, std::size_t last) {
+  Tracker& tracker = *jobs_[order_[first]].stream->tracker;
+  // The jobs in flight are a contiguous range of order_ (refused frames are skipped over).
+  std::size_t oldest = first, peak = 0;
+  const auto collectOne = [&] {
+    while (!jobs_[order_[oldest]].error.empty()) ++oldest;
+    fill(jobs_[order_[oldest]], tracker.collect());
+    ++oldest;
+  };
+  for (std::size_t k = first; k < last; ++k) {
+    FrameJob& job = jobs_[order_[k]];
+    try {
+      // False: the depth is reached, or the frame's limits need the exact track counts.
+      while (!tracker.submit(job.joined->frame)) collectOne();
+      peak = std::max(peak, tracker.inFlight());
+    } catch (const std::invalid_argument& e) {
+      refuse(job, e);
+    }
+  }
+  while (tracker.inFlight() > 0) collectOne();
+  if (remote_stats_) RemoteStats::raise(remote_stats_->pipeline_peak, peak);
 }
 
 void TrackerNode::askForEmbeddings(FrameJob& job) {
@@ -580,6 +614,11 @@ void TrackerNode::solveInParallel(std::size_t begin, std::size_t end) {
   }
   pool_.run(static_cast<int>(runs_.size()), [this](int task) {
     const auto [first, last] = runs_[static_cast<std::size_t>(task)];
+    if (jobs_[order_[first]].stream->tracker->maxInFlight() > 1) {
+      solvePipelined(first, last);
+      return;
+    }
+    if (remote_stats_) RemoteStats::raise(remote_stats_->pipeline_peak, 1);  // one frame at a time
     for (std::size_t k = first; k < last; ++k) solve(jobs_[order_[k]]);
   });
 }
@@ -771,7 +810,10 @@ TrackerNodeSummary TrackerNode::summary() const {
     s.failovers = remote_stats_->failovers.load();
     s.handbacks = remote_stats_->handbacks.load();
     s.remote_frames = remote_stats_->remote_frames.load();
+    s.pipeline_peak = remote_stats_->pipeline_peak.load();
+    s.failover_in_flight = remote_stats_->failover_in_flight.load();
   }
+  for (const auto& [g, link] : links_) s.refused_answers += link ? link->refusedAnswers() : 0;
   return s;
 }
 

@@ -117,6 +117,11 @@ struct TrackerNodeOptions {
   // Class groups solved by cort-solver processes ({"all"} = every group); empty = all local.
   std::vector<std::string> remote_groups;
   std::chrono::milliseconds solver_timeout{500};  // longest wait for a remote answer, then failover
+  // Frames of a stream in flight to its remote solvers at once (Tracker::submit / collect): 1 is
+  // one round trip per frame; more lets the solvers work on the next frames while an answer
+  // travels. Bounded (1..Tracker::kMaxInFlight); the tracks are the same at any depth.
+  std::size_t pipeline_depth = kDefaultPipelineDepth;
+  static constexpr std::size_t kDefaultPipelineDepth = 16;
   std::chrono::milliseconds wait_solvers{10000};  // start-up wait for every remote group's solver
   // Start-up: subscribe to the input only once this many cort/tracks readers are matched (up to
   // wait_subscribers_timeout), so no tracks are published before the recorder listens and a
@@ -176,6 +181,11 @@ struct TrackerNodeSummary {
   std::uint64_t failovers = 0;          // switches of a remote group to a local solver (failover_log.hpp)
   std::uint64_t handbacks = 0;
   std::uint64_t remote_frames = 0;      // group frames answered by a remote solver
+  // Remote answers refused: for no frame in flight (late after a failover, a duplicate, another
+  // run, a stream never asked about) or out of order (dds_group_solver.hpp).
+  std::uint64_t refused_answers = 0;
+  std::uint64_t pipeline_peak = 0;       // most frames of one stream in flight to its remote groups at once
+  std::uint64_t failover_in_flight = 0;  // most frames in flight after the failed one at a failover
   // Lazy re-ID: frames stepped lazily, requests sent, detections asked for, frames whose answer
   // did not come within reid_wait (stepped without embeddings), answers that did not list the
   // asked-for detections or did not fit the frame (stepped without embeddings), answers that came
@@ -304,6 +314,12 @@ class TrackerNode {
   void track(std::vector<JoinedFrame>& released);
   // jobs_[begin, end): one task per stream on the pool.
   void solveInParallel(std::size_t begin, std::size_t end);
+  // One stream's jobs (jobs_[order_[first..last)]), pipelined: each frame submitted as soon as
+  // the stream's Tracker takes it (at most pipeline_depth in flight), results collected in order.
+  void solvePipelined(std::size_t first, std::size_t last);
+  // The result of `job`'s frame, as solve() fills it.
+  void fill(FrameJob& job, const FrameResult& result);
+  void refuse(FrameJob& job, const std::invalid_argument& e);
   std::unique_ptr<Tracker> makeTracker(const std::string& stream, std::uint32_t run);
   // The tracking itself: Tracker::step (remote groups through their FailoverSolver), on a pool
   // thread. Fills job.message, or job.error when the frame is rejected.

@@ -54,7 +54,10 @@ nlohmann::json toJson(const TrackerNodeSummary& s) {
           {"reid_wait_p99_us", s.reid_wait_p99_us},
           {"remote_frames", s.remote_frames},
           {"failovers", s.failovers},
-          {"handbacks", s.handbacks}};
+          {"handbacks", s.handbacks},
+          {"refused_answers", s.refused_answers},
+          {"pipeline_peak", s.pipeline_peak},
+          {"failover_in_flight", s.failover_in_flight}};
 }
 
 void printSummary(const TrackerNodeSummary& s, bool remote_groups, std::FILE* out) {
@@ -95,6 +98,8 @@ void printSummary(const TrackerNodeSummary& s, bool remote_groups, std::FILE* ou
     line("remote_frames", s.remote_frames);
     line("failovers", s.failovers);
     line("handbacks", s.handbacks);
+    line("refused_answers", s.refused_answers);
+    line("pipeline_peak", s.pipeline_peak);
     line("invalid_statuses", s.invalid_statuses);
   }
   std::fflush(out);

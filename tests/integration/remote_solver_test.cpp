@@ -6,7 +6,7 @@
 // Start-up order comes from the processes' own waits (--wait-solvers, --wait-subscribers, and
 // cort-replay waiting for the tracker); "mid-run" is a frame number the recorder has echoed.
 //
-// Each test has its own DDS domain (116, 117, 119).
+// Each test has its own DDS domain (116, 117, 119; the pipelining tests 82 to 85).
 
 #include <signal.h>
 
@@ -17,11 +17,17 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cort/dds/participant.hpp"
+#include "cort/dds/qos.hpp"
+#include "cort/dds/topic_io.hpp"
 #include "cort/io/formats.hpp"
+#include "cortPubSubTypes.h"
 #include "integration/child_process.hpp"
 #include "integration/dds_pipeline.hpp"
 #include "integration/run_command.hpp"
@@ -186,6 +192,164 @@ TEST(Pipeline, ASolverThatComesBackGetsItsGroupBack) {
   car2.signal(SIGINT);
   EXPECT_EQ(car2.wait(10s), 0) << car2.log();
   EXPECT_GT(count(readStats(dir / "car2.json"), "solved"), 0u) << car2.log();
+}
+
+// --- pipelining (cort-tracker --pipeline-depth) ------------------------------------------------
+
+// Every class group on its own cort-solver, at full speed with back-pressure (cort-replay
+// --max-speed, cort-tracker --lossless), one frame in flight and up to 64: cort-track's file byte
+// for byte, every frame recorded, no failover, no answer refused.
+TEST(Pipeline, PipelinedRemoteSolversGiveTheSameTracks) {
+  const fs::path dir = scratchDir("pipeline-remote-depth");
+  const auto seq = makeScene(dir / "scene", 400, 31);
+  const std::string scene = sceneArgs(dir / "scene");
+  const auto track = runCommand(std::string(CORT_TRACK_BIN) + " " + scene + " -q -o " + (dir / "track.txt").string());
+  ASSERT_EQ(track.exit_code, 0) << track.output;
+  const std::string frames = std::to_string(seq.frames.size());
+  for (const auto& [domain, depth] : {std::pair{82, 1}, std::pair{83, 64}}) {
+    SCOPED_TRACE("depth " + std::to_string(depth));
+    const ShmCleanup cleanup(domain);
+    const fs::path run = dir / ("depth-" + std::to_string(depth));
+    fs::create_directories(run);
+    std::vector<std::unique_ptr<Child>> solvers;
+    for (const char* group : {"Car", "Pedestrian", "Cyclist"})
+      solvers.push_back(std::make_unique<Child>(std::string(CORT_SOLVER_BIN) + " --group " + group + domainArg(domain),
+                                                run / (std::string(group) + ".log")));
+    Child record(std::string(CORT_RECORD_BIN) + " -q -o " + (run / "out").string() + " --expect-frames " + frames +
+                     domainArg(domain) + statsArg(run / "record.json"),
+                 run / "record.log");
+    Child tracker(std::string(CORT_TRACKER_BIN) +
+                      " -c synthetic --embeddings --join-wait-ms 2000 --remote-groups all --lossless"
+                      " --solver-timeout-ms 5000 --wait-solvers 20 --wait-subscribers 1 --wait-timeout 30"
+                      " --pipeline-depth " + std::to_string(depth) + " --frames " + frames + domainArg(domain) +
+                      statsArg(run / "tracker.json"),
+                  run / "tracker.log");
+    const auto replay = runCommand(std::string(CORT_REPLAY_BIN) + " " + scene + " -q --max-speed --wait-timeout 30" +
+                                   domainArg(domain));
+    ASSERT_EQ(replay.exit_code, 0) << replay.output;
+    EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
+    EXPECT_EQ(record.wait(60s), 0) << record.log();
+    EXPECT_EQ(readFile(run / "out" / "scene.txt"), readFile(dir / "track.txt")) << tracker.log();
+    EXPECT_NE(tracker.log().find("pipeline depth " + std::to_string(depth)), std::string::npos) << tracker.log();
+    const auto tracked = readStats(run / "tracker.json");
+    EXPECT_EQ(count(tracked, "frames"), seq.frames.size()) << tracker.log();
+    EXPECT_EQ(count(tracked, "failovers"), 0u) << tracker.log();
+    EXPECT_EQ(count(tracked, "refused_answers"), 0u) << tracker.log();
+    EXPECT_GE(count(tracked, "pipeline_peak"), 1u) << tracker.log();
+    EXPECT_LE(count(tracked, "pipeline_peak"), static_cast<std::uint64_t>(depth)) << "the depth bounds it";
+    const auto recorded = readStats(run / "record.json");
+    EXPECT_EQ(count(recorded, "frames"), seq.frames.size()) << record.log();
+    EXPECT_EQ(count(recorded, "missing_frames"), 0u) << record.log();
+    for (auto& s : solvers) {
+      s->signal(SIGINT);
+      EXPECT_EQ(s->wait(10s), 0) << s->log();
+    }
+  }
+}
+
+// SIGKILL the Car solver mid-run at full speed with up to 32 frames in flight: the frame whose
+// answer does not come and the frames in flight after it are solved locally, in order, so every
+// frame is tracked and recorded, with unique ids per frame. At full speed the replay outpaces
+// the tracker, so the tracker always has frames waiting and the pipeline is full when the
+// solver dies: the failover line and failover_in_flight say how many were in flight.
+TEST(Pipeline, KillingARemoteSolverWithFramesInFlightLosesNoFrame) {
+  constexpr int kDomain = 84;
+  const ShmCleanup cleanup(kDomain);
+  const fs::path dir = scratchDir("pipeline-failover-in-flight");
+  const auto seq = makeScene(dir / "scene", 4000, 37);
+  ASSERT_EQ(seq.frames.size(), 4000u);
+  const std::string scene = sceneArgs(dir / "scene");
+  const std::string frames = std::to_string(seq.frames.size());
+
+  Child car(std::string(CORT_SOLVER_BIN) + " --group Car -c synthetic" + domainArg(kDomain), dir / "car.log");
+  Child pedestrian(std::string(CORT_SOLVER_BIN) + " --group Pedestrian -c synthetic" + domainArg(kDomain),
+                   dir / "pedestrian.log");
+  Child record(std::string(CORT_RECORD_BIN) + " -q --echo -o " + (dir / "out").string() + " --expect-frames " +
+                   frames + domainArg(kDomain) + statsArg(dir / "record.json"),
+               dir / "record.log");
+  Child tracker(std::string(CORT_TRACKER_BIN) +
+                    " -c synthetic --embeddings --join-wait-ms 2000 --remote-groups Car,Pedestrian --lossless"
+                    " --pipeline-depth 32 --solver-timeout-ms 500 --wait-solvers 20 --wait-subscribers 1"
+                    " --wait-timeout 30 --frames " + frames + domainArg(kDomain) + statsArg(dir / "tracker.json"),
+                dir / "tracker.log");
+  Child replay(std::string(CORT_REPLAY_BIN) + " " + scene + " -q --max-speed --wait-timeout 30" + domainArg(kDomain),
+               dir / "replay.log");
+  ASSERT_TRUE(waitForLog(record, "scene 300 ")) << record.log() << tracker.log();
+  car.signal(SIGKILL);
+  ASSERT_EQ(replay.wait(120s), 0) << replay.log();
+  EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
+  EXPECT_EQ(record.wait(60s), 0) << record.log() << tracker.log();
+
+  const std::string log = tracker.log();
+  EXPECT_NE(log.find("failover #1: group Car"), std::string::npos) << log;
+  const auto tracked = readStats(dir / "tracker.json");
+  EXPECT_EQ(count(tracked, "frames"), seq.frames.size()) << log;
+  EXPECT_EQ(count(tracked, "failovers"), 1u) << log;
+  EXPECT_GE(count(tracked, "failover_in_flight"), 1u) << "frames were in flight after the failed one\n" << log;
+  EXPECT_NE(log.find("later frames in flight are solved here too, in order"), std::string::npos) << log;
+  const auto recorded = readStats(dir / "record.json");
+  EXPECT_EQ(count(recorded, "frames"), seq.frames.size()) << record.log();
+  EXPECT_EQ(count(recorded, "missing_frames"), 0u) << record.log();
+  EXPECT_GT(checkRows(dir / "out" / "scene.txt", seq.frames.back().number, log), 3800u);
+  pedestrian.signal(SIGINT);
+  EXPECT_EQ(pedestrian.wait(10s), 0) << pedestrian.log();
+}
+
+// A peer on cort/group/Car/tracks answering frames the tracker never sent (frame numbers far
+// ahead, another run, a stream it never asked about) before the real solver answers, then the
+// run at full speed with frames in flight: every such answer is refused and counted
+// (refused_answers), none is held, and the tracks are still cort-track's byte for byte.
+TEST(Pipeline, AnswersForNoFrameInFlightAreRefusedAndCounted) {
+  constexpr int kDomain = 85;
+  constexpr int kEach = 60;
+  const ShmCleanup cleanup(kDomain);
+  const fs::path dir = scratchDir("pipeline-hostile-answers");
+  const auto seq = makeScene(dir / "scene", 200, 41);
+  const std::string scene = sceneArgs(dir / "scene");
+  const auto track = runCommand(std::string(CORT_TRACK_BIN) + " " + scene + " -q -o " + (dir / "track.txt").string());
+  ASSERT_EQ(track.exit_code, 0) << track.output;
+  const std::string frames = std::to_string(seq.frames.size());
+
+  Child car(std::string(CORT_SOLVER_BIN) + " --group Car -c synthetic" + domainArg(kDomain), dir / "car.log");
+  Child record(std::string(CORT_RECORD_BIN) + " -q -o " + (dir / "out").string() + " --expect-frames " + frames +
+                   domainArg(kDomain),
+               dir / "record.log");
+  Child tracker(std::string(CORT_TRACKER_BIN) +
+                    " -c synthetic --embeddings --join-wait-ms 2000 --remote-groups Car --lossless"
+                    " --solver-timeout-ms 5000 --wait-solvers 20 --wait-subscribers 1 --wait-timeout 30 --frames " +
+                    frames + domainArg(kDomain) + statsArg(dir / "tracker.json"),
+                dir / "tracker.log");
+  cort::dds::Participant participant("remote_solver_test", kDomain);
+  cort::dds::Writer<cort::msg::GroupTracks, cort::msg::GroupTracksPubSubType> answers(
+      participant, cort::dds::topic::groupTracks("Car"), cort::dds::groupQos());
+  ASSERT_TRUE(answers.waitForReaders(1, 30s)) << tracker.log();
+  const auto answer = [&](const std::string& stream, std::uint32_t run, std::int64_t frame) {
+    cort::msg::GroupTracks m;
+    m.stream(stream);
+    m.group("Car");
+    m.run(run);
+    m.frame(frame);
+    ASSERT_TRUE(answers.write(m));
+  };
+  for (int k = 0; k < kEach; ++k) {
+    answer("scene", 0, 1000000 + k);  // far ahead: never in flight
+    answer("scene", 7, k);            // another run
+    answer("intruder", 0, k);         // a stream the tracker never asked about
+  }
+  // In the tracker's reader before the first real answer: the first wait for one takes them all.
+  ASSERT_TRUE(answers.waitForAcknowledgments(30s));
+  Child replay(std::string(CORT_REPLAY_BIN) + " " + scene + " -q --max-speed --wait-timeout 30" + domainArg(kDomain),
+               dir / "replay.log");
+  ASSERT_EQ(replay.wait(60s), 0) << replay.log();
+  EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
+  EXPECT_EQ(record.wait(60s), 0) << record.log();
+  EXPECT_EQ(readFile(dir / "out" / "scene.txt"), readFile(dir / "track.txt")) << tracker.log();
+  const auto tracked = readStats(dir / "tracker.json");
+  EXPECT_EQ(count(tracked, "frames"), seq.frames.size()) << tracker.log();
+  EXPECT_EQ(count(tracked, "failovers"), 0u) << tracker.log();
+  EXPECT_EQ(count(tracked, "refused_answers"), 3u * kEach) << tracker.log();
+  car.signal(SIGINT);
+  EXPECT_EQ(car.wait(10s), 0) << car.log();
 }
 
 }  // namespace
