@@ -35,6 +35,8 @@ Options:
   --busy-poll       tracker, solvers, recorder and the ping subscriber poll instead of sleeping
                     (--busy-poll on each: no wake-up latency, cores kept busy)
   --only LIST       comma list of scenarios to run: ping,threads,remote (default: all)
+  --pipeline-depth N  remote: cort-tracker --pipeline-depth N, frames of the stream in flight to
+                    the solvers at once (default: cort-tracker's, 16; 1 = one round trip per frame)
   --domain N        DDS domain id (default 77); every process of the run uses it
   --security DIR    DDS Security: every process runs with its role's profile DIR/ROLE, DIR being
                     what deploy/security/make-security.sh made (authenticated, encrypted);
@@ -58,6 +60,7 @@ frames_10hz=600
 frames_max=20000
 embeddings=0
 busy=()
+depth=()
 only="ping,threads,remote"
 domain=77
 security=""
@@ -69,6 +72,7 @@ while [[ $# -gt 0 ]]; do
     --embeddings) embeddings=1; shift ;;
     --busy-poll) busy=(--busy-poll); shift ;;
     --only) only="$2"; shift 2 ;;
+    --pipeline-depth) depth=(--pipeline-depth "$2"); shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
     --security) security="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
@@ -187,7 +191,7 @@ run_pipeline() {  # mode(threads|remote) pace_name replay_pace_args frames
       "$solver" --group "$g" --domain "$domain" "${busy[@]}" "${sec_solver[@]}" >"$dir/solver-$g.log" 2>&1 &
       pids+=($!)
     done
-    remote=(--remote-groups all --wait-solvers 30 --solver-timeout-ms 2000)
+    remote=(--remote-groups all --wait-solvers 30 --solver-timeout-ms 2000 "${depth[@]}")
   fi
   # Start-up chain: the tracker subscribes to detections only once the recorder (and the solvers)
   # are matched, and cort-replay waits for the tracker's readers, so no frame is published early.
@@ -220,7 +224,7 @@ run_pipeline() {  # mode(threads|remote) pace_name replay_pace_args frames
   remote_frames=$(json_num "$t" remote_frames)
   step_mean=$(json_num "$t" step_mean_us)
   local extra="tracks $same to cort-track; step mean $(fmt2 "$step_mean") us; dropped ${dropped:-?}, lost ${lost:-?}"
-  [[ "$mode" == remote ]] && extra+="; remote group frames ${remote_frames:-?}, failovers ${failovers:-?}"
+  [[ "$mode" == remote ]] && extra+="; remote group frames ${remote_frames:-?}, failovers ${failovers:-?}, most frames in flight $(json_num "$t" pipeline_peak)"
   add_row "$mode" "$name" "$n" "$received" "$(json_num "$j" latency_us.p50)" "$(json_num "$j" latency_us.p99)" \
     "$(json_num "$j" latency_us.max)" "$(json_num "$j" arrival_fps)" "$extra"
   if [[ "$same" != identical || "$received" != "$n" || "${dropped:-1}" != 0 || "${lost:-1}" != 0 || ( "$mode" == remote && "${failovers:-1}" != 0 ) ]]; then
