@@ -305,7 +305,9 @@ const FrameResult& Tracker::collect() {
   InFlight& f = in_flight_.front();
   result_.ignored_detections = f.ignored;
   result_.invalid_embeddings = 0;
-  finish(*f.frame, f.detections, f.active, f.pairs);
+  // Pipelined (depth > 1), the groups step on this thread: the remote answers have mostly come
+  // by now, and handing each group to the pool would cost more wake-ups than it saves.
+  finish(*f.frame, f.detections, f.active, max_in_flight_ > 1 ? 0 : f.pairs);
   result_.total_us = microseconds(start, Clock::now()) + f.submit_us;
   spare_.push_back(std::move(f));
   in_flight_.pop_front();
@@ -357,7 +359,7 @@ void Tracker::finish(const Frame& frame, const std::vector<std::vector<int>>& de
     reports_[g] = &solvers_[g]->step(frame, detections[g]);
   };
   const auto match_start = Clock::now();
-  if (pairs >= static_cast<std::size_t>(config_.parallel_min_pairs)) {
+  if (pairs > 0 && pairs >= static_cast<std::size_t>(config_.parallel_min_pairs)) {
     executor_->run(static_cast<int>(active.size()), solve);
   } else {
     for (std::size_t task = 0; task < active.size(); ++task) solve(static_cast<int>(task));

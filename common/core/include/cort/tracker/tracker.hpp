@@ -157,7 +157,8 @@ class Tracker {
   // group's sub-problem against limits.max_cost_cells with `tracks` per group (throws FrameRefused).
   void split(const Frame& frame, const std::vector<std::size_t>& tracks, std::vector<std::vector<int>>& detections,
              int& ignored) const;
-  // Steps `active` groups of `frame` (already submitted) and merges them into result_.
+  // Steps `active` groups of `frame` (already submitted) and merges them into result_; on the
+  // executor when `pairs` reaches config.parallel_min_pairs (0: on this thread).
   void finish(const Frame& frame, const std::vector<std::vector<int>>& detections, const std::vector<int>& active,
               std::size_t pairs);
 
