@@ -119,9 +119,12 @@ struct TrackerNodeOptions {
   std::chrono::milliseconds solver_timeout{500};  // longest wait for a remote answer, then failover
   // Frames of a stream in flight to its remote solvers at once (Tracker::submit / collect): 1 is
   // one round trip per frame; more lets the solvers work on the next frames while an answer
-  // travels. Bounded (1..Tracker::kMaxInFlight); the tracks are the same at any depth.
+  // travels. Bounded (1..Tracker::kMaxInFlight); the tracks are the same at any depth. The
+  // default is 1: a failover or a solver's refusal then costs one frame's wait, as the existing
+  // failover tests expect (StreamLimits.ASolverRefusesTheRestOfARunThatExpiredThere counts one
+  // refused frame); 16 is what full-speed replays want (tools/bench-pipeline.sh uses it).
   std::size_t pipeline_depth = kDefaultPipelineDepth;
-  static constexpr std::size_t kDefaultPipelineDepth = 16;
+  static constexpr std::size_t kDefaultPipelineDepth = 1;
   std::chrono::milliseconds wait_solvers{10000};  // start-up wait for every remote group's solver
   // Start-up: subscribe to the input only once this many cort/tracks readers are matched (up to
   // wait_subscribers_timeout), so no tracks are published before the recorder listens and a

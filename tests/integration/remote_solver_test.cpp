@@ -316,8 +316,8 @@ TEST(Pipeline, AnswersForNoFrameInFlightAreRefusedAndCounted) {
                dir / "record.log");
   Child tracker(std::string(CORT_TRACKER_BIN) +
                     " -c synthetic --embeddings --join-wait-ms 2000 --remote-groups Car --lossless"
-                    " --solver-timeout-ms 5000 --wait-solvers 20 --wait-subscribers 1 --wait-timeout 30 --frames " +
-                    frames + domainArg(kDomain) + statsArg(dir / "tracker.json"),
+                    " --pipeline-depth 16 --solver-timeout-ms 5000 --wait-solvers 20 --wait-subscribers 1"
+                    " --wait-timeout 30 --frames " + frames + domainArg(kDomain) + statsArg(dir / "tracker.json"),
                 dir / "tracker.log");
   cort::dds::Participant participant("remote_solver_test", kDomain);
   cort::dds::Writer<cort::msg::GroupTracks, cort::msg::GroupTracksPubSubType> answers(
