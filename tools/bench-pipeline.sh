@@ -36,7 +36,7 @@ Options:
                     (--busy-poll on each: no wake-up latency, cores kept busy)
   --only LIST       comma list of scenarios to run: ping,threads,remote (default: all)
   --pipeline-depth N  remote: cort-tracker --pipeline-depth N, frames of the stream in flight to
-                    the solvers at once (default: cort-tracker's, 16; 1 = one round trip per frame)
+                    the solvers at once (default 16; 1 = one round trip per frame, cort-tracker's default)
   --domain N        DDS domain id (default 77); every process of the run uses it
   --security DIR    DDS Security: every process runs with its role's profile DIR/ROLE, DIR being
                     what deploy/security/make-security.sh made (authenticated, encrypted);
@@ -60,7 +60,7 @@ frames_10hz=600
 frames_max=20000
 embeddings=0
 busy=()
-depth=()
+depth=(--pipeline-depth 16)
 only="ping,threads,remote"
 domain=77
 security=""
