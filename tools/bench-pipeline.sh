@@ -43,7 +43,7 @@ Options:
                     (--busy-poll on each: no wake-up latency, cores kept busy)
   --only LIST       comma list of scenarios to run: ddsperf,ping,threads,remote (default: all)
   --pipeline-depth N  remote: cort-tracker --pipeline-depth N, frames of the stream in flight to
-                    the solvers at once (default 16; 1 = one round trip per frame, cort-tracker's default)
+                    the solvers at once (default 16, cort-tracker's default; 1 = one round trip per frame)
   --domain N        DDS domain id (default 77); every process of the run uses it
   --security DIR    DDS Security: every process runs with its role's profile DIR/ROLE, DIR being
                     what deploy/security/make-security.sh made (authenticated, encrypted);

@@ -110,7 +110,7 @@ seconds for each remote group's solver. Failover: when a solver does not answer 
 --solver-timeout-ms or loses liveliness, the frame (and the following ones) are solved by a
 fresh local solver, so no frame is missing; that group's tracks restart empty (new ids). A
 solver that comes back gets the group back from the next frame, again starting empty.
---pipeline-depth N (default 1: one round trip per frame; e.g. 16 for full-speed replays) frames
+--pipeline-depth N (default 16; 1: one round trip per frame, as before) frames
 of a stream are in flight to the solvers at once, so a solver works on the next frames while
 an answer travels; the
 tracks are the same at any depth, and the frames in flight when a solver fails are solved here,

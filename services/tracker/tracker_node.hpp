@@ -124,7 +124,7 @@ struct TrackerNodeOptions {
   // failover tests expect (StreamLimits.ASolverRefusesTheRestOfARunThatExpiredThere counts one
   // refused frame); 16 is what full-speed replays want (tools/bench-pipeline.sh uses it).
   std::size_t pipeline_depth = kDefaultPipelineDepth;
-  static constexpr std::size_t kDefaultPipelineDepth = 1;
+  static constexpr std::size_t kDefaultPipelineDepth = 16;
   std::chrono::milliseconds wait_solvers{10000};  // start-up wait for every remote group's solver
   // Start-up: subscribe to the input only once this many cort/tracks readers are matched (up to
   // wait_subscribers_timeout), so no tracks are published before the recorder listens and a

@@ -298,7 +298,10 @@ TEST(StreamLimits, ASolverRefusesTheRestOfARunThatExpiredThere) {
   ASSERT_EQ(car.wait(10s), 0) << car.log();
   const auto solver = readStats(dir / "car.json");
   EXPECT_EQ(count(solver, "expired_streams"), 1u) << car.log();
-  EXPECT_EQ(count(solver, "refused_expired"), 1u) << "one refused frame makes the tracker fail over";
+  // The first refused frame makes the tracker fail over; the frames already in flight behind it
+  // (up to cort-tracker's default --pipeline-depth, 16) are refused too, and solved locally.
+  EXPECT_GE(count(solver, "refused_expired"), 1u);
+  EXPECT_LE(count(solver, "refused_expired"), 16u);
   EXPECT_NE(car.log().find("refused: cort/group/Car/frames stream 'cam0' run 0 frame 20: this run expired here"),
             std::string::npos)
       << car.log();
