@@ -1,11 +1,13 @@
 #include "cort/offline/offline_track_buffer.hpp"
 
 #include <algorithm>
-#include <map>
+#include <limits>
 
 namespace cort {
 
 namespace {
+
+constexpr std::size_t kNowhere = std::numeric_limits<std::size_t>::max();
 
 bool matched(const TrackReport& r) { return r.state == TrackState::Effective && r.misses == 0; }
 
@@ -18,68 +20,130 @@ Box lerp(const Box& a, const Box& b, double w) {
 OfflineTrackBuffer::OfflineTrackBuffer(const OfflineParams& offline, const OutputParams& output)
     : offline_(offline), output_(output) {}
 
-void OfflineTrackBuffer::add(const FrameResult& frame) {
-  frames_.push_back(frame.frame);
-  reports_.push_back(frame.tracks);
+std::vector<TrackReport>& OfflineTrackBuffer::rowsAt(std::size_t position) {
+  return frames_[position - base_].second;
 }
 
-std::vector<std::pair<std::int64_t, std::vector<TrackReport>>> OfflineTrackBuffer::finish() const {
-  // Each track's life as (frame position, report), in frame order.
-  std::map<std::uint64_t, std::vector<std::pair<std::size_t, const TrackReport*>>> lives;
-  for (std::size_t f = 0; f < reports_.size(); ++f) {
-    for (const TrackReport& r : reports_[f]) lives[r.id].emplace_back(f, &r);
+void OfflineTrackBuffer::write(std::uint64_t id, Life& life, std::size_t position, const TrackReport& row) {
+  auto& rows = rowsAt(position);
+  // Replace a dead-reckoned row already written for this frame (interpolation), or add one.
+  const auto it = std::find_if(rows.begin(), rows.end(), [id](const TrackReport& t) { return t.id == id; });
+  if (it != rows.end()) {
+    *it = row;
+  } else {
+    rows.push_back(row);
   }
+  if (!life.wrote_row) {
+    life.wrote_row = true;
+    ++reported_tracks_;
+  }
+}
 
-  std::vector<std::pair<std::int64_t, std::vector<TrackReport>>> out(frames_.size());
-  for (std::size_t f = 0; f < frames_.size(); ++f) out[f].first = frames_[f];
-
-  for (const auto& [id, life] : lives) {
-    const bool confirmed = std::any_of(life.begin(), life.end(), [](const auto& e) {
-      return e.second->state == TrackState::Effective;
-    });
-    std::uint32_t hits = 0;
-    for (const auto& e : life) hits = std::max(hits, e.second->hits);
-    if (hits < static_cast<std::uint32_t>(offline_.min_track_hits)) continue;
-    std::size_t last_match = life.size();  // index in `life` of the previous matched report
-    for (std::size_t i = 0; i < life.size(); ++i) {
-      const auto [f, r] = life[i];
-      if (r->state == TrackState::Deleted) continue;
-      if (r->state == TrackState::Tentative) {
-        if (output_.tentative || (offline_.backfill_tentative && confirmed)) out[f].second.push_back(*r);
-        continue;
-      }
-      if (matched(*r)) {
-        // Close the gap since the previous match, if it is short enough to interpolate.
-        if (offline_.max_interpolation_gap > 0 && last_match < life.size() && i - last_match > 1 &&
-            static_cast<int>(i - last_match - 1) <= offline_.max_interpolation_gap) {
-          const TrackReport& a = *life[last_match].second;
-          const double span = static_cast<double>(i - last_match);
-          for (std::size_t k = last_match + 1; k < i; ++k) {
-            TrackReport filled = *life[k].second;
-            filled.box = lerp(a.box, r->box, static_cast<double>(k - last_match) / span);
-            auto& rows = out[life[k].first].second;
-            // Replace a dead-reckoned row already written for this frame, or add one.
-            // A copy of `id`: C++17 lambdas cannot capture a structured binding (clang rejects it).
-            const auto it = std::find_if(rows.begin(), rows.end(),
-                                         [track_id = id](const TrackReport& t) { return t.id == track_id; });
-            if (it != rows.end()) {
-              *it = filled;
-            } else {
-              rows.push_back(filled);
-            }
-          }
-        }
-        out[f].second.push_back(*r);
-        last_match = i;
-      } else if (output_.dead_reckoned) {
-        out[f].second.push_back(*r);
+// One report of a kept track, in life order: what refining the whole life at once does with it.
+void OfflineTrackBuffer::processEntry(std::uint64_t id, Life& life, const Entry& entry) {
+  const TrackReport& r = entry.report;
+  const std::size_t i = life.index++;
+  const int gap = offline_.max_interpolation_gap;
+  if (matched(r)) {
+    // Close the gap since the previous match, if it is short enough to interpolate: since_match
+    // then holds exactly the reports in between.
+    if (gap > 0 && life.has_match && i - life.last_match > 1 && static_cast<int>(i - life.last_match - 1) <= gap) {
+      const double span = static_cast<double>(i - life.last_match);
+      for (std::size_t j = 0; j < life.since_match.size(); ++j) {
+        const Entry& between = life.since_match[j];  // life index last_match + 1 + j
+        TrackReport filled = between.report;
+        filled.box = lerp(life.last_match_box, r.box, static_cast<double>(j + 1) / span);
+        write(id, life, between.position, filled);
       }
     }
+    write(id, life, entry.position, r);
+    life.has_match = true;
+    life.last_match = i;
+    life.last_match_box = r.box;
+    life.since_match.clear();
+    return;
   }
-  for (auto& [frame, rows] : out) {
+  if (r.state == TrackState::Tentative) {
+    if (output_.tentative || (offline_.backfill_tentative && life.confirmed)) write(id, life, entry.position, r);
+  } else if (r.state != TrackState::Deleted && output_.dead_reckoned) {
+    write(id, life, entry.position, r);
+  }
+  // Every report after a match (whatever its state) is filled when the next match comes within
+  // the gap; once more than `gap` reports came, none can be.
+  if (gap > 0 && life.has_match) {
+    if (i - life.last_match <= static_cast<std::size_t>(gap)) {
+      life.since_match.push_back(entry);
+    } else {
+      life.since_match.clear();
+    }
+  }
+}
+
+void OfflineTrackBuffer::process(std::uint64_t id, Life& life, bool ended) {
+  if (!life.kept) {
+    if (!ended) return;
+    life.waiting.clear();  // too few hits over its whole life: dropped
+    return;
+  }
+  // Tentative reports wait for the track's confirmation when only that decides whether they are
+  // written (backfill); confirmation is final once seen, and an ended track is never confirmed.
+  const bool tentative_waits = !output_.tentative && offline_.backfill_tentative && !life.confirmed && !ended;
+  while (!life.waiting.empty()) {
+    if (tentative_waits && life.waiting.front().report.state == TrackState::Tentative) return;
+    processEntry(id, life, life.waiting.front());
+    life.waiting.pop_front();
+  }
+  if (ended) life.since_match.clear();
+}
+
+std::size_t OfflineTrackBuffer::heldFrom(const Life& life) const {
+  if (!life.waiting.empty()) return life.waiting.front().position;
+  if (!life.since_match.empty()) return life.since_match.front().position;
+  return kNowhere;
+}
+
+void OfflineTrackBuffer::add(const FrameResult& frame) {
+  const std::size_t position = next_position_++;
+  frames_.emplace_back(frame.frame, std::vector<TrackReport>());
+  for (const TrackReport& r : frame.tracks) {
+    Life& life = lives_[r.id];
+    life.last_seen = position;
+    life.confirmed = life.confirmed || r.state == TrackState::Effective;
+    life.hits = std::max(life.hits, r.hits);
+    life.kept = life.hits >= static_cast<std::uint32_t>(std::max(0, offline_.min_track_hits));
+    life.waiting.push_back({position, r});
+    process(r.id, life, /*ended=*/false);
+  }
+  // A track missing from this frame has ended (see the header).
+  for (auto it = lives_.begin(); it != lives_.end();) {
+    if (it->second.last_seen == position) {
+      ++it;
+      continue;
+    }
+    process(it->first, it->second, /*ended=*/true);
+    it = lives_.erase(it);
+  }
+  max_held_frames_ = std::max(max_held_frames_, frames_.size());
+}
+
+std::vector<OfflineTrackBuffer::FrameRows> OfflineTrackBuffer::take() {
+  std::size_t held_from = next_position_;
+  for (const auto& [id, life] : lives_) held_from = std::min(held_from, heldFrom(life));
+  std::vector<FrameRows> out;
+  while (base_ < held_from && !frames_.empty()) {
+    out.push_back(std::move(frames_.front()));
+    frames_.pop_front();
+    ++base_;
+    auto& rows = out.back().second;
     std::sort(rows.begin(), rows.end(), [](const TrackReport& a, const TrackReport& b) { return a.id < b.id; });
   }
   return out;
+}
+
+std::vector<OfflineTrackBuffer::FrameRows> OfflineTrackBuffer::finish() {
+  for (auto& [id, life] : lives_) process(id, life, /*ended=*/true);
+  lives_.clear();
+  return take();
 }
 
 }  // namespace cort
