@@ -33,6 +33,7 @@ add_library(cort_io
   io/src/kitti.cpp
   io/src/pointrcnn.cpp
   io/src/embeddings.cpp
+  io/src/frame_stream.cpp
 )
 target_include_directories(cort_io PUBLIC io/include)
 target_link_libraries(cort_io PUBLIC cort_core)
@@ -80,6 +81,7 @@ add_library(cort_app
   app/src/effective_config.cpp
   app/src/input_options.cpp
   app/src/sequence_source.cpp
+  app/src/sequence_stream.cpp
   app/src/result_writer.cpp
   app/src/stats_file.cpp
   app/src/run_main.cpp

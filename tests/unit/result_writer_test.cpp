@@ -99,8 +99,8 @@ TEST(ResultFile, ChosenRowsAreWrittenAsGiven) {
   const fs::path dir = cort::testing::scratchDir("result-file-rows");
   ResultFile file(dir / "seq.txt", ResultFormat::Mot, classes(), OutputParams{});
   // Offline rows may be tentative (backfilled): written anyway.
-  file.writeRows(0, {report(7, TrackState::Tentative)});
-  file.writeRows(1, {report(7, TrackState::Tentative), report(8, TrackState::Effective)});
+  file.writeRows(0, {report(7, TrackState::Tentative)}, 1);
+  file.writeRows(1, {report(7, TrackState::Tentative), report(8, TrackState::Effective)}, 2);
   file.close();
   std::ostringstream expected;
   cort::io::writeMotResults(expected, 0, {report(7, TrackState::Tentative)});

@@ -39,18 +39,20 @@ OfflineRun::OfflineRun(OfflineRunOptions options) : options_(std::move(options))
 }
 
 OfflineRun::Timing OfflineRun::trackSequence(const TrackerConfig& config, const app::SequenceInput& input,
-                                             const io::DetectionSequence& seq, app::ResultFile* out,
+                                             app::SequenceStream& seq, app::ResultFile* out,
                                              SequenceRun& stats, app::ProgressBar& bar, std::size_t bar_base) {
   Tracker tracker(config);
-  // Offline refinement needs the whole sequence before it can write anything.
+  // Offline refinement writes each frame once no track can change it any more (a few frames on).
   const bool offline = out != nullptr && config.offline.enabled();
   OfflineTrackBuffer buffer(config.offline, config.output);
   Timing t;
   const bool lazy = config.reid.mode == ReidMode::Lazy;
   Frame lazy_frame;  // lazy: the frame with only the asked-for embedding rows present
   std::uint64_t embeddings = 0;
-  for (std::size_t f = 0; f < seq.frames.size() && !stop_; ++f) {
-    const Frame& frame = seq.frames[f];
+  seq.rewind();
+  const Frame* next = nullptr;
+  for (std::size_t f = 0; !stop_ && (next = seq.next()) != nullptr; ++f) {
+    const Frame& frame = *next;
     const FrameResult* stepped = nullptr;
     try {
       if (lazy) {
@@ -73,13 +75,14 @@ OfflineRun::Timing OfflineRun::trackSequence(const TrackerConfig& config, const 
     stats.max_us = std::max(stats.max_us, result.total_us);
     if (offline) {
       buffer.add(result);
+      for (const auto& [number, rows] : buffer.take()) out->writeRows(number, rows, buffer.reportedTracks());
     } else if (out != nullptr) {
       out->writeFrame(frame.number, result.tracks);
     }
-    if ((f & 63) == 0) bar.update(bar_base + f * 1000 / std::max<std::size_t>(1, seq.frames.size()), seq.name);
+    if ((f & 63) == 0) bar.update(bar_base + f * 1000 / std::max<std::size_t>(1, seq.frameCount()), input.name);
   }
   if (offline) {
-    for (const auto& [frame, rows] : buffer.finish()) out->writeRows(frame, rows);
+    for (const auto& [number, rows] : buffer.finish()) out->writeRows(number, rows, buffer.reportedTracks());
   }
   stats.embeddings = embeddings;
   return t;
@@ -117,9 +120,13 @@ void OfflineRun::run() {
   for (const auto& in : options_.sequences) {
     if (stop_) break;
     bar.update(step_index * n_modes * 1000, in.name + " (reading)");
-    const io::DetectionSequence seq = app::loadSequence(in, classes);
-    std::uint64_t dets = 0;
-    for (const auto& f : seq.frames) dets += f.detections.size();
+    // Checked whole here (a bad file writes nothing), then read frame by frame per run.
+    app::SequenceStream seq(in, classes);
+    const std::uint64_t dets = seq.detectionCount();
+    if (!seq.streamed() && in.format != app::InputFormat::PointRcnn && progress) {
+      bar.clear();
+      std::cerr << "cort-track: " << in.name << ": rows not sorted by frame: read whole, not streamed\n";
+    }
 
     std::vector<std::vector<double>> us(n_modes), match(n_modes);
     std::vector<SequenceRun> stats(n_modes);
@@ -131,7 +138,7 @@ void OfflineRun::run() {
         if (r == 0) {
           s.sequence = in.name;
           s.mode = cfg.mode_names[m];
-          s.frames = seq.frames.size();
+          s.frames = seq.frameCount();
           s.detections = dets;
           file = &writers[m].file(in.name, single_file ? out_root : fs::path());
           s.output = file->path();
@@ -142,7 +149,7 @@ void OfflineRun::run() {
           s.tracks = file->tracks();
           s.rows = file->rows();
         }
-        const double n = std::max<double>(1.0, static_cast<double>(seq.frames.size()));
+        const double n = std::max<double>(1.0, static_cast<double>(seq.frameCount()));
         us[m].push_back(t.total_us / n);
         match[m].push_back(t.match_us / n);
       }

@@ -16,6 +16,7 @@
 #include "cort/app/progress_bar.hpp"
 #include "cort/app/result_writer.hpp"
 #include "cort/app/sequence_source.hpp"
+#include "cort/app/sequence_stream.hpp"
 
 namespace cort::tools {
 
@@ -79,7 +80,7 @@ class OfflineRun {
   };
   // One sequence in one mode, once; writes results only when `out` is given.
   // A frame the Tracker refuses is a ParseError naming `input`'s file and the frame.
-  Timing trackSequence(const TrackerConfig& config, const app::SequenceInput& input, const io::DetectionSequence& seq,
+  Timing trackSequence(const TrackerConfig& config, const app::SequenceInput& input, app::SequenceStream& seq,
                        app::ResultFile* out, SequenceRun& stats, app::ProgressBar& bar, std::size_t bar_base);
 
   OfflineRunOptions options_;

@@ -78,8 +78,8 @@ void ResultFile::writeFrame(std::int64_t frame, const std::vector<TrackReport>& 
   write(frame, chosen_, classes);
 }
 
-void ResultFile::writeRows(std::int64_t frame, const std::vector<TrackReport>& rows) {
-  for (const TrackReport& t : rows) chosen_ids_.insert(t.id);
+void ResultFile::writeRows(std::int64_t frame, const std::vector<TrackReport>& rows, std::uint64_t distinct_tracks) {
+  chosen_tracks_ = distinct_tracks;
   write(frame, rows, classes_);
 }
 

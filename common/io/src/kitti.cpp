@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cort/io/formats.hpp"
+#include "detection_rows.hpp"
 #include "text_fields.hpp"
 
 namespace cort::io {
@@ -71,27 +72,34 @@ constexpr const char* kUnknownObjectTail = "-1 -1 -1 -1000 -1000 -1000 -10";
 
 }  // namespace
 
+namespace rows {
+
+void kittiDetection(const text::Row& row, const ClassNames& classes, text::FrameSink& sink) {
+  checkShape(row);
+  const std::int64_t frame_number = row.integer(kFrameColumn, "frame");
+  row.integer(kIdColumn, "id");
+  row.number(kTruncatedColumn, "truncated");
+  row.number(kOccludedColumn, "occluded");
+  const Box box = text::cornerBox(row, kBoxColumn);
+  const float score = row.size() > kScoreColumn ? row.finiteFloat(kScoreColumn, "score") : 1.0f;
+  // The frame is created even for DontCare rows: the row proves the frame exists.
+  Frame& frame = sink.frame(row, kFrameColumn, frame_number);
+  const std::string_view type = row.field(kTypeColumn);
+  if (isDontCare(type)) return;
+  Detection detection;
+  detection.class_id = text::findClass(row, classes, type);
+  detection.box = box;
+  detection.score = score;
+  frame.detections.push_back(detection);
+}
+
+}  // namespace rows
+
 DetectionSequence readKittiDetections(const std::string& path, const ClassNames& classes,
                                       std::int64_t num_frames) {
   text::SequenceBuilder builder(path, "", 0, num_frames);
-  text::forEachRow(path, Separator::kWhitespace, [&](const Row& row) {
-    checkShape(row);
-    const std::int64_t frame_number = row.integer(kFrameColumn, "frame");
-    row.integer(kIdColumn, "id");
-    row.number(kTruncatedColumn, "truncated");
-    row.number(kOccludedColumn, "occluded");
-    const Box box = text::cornerBox(row, kBoxColumn);
-    const float score = row.size() > kScoreColumn ? row.finiteFloat(kScoreColumn, "score") : 1.0f;
-    // The frame is created even for DontCare rows: the row proves the frame exists.
-    Frame& frame = builder.frame(row, kFrameColumn, frame_number);
-    const std::string_view type = row.field(kTypeColumn);
-    if (isDontCare(type)) return;
-    Detection detection;
-    detection.class_id = text::findClass(row, classes, type);
-    detection.box = box;
-    detection.score = score;
-    frame.detections.push_back(detection);
-  });
+  text::forEachRow(path, Separator::kWhitespace,
+                   [&](const Row& row) { rows::kittiDetection(row, classes, builder); });
   return builder.finish();
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cort/io/formats.hpp"
+#include "detection_rows.hpp"
 #include "text_fields.hpp"
 
 namespace cort::io {
@@ -143,20 +144,26 @@ SeqInfo readSeqInfo(const std::string& path) {
   return info;
 }
 
+namespace rows {
+
+void motDetection(const text::Row& row, ClassId class_id, text::FrameSink& sink) {
+  row.expectColumns(7, kMaxColumns);
+  const std::int64_t frame_number = row.integer(kFrameColumn, "frame");
+  row.integer(kIdColumn, "id");
+  Detection detection;
+  detection.class_id = class_id;
+  detection.box = xywhBox(row);
+  detection.score = row.finiteFloat(kScoreColumn, "conf");
+  checkIgnoredColumns(row, kScoreColumn + 1);
+  sink.frame(row, kFrameColumn, frame_number).detections.push_back(detection);
+}
+
+}  // namespace rows
+
 DetectionSequence readMotDetections(const std::string& path, ClassId class_id,
                                     std::int64_t num_frames) {
   text::SequenceBuilder builder(path, "", 1, num_frames);
-  text::forEachRow(path, Separator::kComma, [&](const Row& row) {
-    row.expectColumns(7, kMaxColumns);
-    const std::int64_t frame_number = row.integer(kFrameColumn, "frame");
-    row.integer(kIdColumn, "id");
-    Detection detection;
-    detection.class_id = class_id;
-    detection.box = xywhBox(row);
-    detection.score = row.finiteFloat(kScoreColumn, "conf");
-    checkIgnoredColumns(row, kScoreColumn + 1);
-    builder.frame(row, kFrameColumn, frame_number).detections.push_back(detection);
-  });
+  text::forEachRow(path, Separator::kComma, [&](const Row& row) { rows::motDetection(row, class_id, builder); });
   return builder.finish();
 }
 

@@ -281,6 +281,67 @@ class TextFile {
   std::string_view text_;
 };
 
+// A file read a block at a time, line by line, for the streaming readers: the same lines, line
+// numbers and file errors as TextFile, in memory bounded by the longest line plus one block.
+class LineStream {
+ public:
+  explicit LineStream(const std::string& path) : path_(path) {
+    namespace fs = std::filesystem;
+    std::error_code error;
+    const fs::file_status status = fs::status(path, error);
+    if (status.type() == fs::file_type::not_found) throw ParseError(path, 0, "file not found");
+    if (status.type() == fs::file_type::directory) throw ParseError(path, 0, "is a directory, not a file");
+    in_.open(path, std::ios::binary);
+    if (!in_) throw ParseError(path, 0, "cannot open file for reading");
+  }
+
+  const std::string& path() const { return path_; }
+
+  // The next non-blank line, trimmed (valid until the next call), and its physical number; false
+  // at the end of the file.
+  bool next(std::string_view& line, std::size_t& line_number) {
+    while (true) {
+      const std::size_t end = buffer_.find('\n', begin_);
+      if (end == std::string::npos && !eof_) {
+        fill();
+        continue;
+      }
+      if (begin_ >= buffer_.size() && eof_) return false;
+      const std::size_t stop = end == std::string::npos ? buffer_.size() : end;
+      std::string_view text(buffer_.data() + begin_, stop - begin_);
+      if (line_number_ == 0 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+      ++line_number_;
+      begin_ = stop + 1;
+      text = trim(text);
+      if (text.empty()) continue;
+      line = text;
+      line_number = line_number_;
+      return true;
+    }
+  }
+
+ private:
+  // Drops the lines already handed out and appends the next block.
+  void fill() {
+    buffer_.erase(0, std::min(begin_, buffer_.size()));
+    begin_ = 0;
+    const std::size_t old_size = buffer_.size();
+    buffer_.resize(old_size + kBlock);
+    in_.read(buffer_.data() + old_size, static_cast<std::streamsize>(kBlock));
+    buffer_.resize(old_size + static_cast<std::size_t>(in_.gcount()));
+    if (in_.bad()) throw ParseError(path_, 0, "read error");
+    eof_ = in_.eof() || in_.gcount() == 0;
+  }
+
+  static constexpr std::size_t kBlock = 1 << 20;
+  std::string path_;
+  std::ifstream in_;
+  std::string buffer_;
+  std::size_t begin_ = 0;
+  std::size_t line_number_ = 0;
+  bool eof_ = false;
+};
+
 template <typename OnLine>
 void forEachLine(const std::string& path, OnLine&& on_line) {
   TextFile(path).forEachLine(on_line);
@@ -338,51 +399,73 @@ inline void checkFrameLimit(const Row& row, std::size_t column, std::int64_t num
                      std::to_string(kMaxFrames) + " frames");
 }
 
+// Where a detection reader's rows go: the frame numbered `number` (from `column` of `row`), which
+// the sink checks and creates. SequenceBuilder collects a whole file; FrameStream hands frames
+// out one by one (detection_stream.hpp).
+class FrameSink {
+ public:
+  virtual Frame& frame(const Row& row, std::size_t column, std::int64_t number) = 0;
+
+ protected:
+  ~FrameSink() = default;
+};
+
+// The checks every frame number of a detection file passes, whatever reads it: not before
+// `first_frame`, not beyond `num_frames` (when > 0), within kMaxFrames.
+inline void checkFrameNumber(const Row& row, std::size_t column, std::int64_t number, std::int64_t first_frame,
+                             std::int64_t num_frames) {
+  if (number < first_frame) {
+    if (first_frame == 0) {
+      row.failColumn(column, "frame", "frame " + std::to_string(number) + " is negative");
+    }
+    row.failColumn(column, "frame",
+                   "frame " + std::to_string(number) + " is before the first frame " +
+                       std::to_string(first_frame) + " (frames are " + std::to_string(first_frame) + "-based)");
+  }
+  const std::int64_t index = number - first_frame;
+  if (num_frames > 0 && index >= num_frames) {
+    row.failColumn(column, "frame",
+                   "frame " + std::to_string(number) + " is beyond the sequence length of " +
+                       std::to_string(num_frames) + " frames (last frame " +
+                       std::to_string(first_frame + num_frames - 1) + ")");
+  }
+  if (index >= kMaxFrames) {
+    row.failColumn(column, "frame",
+                   "frame " + std::to_string(number) + " exceeds the supported maximum of " +
+                       std::to_string(kMaxFrames) + " frames");
+  }
+}
+
+// A sequence length given by the caller (seqinfo.ini): >= 0 and within kMaxFrames.
+inline void checkSequenceLength(const std::string& path, std::int64_t num_frames) {
+  if (num_frames < 0) {
+    throw std::invalid_argument("num_frames must be >= 0, got " + std::to_string(num_frames));
+  }
+  if (num_frames > kMaxFrames) {
+    throw ParseError(path, 0,
+                     "sequence length " + std::to_string(num_frames) + " exceeds the supported maximum of " +
+                         std::to_string(kMaxFrames) + " frames");
+  }
+}
+
 // Collects detections into the consecutive frames a DetectionSequence promises, checking every
 // frame number against the sequence bounds. Rows may come in any frame order; within a frame
 // detections keep the order they were added in.
-class SequenceBuilder {
+class SequenceBuilder final : public FrameSink {
  public:
   SequenceBuilder(const std::string& path, std::string name, std::int64_t first_frame,
                   std::int64_t num_frames)
       : first_frame_(first_frame), num_frames_(num_frames) {
-    if (num_frames < 0) {
-      throw std::invalid_argument("num_frames must be >= 0, got " + std::to_string(num_frames));
-    }
-    if (num_frames > kMaxFrames) {
-      throw ParseError(path, 0,
-                       "sequence length " + std::to_string(num_frames) +
-                           " exceeds the supported maximum of " + std::to_string(kMaxFrames) +
-                           " frames");
-    }
+    checkSequenceLength(path, num_frames);
     sequence_.name = std::move(name);
     sequence_.first_frame = first_frame;
     resize(num_frames);
   }
 
   // The frame numbered `number` (from `column` of `row`), created if needed.
-  Frame& frame(const Row& row, std::size_t column, std::int64_t number) {
-    if (number < first_frame_) {
-      if (first_frame_ == 0) {
-        row.failColumn(column, "frame", "frame " + std::to_string(number) + " is negative");
-      }
-      row.failColumn(column, "frame",
-                     "frame " + std::to_string(number) + " is before the first frame " +
-                         std::to_string(first_frame_) + " (frames are " +
-                         std::to_string(first_frame_) + "-based)");
-    }
+  Frame& frame(const Row& row, std::size_t column, std::int64_t number) override {
+    checkFrameNumber(row, column, number, first_frame_, num_frames_);
     const std::int64_t index = number - first_frame_;
-    if (num_frames_ > 0 && index >= num_frames_) {
-      row.failColumn(column, "frame",
-                     "frame " + std::to_string(number) + " is beyond the sequence length of " +
-                         std::to_string(num_frames_) + " frames (last frame " +
-                         std::to_string(first_frame_ + num_frames_ - 1) + ")");
-    }
-    if (index >= kMaxFrames) {
-      row.failColumn(column, "frame",
-                     "frame " + std::to_string(number) + " exceeds the supported maximum of " +
-                         std::to_string(kMaxFrames) + " frames");
-    }
     if (index >= static_cast<std::int64_t>(sequence_.frames.size())) resize(index + 1);
     return sequence_.frames[static_cast<std::size_t>(index)];
   }

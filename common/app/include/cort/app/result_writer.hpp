@@ -13,7 +13,6 @@
 #include <fstream>
 #include <map>
 #include <string>
-#include <unordered_set>
 #include <vector>
 
 #include "cort/app/reported_track_count.hpp"
@@ -60,9 +59,11 @@ class ResultFile {
   // than from the file's. Counted as writeFrame counts.
   void writeFrame(std::int64_t frame, const std::vector<TrackReport>& tracks, const std::vector<bool>& reported,
                   const ClassNames& classes);
-  // Rows chosen already (OfflineTrackBuffer::finish()): written as given. Counting their ids keeps
-  // every id: offline runs hold the whole sequence in memory anyway.
-  void writeRows(std::int64_t frame, const std::vector<TrackReport>& rows);
+  // Rows chosen already (OfflineTrackBuffer::take()): written as given. `distinct_tracks` is the
+  // number of distinct ids in every row given so far, as the caller counts them
+  // (OfflineTrackBuffer::reportedTracks(), which forgets a track once it ended), so that the file
+  // holds no set of ids growing with the sequence.
+  void writeRows(std::int64_t frame, const std::vector<TrackReport>& rows, std::uint64_t distinct_tracks);
   // Hands what was written to the operating system (a SIGKILL then loses none of it); throws
   // std::runtime_error naming the file when writing failed.
   void flush();
@@ -72,7 +73,7 @@ class ResultFile {
   const std::string& path() const { return path_; }
   std::uint64_t frames() const { return frames_; }
   std::uint64_t rows() const { return rows_; }
-  std::uint64_t tracks() const { return reported_.count() + chosen_ids_.size(); }  // distinct ids written
+  std::uint64_t tracks() const { return reported_.count() + chosen_tracks_; }  // distinct ids written
 
  private:
   void write(std::int64_t frame, const std::vector<TrackReport>& rows, const ClassNames& classes);
@@ -84,7 +85,7 @@ class ResultFile {
   std::ofstream out_;
   std::uint64_t frames_ = 0, rows_ = 0;
   ReportedTrackCount reported_;
-  std::unordered_set<std::uint64_t> chosen_ids_;
+  std::uint64_t chosen_tracks_ = 0;  // writeRows' distinct_tracks
   std::vector<TrackReport> chosen_;  // writeFrame's rows, reused
 };
 
