@@ -52,6 +52,7 @@ cort_add_test(group_overrides_test unit/group_overrides_test.cpp)
 cort_add_test(config_docs_test unit/config_docs_test.cpp)
 target_link_libraries(config_docs_test PRIVATE yaml-cpp)
 cort_add_test(io_test unit/io_mot_test.cpp unit/io_kitti_test.cpp unit/io_roundtrip_test.cpp unit/io_shared_data_test.cpp)
+cort_add_test(io_stream_test unit/io_stream_test.cpp)
 cort_add_test(synthetic_scene_test unit/synthetic_scene_test.cpp)
 # The scene drawn as frames (OpenCV), and cort-synth --render's sequence and video.
 cort_add_test(scene_renderer_test unit/scene_renderer_test.cpp)

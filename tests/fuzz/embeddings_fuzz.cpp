@@ -1,14 +1,16 @@
 // readEmbeddings on the sequence of a KITTI detection file, as cort-track -e reads them: the
 // input is the detection file, a NUL byte, then the embeddings CSV. A failed read must leave the
-// sequence unchanged.
+// sequence unchanged, and the streaming readers must agree with the whole-file ones.
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "cort/config/tracker_config_yaml.hpp"
 #include "cort/io/formats.hpp"
+#include "cort/io/frame_streams.hpp"
 #include "fuzz_input.hpp"
 #include "postconditions.hpp"
 
@@ -39,12 +41,39 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   const Shapes before = shapes(sequence);
   const std::size_t frames = sequence.frames.size();
+  const std::string embeddings_path = embeddings_file.write(parts[1]);
+  std::string whole_error;
   try {
-    cort::io::readEmbeddings(embeddings_file.write(parts[1]), sequence);
+    cort::io::readEmbeddings(embeddings_path, sequence);
     cort::fuzz::checkSequence(sequence, classes);
-  } catch (const cort::io::ParseError&) {
+  } catch (const cort::io::ParseError& e) {
+    whole_error = e.what();
     cort::fuzz::expect(sequence.frames.size() == frames && shapes(sequence) == before,
                        "a failed read leaves the sequence unchanged");
+  }
+  // Streamed as cort/app/sequence_stream.hpp checks it: the same embeddings or the same error,
+  // unless rows are out of frame order (UnsortedInput: that input is read whole instead).
+  try {
+    cort::io::FrameStream stream = cort::io::FrameStream::kitti(detections_file.path(), classes);
+    cort::io::EmbeddingStream embeddings(embeddings_path, 0, static_cast<std::int64_t>(frames), /*deferred_coverage=*/true);
+    cort::Frame frame;
+    std::size_t i = 0;
+    while (stream.next(frame)) {
+      embeddings.attach(frame);
+      if (whole_error.empty()) {
+        const cort::Frame& expected = sequence.frames[i];
+        cort::fuzz::expect(frame.embeddings.rows() == expected.embeddings.rows() &&
+                               frame.embeddings.cols() == expected.embeddings.cols() &&
+                               frame.embeddings == expected.embeddings,
+                           "the stream's embeddings are the whole-file reader's");
+      }
+      ++i;
+    }
+    embeddings.finish();
+    cort::fuzz::expect(whole_error.empty(), "the stream accepts only what the whole-file reader accepts");
+  } catch (const cort::io::UnsortedInput&) {
+  } catch (const cort::io::ParseError& e) {
+    cort::fuzz::expect(whole_error == e.what(), "the stream's error is the whole-file reader's");
   }
   return 0;
 }

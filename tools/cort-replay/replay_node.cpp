@@ -112,7 +112,10 @@ void ReplayNode::run() {
 }
 
 void ReplayNode::publish(const app::SequenceInput& input, std::size_t index, app::ProgressBar& bar) {
-  const io::DetectionSequence seq = app::loadSequence(input, options_.classes);
+  // Checked whole first (a bad file publishes nothing), then read frame by frame while publishing.
+  app::SequenceStream seq(input, options_.classes);
+  if (!seq.streamed() && input.format != app::InputFormat::PointRcnn && options_.progress)
+    log_ << "cort-replay: " << input.name << ": rows not sorted by frame: read whole, not streamed\n";
   const std::string stream = options_.stream.empty() ? input.name : options_.stream;
   double recorded_rate = 10.0;
   dds::StreamInfo info{stream, 0, 1242, 375};
@@ -140,8 +143,10 @@ void ReplayNode::publish(const app::SequenceInput& input, std::size_t index, app
   ReplayStreamSummary s{stream, 0, 0, 0.0, options_.max_speed ? 0.0 : hz};
   const auto seq_start = Clock::now();
   auto next = seq_start;
-  for (const Frame& frame : seq.frames) {
-    if (stopping()) break;
+  while (!stopping()) {
+    const Frame* read = seq.next();
+    if (read == nullptr) break;
+    const Frame& frame = *read;
     if (!options_.max_speed) {
       while (Clock::now() < next && !stopping())
         std::this_thread::sleep_for(std::min<Clock::duration>(next - Clock::now(), 100ms));
@@ -172,9 +177,9 @@ void ReplayNode::publish(const app::SequenceInput& input, std::size_t index, app
                                std::to_string(frame.number) + " not published");
     ++s.frames;
     s.detections += frame.detections.size();
-    if ((s.frames & 63) == 0) bar.update(index * 1000 + s.frames * 1000 / seq.frames.size(), stream);
+    if ((s.frames & 63) == 0) bar.update(index * 1000 + s.frames * 1000 / seq.frameCount(), stream);
   }
-  if (!stopping() && !seq.frames.empty()) endStream(stream, seq.frames.back().number);
+  if (!stopping() && seq.frameCount() > 0) endStream(stream, seq.lastFrame());
   s.seconds = std::chrono::duration<double>(Clock::now() - seq_start).count();
   summary_.frames += s.frames;
   summary_.detections += s.detections;

@@ -24,6 +24,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "cort/app/sequence_source.hpp"
+#include "cort/app/sequence_stream.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/topic_io.hpp"
