@@ -38,7 +38,9 @@ Embeddings (optional, enable stage 2): a CSV of frame,index,v0..vD-1 rows, or a 
 <sequence>.csv files. Without them the tracker runs IoU-only.
 
 A sequence is named after its file (0000.txt -> 0000), its MOT folder, or, for a file called
-detections.txt, its folder.
+detections.txt, its folder. Each is checked whole first (a bad row is an error before anything
+is written), then read frame by frame, so memory does not grow with its length; rows not
+sorted by frame (and PointRCNN roots) are read whole instead, with the same results.
 
 Output: --output FILE for one sequence, otherwise a folder of <sequence>.txt (with a
 subfolder per mode when several modes are compared).

@@ -60,9 +60,9 @@ class ResultFile {
   void writeFrame(std::int64_t frame, const std::vector<TrackReport>& tracks, const std::vector<bool>& reported,
                   const ClassNames& classes);
   // Rows chosen already (OfflineTrackBuffer::take()): written as given. `distinct_tracks` is the
-  // number of distinct ids in every row given so far, as the caller counts them
-  // (OfflineTrackBuffer::reportedTracks(), which forgets a track once it ended), so that the file
-  // holds no set of ids growing with the sequence.
+  // caller's count of distinct ids in its rows (OfflineTrackBuffer::reportedTracks(), which
+  // forgets a track once it ended), so that the file holds no set of ids growing with the
+  // sequence; tracks() counts the latest one given.
   void writeRows(std::int64_t frame, const std::vector<TrackReport>& rows, std::uint64_t distinct_tracks);
   // Hands what was written to the operating system (a SIGKILL then loses none of it); throws
   // std::runtime_error naming the file when writing failed.
