@@ -21,7 +21,8 @@ void checkStreamAgrees(const std::optional<io::DetectionSequence>& whole, const 
     Frame frame;
     std::size_t i = 0;
     while (stream.next(frame)) {
-      expect(whole.has_value(), "the stream accepts only what the whole-file reader accepts");
+      // Frames before a bad row come out before the stream reaches it: judged at the end.
+      if (!whole.has_value()) continue;
       expect(i < whole->frames.size(), "the stream gives no extra frame");
       const Frame& expected = whole->frames[i++];
       expect(frame.number == expected.number, "the stream's frame numbers");
@@ -31,7 +32,8 @@ void checkStreamAgrees(const std::optional<io::DetectionSequence>& whole, const 
         expect(a.class_id == b.class_id && a.box == b.box && a.score == b.score, "the stream's detections");
       }
     }
-    expect(whole.has_value() && i == whole->frames.size(), "the stream gives every frame");
+    expect(whole.has_value(), "the stream accepts only what the whole-file reader accepts");
+    expect(i == whole->frames.size(), "the stream gives every frame");
   } catch (const io::UnsortedInput&) {
   } catch (const io::ParseError& e) {
     expect(!whole.has_value() && whole_error == e.what(), "the stream's error is the whole-file reader's");

@@ -181,6 +181,22 @@ TEST(SequenceStreamTest, EmbeddingsAreAttachedAsTheWholeFileReaderAttachesThem) 
   }
 }
 
+TEST(SequenceStreamTest, RowsLongerThanAReadBlock) {
+  // 30,000 values: a row of about 120 kB, longer than the 64 kB first read block.
+  TempDir dir;
+  const std::string det = dir.write("det.txt", kittiRow(0, "Car", 1, 0.5) + kittiRow(1, "Car", 2, 0.5));
+  std::string row0 = "0,0", row1 = "1,0";
+  for (int v = 0; v < 30000; ++v) {
+    row0 += "," + std::to_string(v % 7) + ".5";
+    row1 += ",-" + std::to_string(v % 5) + ".25";
+  }
+  const app::SequenceInput input = kittiInput(det, dir.write("emb.csv", row0 + "\n" + row1));
+  const std::vector<Frame> frames = streamSequence(input);
+  EXPECT_TRUE(sameFrames(frames, app::loadSequence(input, classes()).frames));
+  ASSERT_EQ(frames[1].embeddings.cols(), 30000);
+  EXPECT_EQ(frames[1].embeddings(0, 29999), -4.25f);
+}
+
 TEST(SequenceStreamTest, BadEmbeddingsGiveTheWholeFileReadersErrors) {
   TempDir dir;
   const std::string det = dir.write("det.txt", kittiRow(0, "Car", 1, 0.5) + kittiRow(0, "Car", 9, 0.5) +

@@ -14,8 +14,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <stdexcept>
@@ -281,8 +283,9 @@ class TextFile {
   std::string_view text_;
 };
 
-// A file read a block at a time, line by line, for the streaming readers: the same lines, line
-// numbers and file errors as TextFile, in memory bounded by the longest line plus one block.
+// A file read a block at a time (64 kB, more for a longer line), line by line, for the streaming
+// readers: the same lines, line numbers and file errors as TextFile, in memory bounded by the
+// longest line plus one block.
 class LineStream {
  public:
   explicit LineStream(const std::string& path) : path_(path) {
@@ -301,14 +304,18 @@ class LineStream {
   // at the end of the file.
   bool next(std::string_view& line, std::size_t& line_number) {
     while (true) {
-      const std::size_t end = buffer_.find('\n', begin_);
-      if (end == std::string::npos && !eof_) {
+      // begin_ passes end_ by one after a last line without a newline.
+      const std::size_t available = begin_ < end_ ? end_ - begin_ : 0;
+      const char* const start = data_.get() + std::min(begin_, end_);
+      const char* newline =
+          available > 0 ? static_cast<const char*>(std::memchr(start, '\n', available)) : nullptr;
+      if (newline == nullptr && !eof_) {
         fill();
         continue;
       }
-      if (begin_ >= buffer_.size() && eof_) return false;
-      const std::size_t stop = end == std::string::npos ? buffer_.size() : end;
-      std::string_view text(buffer_.data() + begin_, stop - begin_);
+      if (available == 0) return false;  // the end of the file, everything handed out
+      const std::size_t stop = newline == nullptr ? end_ : static_cast<std::size_t>(newline - data_.get());
+      std::string_view text(start, stop - begin_);
       if (line_number_ == 0 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
       ++line_number_;
       begin_ = stop + 1;
@@ -321,23 +328,29 @@ class LineStream {
   }
 
  private:
-  // Drops the lines already handed out and appends the next block.
+  // Moves the unread rest to the front (growing the buffer when one line fills it) and reads on.
   void fill() {
-    buffer_.erase(0, std::min(begin_, buffer_.size()));
+    const std::size_t rest = end_ - std::min(begin_, end_);
+    if (rest > 0 && begin_ > 0) std::memmove(data_.get(), data_.get() + begin_, rest);
     begin_ = 0;
-    const std::size_t old_size = buffer_.size();
-    buffer_.resize(old_size + kBlock);
-    in_.read(buffer_.data() + old_size, static_cast<std::streamsize>(kBlock));
-    buffer_.resize(old_size + static_cast<std::size_t>(in_.gcount()));
+    end_ = rest;
+    if (end_ == capacity_) {
+      std::unique_ptr<char[]> bigger(new char[capacity_ * 2]);
+      std::memcpy(bigger.get(), data_.get(), end_);
+      data_ = std::move(bigger);
+      capacity_ *= 2;
+    }
+    in_.read(data_.get() + end_, static_cast<std::streamsize>(capacity_ - end_));
+    end_ += static_cast<std::size_t>(in_.gcount());
     if (in_.bad()) throw ParseError(path_, 0, "read error");
     eof_ = in_.eof() || in_.gcount() == 0;
   }
 
-  static constexpr std::size_t kBlock = 1 << 20;
   std::string path_;
   std::ifstream in_;
-  std::string buffer_;
-  std::size_t begin_ = 0;
+  std::size_t capacity_ = 1 << 16;  // grows for a longer line
+  std::unique_ptr<char[]> data_{new char[capacity_]};
+  std::size_t begin_ = 0, end_ = 0;  // the unread bytes
   std::size_t line_number_ = 0;
   bool eof_ = false;
 };
