@@ -6,6 +6,8 @@ add_library(cort_core
   core/src/assignment/assignment_algorithm.cpp
   core/src/assignment/jonker_volgenant.cpp
   core/src/assignment/hungarian.cpp
+  core/src/assignment/overlap_index.cpp
+  core/src/assignment/sparse_assignment.cpp
   core/src/track/track_state.cpp
   core/src/track/kalman_filter.cpp
   core/src/track/embedding_history.cpp

@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iterator>
 #include <string>
 #include <utility>
@@ -41,9 +42,15 @@ double microsecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
 }
 
+// Work items of a sparse stage: candidate rows in chunks of at least this many rows, components
+// in runs of at least this many cells. Smaller work runs on the solver's own thread, where a
+// hand-off to another core would cost more than it saves (a few microseconds).
+constexpr int kMinRowsPerChunk = 128;
+constexpr int kMinCellsPerTask = 4096;
+
 }  // namespace
 
-ClassSolver::ClassSolver(ClassGroup group, const TrackerConfig& config)
+ClassSolver::ClassSolver(ClassGroup group, const TrackerConfig& config, Executor* executor)
     : group_(std::move(group)),
       stage1_(config.stage1),
       stage2_(config.stage2),
@@ -56,7 +63,9 @@ ClassSolver::ClassSolver(ClassGroup group, const TrackerConfig& config)
       init_score_(config.init_score),
       limits_(config.limits),
       assignment_kind_(config.assignment.algorithm),
-      assignment_(makeAssignmentAlgorithm(config.assignment.algorithm, config.assignment.dummy_margin)) {
+      assignment_(makeAssignmentAlgorithm(config.assignment.algorithm, config.assignment.dummy_margin)),
+      sparse_(config.assignment.sparse && config.assignment.algorithm == AssignmentKind::JonkerVolgenant),
+      executor_(executor) {
   ClassId max_id = 0;
   for (ClassId id : group_.classes) max_id = std::max(max_id, id);
   position_of_class_.assign(static_cast<std::size_t>(max_id) + 1, -1);
@@ -193,8 +202,7 @@ void ClassSolver::matchGeometry(const Frame& frame, const std::vector<int>& dete
     for (const Track& t : tracks_) track_boxes_.push_back(t.filter.box());
     detection_boxes_.clear();
     for (int d : detections) detection_boxes_.push_back(frame.detections[static_cast<std::size_t>(d)].box);
-    fillBoxCosts(stage1_.metric, track_boxes_, detection_boxes_, cost_);
-    const Assignment result = assignment_->solve(cost_, stage1_.max_cost);
+    const Assignment result = solveBoxes(stage1_.max_cost);
     for (const auto& [row, col] : result.matches) {
       // The embedding comes in endFrame: with lazy re-ID it is not there yet.
       applyMatch(tracks_[static_cast<std::size_t>(row)], frame, detections[static_cast<std::size_t>(col)],
@@ -230,17 +238,50 @@ void ClassSolver::matchAppearance(const Frame& frame, const std::vector<int>& de
     normalizeEmbedding(frame.embeddings.row(det).data(), normalized_.row(j).data(), dim);
   }
 
-  cost_.resize(rows, cols);
-  for (int i = 0; i < rows; ++i) {
+  const auto appearanceCost = [&](int i, int j) {
     const EmbeddingHistory& history = tracks_[static_cast<std::size_t>(open_tracks_[static_cast<std::size_t>(i)])].appearance;
-    for (int j = 0; j < cols; ++j) {
-      // A history from another model (other dimension) says nothing about this detection.
-      const double cosine =
-          history.dimension() == dim ? static_cast<double>(history.maxCosine(normalized_.row(j).data())) : 0.0;
-      cost_(i, j) = std::clamp(1.0 - cosine, 0.0, 2.0);
+    // A history from another model (other dimension) says nothing about this detection.
+    const double cosine =
+        history.dimension() == dim ? static_cast<double>(history.maxCosine(normalized_.row(j).data())) : 0.0;
+    return std::clamp(1.0 - cosine, 0.0, 2.0);
+  };
+  const bool gated = stage2_.motion_gate > 0.0;
+  if (gated) {
+    // The gate: the predicted box grown by motion_gate standard deviations of its centre.
+    gate_boxes_.clear();
+    for (int t : open_tracks_) {
+      const KalmanBoxFilter& filter = tracks_[static_cast<std::size_t>(t)].filter;
+      const double gx = stage2_.motion_gate * std::sqrt(filter.covariance()(0, 0));
+      const double gy = stage2_.motion_gate * std::sqrt(filter.covariance()(1, 1));
+      const Box b = filter.box();
+      gate_boxes_.push_back({b.x1 - gx, b.y1 - gy, b.x2 + gx, b.y2 + gy});
     }
+    detection_boxes_.clear();
+    for (int j : appearance_cols_)
+      detection_boxes_.push_back(frame.detections[static_cast<std::size_t>(detections[static_cast<std::size_t>(j)])].box);
   }
-  const Assignment result = assignment_->solve(cost_, stage2_.max_cost);
+  Assignment result;
+  if (gated && sparse_) {
+    overlap_index_.build(detection_boxes_);
+    gatherPairs(
+        rows, stage2_.max_cost,
+        [&](int i, std::vector<int>& found, std::vector<unsigned>& seen, unsigned& stamp) {
+          overlap_index_.query(gate_boxes_[static_cast<std::size_t>(i)], found, seen, stamp);
+        },
+        appearanceCost);
+    result = components_.solve(pairs_, rows, cols, stage2_.max_cost, executor_, kMinCellsPerTask);
+  } else {
+    cost_.resize(rows, cols);
+    for (int i = 0; i < rows; ++i) {
+      for (int j = 0; j < cols; ++j) {
+        // Outside the gate: 2, the largest cost, never below stage2.max_cost (at most 2).
+        const bool admitted = !gated || overlapsWithArea(gate_boxes_[static_cast<std::size_t>(i)],
+                                                         detection_boxes_[static_cast<std::size_t>(j)]);
+        cost_(i, j) = admitted ? appearanceCost(i, j) : 2.0;
+      }
+    }
+    result = assignment_->solve(cost_, stage2_.max_cost);
+  }
   for (const auto& [row, col] : result.matches) {
     const int position = appearance_cols_[static_cast<std::size_t>(col)];
     const int det = detections[static_cast<std::size_t>(position)];
@@ -249,6 +290,71 @@ void ClassSolver::matchAppearance(const Frame& frame, const std::vector<int>& de
     detection_taken_[static_cast<std::size_t>(position)] = 1;
   }
   timings_.stage2_matches = static_cast<int>(result.matches.size());
+}
+
+template <typename Candidates, typename Cost>
+void ClassSolver::gatherPairs(int rows, double max_cost, const Candidates& candidates, const Cost& cost) {
+  const int threads = executor_ != nullptr ? executor_->threads() : 1;
+  const int chunks = threads > 1 ? std::clamp(rows / kMinRowsPerChunk, 1, 4 * threads) : 1;
+  if (chunk_pairs_.size() < static_cast<std::size_t>(chunks)) chunk_pairs_.resize(static_cast<std::size_t>(chunks));
+  const auto gather = [&](int chunk) {
+    // Per thread: chunks run on any pool thread.
+    thread_local std::vector<int> found;
+    thread_local std::vector<unsigned> seen;
+    thread_local unsigned stamp = 0;
+    std::vector<GatedPair>& out = chunk_pairs_[static_cast<std::size_t>(chunk)];
+    out.clear();
+    const int end = static_cast<int>(static_cast<long long>(rows) * (chunk + 1) / chunks);
+    for (int i = static_cast<int>(static_cast<long long>(rows) * chunk / chunks); i < end; ++i) {
+      found.clear();
+      candidates(i, found, seen, stamp);
+      for (int j : found) {
+        const double c = cost(i, j);
+        if (c < max_cost) out.push_back({i, j, c});
+      }
+    }
+  };
+  if (chunks > 1) {
+    executor_->run(chunks, gather);
+  } else {
+    gather(0);
+  }
+  // In chunk order: sorted by (row, col) whatever the chunking.
+  pairs_.clear();
+  for (int c = 0; c < chunks; ++c)
+    pairs_.insert(pairs_.end(), chunk_pairs_[static_cast<std::size_t>(c)].begin(),
+                  chunk_pairs_[static_cast<std::size_t>(c)].end());
+}
+
+Assignment ClassSolver::solveBoxes(double max_cost) {
+  const int rows = static_cast<int>(track_boxes_.size());
+  const int cols = static_cast<int>(detection_boxes_.size());
+  // Every metric is at most IoU, so with max_cost <= 1 (s > 0) only overlapping boxes pass.
+  if (!sparse_ || !(max_cost <= 1.0)) {
+    fillBoxCosts(stage1_.metric, track_boxes_, detection_boxes_, cost_);
+    return assignment_->solve(cost_, max_cost);
+  }
+  overlap_index_.build(detection_boxes_);
+  const auto candidates = [&](int i, std::vector<int>& found, std::vector<unsigned>& seen, unsigned& stamp) {
+    overlap_index_.query(track_boxes_[static_cast<std::size_t>(i)], found, seen, stamp);
+  };
+  if (stage1_.metric == BoxMetric::Ciou) {
+    // As fillBoxCosts computes it, to the bit: each box's aspect angle once.
+    detection_angles_.resize(detection_boxes_.size());
+    for (std::size_t j = 0; j < detection_boxes_.size(); ++j) detection_angles_[j] = aspectAngle(detection_boxes_[j]);
+    track_angles_.resize(track_boxes_.size());
+    for (std::size_t i = 0; i < track_boxes_.size(); ++i) track_angles_[i] = aspectAngle(track_boxes_[i]);
+    gatherPairs(rows, max_cost, candidates, [&](int i, int j) {
+      return 1.0 - ciou(track_boxes_[static_cast<std::size_t>(i)], detection_boxes_[static_cast<std::size_t>(j)],
+                        track_angles_[static_cast<std::size_t>(i)], detection_angles_[static_cast<std::size_t>(j)]);
+    });
+  } else {
+    gatherPairs(rows, max_cost, candidates, [&](int i, int j) {
+      return 1.0 - similarity(stage1_.metric, track_boxes_[static_cast<std::size_t>(i)],
+                              detection_boxes_[static_cast<std::size_t>(j)]);
+    });
+  }
+  return components_.solve(pairs_, rows, cols, max_cost, executor_, kMinCellsPerTask);
 }
 
 void ClassSolver::recoverWithLowScores(const Frame& frame) {
@@ -262,8 +368,7 @@ void ClassSolver::recoverWithLowScores(const Frame& frame) {
   for (int i : stage_rows_) track_boxes_.push_back(tracks_[static_cast<std::size_t>(i)].filter.box());
   detection_boxes_.clear();
   for (int d : low_) detection_boxes_.push_back(frame.detections[static_cast<std::size_t>(d)].box);
-  fillBoxCosts(stage1_.metric, track_boxes_, detection_boxes_, cost_);
-  const Assignment result = assignment_->solve(cost_, recovery_.max_cost);
+  const Assignment result = solveBoxes(recovery_.max_cost);
   for (const auto& [row, col] : result.matches) {
     applyMatch(tracks_[static_cast<std::size_t>(stage_rows_[static_cast<std::size_t>(row)])], frame,
                low_[static_cast<std::size_t>(col)], MatchStage::Geometry);

@@ -146,8 +146,9 @@ std::vector<ConfigKey> makeTable() {
   t.push_back(std::move(mode));
   t.push_back(integerKey(
       "threads", kShared, [](auto& c) -> auto& { return c.threads; }, atLeast(0), atMost(kMaxThreads),
-      "Worker threads for the class groups; 0 means one per core. The pool never has more "
-      "threads than groups. The output is the same for every value."));
+      "Worker threads for the class groups and a large group's sparse work items; 0 means one per core. A "
+      "tracker's own pool never has more threads than the larger of the groups and the cores. The output is the "
+      "same for every value."));
   t.push_back(integerKey(
       "parallel_min_pairs", kShared, [](auto& c) -> auto& { return c.parallel_min_pairs; }, atLeast(0), kNone,
       "A frame is solved on the calling thread alone when its groups hold fewer than this many (tracks + 1) × "
@@ -196,6 +197,14 @@ std::vector<ConfigKey> makeTable() {
       "stage2.max_cost", kPerGroup, [](auto& c) -> auto& { return c.stage2.max_cost; }, above(0), atMost(2),
       "Cost 1 − max_k cos(f_track_k, f_det) must be below this: 0.3 means a cosine similarity "
       "above 0.7 to at least one stored view."));
+
+  t.push_back(numberKey(
+      "stage2.motion_gate", kPerGroup, [](auto& c) -> auto& { return c.stage2.motion_gate; }, atLeast(0),
+      atMost(1000),
+      "g: with g > 0 a stage-2 pair is admissible only when the detection's box overlaps the track's predicted box "
+      "grown on each side by g standard deviations of the Kalman filter's centre (its uncertainty, which grows "
+      "while the track dead-reckons). Stage 2 then runs sparse by components like stage 1 (`assignment.sparse`). "
+      "0, the default, gates nothing: stage 2 stays dense, as in the paper."));
 
   t.push_back(choiceKey<ReidMode>(
       "reid.mode", kShared, {{"eager", ReidMode::Eager}, {"lazy", ReidMode::Lazy}},
@@ -253,6 +262,15 @@ std::vector<ConfigKey> makeTable() {
       "Jonker–Volgenant finds the optimal gated partial matching directly on the rectangular matrix. The "
       "classical Hungarian pads to a square matrix with V = max + k, assigns everything, then drops pairs at or "
       "above the gate. `mode: monolithic` selects `hungarian`."));
+  t.push_back(boolKey(
+      "assignment.sparse", kShared, [](auto& c) -> auto& { return c.assignment.sparse; },
+      "Solve a gated stage on its admissible pairs only. Stage 1 (and recovery) with `max_cost` <= 1 admits only "
+      "boxes that overlap (every metric is at most IoU), so the candidates come from a grid of the detections, "
+      "only they are scored, and the assignment splits into connected components, each solved on its own small "
+      "matrix (in parallel on the worker pool when large); stage 2 the same when `stage2.motion_gate` is on. The "
+      "result is the dense path's (the optimum is the union of the components' optima); `false` builds the dense "
+      "cost matrices, for comparison. Only with `jonker-volgenant`: the Hungarian assigns before it gates, which "
+      "does not split, so `mode: monolithic` stays dense."));
   t.push_back(numberKey(
       "assignment.dummy_margin", kShared, [](auto& c) -> auto& { return c.assignment.dummy_margin; }, above(0),
       atMost(1e6), "k in V = max + k (Hungarian only). Costs are in [0, 2], so any k above that changes nothing."));

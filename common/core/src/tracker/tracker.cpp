@@ -39,8 +39,10 @@ Tracker::Tracker(const TrackerConfig& config, Executor& executor) : Tracker(conf
 Tracker::Tracker(const TrackerConfig& config, Executor* executor)
     : config_((validate(config), config)), classes_(config_.classes), groups_(makeClassGroups(config_, classes_)) {
   if (executor == nullptr) {
-    own_pool_ = std::make_unique<WorkerPool>(
-        std::min<int>(resolveThreadCount(config_.threads), static_cast<int>(groups_.size())));
+    // One thread per group at most, or per core when there are fewer groups: a large group's
+    // sparse stages split into work items (ClassSolver), which need no more than the cores.
+    own_pool_ = std::make_unique<WorkerPool>(std::min<int>(
+        resolveThreadCount(config_.threads), std::max<int>(static_cast<int>(groups_.size()), resolveThreadCount(0))));
     executor = own_pool_.get();
   }
   executor_ = executor;
@@ -70,7 +72,7 @@ const ClassGroup& Tracker::group(std::size_t group) const {
 }
 
 std::unique_ptr<ClassSolver> Tracker::makeLocalSolver(std::size_t g) const {
-  return std::make_unique<ClassSolver>(group(g), groupConfig(config_, group(g)));
+  return std::make_unique<ClassSolver>(group(g), groupConfig(config_, group(g)), executor_);
 }
 
 void Tracker::replaceGroupSolver(std::size_t g, std::unique_ptr<GroupSolver> solver) {

@@ -16,10 +16,6 @@ inline void cpuRelax() {
 #endif
 }
 
-// Set while this thread runs a task of a distributed batch (of any pool): a batch it starts then
-// runs inline, since the threads it would wait for may be busy with its own parent batch.
-thread_local bool t_in_task = false;
-
 // The batch on the calling thread alone, with the pool's exception rule: every task runs, the
 // first exception is rethrown at the end.
 void runHere(int count, const std::function<void(int)>& task) {
@@ -35,6 +31,17 @@ void runHere(int count, const std::function<void(int)>& task) {
 }
 }  // namespace
 
+// Lives on its caller's stack for the whole of run(); workers reach it only through open_, and
+// the caller returns only after every task has finished (unfinished == 0).
+struct WorkerPool::Batch {
+  const std::function<void(int)>* task = nullptr;
+  int count = 0;
+  int next = 0;                   // the next task to take (under mutex_)
+  std::atomic<int> unfinished{0};
+  std::exception_ptr error;       // the first exception (under mutex_)
+  std::uint64_t sequence = 0;     // opening order
+};
+
 int resolveThreadCount(int configured) {
   if (configured > 0) return configured;
   return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -48,98 +55,97 @@ WorkerPool::~WorkerPool() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
-    generation_.fetch_add(1, std::memory_order_release);
   }
   wake_.notify_all();
   for (auto& w : workers_) w.join();
 }
 
-void WorkerPool::drain() {
-  while (true) {
-    const int i = next_.fetch_add(1, std::memory_order_relaxed);
-    if (i >= count_) return;
-    const bool was_in_task = std::exchange(t_in_task, true);
-    try {
-      (*task_)(i);
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (!error_) error_ = std::current_exception();
+bool WorkerPool::runOne(Batch* batch, std::uint64_t since) {
+  Batch* b = batch;
+  int i = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (b == nullptr) {
+      if (open_.empty() || open_.back()->sequence < since) return false;
+      b = open_.back();
+    } else if (b->next >= b->count) {
+      return false;
     }
-    t_in_task = was_in_task;
-    if (remaining_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      done_.notify_all();
+    i = b->next++;
+    if (b->next == b->count) {
+      open_.erase(std::find(open_.begin(), open_.end(), b));
+      open_count_.store(static_cast<int>(open_.size()), std::memory_order_release);
     }
   }
+  try {
+    (*b->task)(i);
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!b->error) b->error = std::current_exception();
+  }
+  // The last access to *b: once unfinished reaches 0 its caller may return and end it.
+  if (b->unfinished.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    done_.notify_all();
+  }
+  return true;
 }
 
 void WorkerPool::run(int count, const std::function<void(int)>& task) {
   if (count <= 0) return;
-  if (count == 1 || workers_.empty() || t_in_task) return runHere(count, task);
-  std::unique_lock<std::mutex> batch(batch_, std::try_to_lock);
-  if (!batch.owns_lock()) return runHere(count, task);  // another thread's batch has the workers
+  if (count == 1 || workers_.empty()) return runHere(count, task);
+  Batch batch;
+  batch.task = &task;
+  batch.count = count;
+  batch.unfinished.store(count, std::memory_order_relaxed);
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    task_ = &task;
-    count_ = count;
-    error_ = nullptr;
-    next_.store(0, std::memory_order_relaxed);
-    remaining_.store(count, std::memory_order_relaxed);
-    generation_.fetch_add(1, std::memory_order_release);
+    batch.sequence = next_sequence_++;
+    open_.push_back(&batch);
+    open_count_.store(static_cast<int>(open_.size()), std::memory_order_release);
   }
-  // Wake only the sleepers the batch can use (the caller takes a task too): a pool shared by many
-  // streams is sized for all of them, and a woken worker spins after the batch. Workers still
-  // spinning from the last batch join on their own.
+  // Wake only the sleepers the batch can use (the caller takes a task too). Workers still
+  // spinning join on their own.
   if (count - 1 >= static_cast<int>(workers_.size())) {
     wake_.notify_all();
   } else {
     for (int i = 1; i < count; ++i) wake_.notify_one();
   }
-  drain();
-  // Wait for the tasks other threads took, and for every worker to leave drain() so that the
-  // next batch cannot be confused with this one.
-  for (int spin = 0; spin < kSpinIterations; ++spin) {
-    if (remaining_.load(std::memory_order_acquire) == 0 &&
-        active_workers_.load(std::memory_order_acquire) == 0) {
-      break;
+  while (runOne(&batch, 0)) {
+  }
+  // The tasks other threads took: help with the batches opened since (their nested batches
+  // among them), then wait.
+  for (int spin = 0; batch.unfinished.load(std::memory_order_acquire) != 0; ++spin) {
+    if (runOne(nullptr, batch.sequence + 1)) {
+      spin = 0;
+      continue;
     }
-    cpuRelax();
-  }
-  {
+    if (spin < kSpinIterations) {
+      cpuRelax();
+      continue;
+    }
     std::unique_lock<std::mutex> lock(mutex_);
-    done_.wait(lock, [this] {
-      return remaining_.load(std::memory_order_acquire) == 0 &&
-             active_workers_.load(std::memory_order_acquire) == 0;
+    done_.wait(lock, [&] {
+      return batch.unfinished.load(std::memory_order_acquire) == 0 ||
+             (!open_.empty() && open_.back()->sequence > batch.sequence);
     });
-    task_ = nullptr;
-    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+    spin = 0;
   }
+  std::exception_ptr error;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    error = std::exchange(batch.error, nullptr);
+  }
+  if (error) std::rethrow_exception(error);
 }
 
 void WorkerPool::workerLoop() {
-  std::uint64_t seen = 0;
   while (true) {
-    std::uint64_t gen = generation_.load(std::memory_order_acquire);
-    for (int spin = 0; gen == seen && spin < kSpinIterations; ++spin) {
-      cpuRelax();
-      gen = generation_.load(std::memory_order_acquire);
-    }
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [&] { return stop_ || generation_.load(std::memory_order_acquire) != seen; });
-      if (stop_) return;
-      seen = generation_.load(std::memory_order_acquire);
-      // A worker that wakes after its batch finished must not touch the next one: run() only
-      // starts a batch after every active worker has left, and this check is under the lock.
-      if (remaining_.load(std::memory_order_acquire) == 0) continue;
-      active_workers_.fetch_add(1, std::memory_order_acq_rel);
-    }
-    drain();
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      active_workers_.fetch_sub(1, std::memory_order_acq_rel);
-    }
-    done_.notify_all();
+    for (int spin = 0; open_count_.load(std::memory_order_acquire) == 0 && spin < kSpinIterations; ++spin) cpuRelax();
+    if (runOne(nullptr, 0)) continue;
+    std::unique_lock<std::mutex> lock(mutex_);
+    wake_.wait(lock, [&] { return stop_ || !open_.empty(); });
+    if (stop_) return;
   }
 }
 

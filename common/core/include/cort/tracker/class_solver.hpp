@@ -21,7 +21,10 @@
 #include "cort/assignment/assignment_algorithm.hpp"
 #include "cort/tracker/class_groups.hpp"
 #include "cort/assignment/cost_matrix.hpp"
+#include "cort/assignment/overlap_index.hpp"
+#include "cort/assignment/sparse_assignment.hpp"
 #include "cort/tracker/detection.hpp"
+#include "cort/tracker/executor.hpp"
 #include "cort/tracker/frame_refused.hpp"
 #include "cort/tracker/group_solver.hpp"
 #include "cort/tracker/stage_timings.hpp"
@@ -34,7 +37,9 @@ namespace cort {
 // The in-process GroupSolver: the Tracker calls it directly (no wrapper on the hot path).
 class ClassSolver final : public GroupSolver {
  public:
-  ClassSolver(ClassGroup group, const TrackerConfig& config);
+  // `executor` (optional, must outlive the solver) runs the work items of a large group's sparse
+  // stages: candidate rows and connected components. The result is the same without it.
+  ClassSolver(ClassGroup group, const TrackerConfig& config, Executor* executor = nullptr);
 
   // Tracks one frame (GroupSolver::step's contract). `detections` are the indices (ascending)
   // into frame.detections that belong to this group. Returns a report for every track alive
@@ -73,6 +78,15 @@ class ClassSolver final : public GroupSolver {
   void matchGeometry(const Frame& frame, const std::vector<int>& detections);
   void matchAppearance(const Frame& frame, const std::vector<int>& detections);
   void recoverWithLowScores(const Frame& frame);
+  // Matches track_boxes_ (rows) to detection_boxes_ (cols) on the stage-1 metric under
+  // `max_cost`: sparse by overlap when that is exact (sparse on, Jonker-Volgenant, max_cost <= 1),
+  // else on the dense matrix.
+  Assignment solveBoxes(double max_cost);
+  // The admissible pairs of rows x cols into pairs_, sorted by (row, col): for each row (in chunks
+  // on the executor when there are many), the columns `candidates` gives and `cost` scores below
+  // `max_cost`.
+  template <typename Candidates, typename Cost>
+  void gatherPairs(int rows, double max_cost, const Candidates& candidates, const Cost& cost);
   void applyMatch(Track& track, const Frame& frame, int detection, MatchStage stage, bool push_embedding = true);
   // Appends detection's embedding to the track's history when the frame has it.
   void pushEmbedding(Track& track, const Frame& frame, int detection);
@@ -94,6 +108,8 @@ class ClassSolver final : public GroupSolver {
   FrameLimits limits_;
   AssignmentKind assignment_kind_;
   std::unique_ptr<AssignmentAlgorithm> assignment_;
+  bool sparse_;  // assignment.sparse with Jonker-Volgenant
+  Executor* executor_;
 
   std::vector<Track> tracks_;  // birth order = ascending local id
   std::uint64_t next_local_id_ = 1;
@@ -113,6 +129,12 @@ class ClassSolver final : public GroupSolver {
   std::vector<char> detection_taken_;
   std::vector<int> stage_rows_;
   std::vector<int> high_, low_;  // this frame's detections at or above / below min_score
+  OverlapIndex overlap_index_;             // of the columns' boxes, for the sparse stages
+  std::vector<double> track_angles_, detection_angles_;  // CIoU aspect angles of the boxes
+  std::vector<GatedPair> pairs_;
+  std::vector<std::vector<GatedPair>> chunk_pairs_;
+  ComponentAssignment components_;
+  std::vector<Box> gate_boxes_;            // stage 2's motion gates, one per open track
   EmbeddingMatrix normalized_;  // this frame's detection embeddings, L2-normalised
   std::vector<TrackReport> reports_;
   StageTimings timings_;

@@ -14,8 +14,8 @@ class Executor {
   // Runs task(0) .. task(count - 1), each exactly once, and returns when all are done; the first
   // exception a task throws is rethrown after the whole batch ran. The tasks must be independent:
   // which thread runs which task, and in what order, must not change any result. Safe to call
-  // from several threads at once and from inside a task: a batch that cannot get threads (a
-  // nested batch, a busy executor) runs on the calling thread.
+  // from several threads at once and from inside a task (a nested batch): the caller always runs
+  // tasks of its own batch, so a batch finishes even when no other thread is free.
   virtual void run(int count, const std::function<void(int)>& task) = 0;
 
   // How many threads may run one batch's tasks at once, the caller included.

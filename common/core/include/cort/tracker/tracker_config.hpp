@@ -31,6 +31,9 @@ struct StageTwoParams {
   bool enabled = true;
   int history = 10;        // h: embeddings kept per track
   double max_cost = 0.3;   // admissible when 1 - max cos < max_cost
+  // g: a pair is admissible only when the detection overlaps the track's predicted box grown on
+  // each side by g standard deviations of the filter's centre (x and y); 0 = no gate (dense).
+  double motion_gate = 0.0;
 };
 
 // When the re-ID model runs (lazy_reid.hpp). Eager embeds every detection; lazy asks, per frame,
@@ -59,6 +62,10 @@ struct RecoveryParams {
 struct AssignmentParams {
   AssignmentKind algorithm = AssignmentKind::JonkerVolgenant;
   double dummy_margin = 1.0;  // k in V = max + k (Hungarian only)
+  // Solve gated stages (stage 1 and recovery with max_cost <= 1, stage 2 with a motion gate) on
+  // their admissible pairs only, by connected components (sparse_assignment.hpp). The result is
+  // the dense path's; false keeps the dense cost matrices (for comparison). Jonker-Volgenant only.
+  bool sparse = true;
 };
 
 // Which boxes a track reports.

@@ -1,15 +1,19 @@
 #pragma once
-// A fixed pool of threads that runs one batch of independent tasks at a time: the Executor the
-// Tracker uses for its class groups, and that the tracker service shares between its streams.
+// A fixed pool of threads that runs batches of independent tasks: the Executor the Tracker uses
+// for its class groups and a large group's sparse work items, and that the tracker service
+// shares between its streams.
 //
 // The calling thread works too, so `threads` = 2 means one extra thread. Workers spin briefly
 // before sleeping: a frame's tasks take microseconds, and waking a sleeping thread costs about as
 // much as solving a class.
 //
-// One batch runs at a time. A batch started while another runs (from another thread, or from
-// inside one of its tasks: a stream task whose Tracker runs its groups) runs inline on its
-// caller; it never waits for the pool, so nesting cannot deadlock. A batch of one task runs
-// inline too, but not as a task: a batch it starts may still use the pool.
+// Several batches may be open at once: batches from several threads, and batches started inside
+// a task (a stream task whose Tracker runs its groups, a group whose solver runs its components).
+// Idle workers take tasks from the newest open batch (the innermost work first). The caller of
+// run() takes its own batch's tasks until none is left; while the ones other threads took are
+// still running it helps with batches opened after its own (those its tasks' nested batches
+// open), then waits. A thread only waits at the top of its own stack, for tasks that other
+// threads are running, so nesting cannot deadlock; the threads are the pool's and the callers'.
 
 #include <atomic>
 #include <condition_variable>
@@ -36,21 +40,19 @@ class WorkerPool final : public Executor {
   int threads() const override { return static_cast<int>(workers_.size()) + 1; }
 
  private:
+  struct Batch;
   void workerLoop();
-  void drain();
+  // Takes one task of `batch`, or (batch null) of the newest open batch opened at or after
+  // `since`; runs it and returns true, or returns false when there is none. Locks mutex_.
+  bool runOne(Batch* batch, std::uint64_t since);
 
   std::vector<std::thread> workers_;
-  std::mutex batch_;  // held by the caller whose batch the workers run
   std::mutex mutex_;
-  std::condition_variable wake_;
-  std::condition_variable done_;
-  std::atomic<std::uint64_t> generation_{0};
-  std::atomic<int> next_{0};
-  std::atomic<int> remaining_{0};
-  std::atomic<int> active_workers_{0};
-  int count_ = 0;
-  const std::function<void(int)>* task_ = nullptr;
-  std::exception_ptr error_;
+  std::condition_variable wake_;  // workers: a batch opened, or stop
+  std::condition_variable done_;  // callers: a task of theirs finished
+  std::vector<Batch*> open_;      // batches with tasks not yet taken, oldest first (under mutex_)
+  std::atomic<int> open_count_{0};
+  std::uint64_t next_sequence_ = 0;  // under mutex_
   bool stop_ = false;
 };
 
