@@ -17,6 +17,12 @@
 // "Detections" in stages 1 and 2 are those scoring at least detection.min_score; the Tracker
 // only passes lower ones when recovery is on.
 //
+// Sparse stages (assignment.sparse, the default, with Jonker-Volgenant): stage 1 and recovery with
+// max_cost <= 1 admit only overlapping boxes (every metric is at most IoU), so only the pairs the
+// overlap grid finds are scored, and the gated pairs are solved by connected components
+// (sparse_assignment.hpp); stage 2 the same when stage2.motion_gate bounds it. Same matches as the
+// dense matrices. A large group's candidate rows and components are tasks on the executor.
+//
 // Stage 2 only sees effective tracks because a tentative track has no appearance history worth
 // trusting yet: the paper deletes a tentative track that fails stage 1.
 
