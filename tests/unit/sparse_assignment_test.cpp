@@ -56,8 +56,6 @@ std::vector<int> bruteForceOverlaps(const Box& q, const std::vector<Box>& boxes)
 
 TEST(OverlapIndex, FindsExactlyThePairsThatOverlapWithPositiveArea) {
   std::mt19937 rng(7);
-  std::vector<unsigned> seen;
-  unsigned stamp = 0;
   for (int scene = 0; scene < 500; ++scene) {
     const int n = static_cast<int>(rng() % 80), m = static_cast<int>(rng() % 80);
     const auto rows = clusteredBoxes(rng, n, 1 + static_cast<int>(rng() % 8), 400, 300);
@@ -67,24 +65,24 @@ TEST(OverlapIndex, FindsExactlyThePairsThatOverlapWithPositiveArea) {
     index.build(cols);
     for (const Box& q : rows) {
       std::vector<int> got;
-      index.query(q, got, seen, stamp);
+      index.query(q, got);
+      std::sort(got.begin(), got.end());  // each once, in grid order
       ASSERT_EQ(got, bruteForceOverlaps(q, cols)) << "scene " << scene;
     }
   }
 }
 
 TEST(OverlapIndex, EmptyAndDegenerateSets) {
-  std::vector<unsigned> seen;
-  unsigned stamp = 0;
   OverlapIndex index;
   const std::vector<Box> none;
   index.build(none);
   std::vector<int> got;
-  index.query({0, 0, 10, 10}, got, seen, stamp);
+  index.query({0, 0, 10, 10}, got);
   EXPECT_TRUE(got.empty());
   const std::vector<Box> same = {{5, 5, 5, 5}, {0, 0, 10, 10}, {0, 0, 10, 10}, {10, 0, 20, 10}};
   index.build(same);
-  index.query({0, 0, 10, 10}, got, seen, stamp);
+  index.query({0, 0, 10, 10}, got);
+  std::sort(got.begin(), got.end());
   EXPECT_EQ(got, (std::vector<int>{1, 2}));  // the point and the edge-touching box do not count
 }
 
@@ -93,12 +91,11 @@ std::vector<GatedPair> gatedPairs(const CostMatrix& cost, const std::vector<Box>
                                   double max_cost) {
   OverlapIndex index;
   index.build(cols);
-  std::vector<unsigned> seen;
-  unsigned stamp = 0;
   std::vector<GatedPair> out;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     std::vector<int> found;
-    index.query(rows[i], found, seen, stamp);
+    index.query(rows[i], found);
+    std::sort(found.begin(), found.end());
     for (int j : found) {
       const double c = cost(static_cast<Eigen::Index>(i), j);
       if (c < max_cost) out.push_back({static_cast<int>(i), j, c});
@@ -146,6 +143,42 @@ TEST(ComponentAssignment, EqualsTheDenseAssignmentOnRandomScenesForEveryMetricAn
   }
   EXPECT_EQ(scenes, 3000);
   EXPECT_GT(nontrivial, 800);  // about 900: the scenes exercise components larger than 2 x 2
+}
+
+TEST(ComponentAssignment, LargeSparseComponentsEqualTheDenseAssignment) {
+  // Banded random pairs: one or a few components of hundreds of rows whose pairs fill a few percent
+  // of their cells, which the sparse shortest-path solver takes.
+  std::mt19937 rng(19);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  WorkerPool pool(2);
+  int large = 0;
+  for (int scene = 0; scene < 200; ++scene) {
+    const int n = 64 + static_cast<int>(rng() % 300), m = 64 + static_cast<int>(rng() % 300);
+    const double max_cost = 0.3 + 0.7 * unit(rng);
+    const int band = 2 + static_cast<int>(rng() % 6);
+    CostMatrix cost = CostMatrix::Constant(n, m, 1.5);
+    std::vector<GatedPair> pairs;
+    for (int i = 0; i < n; ++i) {
+      const int centre = static_cast<int>(static_cast<long long>(i) * m / n);
+      for (int j = std::max(0, centre - band); j <= std::min(m - 1, centre + band); ++j) {
+        if (unit(rng) < 0.5) continue;
+        const double c = max_cost * unit(rng);
+        cost(i, j) = c;
+        pairs.push_back({i, j, c});
+      }
+    }
+    JonkerVolgenantAssignment dense;
+    const Assignment want = dense.solve(cost, max_cost);
+    for (Executor* executor : {static_cast<Executor*>(nullptr), static_cast<Executor*>(&pool)}) {
+      ComponentAssignment sparse;
+      const Assignment got = sparse.solve(pairs, n, m, max_cost, executor, 64);
+      SCOPED_TRACE("scene " + std::to_string(scene));
+      ASSERT_EQ(got.matches, want.matches);
+      ASSERT_NEAR(got.total_cost, want.total_cost, 1e-9);
+      if (sparse.largestComponentCells() >= 4096) ++large;
+    }
+  }
+  EXPECT_GT(large, 200);  // most scenes have a component the sparse solver takes
 }
 
 TEST(ComponentAssignment, EmptyProblemsAndOnePairComponents) {

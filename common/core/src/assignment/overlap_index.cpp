@@ -20,7 +20,6 @@ int OverlapIndex::cellY(double y) const {
 }
 
 void OverlapIndex::build(const std::vector<Box>& boxes) {
-  boxes_ = &boxes;
   entries_.clear();
   nx_ = ny_ = 0;
   double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0, sum_w = 0.0, sum_h = 0.0;
@@ -70,33 +69,25 @@ void OverlapIndex::build(const std::vector<Box>& boxes) {
     const int ax = cellX(b.x1), bx = cellX(b.x2), ay = cellY(b.y1), by = cellY(b.y2);
     for (int cy = ay; cy <= by; ++cy)
       for (int cx = ax; cx <= bx; ++cx)
-        entries_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cy) * nx_ + cx]++)] = static_cast<int>(i);
+        entries_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cy) * nx_ + cx]++)] = {b, static_cast<int>(i)};
   }
 }
 
-void OverlapIndex::query(const Box& q, std::vector<int>& out, std::vector<unsigned>& seen, unsigned& stamp) const {
+void OverlapIndex::query(const Box& q, std::vector<int>& out) const {
   if (nx_ == 0 || !indexable(q)) return;
-  const std::vector<Box>& boxes = *boxes_;
-  if (seen.size() < boxes.size()) seen.resize(boxes.size(), 0);
-  if (++stamp == 0) {  // wrapped: forget every old mark
-    std::fill(seen.begin(), seen.end(), 0);
-    stamp = 1;
-  }
-  const std::size_t first = out.size();
   const int ax = cellX(q.x1), bx = cellX(q.x2), ay = cellY(q.y1), by = cellY(q.y2);
-  bool several_cells = ax != bx || ay != by;
   for (int cy = ay; cy <= by; ++cy) {
     for (int cx = ax; cx <= bx; ++cx) {
       const std::size_t k = static_cast<std::size_t>(cy) * nx_ + cx;
       for (int e = cell_start_[k]; e < cell_start_[k + 1]; ++e) {
-        const int i = entries_[static_cast<std::size_t>(e)];
-        if (seen[static_cast<std::size_t>(i)] == stamp) continue;
-        seen[static_cast<std::size_t>(i)] = stamp;
-        if (overlapsWithArea(q, boxes[static_cast<std::size_t>(i)])) out.push_back(i);
+        const Entry& entry = entries_[static_cast<std::size_t>(e)];
+        const Box& b = entry.box;
+        if (!overlapsWithArea(q, b)) continue;
+        // Both boxes are listed in the cell of their intersection's lower corner: report it there only.
+        if (cellX(q.x1 > b.x1 ? q.x1 : b.x1) == cx && cellY(q.y1 > b.y1 ? q.y1 : b.y1) == cy) out.push_back(entry.index);
       }
     }
   }
-  if (several_cells) std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
 }
 
 }  // namespace cort

@@ -1,10 +1,23 @@
 #include "cort/assignment/sparse_assignment.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+#include <utility>
 
 #include "cort/assignment/jonker_volgenant.hpp"
 
 namespace cort {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// A component takes the sparse solver when it has at least this many cells and its pairs fill
+// at most a quarter of them; smaller or denser ones are faster on a dense matrix.
+constexpr long long kSparseMinCells = 4096;
+}  // namespace
 
 int ComponentAssignment::find(int node) {
   while (parent_[static_cast<std::size_t>(node)] != node) {
@@ -27,6 +40,9 @@ void ComponentAssignment::solveComponent(int k, double max_cost, const std::vect
     match_count_[K] = 1;
     return;
   }
+  const long long cells = static_cast<long long>(nr) * nc;
+  if (cells >= kSparseMinCells && 4LL * (component_pairs_[K + 1] - component_pairs_[K]) <= cells)
+    return solveSparseComponent(k, max_cost, pairs);
   // One solver and matrix per thread: components run on any pool thread.
   thread_local JonkerVolgenantAssignment solver;
   thread_local CostMatrix cost;
@@ -41,6 +57,122 @@ void ComponentAssignment::solveComponent(int k, double max_cost, const std::vect
   const Assignment result = solver.solve(cost, max_cost);
   int n = 0;
   for (const auto& [r, c] : result.matches) out[n++] = {rows[r], cols[c]};
+  match_count_[K] = n;
+}
+
+void ComponentAssignment::solveSparseComponent(int k, double max_cost, const std::vector<GatedPair>& pairs) {
+  const auto K = static_cast<std::size_t>(k);
+  const int nr = component_rows_[K + 1] - component_rows_[K];
+  const int nc = component_cols_[K + 1] - component_cols_[K];
+  const int* rows = rows_.data() + component_rows_[K];
+  const int* cols = cols_.data() + component_cols_[K];
+  // Per thread, like the dense solver: components run on any pool thread.
+  struct Scratch {
+    std::vector<int> start, col;  // CSR of the component's rows: local col, cost - max_cost
+    std::vector<double> cost;
+    std::vector<double> u, v, shortest;
+    std::vector<int> path, col4row, row4col, visited_rows, touched;
+    std::vector<char> scanned;
+  };
+  thread_local Scratch w;
+  // Columns 0 .. nc-1 are the component's; column nc + r is row r's own "unmatched" column, cost 0.
+  const int ncols = nc + nr;
+  w.start.assign(static_cast<std::size_t>(nr) + 1, 0);
+  for (int e = component_pairs_[K]; e < component_pairs_[K + 1]; ++e) {
+    const GatedPair& p = pairs[static_cast<std::size_t>(pair_index_[static_cast<std::size_t>(e)])];
+    ++w.start[static_cast<std::size_t>(local_row_[static_cast<std::size_t>(p.row)]) + 1];
+  }
+  for (int r = 0; r < nr; ++r) w.start[static_cast<std::size_t>(r) + 1] += w.start[static_cast<std::size_t>(r)];
+  const auto npairs = static_cast<std::size_t>(w.start[static_cast<std::size_t>(nr)]);
+  w.col.resize(npairs);
+  w.cost.resize(npairs);
+  {
+    std::vector<int>& fill = w.path;  // scratch until the searches
+    fill.assign(w.start.begin(), w.start.end() - 1);
+    for (int e = component_pairs_[K]; e < component_pairs_[K + 1]; ++e) {
+      const GatedPair& p = pairs[static_cast<std::size_t>(pair_index_[static_cast<std::size_t>(e)])];
+      const int at = fill[static_cast<std::size_t>(local_row_[static_cast<std::size_t>(p.row)])]++;
+      w.col[static_cast<std::size_t>(at)] = local_col_[static_cast<std::size_t>(p.col)];
+      w.cost[static_cast<std::size_t>(at)] = p.cost - max_cost;  // < 0: better than unmatched
+    }
+  }
+  w.u.assign(static_cast<std::size_t>(nr), 0.0);
+  w.v.assign(static_cast<std::size_t>(ncols), 0.0);
+  w.shortest.assign(static_cast<std::size_t>(ncols), kInf);
+  w.path.assign(static_cast<std::size_t>(ncols), -1);
+  w.col4row.assign(static_cast<std::size_t>(nr), -1);
+  w.row4col.assign(static_cast<std::size_t>(ncols), -1);
+  w.scanned.assign(static_cast<std::size_t>(ncols), 0);
+
+  using Item = std::pair<double, int>;  // (distance, column); ties: the lower column first
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  for (int cur = 0; cur < nr; ++cur) {
+    // Dijkstra from row `cur` over reduced costs (non-negative for every assigned row's pairs).
+    w.visited_rows.clear();
+    w.touched.clear();
+    heap = {};
+    double lowest = 0.0;
+    int i = cur, sink = -1;
+    for (;;) {
+      w.visited_rows.push_back(i);
+      const double base = lowest - w.u[static_cast<std::size_t>(i)];
+      const auto relax = [&](int j, double c) {
+        const auto J = static_cast<std::size_t>(j);
+        if (w.scanned[J]) return;
+        const double r = base + c - w.v[J];
+        if (r < w.shortest[J]) {
+          if (w.shortest[J] == kInf) w.touched.push_back(j);
+          w.shortest[J] = r;
+          w.path[J] = i;
+          heap.emplace(r, j);
+        }
+      };
+      for (int e = w.start[static_cast<std::size_t>(i)]; e < w.start[static_cast<std::size_t>(i) + 1]; ++e)
+        relax(w.col[static_cast<std::size_t>(e)], w.cost[static_cast<std::size_t>(e)]);
+      relax(nc + i, 0.0);
+      int j = -1;
+      while (!heap.empty()) {
+        const auto [d, c] = heap.top();
+        heap.pop();
+        if (!w.scanned[static_cast<std::size_t>(c)] && d == w.shortest[static_cast<std::size_t>(c)]) {
+          j = c;
+          break;
+        }
+      }
+      // Row cur's own column is always reachable; only overflowing potentials end here.
+      if (j < 0 || !std::isfinite(w.shortest[static_cast<std::size_t>(j)]))
+        throw std::overflow_error("assignment costs are too large to solve");
+      lowest = w.shortest[static_cast<std::size_t>(j)];
+      w.scanned[static_cast<std::size_t>(j)] = 1;
+      if (w.row4col[static_cast<std::size_t>(j)] == -1) {
+        sink = j;
+        break;
+      }
+      i = w.row4col[static_cast<std::size_t>(j)];
+    }
+    // Dual update (as JonkerVolgenantAssignment's), then flip the path.
+    w.u[static_cast<std::size_t>(cur)] += lowest;
+    for (int r : w.visited_rows)
+      if (r != cur) w.u[static_cast<std::size_t>(r)] += lowest - w.shortest[static_cast<std::size_t>(w.col4row[static_cast<std::size_t>(r)])];
+    for (int j : w.touched) {
+      const auto J = static_cast<std::size_t>(j);
+      if (w.scanned[J]) w.v[J] -= lowest - w.shortest[J];
+      w.shortest[J] = kInf;
+      w.scanned[J] = 0;
+    }
+    for (int j = sink;;) {
+      const int r = w.path[static_cast<std::size_t>(j)];
+      w.row4col[static_cast<std::size_t>(j)] = r;
+      std::swap(w.col4row[static_cast<std::size_t>(r)], j);
+      if (r == cur) break;
+    }
+  }
+  std::pair<int, int>* out = matches_.data() + match_start_[K];
+  int n = 0;
+  for (int r = 0; r < nr; ++r) {
+    const int c = w.col4row[static_cast<std::size_t>(r)];
+    if (c < nc) out[n++] = {rows[r], cols[c]};
+  }
   match_count_[K] = n;
 }
 

@@ -271,9 +271,7 @@ void ClassSolver::matchAppearance(const Frame& frame, const std::vector<int>& de
     overlap_index_.build(detection_boxes_);
     gatherPairs(
         rows, stage2_.max_cost,
-        [&](int i, std::vector<int>& found, std::vector<unsigned>& seen, unsigned& stamp) {
-          overlap_index_.query(gate_boxes_[static_cast<std::size_t>(i)], found, seen, stamp);
-        },
+        [&](int i, std::vector<int>& found) { overlap_index_.query(gate_boxes_[static_cast<std::size_t>(i)], found); },
         appearanceCost);
     result = components_.solve(pairs_, rows, cols, stage2_.max_cost, executor_, kMinCellsPerTask);
   } else {
@@ -306,18 +304,19 @@ void ClassSolver::gatherPairs(int rows, double max_cost, const Candidates& candi
   const auto gather = [&](int chunk) {
     // Per thread: chunks run on any pool thread.
     thread_local std::vector<int> found;
-    thread_local std::vector<unsigned> seen;
-    thread_local unsigned stamp = 0;
     std::vector<GatedPair>& out = chunk_pairs_[static_cast<std::size_t>(chunk)];
     out.clear();
     const int end = static_cast<int>(static_cast<long long>(rows) * (chunk + 1) / chunks);
     for (int i = static_cast<int>(static_cast<long long>(rows) * chunk / chunks); i < end; ++i) {
       found.clear();
-      candidates(i, found, seen, stamp);
+      candidates(i, found);
+      const auto first = static_cast<std::ptrdiff_t>(out.size());
       for (int j : found) {
         const double c = cost(i, j);
         if (c < max_cost) out.push_back({i, j, c});
       }
+      // The candidates come in grid order; the pairs kept go in column order.
+      std::sort(out.begin() + first, out.end(), [](const GatedPair& a, const GatedPair& b) { return a.col < b.col; });
     }
   };
   if (chunks > 1) {
@@ -335,14 +334,24 @@ void ClassSolver::gatherPairs(int rows, double max_cost, const Candidates& candi
 Assignment ClassSolver::solveBoxes(double max_cost) {
   const int rows = static_cast<int>(track_boxes_.size());
   const int cols = static_cast<int>(detection_boxes_.size());
-  // Every metric is at most IoU, so with max_cost <= 1 (s > 0) only overlapping boxes pass.
-  if (!sparse_ || !(max_cost <= 1.0)) {
+  // Every metric is at most IoU, so with max_cost <= 1 (s > 0) only overlapping boxes pass. GIoU
+  // needs max_cost < 1: for boxes that only touch, its penalty can round to a tiny negative value.
+  const bool exact = stage1_.metric == BoxMetric::Giou ? max_cost < 1.0 : max_cost <= 1.0;
+  if (!sparse_ || !exact) {
     fillBoxCosts(stage1_.metric, track_boxes_, detection_boxes_, cost_);
     return assignment_->solve(cost_, max_cost);
   }
   overlap_index_.build(detection_boxes_);
-  const auto candidates = [&](int i, std::vector<int>& found, std::vector<unsigned>& seen, unsigned& stamp) {
-    overlap_index_.query(track_boxes_[static_cast<std::size_t>(i)], found, seen, stamp);
+  const auto candidates = [&](int i, std::vector<int>& found) {
+    overlap_index_.query(track_boxes_[static_cast<std::size_t>(i)], found);
+  };
+  // CIoU and DIoU are at most IoU to the bit (each subtracts non-negative terms from the same
+  // iou()), so a pair whose 1 - IoU is not below the gate fails theirs: skip the full metric and
+  // return that bound (>= max_cost, so the pair is dropped either way). Not GIoU: its penalty
+  // (enclosing - union) / enclosing can round to a tiny negative value.
+  const auto iouBound = [&](int i, int j, double& bound) {
+    bound = 1.0 - iou(track_boxes_[static_cast<std::size_t>(i)], detection_boxes_[static_cast<std::size_t>(j)]);
+    return bound < max_cost;
   };
   if (stage1_.metric == BoxMetric::Ciou) {
     // As fillBoxCosts computes it, to the bit: each box's aspect angle once.
@@ -351,11 +360,16 @@ Assignment ClassSolver::solveBoxes(double max_cost) {
     track_angles_.resize(track_boxes_.size());
     for (std::size_t i = 0; i < track_boxes_.size(); ++i) track_angles_[i] = aspectAngle(track_boxes_[i]);
     gatherPairs(rows, max_cost, candidates, [&](int i, int j) {
+      double bound = 0.0;
+      if (!iouBound(i, j, bound)) return bound;
       return 1.0 - ciou(track_boxes_[static_cast<std::size_t>(i)], detection_boxes_[static_cast<std::size_t>(j)],
                         track_angles_[static_cast<std::size_t>(i)], detection_angles_[static_cast<std::size_t>(j)]);
     });
   } else {
+    const bool bounded = stage1_.metric == BoxMetric::Diou;
     gatherPairs(rows, max_cost, candidates, [&](int i, int j) {
+      double bound = 0.0;
+      if (bounded && !iouBound(i, j, bound)) return bound;
       return 1.0 - similarity(stage1_.metric, track_boxes_[static_cast<std::size_t>(i)],
                               detection_boxes_[static_cast<std::size_t>(j)]);
     });

@@ -7,7 +7,9 @@
 // path scores. The grid has about one cell per box, sized by the boxes' mean extent; a box is
 // listed in every cell its closed extent touches, and a query visits the cells its own extent
 // touches, so any strictly overlapping pair shares a cell (both map a point of their
-// intersection to the same cell). A grid rather than a sort-and-sweep on x: at 1242x375 with
+// intersection to the same cell). A pair is reported only from the cell that holds its
+// intersection's lower corner, which makes each report unique without marking boxes seen.
+// A grid rather than a sort-and-sweep on x: at 1242x375 with
 // hundreds of boxes nearly every box overlaps every other in x, and a sweep then tests all pairs.
 
 #include <vector>
@@ -18,24 +20,27 @@ namespace cort {
 
 class OverlapIndex {
  public:
-  // Indexes `boxes` (kept by reference until the next build()). Boxes with a NaN corner or a
+  // Indexes `boxes` (copied). Boxes with a NaN corner or a
   // negative extent overlap nothing and are not indexed.
   void build(const std::vector<Box>& boxes);
 
-  // Appends to `out`, ascending, the indices of the indexed boxes that overlap `query` with
-  // positive area (min(x2) > max(x1) and min(y2) > max(y1)). `seen` is the caller's scratch
-  // (one per thread): build() does not size it, query() does.
-  void query(const Box& query, std::vector<int>& out, std::vector<unsigned>& seen, unsigned& stamp) const;
+  // Appends to `out` the indices of the indexed boxes that overlap `query` with positive area
+  // (min(x2) > max(x1) and min(y2) > max(y1)), each once, in an order that depends on the boxes
+  // only (not ascending: callers sort what they keep).
+  void query(const Box& query, std::vector<int>& out) const;
 
  private:
   int cellX(double x) const;
   int cellY(double y) const;
 
-  const std::vector<Box>* boxes_ = nullptr;
   double x0_ = 0.0, y0_ = 0.0, inv_w_ = 0.0, inv_h_ = 0.0;
   int nx_ = 0, ny_ = 0;
   std::vector<int> cell_start_;  // CSR: cell k holds entries_[cell_start_[k] .. cell_start_[k + 1])
-  std::vector<int> entries_;     // box indices, ascending within a cell
+  struct Entry {
+    Box box;  // a copy: a query scans its cells' entries contiguously
+    int index = 0;
+  };
+  std::vector<Entry> entries_;  // ascending index within a cell
 };
 
 // Whether a and b overlap with positive area.

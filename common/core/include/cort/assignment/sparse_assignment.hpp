@@ -6,7 +6,10 @@
 // the objective is a sum over the connected components of the bipartite graph those pairs form.
 // Solving each component on its own small dense matrix (its other cells inadmissible) and taking
 // the union is therefore an optimal assignment of the whole. A component of one row and one
-// column needs no solver. The classical Hungarian (assign everything, gate after) does not
+// column needs no solver. A large component whose pairs are a small part of its cells (crowded
+// scenes, where one chain of overlaps spans hundreds of boxes) is solved on its pairs alone by the
+// same shortest-augmenting-path method (Dijkstra over the pairs, with a private zero-cost "stay
+// unmatched" column per row), which is exact too. The classical Hungarian (assign everything, gate after) does not
 // decompose this way, so the callers keep it dense.
 //
 // Deterministic: components are numbered by their lowest row, each writes its own slot, and the
@@ -43,6 +46,8 @@ class ComponentAssignment {
  private:
   int find(int node);
   void solveComponent(int k, double max_cost, const std::vector<GatedPair>& pairs);
+  // The sparse shortest-augmenting-path solver for component k; writes its matches like the above.
+  void solveSparseComponent(int k, double max_cost, const std::vector<GatedPair>& pairs);
 
   std::vector<int> parent_;             // union-find over rows (0 .. rows) and cols (rows ..)
   std::vector<int> component_of_root_;  // node -> component of the root, -1 for none yet
