@@ -9,19 +9,10 @@ namespace {
 bool indexable(const Box& b) { return b.x1 <= b.x2 && b.y1 <= b.y2; }  // false for NaN too
 }  // namespace
 
-int OverlapIndex::cellX(double x) const {
-  const double c = std::floor((x - x0_) * inv_w_);
-  return c <= 0.0 ? 0 : (c >= nx_ - 1 ? nx_ - 1 : static_cast<int>(c));
-}
-
-int OverlapIndex::cellY(double y) const {
-  const double c = std::floor((y - y0_) * inv_h_);
-  return c <= 0.0 ? 0 : (c >= ny_ - 1 ? ny_ - 1 : static_cast<int>(c));
-}
-
 void OverlapIndex::build(const std::vector<Box>& boxes) {
-  entries_.clear();
-  nx_ = ny_ = 0;
+  sorted_.clear();
+  long_.clear();
+  max_length_ = 0.0;
   double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0, sum_w = 0.0, sum_h = 0.0;
   int n = 0;
   for (const Box& b : boxes) {
@@ -35,59 +26,46 @@ void OverlapIndex::build(const std::vector<Box>& boxes) {
     sum_h += b.height();
     ++n;
   }
-  cell_start_.assign(1, 0);
   if (n == 0) return;
-  // Cells of the mean box size, at most about 2 sqrt(n) a side so that the grid stays O(n) cells.
-  const double extent_w = x1 - x0, extent_h = y1 - y0;
-  const int max_side = 2 * static_cast<int>(std::sqrt(static_cast<double>(n))) + 1;
-  const auto side = [&](double extent, double mean) {
-    if (!(extent > 0.0) || !(mean > 0.0)) return 1;
-    const double cells = std::ceil(extent / mean);
-    return cells >= max_side ? max_side : std::max(1, static_cast<int>(cells));
-  };
-  nx_ = side(extent_w, sum_w / n);
-  ny_ = side(extent_h, sum_h / n);
-  x0_ = x0, y0_ = y0;
-  inv_w_ = extent_w > 0.0 ? nx_ / extent_w : 0.0;
-  inv_h_ = extent_h > 0.0 ? ny_ / extent_h : 0.0;
-
-  // Counting sort into cells; boxes in ascending index, so each cell's list is ascending.
-  const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
-  cell_start_.assign(cells + 1, 0);
-  for (const Box& b : boxes) {
-    if (!indexable(b)) continue;
-    const int ax = cellX(b.x1), bx = cellX(b.x2), ay = cellY(b.y1), by = cellY(b.y2);
-    for (int cy = ay; cy <= by; ++cy)
-      for (int cx = ax; cx <= bx; ++cx) ++cell_start_[static_cast<std::size_t>(cy) * nx_ + cx + 1];
-  }
-  for (std::size_t k = 0; k < cells; ++k) cell_start_[k + 1] += cell_start_[k];
-  entries_.resize(static_cast<std::size_t>(cell_start_[cells]));
-  std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
+  // Sweep along the axis that holds more box lengths: fewer boxes share a stretch of it.
+  along_x_ = (x1 - x0) * sum_h >= (y1 - y0) * sum_w;
+  const auto start = [&](const Box& b) { return along_x_ ? b.x1 : b.y1; };
+  const auto length = [&](const Box& b) { return along_x_ ? b.width() : b.height(); };
+  lengths_.clear();
+  for (const Box& b : boxes)
+    if (indexable(b)) lengths_.push_back(length(b));
+  const auto middle = lengths_.begin() + static_cast<std::ptrdiff_t>(lengths_.size() / 2);
+  std::nth_element(lengths_.begin(), middle, lengths_.end());
+  const double long_length = 4.0 * *middle;
   for (std::size_t i = 0; i < boxes.size(); ++i) {
     const Box& b = boxes[i];
     if (!indexable(b)) continue;
-    const int ax = cellX(b.x1), bx = cellX(b.x2), ay = cellY(b.y1), by = cellY(b.y2);
-    for (int cy = ay; cy <= by; ++cy)
-      for (int cx = ax; cx <= bx; ++cx)
-        entries_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cy) * nx_ + cx]++)] = {b, static_cast<int>(i)};
+    const Entry e{start(b), b, static_cast<int>(i)};
+    if (length(b) > long_length) {
+      long_.push_back(e);
+    } else {
+      sorted_.push_back(e);
+      max_length_ = std::max(max_length_, length(b));
+    }
   }
+  std::sort(sorted_.begin(), sorted_.end(), [](const Entry& a, const Entry& b) {
+    return a.start < b.start || (a.start == b.start && a.index < b.index);
+  });
 }
 
 void OverlapIndex::query(const Box& q, std::vector<int>& out) const {
-  if (nx_ == 0 || !indexable(q)) return;
-  const int ax = cellX(q.x1), bx = cellX(q.x2), ay = cellY(q.y1), by = cellY(q.y2);
-  for (int cy = ay; cy <= by; ++cy) {
-    for (int cx = ax; cx <= bx; ++cx) {
-      const std::size_t k = static_cast<std::size_t>(cy) * nx_ + cx;
-      for (int e = cell_start_[k]; e < cell_start_[k + 1]; ++e) {
-        const Entry& entry = entries_[static_cast<std::size_t>(e)];
-        const Box& b = entry.box;
-        if (!overlapsWithArea(q, b)) continue;
-        // Both boxes are listed in the cell of their intersection's lower corner: report it there only.
-        if (cellX(q.x1 > b.x1 ? q.x1 : b.x1) == cx && cellY(q.y1 > b.y1 ? q.y1 : b.y1) == cy) out.push_back(entry.index);
-      }
-    }
-  }
+  if ((sorted_.empty() && long_.empty()) || !indexable(q)) return;
+  const double lo = along_x_ ? q.x1 : q.y1, hi = along_x_ ? q.x2 : q.y2;
+  // An entry starting at or before lo - max_length_ ends at or before lo (the pad covers the
+  // rounding of lengths and of the subtraction); one starting at or after hi begins past the
+  // query's end: neither overlaps.
+  const double reach = max_length_ + 1e-12 * (std::fabs(lo) + max_length_);
+  const auto first = std::partition_point(sorted_.begin(), sorted_.end(),
+                                          [&](const Entry& e) { return e.start < lo - reach; });
+  for (auto it = first; it != sorted_.end() && it->start < hi; ++it)
+    if (overlapsWithArea(q, it->box)) out.push_back(it->index);
+  for (const Entry& e : long_)
+    if (overlapsWithArea(q, e.box)) out.push_back(e.index);
 }
 
 }  // namespace cort

@@ -1,16 +1,17 @@
 #pragma once
-// A uniform grid over a set of boxes that answers "which of them overlap this box with positive
-// area": the spatial index behind the sparse stage 1 (sparse_assignment.hpp).
+// Which of a set of boxes overlap a given box with positive area: the spatial index behind the
+// sparse stages (sparse_assignment.hpp).
 //
 // Every stage-1 metric satisfies s <= IoU, so with cost 1 - s and a gate max_cost <= 1 a pair is
 // admissible only when its boxes overlap with positive area; those are the only pairs the sparse
-// path scores. The grid has about one cell per box, sized by the boxes' mean extent; a box is
-// listed in every cell its closed extent touches, and a query visits the cells its own extent
-// touches, so any strictly overlapping pair shares a cell (both map a point of their
-// intersection to the same cell). A pair is reported only from the cell that holds its
-// intersection's lower corner, which makes each report unique without marking boxes seen.
-// A grid rather than a sort-and-sweep on x: at 1242x375 with
-// hundreds of boxes nearly every box overlaps every other in x, and a sweep then tests all pairs.
+// path scores. Sort and sweep on one axis: the boxes sorted by their start on the axis along
+// which the scene is longest in box lengths; a query scans those starting less than one box
+// length before it and before its end. Boxes much longer than the typical one (over 4 times the
+// median) sit in a short list every query scans, so that one huge box does not widen every scan.
+// Chosen over a uniform grid of box-sized cells (which lists each box in every cell it touches,
+// so a query visits each neighbour several times): one frame's 438 queries of one class took
+// 0.27 ms against 1.65 ms at 1242x375 (47 overlaps per query) and 8 us against 12-16 us at
+// 15360x8640 (1 overlap per query), on cort-synth scenes of 20 classes x 500 objects.
 
 #include <vector>
 
@@ -20,8 +21,8 @@ namespace cort {
 
 class OverlapIndex {
  public:
-  // Indexes `boxes` (copied). Boxes with a NaN corner or a
-  // negative extent overlap nothing and are not indexed.
+  // Indexes `boxes` (copied). Boxes with a NaN corner or a negative extent overlap nothing and
+  // are not indexed.
   void build(const std::vector<Box>& boxes);
 
   // Appends to `out` the indices of the indexed boxes that overlap `query` with positive area
@@ -30,17 +31,16 @@ class OverlapIndex {
   void query(const Box& query, std::vector<int>& out) const;
 
  private:
-  int cellX(double x) const;
-  int cellY(double y) const;
-
-  double x0_ = 0.0, y0_ = 0.0, inv_w_ = 0.0, inv_h_ = 0.0;
-  int nx_ = 0, ny_ = 0;
-  std::vector<int> cell_start_;  // CSR: cell k holds entries_[cell_start_[k] .. cell_start_[k + 1])
   struct Entry {
-    Box box;  // a copy: a query scans its cells' entries contiguously
+    double start = 0.0;  // on the sweep axis
+    Box box;             // a copy: a query scans its entries contiguously
     int index = 0;
   };
-  std::vector<Entry> entries_;  // ascending index within a cell
+  bool along_x_ = true;
+  double max_length_ = 0.0;      // of the sorted entries, on the sweep axis
+  std::vector<Entry> sorted_;    // by start, then index
+  std::vector<Entry> long_;      // longer than 4 x the median length, by index
+  std::vector<double> lengths_;  // scratch
 };
 
 // Whether a and b overlap with positive area.
