@@ -72,6 +72,40 @@ TEST(WorkerPool, ABatchOfOneTaskLeavesThePoolToTheBatchItStarts) {
   EXPECT_EQ(other_threads.load(), 1);
 }
 
+TEST(WorkerPool, ANestedBatchTakesAnIdleWorker) {
+  // Outer task 1 ends at once; outer task 0's nested batch of 2 tasks spins until both started,
+  // which needs the worker that finished task 1 (the caller alone could not start both).
+  for (int round = 0; round < 20; ++round) {
+    WorkerPool pool(2);
+    std::atomic<int> both{0};
+    pool.run(2, [&](int outer) {
+      if (outer != 0) return;
+      std::atomic<int> started{0};
+      pool.run(2, [&](int) {
+        started.fetch_add(1);
+        for (long k = 0; started.load() < 2 && k < 100'000'000; ++k) std::this_thread::yield();
+        if (started.load() == 2) both.fetch_add(1);
+      });
+    });
+    EXPECT_EQ(both.load(), 2) << "round " << round;
+  }
+}
+
+TEST(WorkerPool, DeeplyNestedBatchesOnManyThreadsRunEveryTaskOnce) {
+  for (int threads : {2, 3, 8}) {
+    WorkerPool pool(threads);
+    std::vector<std::atomic<int>> counts(4 * 3 * 5);
+    for (int batch = 0; batch < 100; ++batch) {
+      pool.run(4, [&](int a) {
+        pool.run(3, [&](int b) {
+          pool.run(5, [&](int c) { counts[static_cast<std::size_t>((a * 3 + b) * 5 + c)].fetch_add(1); });
+        });
+      });
+    }
+    for (auto& c : counts) EXPECT_EQ(c.load(), 100) << threads << " threads";
+  }
+}
+
 TEST(WorkerPool, BatchesFromSeveralThreadsAtOnceEachRunCompletely) {
   WorkerPool pool(3);
   std::vector<std::thread> callers;

@@ -60,6 +60,11 @@ WorkerPool::~WorkerPool() {
   for (auto& w : workers_) w.join();
 }
 
+void WorkerPool::publishOpen() {
+  open_count_.store(static_cast<int>(open_.size()), std::memory_order_release);
+  newest_open_.store(open_.empty() ? 0 : open_.back()->sequence + 1, std::memory_order_release);
+}
+
 bool WorkerPool::runOne(Batch* batch, std::uint64_t since) {
   Batch* b = batch;
   int i = 0;
@@ -74,7 +79,7 @@ bool WorkerPool::runOne(Batch* batch, std::uint64_t since) {
     i = b->next++;
     if (b->next == b->count) {
       open_.erase(std::find(open_.begin(), open_.end(), b));
-      open_count_.store(static_cast<int>(open_.size()), std::memory_order_release);
+      publishOpen();
     }
   }
   try {
@@ -102,7 +107,7 @@ void WorkerPool::run(int count, const std::function<void(int)>& task) {
     std::lock_guard<std::mutex> lock(mutex_);
     batch.sequence = next_sequence_++;
     open_.push_back(&batch);
-    open_count_.store(static_cast<int>(open_.size()), std::memory_order_release);
+    publishOpen();
   }
   // Wake only the sleepers the batch can use (the caller takes a task too). Workers still
   // spinning join on their own.
@@ -116,7 +121,8 @@ void WorkerPool::run(int count, const std::function<void(int)>& task) {
   // The tasks other threads took: help with the batches opened since (their nested batches
   // among them), then wait.
   for (int spin = 0; batch.unfinished.load(std::memory_order_acquire) != 0; ++spin) {
-    if (runOne(nullptr, batch.sequence + 1)) {
+    // (Checked without the lock first: the workers take their tasks under it.)
+    if (newest_open_.load(std::memory_order_acquire) > batch.sequence + 1 && runOne(nullptr, batch.sequence + 1)) {
       spin = 0;
       continue;
     }

@@ -45,6 +45,7 @@ class WorkerPool final : public Executor {
   // Takes one task of `batch`, or (batch null) of the newest open batch opened at or after
   // `since`; runs it and returns true, or returns false when there is none. Locks mutex_.
   bool runOne(Batch* batch, std::uint64_t since);
+  void publishOpen();  // open_count_ and newest_open_ from open_ (under mutex_)
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;
@@ -52,6 +53,7 @@ class WorkerPool final : public Executor {
   std::condition_variable done_;  // callers: a task of theirs finished
   std::vector<Batch*> open_;      // batches with tasks not yet taken, oldest first (under mutex_)
   std::atomic<int> open_count_{0};
+  std::atomic<std::uint64_t> newest_open_{0};  // 1 + the newest open batch's sequence; 0: none
   std::uint64_t next_sequence_ = 0;  // under mutex_
   bool stop_ = false;
 };
