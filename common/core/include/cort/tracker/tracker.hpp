@@ -57,7 +57,7 @@ bool isReported(const TrackReport& track, const OutputParams& output);
 class Tracker {
  public:
   // Throws std::invalid_argument for an invalid configuration (see validate()). Runs the groups
-  // on a pool of its own (config.threads, at most one thread per group).
+  // on a pool of its own (config.threads, at most one thread per group or per core, whichever is more).
   explicit Tracker(const TrackerConfig& config);
   // The same on a shared executor (config.threads is then the executor's business), which must
   // outlive the Tracker. Several Trackers may use one executor, also from inside its tasks.
