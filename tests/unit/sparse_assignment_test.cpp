@@ -1,5 +1,5 @@
 // The sparse association is exact: on thousands of random scenes of clustered boxes (so that
-// components are non-trivial) with continuous, tie-free costs, the overlap grid finds exactly the
+// components are non-trivial) with continuous, tie-free costs, the overlap index finds exactly the
 // overlapping pairs, and the component assignment gives the dense Jonker-Volgenant's matches and
 // total gated cost, for every stage-1 metric, on 1, 2 and 8 threads. Through the Tracker, the
 // sparse and dense paths give identical tracks (stage 1, recovery, a max_cost > 1 fallback and the
@@ -66,7 +66,7 @@ TEST(OverlapIndex, FindsExactlyThePairsThatOverlapWithPositiveArea) {
     for (const Box& q : rows) {
       std::vector<int> got;
       index.query(q, got);
-      std::sort(got.begin(), got.end());  // each once, in grid order
+      std::sort(got.begin(), got.end());  // each once, in sweep order
       ASSERT_EQ(got, bruteForceOverlaps(q, cols)) << "scene " << scene;
     }
   }

@@ -19,7 +19,7 @@
 //
 // Sparse stages (assignment.sparse, the default, with Jonker-Volgenant): stage 1 and recovery with
 // max_cost <= 1 admit only overlapping boxes (every metric is at most IoU), so only the pairs the
-// overlap grid finds are scored, and the gated pairs are solved by connected components
+// overlap index finds are scored, and the gated pairs are solved by connected components
 // (sparse_assignment.hpp); stage 2 the same when stage2.motion_gate bounds it. Same matches as the
 // dense matrices. A large group's candidate rows and components are tasks on the executor.
 //
@@ -315,7 +315,7 @@ void ClassSolver::gatherPairs(int rows, double max_cost, const Candidates& candi
         const double c = cost(i, j);
         if (c < max_cost) out.push_back({i, j, c});
       }
-      // The candidates come in grid order; the pairs kept go in column order.
+      // The candidates come in sweep order; the pairs kept go in column order.
       std::sort(out.begin() + first, out.end(), [](const GatedPair& a, const GatedPair& b) { return a.col < b.col; });
     }
   };

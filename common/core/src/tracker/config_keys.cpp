@@ -269,8 +269,8 @@ std::vector<ConfigKey> makeTable() {
   t.push_back(boolKey(
       "assignment.sparse", kShared, [](auto& c) -> auto& { return c.assignment.sparse; },
       "Solve a gated stage on its admissible pairs only. Stage 1 (and recovery) with `max_cost` <= 1 admits only "
-      "boxes that overlap (every metric is at most IoU), so the candidates come from a grid of the detections, "
-      "only they are scored, and the assignment splits into connected components, each solved on its own small "
+      "boxes that overlap (every metric is at most IoU), so the candidates come from a sort and sweep of the "
+      "detections' boxes, only they are scored, and the assignment splits into connected components, each solved on its own small "
       "matrix (in parallel on the worker pool when large); stage 2 the same when `stage2.motion_gate` is on. The "
       "result is the dense path's (the optimum is the union of the components' optima); `false` builds the dense "
       "cost matrices, for comparison. Only with `jonker-volgenant`: the Hungarian assigns before it gates, which "
