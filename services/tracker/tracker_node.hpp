@@ -9,8 +9,8 @@
 // deadline), validates each message and joins detections with their embeddings per stream and
 // frame. The frames the joiner releases in one loop iteration are then tracked in parallel, one
 // task per stream on the node's WorkerPool (config.threads threads, shared by every stream's
-// Tracker: a Tracker inside a stream task runs its groups inline, one stream alone runs them on
-// the pool); a stream's frames stay in order. Each runs exactly the core that cort-track runs
+// Tracker: the groups of a Tracker inside a stream task, and a big group's components, are
+// batches nested in it, which idle workers take); a stream's frames stay in order. Each runs exactly the core that cort-track runs
 // (Tracker::step). Then, on the run() thread and in release order (stream name, then frame), one
 // Tracks message per frame is published with the Detections message's stamp_ns, so a subscriber
 // can measure end-to-end latency. Results do not depend on the thread count.

@@ -41,7 +41,7 @@ TEST(WorkerPool, RethrowsATaskException) {
   EXPECT_EQ(ran, 1);
 }
 
-TEST(WorkerPool, ANestedBatchRunsInlineWithoutDeadlock) {
+TEST(WorkerPool, NestedBatchesRunEveryTaskOnceWithoutDeadlock) {
   for (int threads : {1, 2, 8}) {
     WorkerPool pool(threads);
     std::vector<std::atomic<int>> counts(6 * 5);

@@ -342,8 +342,9 @@ std::vector<ConfigSection> makeSections() {
       {"assignment", "", "", ""},
       {"output", "", "", ""},
       {"offline", "batch runs only",
-       "`cort-track` applies these after a whole sequence is tracked, because a file can afford to look at the "
-       "future. The real-time tracker (and the DDS service) ignores them.",
+       "`cort-track` applies these with hindsight, because a file can afford to look at the future: it writes a "
+       "frame once no later frame can change it (a track's rows wait until it reaches `min_track_hits` or ends, "
+       "a gap until it is bridged or too long). The real-time tracker (and the DDS service) ignores them.",
        ""},
       {"limits", "work and memory per frame",
        "Bounds that keep a frame's work and memory finite whatever the input: without them one frame of "
