@@ -535,8 +535,7 @@ def main():
     md.append(f"# cort-bench results\n\nRun: {ctx.get('cort_version', '?')}, {ctx.get('date', '?')}, "
               f"{ctx.get('num_cpus', '?')} CPUs, load average "
               f"{', '.join(f'{x:.2f}' for x in ctx.get('load_avg', []))}, "
-              f"quick: {ctx.get('cort_bench_quick', '?')}, sparse association in the core: "
-              f"{ctx.get('cort_sparse_association', '?')}, motion gate: {ctx.get('cort_motion_gate', '?')}.\n")
+              f"quick: {ctx.get('cort_bench_quick', '?')}, motion gate: {ctx.get('cort_motion_gate', '?')}.\n")
     load_avg, cpus = ctx.get("load_avg") or [0.0], ctx.get("num_cpus") or 1
     if load_avg[0] > cpus:
         md.append(f"**Not for quoting: load average {load_avg[0]:.1f} on {cpus} CPUs at the start of this run.** Other "

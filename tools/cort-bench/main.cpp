@@ -15,7 +15,6 @@
 #include <unistd.h>
 
 #include "cort/app/version.hpp"
-#include "cort/tracker/config_keys.hpp"
 #include "paper_bench.hpp"
 #include "sweep_bench.hpp"
 
@@ -81,8 +80,6 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("cort_version", cort::app::version());
   benchmark::AddCustomContext("cort_bench_quick", sweeps.quick ? "true" : "false");
   benchmark::AddCustomContext("cort_motion_gate", std::to_string(sweeps.motion_gate));
-  benchmark::AddCustomContext("cort_sparse_association",
-                              cort::findConfigKey("assignment.sparse") != nullptr ? "true" : "false");
 
   int n = static_cast<int>(args.size());
   benchmark::Initialize(&n, args.data());
