@@ -55,6 +55,32 @@ std::size_t checkRows(const fs::path& recorded, std::int64_t last_frame, const s
   return ids.size();
 }
 
+// The pipeline's processes on `domain`, written once; each test adds what it is about.
+std::string solverCommand(const std::string& group, int domain) {
+  return std::string(CORT_SOLVER_BIN) + " --group " + group + " -c synthetic" + domainArg(domain);
+}
+
+// cort-record writing OUT/scene.txt; --echo prints "stream frame ntracks total_us" per frame, which
+// the mid-run tests wait for.
+std::string recordCommand(const fs::path& out, const std::string& frames, int domain, bool echo) {
+  return std::string(CORT_RECORD_BIN) + (echo ? " -q --echo" : " -q") + " -o " + out.string() + " --expect-frames " +
+         frames + domainArg(domain);
+}
+
+// cort-tracker with embeddings and `groups` remote, waiting for its solvers and its recorder;
+// `options` are the test's own (timeouts, depth, --lossless).
+std::string trackerCommand(const std::string& groups, const std::string& options, const std::string& frames, int domain,
+                           const fs::path& stats) {
+  return std::string(CORT_TRACKER_BIN) + " -c synthetic --embeddings --join-wait-ms 2000 --remote-groups " + groups +
+         " " + options + " --wait-solvers 20 --wait-subscribers 1 --frames " + frames + domainArg(domain) +
+         statsArg(stats);
+}
+
+// cort-replay of `scene` at `pace` (--max-speed, --rate N), waiting for the tracker.
+std::string replayCommand(const std::string& scene, const std::string& pace, int domain) {
+  return std::string(CORT_REPLAY_BIN) + " " + scene + " -q " + pace + " --wait-timeout 30" + domainArg(domain);
+}
+
 // The Car and Pedestrian groups solved by cort-solver processes (Cyclist stays local): the
 // result is still cort-track's file byte for byte.
 TEST(Pipeline, RemoteSolversGiveTheSameTracks) {
@@ -74,19 +100,13 @@ TEST(Pipeline, RemoteSolversGiveTheSameTracks) {
   ASSERT_EQ(track.exit_code, 0) << track.output;
   const std::string frames = std::to_string(seq.frames.size());
 
-  Child car(std::string(CORT_SOLVER_BIN) + " --group Car -c synthetic" + domainArg(kDomain) + statsArg(dir / "car.json"),
-            dir / "car.log");
-  Child pedestrian(std::string(CORT_SOLVER_BIN) + " --group Pedestrian -c synthetic" + domainArg(kDomain),
-                   dir / "pedestrian.log");
-  Child record(std::string(CORT_RECORD_BIN) + " -q -o " + (dir / "out").string() + " --expect-frames " +
-                   frames + domainArg(kDomain),
-               dir / "record.log");
-  Child tracker(std::string(CORT_TRACKER_BIN) + " -c synthetic --embeddings --join-wait-ms 2000 --remote-groups Car,Pedestrian"
-                    " --solver-timeout-ms 5000 --wait-solvers 20 --wait-subscribers 1 --wait-timeout 30 --frames " +
-                    frames + domainArg(kDomain) + statsArg(dir / "tracker.json"),
+  Child car(solverCommand("Car", kDomain) + statsArg(dir / "car.json"), dir / "car.log");
+  Child pedestrian(solverCommand("Pedestrian", kDomain), dir / "pedestrian.log");
+  Child record(recordCommand(dir / "out", frames, kDomain, false), dir / "record.log");
+  Child tracker(trackerCommand("Car,Pedestrian", "--solver-timeout-ms 5000 --wait-timeout 30", frames, kDomain,
+                               dir / "tracker.json"),
                 dir / "tracker.log");
-  const auto replay = runCommand(std::string(CORT_REPLAY_BIN) + " " + scene + " -q --max-speed --wait-timeout 30" +
-                                 domainArg(kDomain));
+  const auto replay = runCommand(replayCommand(scene, "--max-speed", kDomain));
   ASSERT_EQ(replay.exit_code, 0) << replay.output;
   EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
   EXPECT_EQ(record.wait(60s), 0) << record.log();
@@ -118,18 +138,13 @@ TEST(Pipeline, KillingARemoteSolverLosesNoFrame) {
   const std::string scene = sceneArgs(dir / "scene");
   const std::string frames = std::to_string(seq.frames.size());
 
-  Child car(std::string(CORT_SOLVER_BIN) + " --group Car -c synthetic" + domainArg(kDomain), dir / "car.log");
-  Child pedestrian(std::string(CORT_SOLVER_BIN) + " --group Pedestrian -c synthetic" + domainArg(kDomain),
-                   dir / "pedestrian.log");
-  Child record(std::string(CORT_RECORD_BIN) + " -q --echo -o " + (dir / "out").string() +
-                   " --expect-frames " + frames + domainArg(kDomain),
-               dir / "record.log");
-  Child tracker(std::string(CORT_TRACKER_BIN) + " -c synthetic --embeddings --join-wait-ms 2000 --remote-groups Car,Pedestrian"
-                    " --solver-timeout-ms 500 --wait-solvers 20 --wait-subscribers 1 --wait-timeout 30 --frames " +
-                    frames + domainArg(kDomain) + statsArg(dir / "tracker.json"),
+  Child car(solverCommand("Car", kDomain), dir / "car.log");
+  Child pedestrian(solverCommand("Pedestrian", kDomain), dir / "pedestrian.log");
+  Child record(recordCommand(dir / "out", frames, kDomain, true), dir / "record.log");
+  Child tracker(trackerCommand("Car,Pedestrian", "--solver-timeout-ms 500 --wait-timeout 30", frames, kDomain,
+                               dir / "tracker.json"),
                 dir / "tracker.log");
-  Child replay(std::string(CORT_REPLAY_BIN) + " " + scene + " -q --rate 100 --wait-timeout 30" + domainArg(kDomain),
-               dir / "replay.log");
+  Child replay(replayCommand(scene, "--rate 100", kDomain), dir / "replay.log");
   // Mid-run: once the recorder has frame 100 of 300 (--echo: "stream frame ntracks total_us").
   ASSERT_TRUE(waitForLog(record, "scene 100 ")) << record.log() << tracker.log();
   car.signal(SIGKILL);
@@ -158,20 +173,15 @@ TEST(Pipeline, ASolverThatComesBackGetsItsGroupBack) {
   ASSERT_EQ(seq.frames.size(), 500u);
   const std::string scene = sceneArgs(dir / "scene");
   const std::string frames = std::to_string(seq.frames.size());
-  const std::string solver = std::string(CORT_SOLVER_BIN) + " --group Car -c synthetic" + domainArg(kDomain);
+  const std::string solver = solverCommand("Car", kDomain);
 
   auto car = std::make_unique<Child>(solver, dir / "car1.log");
-  Child record(std::string(CORT_RECORD_BIN) + " -q --echo -o " + (dir / "out").string() +
-                   " --expect-frames " + frames + domainArg(kDomain),
-               dir / "record.log");
-  Child tracker(std::string(CORT_TRACKER_BIN) + " -c synthetic --embeddings --join-wait-ms 2000 --remote-groups Car"
-                    " --solver-timeout-ms 500 --wait-solvers 20 --wait-subscribers 1 --wait-timeout 20 --frames " +
-                    frames + domainArg(kDomain) + statsArg(dir / "tracker.json"),
+  Child record(recordCommand(dir / "out", frames, kDomain, true), dir / "record.log");
+  Child tracker(trackerCommand("Car", "--solver-timeout-ms 500 --wait-timeout 20", frames, kDomain, dir / "tracker.json"),
                 dir / "tracker.log");
   // 500 frames at 50 Hz: 10 s. Kill at frame 75 (about 1.5 s in), a new solver at frame 150
   // (about 3 s); the hand-back comes about 1.5 s (kHandBackDelay) after the new solver matched.
-  Child replay(std::string(CORT_REPLAY_BIN) + " " + scene + " -q --rate 50 --wait-timeout 30" + domainArg(kDomain),
-               dir / "replay.log");
+  Child replay(replayCommand(scene, "--rate 50", kDomain), dir / "replay.log");
   ASSERT_TRUE(waitForLog(record, "scene 75 ")) << record.log() << tracker.log();
   car->signal(SIGKILL);
   ASSERT_TRUE(waitForLog(record, "scene 150 ")) << record.log() << tracker.log();
@@ -213,19 +223,14 @@ TEST(Pipeline, PipelinedRemoteSolversGiveTheSameTracks) {
     fs::create_directories(run);
     std::vector<std::unique_ptr<Child>> solvers;
     for (const char* group : {"Car", "Pedestrian", "Cyclist"})
-      solvers.push_back(std::make_unique<Child>(std::string(CORT_SOLVER_BIN) + " --group " + group + domainArg(domain),
-                                                run / (std::string(group) + ".log")));
-    Child record(std::string(CORT_RECORD_BIN) + " -q -o " + (run / "out").string() + " --expect-frames " + frames +
-                     domainArg(domain) + statsArg(run / "record.json"),
-                 run / "record.log");
-    Child tracker(std::string(CORT_TRACKER_BIN) +
-                      " -c synthetic --embeddings --join-wait-ms 2000 --remote-groups all --lossless"
-                      " --solver-timeout-ms 5000 --wait-solvers 20 --wait-subscribers 1 --wait-timeout 30"
-                      " --pipeline-depth " + std::to_string(depth) + " --frames " + frames + domainArg(domain) +
-                      statsArg(run / "tracker.json"),
+      solvers.push_back(std::make_unique<Child>(solverCommand(group, domain), run / (std::string(group) + ".log")));
+    Child record(recordCommand(run / "out", frames, domain, false) + statsArg(run / "record.json"), run / "record.log");
+    Child tracker(trackerCommand("all",
+                                 "--lossless --solver-timeout-ms 5000 --wait-timeout 30 --pipeline-depth " +
+                                     std::to_string(depth),
+                                 frames, domain, run / "tracker.json"),
                   run / "tracker.log");
-    const auto replay = runCommand(std::string(CORT_REPLAY_BIN) + " " + scene + " -q --max-speed --wait-timeout 30" +
-                                   domainArg(domain));
+    const auto replay = runCommand(replayCommand(scene, "--max-speed", domain));
     ASSERT_EQ(replay.exit_code, 0) << replay.output;
     EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
     EXPECT_EQ(record.wait(60s), 0) << record.log();
@@ -261,19 +266,13 @@ TEST(Pipeline, KillingARemoteSolverWithFramesInFlightLosesNoFrame) {
   const std::string scene = sceneArgs(dir / "scene");
   const std::string frames = std::to_string(seq.frames.size());
 
-  Child car(std::string(CORT_SOLVER_BIN) + " --group Car -c synthetic" + domainArg(kDomain), dir / "car.log");
-  Child pedestrian(std::string(CORT_SOLVER_BIN) + " --group Pedestrian -c synthetic" + domainArg(kDomain),
-                   dir / "pedestrian.log");
-  Child record(std::string(CORT_RECORD_BIN) + " -q --echo -o " + (dir / "out").string() + " --expect-frames " +
-                   frames + domainArg(kDomain) + statsArg(dir / "record.json"),
-               dir / "record.log");
-  Child tracker(std::string(CORT_TRACKER_BIN) +
-                    " -c synthetic --embeddings --join-wait-ms 2000 --remote-groups Car,Pedestrian --lossless"
-                    " --pipeline-depth 32 --solver-timeout-ms 500 --wait-solvers 20 --wait-subscribers 1"
-                    " --wait-timeout 30 --frames " + frames + domainArg(kDomain) + statsArg(dir / "tracker.json"),
+  Child car(solverCommand("Car", kDomain), dir / "car.log");
+  Child pedestrian(solverCommand("Pedestrian", kDomain), dir / "pedestrian.log");
+  Child record(recordCommand(dir / "out", frames, kDomain, true) + statsArg(dir / "record.json"), dir / "record.log");
+  Child tracker(trackerCommand("Car,Pedestrian", "--lossless --pipeline-depth 32 --solver-timeout-ms 500 --wait-timeout 30",
+                               frames, kDomain, dir / "tracker.json"),
                 dir / "tracker.log");
-  Child replay(std::string(CORT_REPLAY_BIN) + " " + scene + " -q --max-speed --wait-timeout 30" + domainArg(kDomain),
-               dir / "replay.log");
+  Child replay(replayCommand(scene, "--max-speed", kDomain), dir / "replay.log");
   ASSERT_TRUE(waitForLog(record, "scene 300 ")) << record.log() << tracker.log();
   car.signal(SIGKILL);
   ASSERT_EQ(replay.wait(120s), 0) << replay.log();
@@ -310,14 +309,10 @@ TEST(Pipeline, AnswersForNoFrameInFlightAreRefusedAndCounted) {
   ASSERT_EQ(track.exit_code, 0) << track.output;
   const std::string frames = std::to_string(seq.frames.size());
 
-  Child car(std::string(CORT_SOLVER_BIN) + " --group Car -c synthetic" + domainArg(kDomain), dir / "car.log");
-  Child record(std::string(CORT_RECORD_BIN) + " -q -o " + (dir / "out").string() + " --expect-frames " + frames +
-                   domainArg(kDomain),
-               dir / "record.log");
-  Child tracker(std::string(CORT_TRACKER_BIN) +
-                    " -c synthetic --embeddings --join-wait-ms 2000 --remote-groups Car --lossless"
-                    " --pipeline-depth 16 --solver-timeout-ms 5000 --wait-solvers 20 --wait-subscribers 1"
-                    " --wait-timeout 30 --frames " + frames + domainArg(kDomain) + statsArg(dir / "tracker.json"),
+  Child car(solverCommand("Car", kDomain), dir / "car.log");
+  Child record(recordCommand(dir / "out", frames, kDomain, false), dir / "record.log");
+  Child tracker(trackerCommand("Car", "--lossless --pipeline-depth 16 --solver-timeout-ms 5000 --wait-timeout 30", frames,
+                               kDomain, dir / "tracker.json"),
                 dir / "tracker.log");
   cort::dds::Participant participant("remote_solver_test", kDomain);
   cort::dds::Writer<cort::msg::GroupTracks, cort::msg::GroupTracksPubSubType> answers(
@@ -338,8 +333,7 @@ TEST(Pipeline, AnswersForNoFrameInFlightAreRefusedAndCounted) {
   }
   // In the tracker's reader before the first real answer: the first wait for one takes them all.
   ASSERT_TRUE(answers.waitForAcknowledgments(30s));
-  Child replay(std::string(CORT_REPLAY_BIN) + " " + scene + " -q --max-speed --wait-timeout 30" + domainArg(kDomain),
-               dir / "replay.log");
+  Child replay(replayCommand(scene, "--max-speed", kDomain), dir / "replay.log");
   ASSERT_EQ(replay.wait(60s), 0) << replay.log();
   EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
   EXPECT_EQ(record.wait(60s), 0) << record.log();
