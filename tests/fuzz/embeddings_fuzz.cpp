@@ -52,25 +52,39 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                        "a failed read leaves the sequence unchanged");
   }
   // Streamed as cort/app/sequence_stream.hpp checks it: the same embeddings or the same error,
-  // unless rows are out of frame order (UnsortedInput: that input is read whole instead).
+  // unless rows are out of frame order (UnsortedInput: that input is read whole instead). Its
+  // first pass reads the detections alone, so detections out of order are found before any
+  // embedding row is judged against a frame that may still lack some of its detections.
+  try {
+    cort::io::FrameStream stream = cort::io::FrameStream::kitti(detections_file.path(), classes);
+    cort::Frame frame;
+    while (stream.next(frame)) {
+    }
+  } catch (const cort::io::UnsortedInput&) {
+    return 0;
+  } catch (const cort::io::ParseError&) {
+    cort::fuzz::expect(false, "the detection stream accepts what the whole-file reader accepted");
+  }
   try {
     cort::io::FrameStream stream = cort::io::FrameStream::kitti(detections_file.path(), classes);
     cort::io::EmbeddingStream embeddings(embeddings_path, 0, static_cast<std::int64_t>(frames), /*deferred_coverage=*/true);
     cort::Frame frame;
     std::size_t i = 0;
+    // Judged once the streams have ended: a frame given before a row out of order turned up may
+    // lack that row, and such input is not streamed.
+    bool same = true;
     while (stream.next(frame)) {
       embeddings.attach(frame);
       if (whole_error.empty()) {
         const cort::Frame& expected = sequence.frames[i];
-        cort::fuzz::expect(frame.embeddings.rows() == expected.embeddings.rows() &&
-                               frame.embeddings.cols() == expected.embeddings.cols() &&
-                               frame.embeddings == expected.embeddings,
-                           "the stream's embeddings are the whole-file reader's");
+        same = same && frame.embeddings.rows() == expected.embeddings.rows() &&
+               frame.embeddings.cols() == expected.embeddings.cols() && frame.embeddings == expected.embeddings;
       }
       ++i;
     }
     embeddings.finish();
     cort::fuzz::expect(whole_error.empty(), "the stream accepts only what the whole-file reader accepts");
+    cort::fuzz::expect(same, "the stream's embeddings are the whole-file reader's");
   } catch (const cort::io::UnsortedInput&) {
   } catch (const cort::io::ParseError& e) {
     cort::fuzz::expect(whole_error == e.what(), "the stream's error is the whole-file reader's");
