@@ -255,8 +255,8 @@ TEST(Pipeline, PipelinedRemoteSolversGiveTheSameTracks) {
 // SIGKILL the Car solver mid-run at full speed with up to 32 frames in flight: the frame whose
 // answer does not come and the frames in flight after it are solved locally, in order, so every
 // frame is tracked and recorded, with unique ids per frame. At full speed the replay outpaces
-// the tracker, so the tracker always has frames waiting and the pipeline is full when the
-// solver dies: the failover line and failover_in_flight say how many were in flight.
+// the tracker, so the tracker mostly has frames waiting and frames in flight when the solver
+// dies: the failover line and failover_in_flight say how many.
 TEST(Pipeline, KillingARemoteSolverWithFramesInFlightLosesNoFrame) {
   constexpr int kDomain = 84;
   const ShmCleanup cleanup(kDomain);
@@ -284,8 +284,13 @@ TEST(Pipeline, KillingARemoteSolverWithFramesInFlightLosesNoFrame) {
   const auto tracked = readStats(dir / "tracker.json");
   EXPECT_EQ(count(tracked, "frames"), seq.frames.size()) << log;
   EXPECT_EQ(count(tracked, "failovers"), 1u) << log;
-  EXPECT_GE(count(tracked, "failover_in_flight"), 1u) << "frames were in flight after the failed one\n" << log;
-  EXPECT_NE(log.find("later frames in flight are solved here too, in order"), std::string::npos) << log;
+  // How many frames were in flight behind the failed one depends on timing (a clean CI run saw 0):
+  // at most the depth less the failed frame, and when there were any the log says so.
+  // TrackerPipeline.ARemoteThatFailsWithFramesInFlightLosesNoFrame fails over with frames in flight
+  // deterministically.
+  EXPECT_LE(count(tracked, "failover_in_flight"), 31u) << log;
+  if (count(tracked, "failover_in_flight") > 0)
+    EXPECT_NE(log.find("later frames in flight are solved here too, in order"), std::string::npos) << log;
   const auto recorded = readStats(dir / "record.json");
   EXPECT_EQ(count(recorded, "frames"), seq.frames.size()) << record.log();
   EXPECT_EQ(count(recorded, "missing_frames"), 0u) << record.log();
