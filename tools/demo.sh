@@ -134,18 +134,9 @@ cameraDemo() {
   "$build/tools/synth/cort-synth" --preset mix-2-2-2 --frames "$frames" --width 960 --height 360 --seed 1 \
     --render png --occlusion-rate 0 --fp-rate 0 --output "$clip" >"$out/cort-synth.log" 2>&1
   cameraPipeline "$clip/img1" clip "$frames" 50,100,150
-  # cort-eval's KITTI layout: GT/<sequence>.txt, GT/evaluate_tracking.seqmap.training, TRACKER/<sequence>.txt.
-  mkdir -p "$out/gt"
-  cp "$clip/gt.txt" "$out/gt/clip.txt"
-  echo "clip empty 0 $frames" >"$out/gt/evaluate_tracking.seqmap.training"
-  "$build/tools/cort-eval/cort-eval" --benchmark kitti --gt "$out/gt" --tracker "$out/tracks" \
-    --json "$out/eval.json" >"$out/cort-eval.log"
   echo "--- cort-eval against the clip's ground truth (KITTI benchmark)"
-  # The table's last columns line up with its header's, whatever the row label.
-  awk '/^[a-z].* HOTA /{cls=$1; for (i = 1; i <= NF; i++) col[$i] = NF - i}
-       /^(COMBINED|class-averaged) /{if ($1 == "class-averaged") cls = "classes avg"
-         printf "%-11s  HOTA %6.2f  IDF1 %6.2f  IDSW %d\n", cls, $(NF - col["HOTA"]), $(NF - col["IDF1"]), $(NF - col["IDSW"])}' \
-    "$out/cort-eval.log"
+  CORT_BUILD_DIR="$build" "$root/tools/eval-synth.sh" --scene "$clip" --tracks "$out/tracks/clip.txt" \
+    --out "$out/eval" --json "$out/eval.json"
   echo "demo: tracks in $out/tracks/clip.txt, scores in $out/eval.json"
 }
 

@@ -204,8 +204,9 @@ std::vector<ConfigKey> makeTable() {
       "g: with g > 0 a stage-2 pair is admissible only when the detection's box overlaps the track's predicted box "
       "grown on each side by g standard deviations of the Kalman filter's centre (its uncertainty, which grows "
       "while the track dead-reckons). Stage 2 then runs sparse by components like stage 1 (`assignment.sparse`). "
-      "0, the default, gates nothing: stage 2 stays dense, as in the paper. Measured with `cort-eval` (cort-synth, "
-      "500 frames, seed 1, preset `synthetic`; every g from 1 to 12 gave the same tracks): class-averaged HOTA "
+      "0, the default, gates nothing: stage 2 stays dense, as in the paper. Measured with `tools/eval-synth.sh` "
+      "(its `--help` has the commands: cort-synth, 500 frames, seed 1, cort-track preset `synthetic`; every g from "
+      "1 to 12 gave the same tracks): class-averaged HOTA "
       "78.14 → 78.33 on `crowded` and 82.89 → 83.00 on `mix-3-3-3` (fewer false positives), but 78.94 → 76.68 "
       "(IDF1 90.40 → 87.02) on `reentry`: an object that comes back far from where it left is no longer "
       "re-identified. KITTI dev has no embeddings, so stage 2 never runs there and the gate changes nothing."));
