@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -145,10 +146,10 @@ void SolverNode::check(const msg::TrackerConfiguration& message) {
 
 bool SolverNode::accepts(const msg::GroupFrame& message) {
   if (message.config_fingerprint() == configuration_->fingerprint) return true;
-  ++summary_.refused_frames;
+  summary_.refused_frames += message.frames().size();
   if (refused_frames_.insert(message.config_fingerprint()).second) {
     log_ << "cort-solver: error: " << dds::topic::groupFrames(configuration_->group.name) << " stream '"
-         << message.stream() << "' frame " << message.frame() << ": made with configuration "
+         << message.stream() << "': made with configuration "
          << config::formatFingerprint(message.config_fingerprint()) << ", this solver runs "
          << config::formatFingerprint(configuration_->fingerprint)
          << "; refused, with every frame of that configuration (counted as refused_frames)\n";
@@ -192,49 +193,68 @@ void SolverNode::run() {
 
 void SolverNode::solve(const msg::GroupFrame& message, const dds::WriterId& tracker) {
   if (!accepts(message)) return;
+  const ClassGroup& group = configuration_->group;
+  try {
+    if (message.group() != group.name)
+      throw std::invalid_argument(dds::topic::groupFrames(group.name) + ": group is '" +
+                                  dds::printable(message.group()) + "'");
+    dds::validate(message);  // the batch as a whole: one invalid frame refuses it all
+  } catch (const std::invalid_argument& e) {
+    ++summary_.refused_batches;
+    summary_.invalid += std::max<std::size_t>(message.frames().size(), 1);
+    warnings_.print("invalid", [&] { return std::string("refused batch: ") + e.what(); });
+    return;
+  }
   if (message.end_of_stream()) {
     endStream(message, tracker);
     return;
   }
-  const ClassGroup& group = configuration_->group;
-  Frame frame;
-  try {
-    if (message.group() != group.name)
-      throw std::invalid_argument(dds::topic::groupFrames(group.name) + " frame " + std::to_string(message.frame()) +
-                                  ": group is '" + message.group() + "'");
-    frame = dds::toGroupFrame(message, &index_);
-  } catch (const std::invalid_argument& e) {
-    ++summary_.invalid;
-    warnings_.print("invalid", [&] { return std::string("skipped: ") + e.what(); });
-    return;
-  }
+  if (message.frames().empty()) return;  // nothing to solve, nothing to answer
   ClassSolver* found = solverOf(message, tracker);
   if (found == nullptr) return;  // refused: counted, logged
   ClassSolver& solver = *found;
-  local_.resize(frame.detections.size());
-  std::iota(local_.begin(), local_.end(), 0);
-  const std::vector<TrackReport>* step = nullptr;
-  try {
-    step = &solver.step(frame, local_);
-  } catch (const FrameRefused& e) {
-    // Refused before the solver changed: its stream goes on with the next frame.
-    if (++summary_.invalid <= 100)
-      log_ << "cort-solver: skipped: " << dds::topic::groupFrames(group.name) << " stream '" << message.stream()
-           << "': " << e.what() << "\n";
-    return;
-  }
-  const std::vector<TrackReport>& solved = *step;
-  reports_.assign(solved.begin(), solved.end());  // remapped below; the solver keeps its own
-  for (TrackReport& r : reports_)
-    if (r.detection_index >= 0) r.detection_index = index_[static_cast<std::size_t>(r.detection_index)];
-  msg::GroupTracks answer =
-      dds::toGroupTracksMessage(reports_, solver.timings(), message.stream().to_string(), group.name, message.frame());
+  const std::string stream = message.stream().to_string();
+  msg::GroupTracks answer;
+  answer.stream(message.stream());
   answer.run(message.run());
-  if (!tracks_->write(answer)) {
-    ++summary_.publish_failures;
-    log_ << "cort-solver: warning: cannot publish tracks of frame " << message.frame() << "\n";
+  answer.group(group.name);
+  std::size_t answer_tracks = 0;
+  const auto publish = [&] {
+    if (answer.frames().empty()) return;
+    if (!tracks_->write(answer)) {
+      ++summary_.publish_failures;
+      log_ << "cort-solver: warning: cannot publish tracks of frames " << answer.frames().front().frame() << ".."
+           << answer.frames().back().frame() << "\n";
+    }
+    answer.frames().clear();
+    answer_tracks = 0;
+  };
+  for (const msg::GroupFrameEntry& entry : message.frames()) {
+    const Frame frame = dds::toGroupFrame(entry, &index_);
+    local_.resize(frame.detections.size());
+    std::iota(local_.begin(), local_.end(), 0);
+    const std::vector<TrackReport>* step = nullptr;
+    try {
+      step = &solver.step(frame, local_);
+    } catch (const FrameRefused& e) {
+      // Refused before the solver changed: its stream goes on with the next frame (the tracker
+      // gets no answer for this one and fails over).
+      if (++summary_.invalid <= 100)
+        log_ << "cort-solver: skipped: " << dds::topic::groupFrames(group.name) << " stream '" << stream
+             << "' frame " << entry.frame() << ": " << e.what() << "\n";
+      continue;
+    }
+    const std::vector<TrackReport>& solved = *step;
+    reports_.assign(solved.begin(), solved.end());  // remapped below; the solver keeps its own
+    for (TrackReport& r : reports_)
+      if (r.detection_index >= 0) r.detection_index = index_[static_cast<std::size_t>(r.detection_index)];
+    // One answer per batch, unless its tracks would exceed what a tracker accepts in one sample.
+    if (answer_tracks + reports_.size() > dds::kMaxTracks) publish();
+    answer.frames().push_back(dds::toGroupTracksEntry(reports_, solver.timings(), entry.frame()));
+    answer_tracks += reports_.size();
+    ++summary_.solved;
   }
-  ++summary_.solved;
+  publish();
 }
 
 namespace {
@@ -255,7 +275,7 @@ ClassSolver* SolverNode::solverOf(const msg::GroupFrame& message, const dds::Wri
   const std::string stream = message.stream().to_string();
   const auto where = [&] {  // built only for a line that is printed
     return dds::topic::groupFrames(configuration_->group.name) + " stream '" + stream + "' run " +
-           std::to_string(message.run()) + " frame " + std::to_string(message.frame());
+           std::to_string(message.run()) + " frame " + std::to_string(message.frames().front().frame());
   };
   auto it = solvers_.find(stream);
   if (it == solvers_.end()) {
@@ -338,6 +358,7 @@ nlohmann::json toJson(const SolverSummary& summary) {
           {"solved", summary.solved},
           {"invalid", summary.invalid},
           {"refused_frames", summary.refused_frames},
+          {"refused_batches", summary.refused_batches},
           {"refused_configurations", summary.refused_configurations},
           {"publish_failures", summary.publish_failures},
           {"streams", summary.streams},

@@ -77,7 +77,8 @@ struct SolverSummary {
   std::string config_fingerprint;  // of the configuration it runs (16 hex digits; empty: none adopted)
   std::string config_source;       // "own" or "adopted from cort-tracker <host>:<pid>"
   std::uint64_t solved = 0;   // frames solved and published
-  std::uint64_t invalid = 0;  // frames skipped (did not convert, or another group's)
+  std::uint64_t invalid = 0;  // frames skipped (did not convert, or another group's; a refused batch counts its frames)
+  std::uint64_t refused_batches = 0;  // GroupFrame batches refused as a whole (invalid: too long, a bad frame, another group)
   std::uint64_t refused_frames = 0;          // GroupFrames of another configuration, not solved
   std::uint64_t refused_configurations = 0;  // trackers' configurations seen that differ from its own
   std::uint64_t publish_failures = 0;
@@ -135,6 +136,8 @@ class SolverNode {
   // True when the frame was made with the served configuration; else counted (one line per fingerprint).
   bool accepts(const msg::GroupFrame& message);
   void announce(bool active);
+  // Validates the batch as a whole (a batch with one bad frame is refused, counted), steps its
+  // frames in order and answers them with one GroupTracks sample (more only past kMaxTracks).
   // `tracker`: the group-frames writer the message came from (a restarted tracker is another).
   void solve(const msg::GroupFrame& message, const dds::WriterId& tracker);
   // The stream's solver for the message's run: a fresh one for a new stream or a new run.

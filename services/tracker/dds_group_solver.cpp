@@ -10,6 +10,7 @@
 
 #include "cort/config/tracker_config_yaml.hpp"
 #include "cort/dds/convert.hpp"
+#include "cort/dds/message_keys.hpp"
 #include "cort/dds/qos.hpp"
 
 namespace cort::service {
@@ -183,28 +184,43 @@ bool GroupLink::send(msg::GroupFrame& message) {
     std::lock_guard<std::mutex> lock(mutex_);
     Mailbox& box = mailboxes_[stream];
     if (box.run != message.run()) box = Mailbox{message.run(), {}, {}};
-    if (box.unanswered.size() + box.answers.size() >= kMaxInFlight) return false;
-    box.unanswered.push_back(message.frame());
+    if (box.unanswered.size() + box.answers.size() + message.frames().size() > kMaxInFlight) return false;
+    for (const msg::GroupFrameEntry& e : message.frames()) box.unanswered.push_back(e.frame());
   }
   if (frames_.write(message)) return true;
   std::lock_guard<std::mutex> lock(mutex_);
   const auto box = mailboxes_.find(stream);
-  if (box != mailboxes_.end() && !box->second.unanswered.empty() && box->second.unanswered.back() == message.frame())
-    box->second.unanswered.pop_back();
+  if (box == mailboxes_.end() || box->second.run != message.run()) return false;
+  std::deque<std::int64_t>& unanswered = box->second.unanswered;
+  for (auto e = message.frames().rbegin(); e != message.frames().rend(); ++e)
+    if (!unanswered.empty() && unanswered.back() == e->frame()) unanswered.pop_back();
   return false;
 }
 
 void GroupLink::deliver(msg::GroupTracks&& message) {
-  const auto box = mailboxes_.find(message.stream().to_string());
-  // Only the answer to the stream's oldest frame in flight, of its run: anything else is late, a
-  // duplicate, out of order or made up, and holding it could grow without bound.
-  if (box == mailboxes_.end() || box->second.run != message.run() || box->second.unanswered.empty() ||
-      box->second.unanswered.front() != message.frame()) {
-    ++refused_answers_;
+  auto& entries = message.frames();
+  const std::uint64_t answers = std::max<std::size_t>(entries.size(), 1);
+  try {
+    dds::validateBatch(message);  // each answer's own fields are checked when it is awaited
+  } catch (const std::invalid_argument&) {
+    refused_answers_ += answers;
     return;
   }
-  box->second.unanswered.pop_front();
-  box->second.answers.push_back(std::move(message));
+  const auto box = mailboxes_.find(message.stream().to_string());
+  if (box == mailboxes_.end() || box->second.run != message.run() || entries.empty()) {
+    refused_answers_ += answers;
+    return;
+  }
+  // Only the answer to the stream's oldest frame in flight, of its run: anything else is late, a
+  // duplicate, out of order or made up, and holding it could grow without bound.
+  for (msg::GroupTracksEntry& e : entries) {
+    if (box->second.unanswered.empty() || box->second.unanswered.front() != e.frame()) {
+      ++refused_answers_;
+      continue;
+    }
+    box->second.unanswered.pop_front();
+    box->second.answers.push_back(std::move(e));
+  }
 }
 
 void GroupLink::abandon(const std::string& stream) {
@@ -215,7 +231,7 @@ void GroupLink::abandon(const std::string& stream) {
   box->second.answers.clear();
 }
 
-void GroupLink::endStream(const std::string& stream, std::uint32_t run, std::int64_t frame) {
+void GroupLink::endStream(const std::string& stream, std::uint32_t run) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     mailboxes_.erase(stream);
@@ -224,7 +240,6 @@ void GroupLink::endStream(const std::string& stream, std::uint32_t run, std::int
   end.stream(stream);
   end.run(run);
   end.group(group_);
-  end.frame(frame);
   end.end_of_stream(true);
   end.config_fingerprint(monitor_.fingerprint());  // a solver refuses frames of another configuration
   // Best effort: a solver that misses it starts afresh on the next run's first frame anyway.
@@ -232,17 +247,17 @@ void GroupLink::endStream(const std::string& stream, std::uint32_t run, std::int
   frames_.unregisterWhenAcknowledged(end);  // free the stream's instance
 }
 
-std::optional<msg::GroupTracks> GroupLink::await(const std::string& stream, std::uint32_t run, std::int64_t frame,
+std::optional<msg::GroupTracksEntry> GroupLink::await(const std::string& stream, std::uint32_t run, std::int64_t frame,
                                                  std::chrono::steady_clock::time_point deadline) {
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
     // Looked up each time: endStream may erase it (the stream's run ended meanwhile).
     const auto it = mailboxes_.find(stream);
     if (it == mailboxes_.end() || it->second.run != run) return std::nullopt;
-    std::deque<msg::GroupTracks>& box = it->second.answers;
+    std::deque<msg::GroupTracksEntry>& box = it->second.answers;
     if (!box.empty()) {
       // The answers come in send order, and the caller awaits its oldest frame in flight.
-      msg::GroupTracks m = std::move(box.front());
+      msg::GroupTracksEntry m = std::move(box.front());
       box.pop_front();
       if (m.frame() == frame) return m;
       ++refused_answers_;  // (not the awaited frame: the caller skipped one; cannot happen)
@@ -276,7 +291,12 @@ std::optional<msg::GroupTracks> GroupLink::await(const std::string& stream, std:
 // --- DdsGroupSolver ------------------------------------------------------------------------------
 
 DdsGroupSolver::DdsGroupSolver(GroupLink& link, std::string stream, std::uint32_t run, std::chrono::milliseconds timeout)
-    : link_(link), stream_(std::move(stream)), run_(run), timeout_(timeout) {}
+    : link_(link), stream_(std::move(stream)), run_(run), timeout_(timeout) {
+  dds::checkStreamName(stream_);
+  batch_.stream(stream_);
+  batch_.group(link_.group());
+  batch_.run(run_);
+}
 
 void DdsGroupSolver::fail(const std::string& reason) {
   generation_at_failure_ = link_.generation();
@@ -298,15 +318,37 @@ bool DdsGroupSolver::ready() {
 }
 
 void DdsGroupSolver::submit(const Frame& frame, const std::vector<int>& detections) {
-  if (!link_.alive()) fail(link_.unavailableReason());
-  msg::GroupFrame message = dds::toGroupFrameMessage(frame, detections, stream_, link_.group());
-  message.run(run_);
-  if (!link_.send(message)) fail("cannot publish " + dds::topic::groupFrames(link_.group()));
+  if (!link_.alive()) {
+    // The buffered frames will not be answered: their steps fail at once instead of timing out.
+    if (!batch_.frames().empty() && send_failure_.empty()) send_failure_ = link_.unavailableReason();
+    batch_.frames().clear();
+    batch_detections_ = 0;
+    fail(link_.unavailableReason());
+  }
+  if (in_flight_.size() >= GroupLink::kMaxInFlight)
+    fail("more than " + std::to_string(GroupLink::kMaxInFlight) + " frames in flight");
+  // A batch never exceeds the receiver's limits (dds::validate(GroupFrame)); one frame alone
+  // always fits (the Tracker refuses frames over kMaxDetections).
+  if (batch_.frames().size() >= dds::kMaxBatchFrames || batch_detections_ + detections.size() > dds::kMaxDetections)
+    flush();
+  batch_.frames().push_back(dds::toGroupFrameEntry(frame, detections));
+  batch_detections_ += detections.size();
   in_flight_.push_back(frame.number);
+}
+
+void DdsGroupSolver::flush() {
+  if (batch_.frames().empty()) return;
+  if (send_failure_.empty() && !link_.send(batch_))
+    send_failure_ = "cannot publish " + dds::topic::groupFrames(link_.group());
+  batch_.frames().clear();
+  batch_detections_ = 0;
 }
 
 void DdsGroupSolver::failStep(const std::string& reason) {
   in_flight_.clear();  // the solver's tracks are lost, and with them the frames in flight
+  batch_.frames().clear();
+  batch_detections_ = 0;
+  send_failure_.clear();
   link_.abandon(stream_);
   fail(reason);
 }
@@ -316,13 +358,15 @@ const std::vector<TrackReport>& DdsGroupSolver::step(const Frame& frame, const s
   if (in_flight_.front() != frame.number)
     throw std::logic_error("DdsGroupSolver::step: frame " + std::to_string(frame.number) +
                            " is not the oldest frame in flight " + std::to_string(in_flight_.front()));
+  flush();  // when the Tracker did not (a step without submit, or submit + step)
+  if (!send_failure_.empty()) failStep(send_failure_);
   in_flight_.pop_front();
   auto answer = link_.await(stream_, run_, frame.number, std::chrono::steady_clock::now() + timeout_);
   if (!answer) failStep("no answer within " + std::to_string(timeout_.count()) + " ms");
   StageTimings timings;
   std::vector<TrackReport> checked;
   try {
-    checked = dds::toGroupReports(*answer, &timings);
+    checked = dds::toGroupReports(*answer, link_.group(), &timings);
     // Built only for an error: this runs for every group of every frame.
     const auto where = [&] {
       return dds::topic::groupTracks(link_.group()) + " frame " + std::to_string(frame.number) + ": ";

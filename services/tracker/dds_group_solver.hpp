@@ -19,12 +19,21 @@
 // solver (GroupFrame.end_of_stream) and drops the mailbox.
 //
 // Pipelining (Tracker::submit / collect): a stream may have several frames in flight (sent, not
-// yet answered), at most kMaxInFlight. A solver answers a stream's frames in the order they were
-// sent, so the mailbox takes only the answer to the oldest frame in flight: an answer for a frame
-// not in flight (late, for a frame already solved locally; a duplicate; another run; a stream
-// this tracker never asked about) or out of order (a later frame in flight, before the oldest) is
-// refused and counted (refusedAnswers()). What a mailbox holds is therefore bounded by the frames
-// in flight, whatever a peer sends.
+// yet answered), at most kMaxInFlight. Batching: submit() only buffers the frame; flush() (the
+// Tracker calls it for every group before it waits for any) sends the buffered frames as one
+// GroupFrame sample, and so does submit() when the buffer is full (dds::kMaxBatchFrames frames
+// or dds::kMaxDetections detections). At a camera's pace every batch is one frame; at full speed
+// frames queue and a batch is what queued since the last flush. The per-sample cost (write,
+// wake-up, take, acknowledgment) is then paid once per batch instead of once per frame.
+//
+// A solver answers a stream's frames in the order they were sent, one GroupTracks batch per
+// GroupFrame batch (or more, when the tracks would exceed dds::kMaxTracks); the mailbox splits
+// a batch into its answers and takes each only when it answers the oldest frame in flight: an
+// answer for a frame not in flight (late, for a frame already solved locally; a duplicate;
+// another run; a stream this tracker never asked about) or out of order (a later frame in
+// flight, before the oldest) is refused and counted (refusedAnswers()), and so is a batch that
+// is invalid as a whole (dds::validateBatch: too long, frames not ascending, too many tracks).
+// What a mailbox holds is therefore bounded by the frames in flight, whatever a peer sends.
 //
 // Configuration: a solver is used only when its SolverStatus.config_fingerprint is the
 // tracker's (tracker_configuration.hpp). One that announces another configuration is refused: it
@@ -49,6 +58,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 
+#include "cort/dds/convert.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/topic_io.hpp"
 #include "cort/tracker/remote_group_solver.hpp"
@@ -135,30 +145,33 @@ class GroupLink {
   // Frames in flight per stream, at most (the Tracker's pipeline depth is at most this).
   static constexpr std::size_t kMaxInFlight = 64;
 
-  // Publishes a request with the tracker's configuration fingerprint; the frame is then in flight
-  // for its stream and run (a new run forgets the previous run's frames in flight). False, nothing
-  // in flight added, when it cannot be published or kMaxInFlight frames are in flight already.
+  static_assert(kMaxInFlight <= dds::kMaxBatchFrames, "a batch answers at most what is in flight");
+
+  // Publishes a batch with the tracker's configuration fingerprint; its frames are then in
+  // flight for its stream and run (a new run forgets the previous run's frames in flight). False,
+  // nothing in flight added, when it cannot be published or it would make more than kMaxInFlight
+  // frames in flight.
   bool send(msg::GroupFrame& message);
   // The answer for (stream, run, frame), the oldest frame in flight, or nothing by `deadline`
   // (the frame stays in flight). Safe from several threads at once (one per stream): whichever
   // waits takes the answers off the reader and routes each to its stream's mailbox.
-  std::optional<msg::GroupTracks> await(const std::string& stream, std::uint32_t run, std::int64_t frame,
+  std::optional<msg::GroupTracksEntry> await(const std::string& stream, std::uint32_t run, std::int64_t frame,
                                         std::chrono::steady_clock::time_point deadline);
   // The stream's frames in flight are given up (their answers, if they still come, are refused).
   void abandon(const std::string& stream);
-  // Answers refused: for no frame in flight, or out of order (see the header comment).
+  // Answers refused: for no frame in flight, out of order, or in a batch invalid as a whole
+  // (see the header comment).
   std::uint64_t refusedAnswers() const { return refused_answers_.load(); }
   // The stream's run ended (no request of the stream outstanding): tells the solver with a
-  // GroupFrame whose end_of_stream is true (`frame`: the run's last, on the tracking clock) and
-  // forgets the stream's mailbox.
-  void endStream(const std::string& stream, std::uint32_t run, std::int64_t frame);
+  // GroupFrame whose end_of_stream is true (and no frame) and forgets the stream's mailbox.
+  void endStream(const std::string& stream, std::uint32_t run);
   // Unregisters the ended streams' instances once everything sent is acknowledged.
   void unregisterEndedStreams() { frames_.unregisterAcknowledged(); }
   // Answers refused by their type support (dds::Reader::refused).
   std::uint64_t refused() const { return tracks_.refused(); }
 
  private:
-  void deliver(msg::GroupTracks&& message);  // under mutex_
+  void deliver(msg::GroupTracks&& message);  // under mutex_: splits the batch into the mailbox
 
   std::string group_;
   const SolverMonitor& monitor_;
@@ -172,7 +185,7 @@ class GroupLink {
   struct Mailbox {
     std::uint32_t run = 0;
     std::deque<std::int64_t> unanswered;
-    std::deque<msg::GroupTracks> answers;
+    std::deque<msg::GroupTracksEntry> answers;
   };
   std::map<std::string, Mailbox> mailboxes_;
   std::atomic<std::uint64_t> refused_answers_{0};
@@ -182,13 +195,19 @@ class DdsGroupSolver final : public RemoteGroupSolver {
  public:
   DdsGroupSolver(GroupLink& link, std::string stream, std::uint32_t run, std::chrono::milliseconds timeout);
 
-  // Publishes the GroupFrame; several frames may be in flight (pipelining). Throws
-  // SolverUnavailable when the solver is gone or the frame cannot be published (the frames
-  // already in flight stay so).
+  // Buffers the frame for the next batch (sent by flush(), or here when the buffer is full);
+  // several frames may be in flight (pipelining). Throws SolverUnavailable when the solver is
+  // gone (the frames sent before stay in flight; those buffered fail at their step) or
+  // kMaxInFlight frames are in flight or buffered.
   void submit(const Frame& frame, const std::vector<int>& detections) override;
+  // Sends the buffered frames as one GroupFrame batch. Never throws: when the batch cannot be
+  // published its frames stay in flight and the step of the first fails (the FailoverSolver then
+  // solves them locally, in order).
+  void flush() override;
   // Waits for the answer to the oldest frame in flight, which must be `frame` (std::logic_error
-  // otherwise); submits it first when nothing is in flight. Throws SolverUnavailable on timeout
-  // or an invalid answer, and then gives up every frame in flight.
+  // otherwise); submits it first when nothing is in flight, and flushes what is buffered. Throws
+  // SolverUnavailable on timeout, an invalid answer or a batch that could not be sent, and then
+  // gives up every frame in flight.
   const std::vector<TrackReport>& step(const Frame& frame, const std::vector<int>& detections) override;
   std::size_t trackCount() const override { return live_; }
   const StageTimings& timings() const override { return timings_; }
@@ -204,7 +223,10 @@ class DdsGroupSolver final : public RemoteGroupSolver {
   std::string stream_;
   std::uint32_t run_;
   std::chrono::milliseconds timeout_;
-  std::deque<std::int64_t> in_flight_;  // sent, answer not yet awaited, in send order
+  std::deque<std::int64_t> in_flight_;  // submitted (sent or buffered), answer not yet awaited, in order
+  msg::GroupFrame batch_;               // the buffered frames, not yet sent (stream, group, run set)
+  std::size_t batch_detections_ = 0;    // in batch_
+  std::string send_failure_;            // not empty: a batch could not be sent (its frames are in in_flight_)
   std::int32_t generation_at_failure_ = 0;
   std::int32_t writer_generation_at_failure_ = 0;
   std::optional<std::chrono::steady_clock::time_point> back_since_;  // when a new solver was first seen

@@ -342,7 +342,7 @@ void TrackerNode::endRun(const std::string& stream, std::int64_t stamp_ns, RunEn
     }
     // Remote solvers forget the stream too (they would start afresh on the next run's frames
     // anyway: GroupFrame.run changes).
-    for (auto& [g, link] : links_) link->endStream(stream, s.run, s.clock.now());
+    for (auto& [g, link] : links_) link->endStream(stream, s.run);
   }
   ended_tracks_ += s.reported.count();
   // A run that published nothing keeps its number for the next one.
@@ -360,7 +360,7 @@ void TrackerNode::forgetRemoteStreams() {
   // tracker started later must not continue these tracks.
   for (const auto& [name, s] : streams_)
     if (s.last != nullptr)
-      for (auto& [g, link] : links_) link->endStream(name, s.run, s.clock.now());
+      for (auto& [g, link] : links_) link->endStream(name, s.run);
 }
 
 void TrackerNode::publishRunEnd(const std::string& stream, const StreamState& s, std::int64_t stamp_ns) {
@@ -502,8 +502,16 @@ void TrackerNode::solvePipelined(std::size_t first, std::size_t last) {
   for (std::size_t k = first; k < last; ++k) {
     FrameJob& job = jobs_[order_[k]];
     try {
-      // False: the depth is reached, or the frame's limits need the exact track counts.
-      while (!tracker.submit(job.joined->frame)) collectOne();
+      // False: the depth is reached, or the frame's limits need the exact track counts. Then
+      // collect down to half the depth: the frames submitted next queue up and go to the remote
+      // solvers as one batch at the next collect() (GroupSolver::flush), which they solve while
+      // the previous batch's answers are merged here. Collecting one frame at a time would send
+      // one frame per batch.
+      while (!tracker.submit(job.joined->frame)) {
+        const std::size_t keep = tracker.inFlight() / 2;
+        do collectOne();
+        while (tracker.inFlight() > keep);
+      }
       peak = std::max(peak, tracker.inFlight());
     } catch (const std::invalid_argument& e) {
       refuse(job, e);

@@ -73,6 +73,8 @@ int main(int argc, char** argv) {
     Tracker tracker(tracker_config);
     const OutputParams& output = synthetic.tracker.output;
     const std::string stream = "cam0";
+    std::vector<msg::GroupFrame> batch_frames;   // per group: the frames so far, one batch
+    std::vector<msg::GroupTracks> batch_tracks;  // and their answers
     // A few frames only: seeds stay small, and the fuzzer mutates from there.
     for (std::size_t i = 0; i < 6 && i < sequence.frames.size(); ++i) {
       const Frame& frame = sequence.frames[i];
@@ -109,6 +111,23 @@ int main(int argc, char** argv) {
             dds::toGroupTracksMessage(reports, result.timings, stream, group.name, frame.number);
         writeSeed("msg_group_tracks_fuzz", "frame" + n + "-" + group.name,
                   serialize<msg::GroupTracksPubSubType>(group_tracks));
+        // Batches, as they form at full speed: every frame so far of the group in one sample.
+        if (batch_frames.size() <= g) {
+          batch_frames.resize(g + 1);
+          batch_tracks.resize(g + 1);
+        }
+        batch_frames[g].stream(stream);
+        batch_frames[g].group(group.name);
+        batch_frames[g].frames().push_back(group_frame.frames().front());
+        batch_tracks[g].stream(stream);
+        batch_tracks[g].group(group.name);
+        batch_tracks[g].frames().push_back(group_tracks.frames().front());
+        if (batch_frames[g].frames().size() > 1) {
+          writeSeed("msg_group_frame_fuzz", "batch" + n + "-" + group.name,
+                    serialize<msg::GroupFramePubSubType>(batch_frames[g]));
+          writeSeed("msg_group_tracks_fuzz", "batch" + n + "-" + group.name,
+                    serialize<msg::GroupTracksPubSubType>(batch_tracks[g]));
+        }
       }
     }
     msg::DetectionFrame end;

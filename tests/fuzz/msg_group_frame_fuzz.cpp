@@ -1,5 +1,6 @@
 // cort/group/<group>/frames as cort-solver receives it: a GroupFrame deserialized as Fast DDS
-// does, then validated and converted (dds::toGroupFrame with the frame-level indices).
+// does, then validated as a batch and each frame converted (dds::toGroupFrame with the
+// frame-level indices), as cort-solver steps them.
 
 #include <cstddef>
 #include <cstdint>
@@ -14,9 +15,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   cort::msg::GroupFrame message;
   if (!cort::fuzz::receive(data, size, message)) return 0;
   try {
-    std::vector<int> index;
-    const cort::Frame frame = cort::dds::toGroupFrame(message, &index);
-    cort::fuzz::expect(index.size() == frame.detections.size(), "one frame-level index per detection");
+    cort::dds::validate(message);
+    cort::fuzz::expect(message.frames().size() <= cort::dds::kMaxBatchFrames, "a valid batch is bounded");
+    std::size_t detections = 0;
+    for (const cort::msg::GroupFrameEntry& entry : message.frames()) {
+      std::vector<int> index;
+      const cort::Frame frame = cort::dds::toGroupFrame(entry, &index);
+      cort::fuzz::expect(index.size() == frame.detections.size(), "one frame-level index per detection");
+      detections += frame.detections.size();
+    }
+    cort::fuzz::expect(detections <= cort::dds::kMaxDetections, "a valid batch's detections are bounded");
   } catch (const std::invalid_argument&) {
   }
   return 0;

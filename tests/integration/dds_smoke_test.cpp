@@ -293,7 +293,7 @@ TEST(DdsSmoke, BoxesBeyondTheCoresBoundAreRefusedNamingTheField) {
 
   const cort::Frame frame = makeFrame(12);
   auto group = cort::dds::toGroupFrameMessage(frame, {0, 1}, "cam0", "Car");
-  group.detections()[1].box().y2(1e200);
+  group.frames()[0].detections()[1].box().y2(1e200);
   EXPECT_EQ(errorOf([&] { cort::dds::validate(group); }),
             "cort/group/Car/frames frame 12: detections[1].box.y2 is 1e+200, outside [-1e+09, 1e+09]");
 
@@ -307,6 +307,57 @@ TEST(DdsSmoke, BoxesBeyondTheCoresBoundAreRefusedNamingTheField) {
   EXPECT_NO_THROW(cort::dds::validate(tracks));
   tracks.tracks()[0].box().x2(std::numeric_limits<double>::infinity());
   EXPECT_EQ(errorOf([&] { cort::dds::validate(tracks); }), "cort/tracks frame 7: tracks[0].box.x2 is infinite");
+}
+
+// Class groups' batches are validated as a whole (cort-solver refuses a bad one entirely, a
+// tracker refuses every answer of one): at most kMaxBatchFrames frames, ascending, an end of
+// stream without frames, every frame's fields; errors name the topic, the frame and the field.
+TEST(DdsSmoke, GroupBatchesAreValidatedAsAWhole) {
+  const cort::Frame frame = makeFrame(12);
+  auto batch = cort::dds::toGroupFrameMessage(frame, {0, 1}, "cam0", "Car");
+  for (std::int64_t f = 13; f < 12 + static_cast<std::int64_t>(cort::dds::kMaxBatchFrames); ++f) {
+    batch.frames().push_back(batch.frames().back());
+    batch.frames().back().frame(f);
+  }
+  EXPECT_NO_THROW(cort::dds::validate(batch));
+  batch.frames().push_back(batch.frames().back());
+  batch.frames().back().frame(12 + static_cast<std::int64_t>(cort::dds::kMaxBatchFrames));
+  EXPECT_EQ(errorOf([&] { cort::dds::validate(batch); }),
+            "cort/group/Car/frames frame 12: frames has 65 elements, more than the limit of 64");
+  batch.frames().resize(3);
+  batch.frames()[2].frame(13);
+  EXPECT_EQ(errorOf([&] { cort::dds::validate(batch); }),
+            "cort/group/Car/frames frame 12: frames[2].frame 13 does not follow 13");
+  batch.frames()[2].frame(14);
+  batch.frames()[2].detection_index()[1] = -3;
+  EXPECT_EQ(errorOf([&] { cort::dds::validate(batch); }),
+            "cort/group/Car/frames frame 14: detection_index[1] -3 is negative or not ascending");
+  batch.frames().resize(2);
+  batch.end_of_stream(true);
+  EXPECT_EQ(errorOf([&] { cort::dds::validate(batch); }),
+            "cort/group/Car/frames frame 12: end_of_stream with 2 frames (an end of stream holds none)");
+  batch.frames().clear();
+  EXPECT_NO_THROW(cort::dds::validate(batch));
+
+  cort::TrackReport report;
+  report.id = 1;
+  report.box = {1.0, 2.0, 3.0, 4.0};
+  auto answers = cort::dds::toGroupTracksMessage({report}, cort::StageTimings{}, "cam0", "Car", 5);
+  answers.frames().push_back(answers.frames().back());
+  answers.frames().back().frame(6);
+  EXPECT_NO_THROW(cort::dds::validate(answers));
+  answers.frames().back().frame(4);
+  EXPECT_EQ(errorOf([&] { cort::dds::validateBatch(answers); }),
+            "cort/group/Car/tracks frame 5: frames[1].frame 4 does not follow 5");
+  answers.frames().back().frame(6);
+  answers.frames().back().tracks()[0].detection_index(-2);
+  EXPECT_NO_THROW(cort::dds::validateBatch(answers)) << "each answer is checked at its step";
+  EXPECT_EQ(errorOf([&] { cort::dds::validate(answers.frames().back(), "Car"); }),
+            "cort/group/Car/tracks frame 6: tracks[0].detection_index -2 is below -1");
+  answers.frames().resize(cort::dds::kMaxBatchFrames + 1);
+  for (std::size_t i = 0; i < answers.frames().size(); ++i) answers.frames()[i].frame(static_cast<std::int64_t>(i));
+  EXPECT_EQ(errorOf([&] { cort::dds::validateBatch(answers); }),
+            "cort/group/Car/tracks frame 0: frames has 65 elements, more than the limit of 64");
 }
 
 TEST(DdsSmoke, TracksRoundTrip) {

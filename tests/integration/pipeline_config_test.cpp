@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -296,13 +297,14 @@ TEST(PipelineConfig, ASolverRefusesGroupFramesOfAnotherConfiguration) {
       cort::msg::GroupFrame m;
       m.stream("cam0");
       m.group("Car");
-      m.frame(f);
+      m.frames().emplace_back().frame(f);
       m.config_fingerprint(f < kFrames ? 0x1234 : fingerprint);
       ASSERT_TRUE(frames.write(m));
     }
     const auto answer = answers.take(20s);
     ASSERT_TRUE(answer) << car.log();
-    EXPECT_EQ(answer->frame(), kFrames) << "only the frame of the solver's configuration is answered";
+    ASSERT_EQ(answer->frames().size(), 1u);
+    EXPECT_EQ(answer->frames()[0].frame(), kFrames) << "only the frame of the solver's configuration is answered";
   }
   car.signal(SIGINT);
   ASSERT_EQ(car.wait(10s), 0) << car.log();
@@ -315,6 +317,86 @@ TEST(PipelineConfig, ASolverRefusesGroupFramesOfAnotherConfiguration) {
                            cort::config::formatFingerprint(fingerprint) + "; refused";
   EXPECT_NE(log.find(line), std::string::npos) << log;
   EXPECT_EQ(log.find(line, log.find(line) + 1), std::string::npos) << "one line per fingerprint\n" << log;
+}
+
+// GroupFrame batches from a hostile or broken tracker: too long (kMaxBatchFrames + 1 frames),
+// frames out of order, one bad frame in an otherwise valid batch, more detections in all than a
+// frame may hold. cort-solver refuses each as a whole without crashing (counted as
+// refused_batches, their frames as invalid, one rate-limited line), and still answers the valid
+// batch that follows with one GroupTracks sample holding an answer per frame, in order.
+TEST(PipelineConfig, ASolverRefusesInvalidGroupFrameBatches) {
+  constexpr int kDomain = 209;
+  const fs::path dir = scratchDir("pipeline-config-hostile-batches");
+  const auto synthetic = syntheticTrackerConfig();
+  const std::uint64_t fingerprint = cort::dds::pipelineFingerprint(synthetic.tracker, synthetic.mode);
+  Child car(std::string(CORT_SOLVER_BIN) + " --group Car -c synthetic" + domainArg(kDomain) + statsArg(dir / "car.json"),
+            dir / "car.log");
+  const auto batch = [&](const std::vector<std::int64_t>& frames, std::size_t detections) {
+    cort::msg::GroupFrame m;
+    m.stream("cam0");
+    m.group("Car");
+    m.config_fingerprint(fingerprint);
+    for (std::int64_t f : frames) {
+      cort::msg::GroupFrameEntry& entry = m.frames().emplace_back();
+      entry.frame(f);
+      for (std::size_t d = 0; d < detections; ++d) {
+        cort::msg::Detection det;
+        det.class_id(0);
+        det.score(0.9f);
+        const double x = 10.0 + 40.0 * static_cast<double>(d);
+        det.box().x1(x);
+        det.box().y1(10.0);
+        det.box().x2(x + 30.0);
+        det.box().y2(60.0);
+        entry.detections().push_back(det);
+        entry.detection_index().push_back(static_cast<std::int32_t>(d));
+      }
+    }
+    return m;
+  };
+  std::vector<std::int64_t> too_long(cort::dds::kMaxBatchFrames + 1);
+  for (std::size_t i = 0; i < too_long.size(); ++i) too_long[i] = static_cast<std::int64_t>(i);
+  {
+    cort::dds::Participant participant("pipeline_config_test", kDomain);
+    cort::dds::Writer<cort::msg::GroupFrame, cort::msg::GroupFramePubSubType> frames(
+        participant, cort::dds::topic::groupFrames("Car"), cort::dds::groupQos());
+    cort::dds::Reader<cort::msg::GroupTracks, cort::msg::GroupTracksPubSubType> answers(
+        participant, cort::dds::topic::groupTracks("Car"), cort::dds::groupQos());
+    ASSERT_TRUE(frames.waitForReaders(1, 20s)) << car.log();
+    ASSERT_TRUE(answers.waitForWriters(1, 20s)) << car.log();
+    ASSERT_TRUE(frames.write(batch(too_long, 1)));
+    ASSERT_TRUE(frames.write(batch({3, 2}, 1)));
+    auto bad_frame = batch({0, 1, 2}, 2);
+    bad_frame.frames()[1].detections()[1].score(std::numeric_limits<float>::quiet_NaN());
+    ASSERT_TRUE(frames.write(bad_frame));
+    auto crowded = batch({0, 1}, 0);  // each frame within the limit, the two together above it
+    for (cort::msg::GroupFrameEntry& entry : crowded.frames()) {
+      entry.detections().resize(cort::dds::kMaxDetections / 2 + 1);
+      entry.detection_index().resize(entry.detections().size());
+      for (std::size_t d = 0; d < entry.detection_index().size(); ++d)
+        entry.detection_index()[d] = static_cast<std::int32_t>(d);
+    }
+    ASSERT_TRUE(frames.write(crowded));
+    ASSERT_TRUE(frames.write(batch({0, 1, 2, 3, 4}, 2)));
+    const auto answer = answers.take(20s);
+    ASSERT_TRUE(answer) << car.log();
+    ASSERT_EQ(answer->frames().size(), 5u) << "one sample answers the valid batch";
+    for (std::size_t i = 0; i < 5; ++i) {
+      EXPECT_EQ(answer->frames()[i].frame(), static_cast<std::int64_t>(i));
+      EXPECT_EQ(answer->frames()[i].tracks().size(), 2u) << "frame " << i;
+    }
+    EXPECT_FALSE(answers.take(200ms)) << "nothing answers the refused batches";
+  }
+  car.signal(SIGINT);
+  ASSERT_EQ(car.wait(10s), 0) << car.log();
+  const auto solver = readStats(dir / "car.json");
+  EXPECT_EQ(count(solver, "refused_batches"), 4u) << car.log();
+  EXPECT_EQ(count(solver, "invalid"), too_long.size() + 2 + 3 + 2) << car.log();
+  EXPECT_EQ(count(solver, "solved"), 5u) << car.log();
+  const std::string log = car.log();
+  EXPECT_NE(log.find("cort/group/Car/frames frame 0: frames has 65 elements, more than the limit of 64"),
+            std::string::npos)
+      << log;
 }
 
 // cort-solvers given no configuration adopt the tracker's from cort/tracker_config (here with an

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <set>
 #include <string>
 #include <utility>
@@ -23,6 +24,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cort/dds/convert.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/topic_io.hpp"
@@ -302,7 +304,10 @@ TEST(Pipeline, KillingARemoteSolverWithFramesInFlightLosesNoFrame) {
 // A peer on cort/group/Car/tracks answering frames the tracker never sent (frame numbers far
 // ahead, another run, a stream it never asked about) before the real solver answers, then the
 // run at full speed with frames in flight: every such answer is refused and counted
-// (refused_answers), none is held, and the tracks are still cort-track's byte for byte.
+// (refused_answers), none is held, and the tracks are still cort-track's byte for byte. So are
+// batches: one answering frames not in flight (each of its answers refused), and batches that
+// are invalid as a whole even though they name the very frames the tracker sends first (more
+// than kMaxBatchFrames answers; two answers out of order), whose every answer is refused.
 TEST(Pipeline, AnswersForNoFrameInFlightAreRefusedAndCounted) {
   constexpr int kDomain = 85;
   constexpr int kEach = 60;
@@ -323,19 +328,26 @@ TEST(Pipeline, AnswersForNoFrameInFlightAreRefusedAndCounted) {
   cort::dds::Writer<cort::msg::GroupTracks, cort::msg::GroupTracksPubSubType> answers(
       participant, cort::dds::topic::groupTracks("Car"), cort::dds::groupQos());
   ASSERT_TRUE(answers.waitForReaders(1, 30s)) << tracker.log();
-  const auto answer = [&](const std::string& stream, std::uint32_t run, std::int64_t frame) {
+  const auto answer = [&](const std::string& stream, std::uint32_t run, const std::vector<std::int64_t>& frames) {
     cort::msg::GroupTracks m;
     m.stream(stream);
     m.group("Car");
     m.run(run);
-    m.frame(frame);
+    for (std::int64_t f : frames) m.frames().emplace_back().frame(f);
     ASSERT_TRUE(answers.write(m));
   };
   for (int k = 0; k < kEach; ++k) {
-    answer("scene", 0, 1000000 + k);  // far ahead: never in flight
-    answer("scene", 7, k);            // another run
-    answer("intruder", 0, k);         // a stream the tracker never asked about
+    answer("scene", 0, {1000000 + k});  // far ahead: never in flight
+    answer("scene", 7, {k});            // another run
+    answer("intruder", 0, {k});         // a stream the tracker never asked about
   }
+  const std::int64_t first = seq.frames.front().number;
+  std::vector<std::int64_t> oversized(cort::dds::kMaxBatchFrames + 1);
+  std::iota(oversized.begin(), oversized.end(), first);
+  answer("scene", 0, oversized);                          // more answers than a batch may hold
+  answer("scene", 0, {first + 1, first});                 // out of order within the batch
+  answer("scene", 0, {2000000, 2000001, 2000002});        // a batch for frames not in flight
+  const std::uint64_t batch_answers = oversized.size() + 2 + 3;
   // In the tracker's reader before the first real answer: the first wait for one takes them all.
   ASSERT_TRUE(answers.waitForAcknowledgments(30s));
   Child replay(replayCommand(scene, "--max-speed", kDomain), dir / "replay.log");
@@ -346,7 +358,7 @@ TEST(Pipeline, AnswersForNoFrameInFlightAreRefusedAndCounted) {
   const auto tracked = readStats(dir / "tracker.json");
   EXPECT_EQ(count(tracked, "frames"), seq.frames.size()) << tracker.log();
   EXPECT_EQ(count(tracked, "failovers"), 0u) << tracker.log();
-  EXPECT_EQ(count(tracked, "refused_answers"), 3u * kEach) << tracker.log();
+  EXPECT_EQ(count(tracked, "refused_answers"), 3u * kEach + batch_answers) << tracker.log();
   car.signal(SIGINT);
   EXPECT_EQ(car.wait(10s), 0) << car.log();
 }

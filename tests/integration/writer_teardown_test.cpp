@@ -102,6 +102,7 @@ TEST(WriterTeardown, AWriterWhoseReaderNeverAcknowledgesIsDeleted) {
   Watchdog watchdog(60s, [&solver] { solver.signal(SIGKILL); });
   cort::msg::GroupFrame frame;
   frame.group("Car");
+  frame.frames().resize(1);
   int deleted = 0;
   for (int i = 0; i < kIterations; ++i) {
     watchdog.progress(i);
@@ -112,7 +113,7 @@ TEST(WriterTeardown, AWriterWhoseReaderNeverAcknowledgesIsDeleted) {
     for (int s = 0; s < kStreams; ++s) {
       frame.stream("cam" + std::to_string(s));
       for (int f = 0; f < cort::dds::kGroupDepth; ++f) {
-        frame.frame(f);
+        frame.frames()[0].frame(f);
         ASSERT_TRUE(writer->write(frame)) << "iteration " << i;
       }
     }

@@ -267,16 +267,24 @@ TEST(GuardedType, ValidSamplesOfEveryTypeRoundTrip) {
     msg::GroupFrame group;
     group.stream(key);
     group.group(name);
-    group.detections(std::vector<msg::Detection>(n, d));
-    group.detection_index(std::vector<std::int32_t>(n, 4));
-    group.dimension(2);
-    group.embeddings(std::vector<float>(2 * n, 1.0f));
+    for (std::size_t k = 0; k < 2; ++k) {  // a batch of two frames
+      msg::GroupFrameEntry& entry = group.frames().emplace_back();
+      entry.frame(static_cast<std::int64_t>(k));
+      entry.detections(std::vector<msg::Detection>(n, d));
+      entry.detection_index(std::vector<std::int32_t>(n, 4));
+      entry.dimension(2);
+      entry.embeddings(std::vector<float>(2 * n, 1.0f));
+    }
     EXPECT_EQ(roundTrip<msg::GroupFramePubSubType>(group), group);
 
     msg::GroupTracks answer;
     answer.stream(key);
     answer.group(name);
-    answer.tracks(std::vector<msg::Track>(n, t));
+    for (std::size_t k = 0; k < 2; ++k) {
+      msg::GroupTracksEntry& entry = answer.frames().emplace_back();
+      entry.frame(static_cast<std::int64_t>(k));
+      entry.tracks(std::vector<msg::Track>(n, t));
+    }
     EXPECT_EQ(roundTrip<msg::GroupTracksPubSubType>(answer), answer);
 
     msg::TrackerConfiguration configuration;
@@ -374,7 +382,7 @@ TEST(ReceivedNames, AreBoundedBeforeUse) {
 
   msg::GroupFrame g;
   g.stream("cam0");
-  g.frame(2);
+  g.frames().emplace_back().frame(2);
   g.group(std::string(1000, 'g'));
   const std::string group_error = errorOf([&] { cort::dds::validate(g); });
   EXPECT_NE(group_error.find("group is 1000 bytes, longer than the limit of 255"), std::string::npos) << group_error;

@@ -399,12 +399,8 @@ FrameResult toFrameResult(const msg::TrackFrame& message) {
 
 // --- class groups -----------------------------------------------------------------------------
 
-msg::GroupFrame toGroupFrameMessage(const Frame& frame, const std::vector<int>& detections, const std::string& stream,
-                                    const std::string& group) {
-  checkStreamName(stream);
-  msg::GroupFrame m;
-  m.stream(stream);
-  m.group(group);
+msg::GroupFrameEntry toGroupFrameEntry(const Frame& frame, const std::vector<int>& detections) {
+  msg::GroupFrameEntry m;
   m.frame(frame.number);
   m.detections().reserve(detections.size());
   m.detection_index().reserve(detections.size());
@@ -428,15 +424,34 @@ msg::GroupFrame toGroupFrameMessage(const Frame& frame, const std::vector<int>& 
   return m;
 }
 
-void validate(const msg::GroupFrame& message) {
-  const std::string topic_name = groupTopic(message.group(), topic::groupFrames);
-  const std::string prefix = where(topic_name.c_str(), message.frame());
-  checkStream(prefix, message.stream());
-  if (message.group().empty()) throw std::invalid_argument(prefix + "group is empty");
-  checkName(prefix, "group", message.group());
-  const auto& dets = message.detections();
+msg::GroupFrame toGroupFrameMessage(const Frame& frame, const std::vector<int>& detections, const std::string& stream,
+                                    const std::string& group) {
+  checkStreamName(stream);
+  msg::GroupFrame m;
+  m.stream(stream);
+  m.group(group);
+  m.frames().push_back(toGroupFrameEntry(frame, detections));
+  return m;
+}
+
+namespace {
+
+// A batch's frame numbers: strictly ascending (consecutive frames of one run, in order).
+template <class Entries>
+void checkBatchFrames(const std::string& prefix, const Entries& entries) {
+  checkSize(prefix, "frames", entries.size(), kMaxBatchFrames);
+  for (std::size_t i = 1; i < entries.size(); ++i)
+    if (entries[i].frame() <= entries[i - 1].frame())
+      throw std::invalid_argument(prefix + "frames[" + std::to_string(i) + "].frame " +
+                                  std::to_string(entries[i].frame()) + " does not follow " +
+                                  std::to_string(entries[i - 1].frame()));
+}
+
+void validateEntry(const std::string& topic_name, const msg::GroupFrameEntry& entry) {
+  const std::string prefix = where(topic_name.c_str(), entry.frame());
+  const auto& dets = entry.detections();
   checkSize(prefix, "detections", dets.size(), kMaxDetections);
-  const auto& index = message.detection_index();
+  const auto& index = entry.detection_index();
   if (index.size() != dets.size())
     throw std::invalid_argument(prefix + "detection_index has " + std::to_string(index.size()) + " elements, expected " +
                                 std::to_string(dets.size()));
@@ -446,11 +461,11 @@ void validate(const msg::GroupFrame& message) {
                                   " is negative or not ascending");
   }
   checkDetectionElements(prefix, dets);
-  const std::uint32_t dim = message.dimension();
+  const std::uint32_t dim = entry.dimension();
   if (dim > kMaxEmbeddingDimension)
     throw std::invalid_argument(prefix + "dimension " + std::to_string(dim) + " is above the limit of " +
                                 std::to_string(kMaxEmbeddingDimension));
-  const auto& values = message.embeddings();
+  const auto& values = entry.embeddings();
   const std::size_t expected = static_cast<std::size_t>(dim) * dets.size();
   if (values.size() != expected)
     throw std::invalid_argument(prefix + "embeddings has " + std::to_string(values.size()) + " elements, expected " +
@@ -461,33 +476,51 @@ void validate(const msg::GroupFrame& message) {
       throw std::invalid_argument(prefix + "embeddings[" + std::to_string(i) + "]" + problem);
 }
 
-Frame toGroupFrame(const msg::GroupFrame& message, std::vector<int>* detection_index) {
-  validate(message);
+}  // namespace
+
+void validate(const msg::GroupFrame& message) {
+  const std::string topic_name = groupTopic(message.group(), topic::groupFrames);
+  const auto& entries = message.frames();
+  const std::string prefix =
+      topic_name + (entries.empty() ? std::string() : " frame " + std::to_string(entries.front().frame())) + ": ";
+  checkStream(prefix, message.stream());
+  if (message.group().empty()) throw std::invalid_argument(prefix + "group is empty");
+  checkName(prefix, "group", message.group());
+  if (message.end_of_stream() && !entries.empty())
+    throw std::invalid_argument(prefix + "end_of_stream with " + std::to_string(entries.size()) +
+                                " frames (an end of stream holds none)");
+  checkBatchFrames(prefix, entries);
+  std::size_t detections = 0;
+  for (const msg::GroupFrameEntry& e : entries) detections += e.detections().size();
+  if (detections > kMaxDetections)
+    throw std::invalid_argument(prefix + "frames hold " + std::to_string(detections) +
+                                " detections in all, more than the limit of " + std::to_string(kMaxDetections));
+  for (const msg::GroupFrameEntry& e : entries) validateEntry(topic_name, e);
+}
+
+Frame toGroupFrame(const msg::GroupFrameEntry& entry, std::vector<int>* detection_index) {
   Frame frame;
-  frame.number = message.frame();
-  frame.detections.reserve(message.detections().size());
-  for (const msg::Detection& d : message.detections()) {
+  frame.number = entry.frame();
+  frame.detections.reserve(entry.detections().size());
+  for (const msg::Detection& d : entry.detections()) {
     Detection det;
     det.class_id = d.class_id();
     det.score = d.score();
     det.box = toBox(d.box());
     frame.detections.push_back(det);
   }
-  if (message.dimension() > 0 && !message.detections().empty()) {
-    frame.embeddings = Eigen::Map<const EmbeddingMatrix>(message.embeddings().data(),
-                                                         static_cast<Eigen::Index>(message.detections().size()),
-                                                         static_cast<Eigen::Index>(message.dimension()));
+  if (entry.dimension() > 0 && !entry.detections().empty()) {
+    frame.embeddings = Eigen::Map<const EmbeddingMatrix>(entry.embeddings().data(),
+                                                         static_cast<Eigen::Index>(entry.detections().size()),
+                                                         static_cast<Eigen::Index>(entry.dimension()));
   }
-  if (detection_index != nullptr) detection_index->assign(message.detection_index().begin(), message.detection_index().end());
+  if (detection_index != nullptr) detection_index->assign(entry.detection_index().begin(), entry.detection_index().end());
   return frame;
 }
 
-msg::GroupTracks toGroupTracksMessage(const std::vector<TrackReport>& reports, const StageTimings& timings,
-                                      const std::string& stream, const std::string& group, std::int64_t frame) {
-  checkStreamName(stream);
-  msg::GroupTracks m;
-  m.stream(stream);
-  m.group(group);
+msg::GroupTracksEntry toGroupTracksEntry(const std::vector<TrackReport>& reports, const StageTimings& timings,
+                                         std::int64_t frame) {
+  msg::GroupTracksEntry m;
   m.frame(frame);
   msg::StageTimings& t = m.timings();
   t.predict_us(static_cast<float>(timings.predict_us));
@@ -501,13 +534,36 @@ msg::GroupTracks toGroupTracksMessage(const std::vector<TrackReport>& reports, c
   return m;
 }
 
-void validate(const msg::GroupTracks& message) {
+msg::GroupTracks toGroupTracksMessage(const std::vector<TrackReport>& reports, const StageTimings& timings,
+                                      const std::string& stream, const std::string& group, std::int64_t frame) {
+  checkStreamName(stream);
+  msg::GroupTracks m;
+  m.stream(stream);
+  m.group(group);
+  m.frames().push_back(toGroupTracksEntry(reports, timings, frame));
+  return m;
+}
+
+void validateBatch(const msg::GroupTracks& message) {
   const std::string topic_name = groupTopic(message.group(), topic::groupTracks);
-  const std::string prefix = where(topic_name.c_str(), message.frame());
+  const auto& entries = message.frames();
+  const std::string prefix =
+      topic_name + (entries.empty() ? std::string() : " frame " + std::to_string(entries.front().frame())) + ": ";
   checkStream(prefix, message.stream());
   if (message.group().empty()) throw std::invalid_argument(prefix + "group is empty");
   checkName(prefix, "group", message.group());
-  const auto& tracks = message.tracks();
+  checkBatchFrames(prefix, entries);
+  std::size_t tracks = 0;
+  for (const msg::GroupTracksEntry& e : entries) tracks += e.tracks().size();
+  if (tracks > kMaxTracks)
+    throw std::invalid_argument(prefix + "frames hold " + std::to_string(tracks) +
+                                " tracks in all, more than the limit of " + std::to_string(kMaxTracks));
+}
+
+void validate(const msg::GroupTracksEntry& entry, const std::string& group) {
+  const std::string topic_name = groupTopic(group, topic::groupTracks);
+  const std::string prefix = where(topic_name.c_str(), entry.frame());
+  const auto& tracks = entry.tracks();
   checkSize(prefix, "tracks", tracks.size(), kMaxTracks);
   checkTrackElements(prefix, tracks);
   for (std::size_t i = 0; i < tracks.size(); ++i) {
@@ -517,18 +573,24 @@ void validate(const msg::GroupTracks& message) {
   }
 }
 
-std::vector<TrackReport> toGroupReports(const msg::GroupTracks& message, StageTimings* timings) {
-  validate(message);
+void validate(const msg::GroupTracks& message) {
+  validateBatch(message);
+  for (const msg::GroupTracksEntry& e : message.frames()) validate(e, message.group());
+}
+
+std::vector<TrackReport> toGroupReports(const msg::GroupTracksEntry& entry, const std::string& group,
+                                        StageTimings* timings) {
+  validate(entry, group);
   if (timings != nullptr) {
     *timings = StageTimings{};
-    timings->predict_us = message.timings().predict_us();
-    timings->stage1_us = message.timings().stage1_us();
-    timings->stage2_us = message.timings().stage2_us();
-    timings->lifecycle_us = message.timings().lifecycle_us();
+    timings->predict_us = entry.timings().predict_us();
+    timings->stage1_us = entry.timings().stage1_us();
+    timings->stage2_us = entry.timings().stage2_us();
+    timings->lifecycle_us = entry.timings().lifecycle_us();
   }
   std::vector<TrackReport> reports;
-  reports.reserve(message.tracks().size());
-  for (const msg::Track& t : message.tracks()) reports.push_back(toTrackReport(t));
+  reports.reserve(entry.tracks().size());
+  for (const msg::Track& t : entry.tracks()) reports.push_back(toTrackReport(t));
   return reports;
 }
 

@@ -305,6 +305,9 @@ const FrameResult& Tracker::collect() {
   if (in_flight_.empty()) throw std::logic_error("Tracker::collect: no frame in flight");
   const auto start = Clock::now();
   InFlight& f = in_flight_.front();
+  // Every group's submitted frames go out before any group waits for its answer: the groups'
+  // waits overlap, and a remote one sends the frames queued since the last collect() at once.
+  for (auto& solver : solvers_) solver->flush();
   result_.ignored_detections = f.ignored;
   result_.invalid_embeddings = 0;
   // Pipelined (depth > 1), the groups step on this thread: the remote answers have mostly come
@@ -337,6 +340,7 @@ const FrameResult& Tracker::step(const Frame& given) {
     const auto g = static_cast<std::size_t>(active_[task]);
     solvers_[g]->submit(frame, group_detections_[g]);
   }
+  for (auto& solver : solvers_) solver->flush();
   finish(frame, group_detections_, active_, prepared_pairs_);
   result_.match_wall_us += prepare_match_us_;
   result_.total_us = microseconds(start, Clock::now()) + prepare_us_;

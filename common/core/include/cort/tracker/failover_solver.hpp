@@ -69,6 +69,8 @@ class FailoverSolver final : public GroupSolver {
   // failure now or before, the local solver's. A frame other than the next submitted one is a
   // programming error (std::logic_error).
   const std::vector<TrackReport>& step(const Frame& frame, const std::vector<int>& detections) override;
+  // The remote's (frames it holds back were submitted to it; the local solver holds none).
+  void flush() override { remote_->flush(); }
   std::size_t trackCount() const override;
   const StageTimings& timings() const override;
   const std::vector<TrackReport>* replaced() const override { return replaced_ ? &ended_ : nullptr; }

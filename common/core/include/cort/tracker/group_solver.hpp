@@ -34,6 +34,13 @@ class GroupSolver {
   // turns out to have no tracks and gets no detections: stepping it changes nothing.
   virtual void submit(const Frame& /*frame*/, const std::vector<int>& /*detections*/) {}
 
+  // The frames submitted so far may now be sent. A remote solver may hold submitted frames back
+  // to send several in one message (fewer, larger messages when frames queue); the Tracker calls
+  // flush() for every group before it waits for any group's answer, so that every group's
+  // frames are on their way first. step() sends what it still holds itself. Never throws: a
+  // failure to send shows at the step of the frames concerned. In-process solvers do nothing.
+  virtual void flush() {}
+
   // Lazy re-ID's first half of a frame: a solver that can split its step runs everything up to
   // and including stage 1 now and returns the frame-level detection indices (ascending, a subset
   // of `detections`) whose embeddings the rest of the frame can use; the next step() with the

@@ -97,27 +97,52 @@ void validate(const msg::TrackFrame& message);
 FrameResult toFrameResult(const msg::TrackFrame& message);
 
 // --- one class group's traffic: msg::GroupFrame / msg::GroupTracks ---------------------------
-// The GroupFrame of `group` for `frame`: the detections at the (ascending) frame-level indices
+// Both carry a batch of consecutive frames of one stream's run (GroupFrame.frames,
+// GroupTracks.frames). A batch holds at most kMaxBatchFrames frames (the tracker's frames in
+// flight per stream, GroupLink::kMaxInFlight) and, in all its frames, at most kMaxDetections
+// detections (GroupFrame) or kMaxTracks tracks (GroupTracks): one sample is never larger than
+// a frame may be times the batch limit.
+inline constexpr std::size_t kMaxBatchFrames = 64;
+
+// One frame of `group`'s batch: the detections at the (ascending) frame-level indices
 // `detections`, those indices, and their embedding rows (none when the frame has none).
+msg::GroupFrameEntry toGroupFrameEntry(const Frame& frame, const std::vector<int>& detections);
+// A batch of one frame (toGroupFrameEntry) of `stream`'s `group`; run and fingerprint 0.
 msg::GroupFrame toGroupFrameMessage(const Frame& frame, const std::vector<int>& detections, const std::string& stream,
                                     const std::string& group);
-// Throws std::invalid_argument naming topic cort/group/<group>/frames, the frame and the field:
-// a stream or group that is not one (kMaxName for groups), more than kMaxDetections detections, detection_index not the same size
-// as detections or not ascending and >= 0, embeddings not count x dimension finite values,
-// boxes the core's rule refuses (as for DetectionFrame), non-finite scores.
+// Throws std::invalid_argument naming topic cort/group/<group>/frames (and the frame and field
+// when one frame is at fault): a stream or group that is not one (kMaxName for groups), more
+// than kMaxBatchFrames frames, frame numbers not ascending, more than kMaxDetections detections
+// in all; in a frame: detection_index not the same size as detections or not ascending and
+// >= 0, embeddings not count x dimension finite values, boxes the core's rule refuses (as for
+// DetectionFrame), non-finite scores. An end_of_stream batch must hold no frame.
 void validate(const msg::GroupFrame& message);
-// Validates, then converts to a Frame holding just the group's detections (indices 0..n-1, the
-// embeddings bit for bit); `detection_index` (optional) receives the frame-level indices.
-Frame toGroupFrame(const msg::GroupFrame& message, std::vector<int>* detection_index = nullptr);
+// Converts one frame of a validated batch (validate(GroupFrame)) to a Frame holding just the
+// group's detections (indices 0..n-1, the embeddings bit for bit); `detection_index`
+// (optional) receives the frame-level indices.
+Frame toGroupFrame(const msg::GroupFrameEntry& entry, std::vector<int>* detection_index = nullptr);
 
-// The solver's answer: `reports` (local ids; detection_index already frame-level) and timings.
+// The solver's answer to one frame: `reports` (local ids; detection_index already frame-level)
+// and timings.
+msg::GroupTracksEntry toGroupTracksEntry(const std::vector<TrackReport>& reports, const StageTimings& timings,
+                                         std::int64_t frame);
+// A batch of one answer (toGroupTracksEntry) of `stream`'s `group`; run 0.
 msg::GroupTracks toGroupTracksMessage(const std::vector<TrackReport>& reports, const StageTimings& timings,
                                       const std::string& stream, const std::string& group, std::int64_t frame);
-// Throws std::invalid_argument naming topic cort/group/<group>/tracks, the frame and the field:
-// a stream or group that is not one, more than kMaxTracks tracks, non-finite boxes, bad state/stage, detection_index < -1.
+// The batch as a whole: throws std::invalid_argument naming topic cort/group/<group>/tracks and
+// the field: a stream or group that is not one, more than kMaxBatchFrames frames, more than
+// kMaxTracks tracks in all. The frames are checked one by one (validate(entry, group)).
+void validateBatch(const msg::GroupTracks& message);
+// One answer of `group`'s batch: throws std::invalid_argument naming topic
+// cort/group/<group>/tracks, the frame and the field: more than kMaxTracks tracks, non-finite
+// boxes, bad state/stage, detection_index < -1.
+void validate(const msg::GroupTracksEntry& entry, const std::string& group);
+// validateBatch and every frame.
 void validate(const msg::GroupTracks& message);
-// Validates, then converts. `timings` (optional) receives the stage times (counters come back 0).
-std::vector<TrackReport> toGroupReports(const msg::GroupTracks& message, StageTimings* timings = nullptr);
+// Validates the answer (validate(entry, group)), then converts. `timings` (optional) receives
+// the stage times (counters come back 0).
+std::vector<TrackReport> toGroupReports(const msg::GroupTracksEntry& entry, const std::string& group,
+                                        StageTimings* timings = nullptr);
 
 // --- cort/solver_status ----------------------------------------------------------------------
 // Throws std::invalid_argument naming topic cort/solver_status and the field: a solver_id that is
