@@ -26,9 +26,12 @@ namespace {
 constexpr const char* kDescription = R"(cort-solver: one class group of CORT, solved in its own process.
 
 Runs the configuration of the cort-tracker it serves, and solves its class group --group NAME:
-every cort/group/<NAME>/frames message (one frame of one stream: the group's detections, their
-frame-level indices and embeddings) is solved by that stream's cort::ClassSolver, and the tracks
-(local ids, detection indices mapped back to the frame) are published on cort/group/<NAME>/tracks.
+every cort/group/<NAME>/frames message (a batch of consecutive frames of one stream: per frame
+the group's detections, their frame-level indices and embeddings) is solved frame by frame by
+that stream's cort::ClassSolver, and the tracks (local ids, detection indices mapped back to the
+frame) of the batch are published on cort/group/<NAME>/tracks, one message per batch. A batch
+that is invalid as a whole (too long, frames out of order, one bad frame) is refused, counted
+(refused_batches).
 The tracks are identical to those of the tracker's own local solver. A stream's solver is dropped
 when the tracker ends the stream's run (a GroupFrame with end_of_stream), and replaced by a fresh
 one when a frame of another run (GroupFrame.run) comes.

@@ -112,7 +112,8 @@ fresh local solver, so no frame is missing; that group's tracks restart empty (n
 solver that comes back gets the group back from the next frame, again starting empty.
 --pipeline-depth N (default 16; 1: one round trip per frame, as before) frames
 of a stream are in flight to the solvers at once, so a solver works on the next frames while
-an answer travels; the
+an answer travels; the frames that queue meanwhile go to a solver as one batch (one message per
+group: at full speed about N/2 frames, at 10 Hz one); the
 tracks are the same at any depth, and the frames in flight when a solver fails are solved here,
 in order. Answers for no frame in flight, duplicates and out-of-order ones are refused and
 counted (refused_answers). Each

@@ -318,7 +318,8 @@ class TrackerNode {
   // jobs_[begin, end): one task per stream on the pool.
   void solveInParallel(std::size_t begin, std::size_t end);
   // One stream's jobs (jobs_[order_[first..last)]), pipelined: each frame submitted as soon as
-  // the stream's Tracker takes it (at most pipeline_depth in flight), results collected in order.
+  // the stream's Tracker takes it (at most pipeline_depth in flight), results collected in order;
+  // at the depth, collected down to half of it, so that the remote groups get batches.
   void solvePipelined(std::size_t first, std::size_t last);
   // The result of `job`'s frame, as solve() fills it.
   void fill(FrameJob& job, const FrameResult& result);

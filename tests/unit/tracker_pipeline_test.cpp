@@ -35,6 +35,7 @@ struct Script {
   std::set<std::int64_t> ready_from;   // a new remote is ready from each of these submissions on
   std::int64_t failed_at = -1;         // the last failure (a frame number)
   std::size_t most_in_flight = 0;      // frames submitted and not yet stepped, at most
+  std::vector<std::string>* calls = nullptr;  // when set: "flush" and "step F" appended, in order
 };
 
 // A ClassSolver here that answers frames in submission order. A failed step loses it and every
@@ -52,7 +53,11 @@ class PipelinedFake final : public RemoteGroupSolver {
     in_flight_.push_back(frame.number);
     script_.most_in_flight = std::max(script_.most_in_flight, in_flight_.size());
   }
+  void flush() override {
+    if (script_.calls) script_.calls->push_back("flush");
+  }
   const std::vector<TrackReport>& step(const Frame& frame, const std::vector<int>& detections) override {
+    if (script_.calls) script_.calls->push_back("step " + std::to_string(frame.number));
     if (in_flight_.empty()) submit(frame, detections);
     EXPECT_EQ(in_flight_.front(), frame.number) << "steps come in submission order";
     in_flight_.erase(in_flight_.begin());
@@ -203,6 +208,32 @@ TEST(TrackerPipeline, AnyDepthGivesTheTracksOfStep) {
     std::size_t most = 0;
     for (const Script& s : remote.scripts) most = std::max(most, s.most_in_flight);
     EXPECT_EQ(most, depth) << "the depth is used and bounds the frames in flight";
+  }
+}
+
+// Batching (GroupSolver::flush): a remote may hold submitted frames back to send them together;
+// collect() flushes every group (through its FailoverSolver) before any group waits for its
+// answer, so that every group's frames are on their way first, whatever the order of groups.
+TEST(TrackerPipeline, CollectFlushesEveryGroupBeforeAnyGroupWaits) {
+  const auto scene = test_support::busyScene(6, 10);
+  const std::vector<Frame>& frames = scene.detections.frames;
+  RemoteTracker remote(config(), 4);
+  std::vector<std::string> calls;
+  for (Script& s : remote.scripts) s.calls = &calls;
+  const std::size_t groups = remote.scripts.size();
+  ASSERT_GE(groups, 2u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    g_submitting = frames[i].number;
+    ASSERT_TRUE(remote.tracker->submit(frames[i]));
+  }
+  EXPECT_TRUE(calls.empty()) << "submit sends nothing by itself";
+  for (std::size_t i = 0; i < 3; ++i) {
+    calls.clear();
+    (void)remote.tracker->collect();
+    ASSERT_GE(calls.size(), groups);
+    for (std::size_t k = 0; k < groups; ++k) EXPECT_EQ(calls[k], "flush") << "call " << k << " of collect " << i;
+    for (std::size_t k = groups; k < calls.size(); ++k)
+      EXPECT_EQ(calls[k], "step " + std::to_string(frames[i].number)) << "call " << k << " of collect " << i;
   }
 }
 
