@@ -62,6 +62,30 @@ std::string keyLengthProblem(const eprosima::fastrtps::rtps::SerializedPayload_t
 // A sample whose content serializes to `content` bytes read `read` bytes.
 std::string sizeProblem(std::size_t read, std::size_t content);
 
+// The payload size Fast DDS preallocates for each sample of a writer's or reader's history
+// (TopicDataType::m_typeSize; the default memory policy, PREALLOCATED_WITH_REALLOC, never takes
+// less, and grows a payload when a sample needs more): fastddsgen's maximum serialized size,
+// which counts 100 elements per unbounded sequence. For the class groups' batches, whose
+// elements hold sequences of their own, that is 100 x 100 elements, about 0.5 MB for every
+// sample (a GroupFrame writer's 256 per stream would be 130 MB), so they preallocate what one
+// frame of a batch takes at that count, as the types did when a sample was one frame.
+template <class Sample>
+std::uint32_t preallocatedPayload(std::uint32_t generated) {
+  return generated;
+}
+// The sample's own fields (keys and names at their bounds) take less than this.
+inline constexpr std::size_t kBatchHeaderBytes = 512;
+template <>
+inline std::uint32_t preallocatedPayload<msg::GroupFrame>(std::uint32_t generated) {
+  const std::size_t one = 4 + kBatchHeaderBytes + msg::GroupFrameEntry::getMaxCdrSerializedSize(0);
+  return one < generated ? static_cast<std::uint32_t>(one) : generated;
+}
+template <>
+inline std::uint32_t preallocatedPayload<msg::GroupTracks>(std::uint32_t generated) {
+  const std::size_t one = 4 + kBatchHeaderBytes + msg::GroupTracksEntry::getMaxCdrSerializedSize(0);
+  return one < generated ? static_cast<std::uint32_t>(one) : generated;
+}
+
 }  // namespace detail
 
 template <class PubSubType>
@@ -69,6 +93,8 @@ class GuardedType : public PubSubType {
  public:
   using Sample = typename PubSubType::type;
   using Payload = eprosima::fastrtps::rtps::SerializedPayload_t;
+
+  GuardedType() { this->m_typeSize = detail::preallocatedPayload<Sample>(this->m_typeSize); }
 
   bool serialize(void* data, Payload* payload) override {
     try {
