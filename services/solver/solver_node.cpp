@@ -254,6 +254,7 @@ void SolverNode::solve(const msg::GroupFrame& message, const dds::WriterId& trac
     answer_tracks += reports_.size();
     ++summary_.solved;
   }
+  ++summary_.batches;
   publish();
 }
 
@@ -356,6 +357,7 @@ nlohmann::json toJson(const SolverSummary& summary) {
           {"config_fingerprint", summary.config_fingerprint},
           {"config_source", summary.config_source},
           {"solved", summary.solved},
+          {"batches", summary.batches},
           {"invalid", summary.invalid},
           {"refused_frames", summary.refused_frames},
           {"refused_batches", summary.refused_batches},

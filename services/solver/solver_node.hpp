@@ -77,6 +77,7 @@ struct SolverSummary {
   std::string config_fingerprint;  // of the configuration it runs (16 hex digits; empty: none adopted)
   std::string config_source;       // "own" or "adopted from cort-tracker <host>:<pid>"
   std::uint64_t solved = 0;   // frames solved and published
+  std::uint64_t batches = 0;  // GroupFrame batches solved (solved / batches: frames per batch)
   std::uint64_t invalid = 0;  // frames skipped (did not convert, or another group's; a refused batch counts its frames)
   std::uint64_t refused_batches = 0;  // GroupFrame batches refused as a whole (invalid: too long, a bad frame, another group)
   std::uint64_t refused_frames = 0;          // GroupFrames of another configuration, not solved
