@@ -6,7 +6,9 @@
 // stage-2 motion gate), for any thread count.
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <random>
 #include <string>
@@ -298,6 +300,42 @@ TEST(SparseTracker, TheMotionGateRefusesAnAppearanceMatchFarFromThePrediction) {
     const auto matched = std::count_if(r.tracks.begin(), r.tracks.end(),
                                        [](const TrackReport& t) { return t.stage == MatchStage::Appearance; });
     EXPECT_EQ(matched, gate == 0.0 ? 1 : 0) << "gate " << gate;
+  }
+}
+
+// Counts the batches a Tracker and its solvers hand to the pool (nested ones included).
+class CountingExecutor final : public Executor {
+ public:
+  explicit CountingExecutor(int threads) : pool_(threads) {}
+  void run(int count, const std::function<void(int)>& task) override {
+    batches_.fetch_add(1, std::memory_order_relaxed);
+    pool_.run(count, task);
+  }
+  int threads() const override { return pool_.threads(); }
+  int batches() const { return batches_.load(); }
+
+ private:
+  WorkerPool pool_;
+  std::atomic<int> batches_{0};
+};
+
+TEST(SparseTracker, ALargeGroupsPerTrackLoopsAndStageTwoRowsAreTasksAndStayIdentical) {
+  // 300 cars in a KITTI-sized image, with embeddings: predict, the stage-1 and stage-2 updates,
+  // the embedding pushes, stage 2's rows (dense, and sparse under a motion gate), the CIoU angles
+  // and the misses and reports all split into work items; the tracks stay those of one thread.
+  const synth::Scene scene = crowdedScene(21, 300, 1242, 375);
+  for (double gate : {0.0, 4.0}) {
+    SCOPED_TRACE("motion gate " + std::to_string(gate));
+    TrackerConfig c = trackerConfig(true, 1);
+    c.stage2.motion_gate = gate;
+    const auto want = track(scene, c);
+    for (int threads : {2, 8}) {
+      SCOPED_TRACE(std::to_string(threads) + " threads");
+      CountingExecutor executor(threads);
+      testing::expectSameRuns(track(scene, c, &executor), want);
+      // One batch per frame for the groups; the rest are the groups' own work items.
+      EXPECT_GT(executor.batches(), 6 * static_cast<int>(scene.detections.frames.size()));
+    }
   }
 }
 

@@ -21,7 +21,13 @@
 // max_cost <= 1 admit only overlapping boxes (every metric is at most IoU), so only the pairs the
 // overlap index finds are scored, and the gated pairs are solved by connected components
 // (sparse_assignment.hpp); stage 2 the same when stage2.motion_gate bounds it. Same matches as the
-// dense matrices. A large group's candidate rows and components are tasks on the executor.
+// dense matrices.
+//
+// A large group's work is tasks on the executor (forEachChunk), so one big class uses every core:
+// the per-track loops (predict, the matches' Kalman updates and embedding pushes, misses and
+// reports), stage 2's embedding rows and cost rows, and the sparse stages' candidate rows and
+// components. Each item writes only its own track, row or slot, so the result is the same at any
+// thread count. A small group (the paper's 6-12 objects) stays on its solver's own thread.
 //
 // Stage 2 only sees effective tracks because a tentative track has no appearance history worth
 // trusting yet: the paper deletes a tentative track that fails stage 1.
@@ -51,8 +57,10 @@ double microsecondsSince(Clock::time_point start) {
 // Work items of a sparse stage: candidate rows in chunks of at least this many rows, components
 // in runs of at least this many cells. Smaller work runs on the solver's own thread, where a
 // hand-off to another core would cost more than it saves (a few microseconds).
-constexpr int kMinRowsPerChunk = 128;
+constexpr int kMinRowsPerChunk = 32;
 constexpr int kMinCellsPerTask = 4096;
+// Per-track loops (a Kalman predict or update is about 0.1-0.3 us): chunks of at least this many.
+constexpr int kMinTracksPerChunk = 48;
 
 }  // namespace
 
@@ -136,8 +144,12 @@ void ClassSolver::endFrame(const Frame& frame) {
   auto start = Clock::now();
   // Stage 1's matches take their embeddings now (after prepare the frame has them only now).
   // Stage 2 reads only unmatched tracks' histories, so this order changes nothing eagerly.
-  for (Track& t : tracks_)
-    if (t.stage == MatchStage::Geometry) pushEmbedding(t, frame, t.detection_index);
+  forEachChunk(static_cast<int>(tracks_.size()), kMinTracksPerChunk, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      Track& t = tracks_[static_cast<std::size_t>(i)];
+      if (t.stage == MatchStage::Geometry) pushEmbedding(t, frame, t.detection_index);
+    }
+  });
   if (stage2_.enabled && frame.hasEmbeddings() && !open_tracks_.empty() &&
       !open_detections_.empty()) {
     matchAppearance(frame, high_);
@@ -187,13 +199,30 @@ void ClassSolver::bridgeGap(std::int64_t number) {
             [](const TrackReport& a, const TrackReport& b) { return a.id < b.id; });
 }
 
-void ClassSolver::predict() {
-  for (Track& t : tracks_) {
-    t.filter.predict();
-    t.lifecycle.beginFrame();
-    t.detection_index = -1;
-    t.stage = MatchStage::None;
+template <typename Body>
+void ClassSolver::forEachChunk(int count, int min_chunk, const Body& body) {
+  const int threads = executor_ != nullptr ? executor_->threads() : 1;
+  const int chunks = threads > 1 ? std::clamp(count / min_chunk, 1, 4 * threads) : 1;
+  if (chunks <= 1) {
+    if (count > 0) body(0, count);
+    return;
   }
+  executor_->run(chunks, [&](int chunk) {
+    body(static_cast<int>(static_cast<long long>(count) * chunk / chunks),
+         static_cast<int>(static_cast<long long>(count) * (chunk + 1) / chunks));
+  });
+}
+
+void ClassSolver::predict() {
+  forEachChunk(static_cast<int>(tracks_.size()), kMinTracksPerChunk, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      Track& t = tracks_[static_cast<std::size_t>(i)];
+      t.filter.predict();
+      t.lifecycle.beginFrame();
+      t.detection_index = -1;
+      t.stage = MatchStage::None;
+    }
+  });
 }
 
 void ClassSolver::matchGeometry(const Frame& frame, const std::vector<int>& detections) {
@@ -209,12 +238,16 @@ void ClassSolver::matchGeometry(const Frame& frame, const std::vector<int>& dete
     detection_boxes_.clear();
     for (int d : detections) detection_boxes_.push_back(frame.detections[static_cast<std::size_t>(d)].box);
     const Assignment result = solveBoxes(stage1_.max_cost);
-    for (const auto& [row, col] : result.matches) {
-      // The embedding comes in endFrame: with lazy re-ID it is not there yet.
-      applyMatch(tracks_[static_cast<std::size_t>(row)], frame, detections[static_cast<std::size_t>(col)],
-                 MatchStage::Geometry, /*push_embedding=*/false);
-      detection_taken_[static_cast<std::size_t>(col)] = 1;
-    }
+    // Each match updates its own track and marks its own detection.
+    forEachChunk(static_cast<int>(result.matches.size()), kMinTracksPerChunk, [&](int begin, int end) {
+      for (int m = begin; m < end; ++m) {
+        const auto [row, col] = result.matches[static_cast<std::size_t>(m)];
+        // The embedding comes in endFrame: with lazy re-ID it is not there yet.
+        applyMatch(tracks_[static_cast<std::size_t>(row)], frame, detections[static_cast<std::size_t>(col)],
+                   MatchStage::Geometry, /*push_embedding=*/false);
+        detection_taken_[static_cast<std::size_t>(col)] = 1;
+      }
+    });
     timings_.stage1_matches = static_cast<int>(result.matches.size());
   }
 
@@ -239,10 +272,12 @@ void ClassSolver::matchAppearance(const Frame& frame, const std::vector<int>& de
   const int cols = static_cast<int>(appearance_cols_.size());
 
   normalized_.resize(cols, dim);
-  for (int j = 0; j < cols; ++j) {
-    const int det = detections[static_cast<std::size_t>(appearance_cols_[static_cast<std::size_t>(j)])];
-    normalizeEmbedding(frame.embeddings.row(det).data(), normalized_.row(j).data(), dim);
-  }
+  forEachChunk(cols, kMinTracksPerChunk, [&](int begin, int end) {
+    for (int j = begin; j < end; ++j) {
+      const int det = detections[static_cast<std::size_t>(appearance_cols_[static_cast<std::size_t>(j)])];
+      normalizeEmbedding(frame.embeddings.row(det).data(), normalized_.row(j).data(), dim);
+    }
+  });
 
   const auto appearanceCost = [&](int i, int j) {
     const EmbeddingHistory& history = tracks_[static_cast<std::size_t>(open_tracks_[static_cast<std::size_t>(i)])].appearance;
@@ -276,23 +311,29 @@ void ClassSolver::matchAppearance(const Frame& frame, const std::vector<int>& de
     result = components_.solve(pairs_, rows, cols, stage2_.max_cost, executor_, kMinCellsPerTask);
   } else {
     cost_.resize(rows, cols);
-    for (int i = 0; i < rows; ++i) {
-      for (int j = 0; j < cols; ++j) {
-        // Outside the gate: 2, the largest cost, never below stage2.max_cost (at most 2).
-        const bool admitted = !gated || overlapsWithArea(gate_boxes_[static_cast<std::size_t>(i)],
-                                                         detection_boxes_[static_cast<std::size_t>(j)]);
-        cost_(i, j) = admitted ? appearanceCost(i, j) : 2.0;
+    // Rows of at least kMinRowsPerChunk * 32 cells per task (a cell is one cosine per history row).
+    forEachChunk(rows, std::max(1, kMinRowsPerChunk * 32 / std::max(cols, 1)), [&](int begin, int end) {
+      for (int i = begin; i < end; ++i) {
+        for (int j = 0; j < cols; ++j) {
+          // Outside the gate: 2, the largest cost, never below stage2.max_cost (at most 2).
+          const bool admitted = !gated || overlapsWithArea(gate_boxes_[static_cast<std::size_t>(i)],
+                                                           detection_boxes_[static_cast<std::size_t>(j)]);
+          cost_(i, j) = admitted ? appearanceCost(i, j) : 2.0;
+        }
       }
-    }
+    });
     result = assignment_->solve(cost_, stage2_.max_cost);
   }
-  for (const auto& [row, col] : result.matches) {
-    const int position = appearance_cols_[static_cast<std::size_t>(col)];
-    const int det = detections[static_cast<std::size_t>(position)];
-    applyMatch(tracks_[static_cast<std::size_t>(open_tracks_[static_cast<std::size_t>(row)])], frame, det,
-               MatchStage::Appearance);
-    detection_taken_[static_cast<std::size_t>(position)] = 1;
-  }
+  forEachChunk(static_cast<int>(result.matches.size()), kMinTracksPerChunk, [&](int begin, int end) {
+    for (int m = begin; m < end; ++m) {
+      const auto [row, col] = result.matches[static_cast<std::size_t>(m)];
+      const int position = appearance_cols_[static_cast<std::size_t>(col)];
+      const int det = detections[static_cast<std::size_t>(position)];
+      applyMatch(tracks_[static_cast<std::size_t>(open_tracks_[static_cast<std::size_t>(row)])], frame, det,
+                 MatchStage::Appearance);
+      detection_taken_[static_cast<std::size_t>(position)] = 1;
+    }
+  });
   timings_.stage2_matches = static_cast<int>(result.matches.size());
 }
 
@@ -355,10 +396,18 @@ Assignment ClassSolver::solveBoxes(double max_cost) {
   };
   if (stage1_.metric == BoxMetric::Ciou) {
     // As fillBoxCosts computes it, to the bit: each box's aspect angle once.
+    // (An atan2 each: worth tasks in a large group.)
     detection_angles_.resize(detection_boxes_.size());
-    for (std::size_t j = 0; j < detection_boxes_.size(); ++j) detection_angles_[j] = aspectAngle(detection_boxes_[j]);
     track_angles_.resize(track_boxes_.size());
-    for (std::size_t i = 0; i < track_boxes_.size(); ++i) track_angles_[i] = aspectAngle(track_boxes_[i]);
+    forEachChunk(cols + rows, kMinTracksPerChunk * 2, [&](int begin, int end) {
+      for (int k = begin; k < end; ++k) {
+        if (k < cols) {
+          detection_angles_[static_cast<std::size_t>(k)] = aspectAngle(detection_boxes_[static_cast<std::size_t>(k)]);
+        } else {
+          track_angles_[static_cast<std::size_t>(k - cols)] = aspectAngle(track_boxes_[static_cast<std::size_t>(k - cols)]);
+        }
+      }
+    });
     gatherPairs(rows, max_cost, candidates, [&](int i, int j) {
       double bound = 0.0;
       if (!iouBound(i, j, bound)) return bound;
@@ -433,11 +482,14 @@ void ClassSolver::pushEmbedding(Track& track, const Frame& frame, int detection)
 }
 
 void ClassSolver::finishFrame(const Frame& frame, const std::vector<int>& detections) {
-  reports_.clear();
-  for (Track& t : tracks_) {
-    if (t.stage == MatchStage::None) t.lifecycle.onMiss();
-    reports_.push_back(report(t));
-  }
+  reports_.resize(tracks_.size());
+  forEachChunk(static_cast<int>(tracks_.size()), kMinTracksPerChunk, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      Track& t = tracks_[static_cast<std::size_t>(i)];
+      if (t.stage == MatchStage::None) t.lifecycle.onMiss();
+      reports_[static_cast<std::size_t>(i)] = report(t);
+    }
+  });
   tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
                                [](const Track& t) { return t.lifecycle.isDeleted(); }),
                 tracks_.end());

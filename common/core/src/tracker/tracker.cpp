@@ -21,6 +21,13 @@ double microseconds(Clock::time_point a, Clock::time_point b) {
 std::string where(const Frame& frame, std::size_t detection) {
   return "frame " + std::to_string(frame.number) + ", detection " + std::to_string(detection);
 }
+
+// Whether every value of the matrix is finite, in one vectorised pass: x * 0 is 0 for a finite x
+// and NaN for an infinite or NaN one, and a sum with a NaN in it is NaN. (Eigen's allFinite()
+// compares value by value; over a frame of 900 x 128 values that was 5% of the tracker's time.)
+bool allFinite(const EmbeddingMatrix& m) {
+  return m.size() == 0 || (m.array() * 0.0f).sum() == 0.0f;
+}
 }  // namespace
 
 bool isReported(const TrackReport& track, const OutputParams& output) {
@@ -129,10 +136,9 @@ void Tracker::validateEmbeddings(const Frame& frame) const {
     refuse(std::to_string(frame.embeddings.rows()) + " embeddings for " + std::to_string(frame.detections.size()) +
            " detections");
   }
-  if (frame.embedded.empty()) {
-    if (!frame.embeddings.allFinite()) refuse("an embedding has a NaN or infinite value");
-    return;
-  }
+  // Every row finite: whatever the mask says, none is refused. Else the rows one by one.
+  if (allFinite(frame.embeddings)) return;
+  if (frame.embedded.empty()) refuse("an embedding has a NaN or infinite value");
   for (std::size_t i = 0; i < frame.detections.size(); ++i) {  // absent rows are never read
     if (frame.embedded[i] && !frame.embeddings.row(static_cast<Eigen::Index>(i)).allFinite())
       refuse("an embedding has a NaN or infinite value");
@@ -153,7 +159,7 @@ const Frame& Tracker::usableAfterPrepare(const Frame& frame) {
     result_.invalid_embeddings = static_cast<int>(frame.embeddings.rows());
     return sanitized_;
   }
-  if (!frame.hasEmbeddings()) return frame;
+  if (!frame.hasEmbeddings() || allFinite(frame.embeddings)) return frame;
   int invalid = 0;
   for (std::size_t i = 0; i < frame.detections.size(); ++i) {
     if (frame.hasEmbedding(i) && !frame.embeddings.row(static_cast<Eigen::Index>(i)).allFinite()) ++invalid;
@@ -362,7 +368,19 @@ void Tracker::finish(const Frame& frame, const std::vector<std::vector<int>>& de
   };
   const auto match_start = Clock::now();
   if (pairs > 0 && pairs >= static_cast<std::size_t>(config_.parallel_min_pairs)) {
-    executor_->run(static_cast<int>(active.size()), solve);
+    // The slowest group of the last frame first (the pool hands tasks out in order): with more
+    // groups than threads, the group that finishes last is then a short one, whose work items
+    // the idle threads share. Which thread steps which group changes no result.
+    task_order_.resize(active.size());
+    for (std::size_t task = 0; task < active.size(); ++task) task_order_[task] = static_cast<int>(task);
+    if (active.size() > static_cast<std::size_t>(executor_->threads())) {
+      std::stable_sort(task_order_.begin(), task_order_.end(), [&](int a, int b) {
+        return solvers_[static_cast<std::size_t>(active[static_cast<std::size_t>(a)])]->timings().total_us() >
+               solvers_[static_cast<std::size_t>(active[static_cast<std::size_t>(b)])]->timings().total_us();
+      });
+    }
+    executor_->run(static_cast<int>(active.size()),
+                   [&](int task) { solve(task_order_[static_cast<std::size_t>(task)]); });
   } else {
     for (std::size_t task = 0; task < active.size(); ++task) solve(static_cast<int>(task));
   }

@@ -103,12 +103,17 @@ void WorkerPool::run(int count, const std::function<void(int)>& task) {
   batch.task = &task;
   batch.count = count;
   batch.unfinished.store(count, std::memory_order_relaxed);
+  bool callers_waiting = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     batch.sequence = next_sequence_++;
     open_.push_back(&batch);
     publishOpen();
+    callers_waiting = waiting_callers_ > 0;
   }
+  // A caller asleep in its wait helps with batches opened after its own (this one may be a
+  // nested batch of its task): wake it, or the batch's tasks wait for its own caller alone.
+  if (callers_waiting) done_.notify_all();
   // Wake only the sleepers the batch can use (the caller takes a task too). Workers still
   // spinning join on their own.
   if (count - 1 >= static_cast<int>(workers_.size())) {
@@ -131,10 +136,12 @@ void WorkerPool::run(int count, const std::function<void(int)>& task) {
       continue;
     }
     std::unique_lock<std::mutex> lock(mutex_);
+    ++waiting_callers_;
     done_.wait(lock, [&] {
       return batch.unfinished.load(std::memory_order_acquire) == 0 ||
              (!open_.empty() && open_.back()->sequence > batch.sequence);
     });
+    --waiting_callers_;
     spin = 0;
   }
   std::exception_ptr error;

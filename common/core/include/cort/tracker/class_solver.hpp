@@ -74,6 +74,11 @@ class ClassSolver final : public GroupSolver {
   // The two halves of step(): checks, gap, predict and stage 1; then stage 2, recovery, lifecycle.
   void beginFrame(const Frame& frame, const std::vector<int>& detections);
   void endFrame(const Frame& frame);
+  // Runs body(begin, end) over [0, count) in chunks of at least min_chunk items: as tasks on the
+  // executor when there are two or more chunks and threads, else all on this thread. Each item
+  // must write only its own state, so the chunking changes nothing.
+  template <typename Body>
+  void forEachChunk(int count, int min_chunk, const Body& body);
   void predict();
   void matchGeometry(const Frame& frame, const std::vector<int>& detections);
   void matchAppearance(const Frame& frame, const std::vector<int>& detections);

@@ -195,6 +195,7 @@ class Tracker {
   std::vector<InFlight> spare_;     // collected slots, kept for their vectors
   std::size_t max_in_flight_ = 1;
   std::vector<std::size_t> tracks_scratch_;  // per group: track counts for split()
+  std::vector<int> task_order_;  // finish(): active groups, the slowest of the last frame first
 };
 
 }  // namespace cort

@@ -55,6 +55,7 @@ class WorkerPool final : public Executor {
   std::atomic<int> open_count_{0};
   std::atomic<std::uint64_t> newest_open_{0};  // 1 + the newest open batch's sequence; 0: none
   std::uint64_t next_sequence_ = 0;  // under mutex_
+  int waiting_callers_ = 0;          // callers of run() asleep on done_ (under mutex_)
   bool stop_ = false;
 };
 
