@@ -1,6 +1,7 @@
 #include "cort/tracker/tracker.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -25,9 +26,15 @@ std::string where(const Frame& frame, std::size_t detection) {
 // Whether every value of the matrix is finite, in one vectorised pass: x * 0 is 0 for a finite x
 // and NaN for an infinite or NaN one, and a sum with a NaN in it is NaN. (Eigen's allFinite()
 // compares value by value; over a frame of 900 x 128 values that was 5% of the tracker's time.)
-bool allFinite(const EmbeddingMatrix& m) {
-  return m.size() == 0 || (m.array() * 0.0f).sum() == 0.0f;
+bool allFinite(const EmbeddingMatrix& m, Eigen::Index first_row, Eigen::Index rows) {
+  return rows == 0 || (m.middleRows(first_row, rows).array() * 0.0f).sum() == 0.0f;
 }
+bool allFinite(const EmbeddingMatrix& m) { return allFinite(m, 0, m.rows()); }
+
+// From this many values on, the check is split in row ranges on the executor. It is then also
+// the frame's first batch: a worker asleep since the last frame wakes (tens of microseconds on a
+// virtual machine) while this thread checks, instead of after the groups are handed out.
+constexpr Eigen::Index kParallelCheckValues = 32768;
 }  // namespace
 
 bool isReported(const TrackReport& track, const OutputParams& output) {
@@ -64,6 +71,7 @@ Tracker::Tracker(const TrackerConfig& config, Executor* executor)
   removed_.resize(groups_.size());
   removed_pending_.resize(groups_.size(), 0);
   ids_.resize(groups_.size());
+  known_ids_.resize(groups_.size());
   group_detections_.resize(groups_.size());
 }
 
@@ -137,7 +145,18 @@ void Tracker::validateEmbeddings(const Frame& frame) const {
            " detections");
   }
   // Every row finite: whatever the mask says, none is refused. Else the rows one by one.
-  if (allFinite(frame.embeddings)) return;
+  const Eigen::Index rows = frame.embeddings.rows();
+  const int chunks = frame.embeddings.size() >= kParallelCheckValues ? executor_->threads() : 1;
+  if (chunks > 1) {
+    std::atomic<bool> finite{true};
+    executor_->run(chunks, [&](int c) {
+      const Eigen::Index first = rows * c / chunks, end = rows * (c + 1) / chunks;
+      if (!allFinite(frame.embeddings, first, end - first)) finite.store(false, std::memory_order_relaxed);
+    });
+    if (finite.load()) return;
+  } else if (allFinite(frame.embeddings)) {
+    return;
+  }
   if (frame.embedded.empty()) refuse("an embedding has a NaN or infinite value");
   for (std::size_t i = 0; i < frame.detections.size(); ++i) {  // absent rows are never read
     if (frame.embedded[i] && !frame.embeddings.row(static_cast<Eigen::Index>(i)).allFinite())
@@ -365,6 +384,17 @@ void Tracker::finish(const Frame& frame, const std::vector<std::vector<int>>& de
   const auto solve = [&](int task) {
     const auto g = static_cast<std::size_t>(active[static_cast<std::size_t>(task)]);
     reports_[g] = &solvers_[g]->step(frame, detections[g]);
+    // The id map's lookups, on the group's thread (ids_[g] is the group's own): the serial merge
+    // below only hands out the new ids, in group order. A replaced backend's tracks are all new.
+    std::vector<std::uint64_t>& known = known_ids_[g];
+    known.assign(reports_[g]->size(), 0);
+    if (solvers_[g]->replaced() != nullptr) return;
+    const auto& ids = ids_[g];
+    for (std::size_t k = 0; k < known.size(); ++k) {
+      const std::uint64_t local = (*reports_[g])[k].id;
+      const auto it = std::lower_bound(ids.begin(), ids.end(), std::make_pair(local, std::uint64_t{0}));
+      if (it != ids.end() && it->first == local) known[k] = it->second;
+    }
   };
   const auto match_start = Clock::now();
   if (pairs > 0 && pairs >= static_cast<std::size_t>(config_.parallel_min_pairs)) {
@@ -391,16 +421,17 @@ void Tracker::finish(const Frame& frame, const std::vector<std::vector<int>>& de
     const auto g = static_cast<std::size_t>(a);
     result_.timings += solvers_[g]->timings();
     if (const std::vector<TrackReport>* ended = solvers_[g]->replaced()) retire(g, *ended);
-    auto& ids = ids_[g];
     ids_scratch_.clear();
-    for (TrackReport r : *reports_[g]) {
-      const auto it = std::lower_bound(ids.begin(), ids.end(), std::make_pair(r.id, std::uint64_t{0}));
-      const std::uint64_t global = (it != ids.end() && it->first == r.id) ? it->second : next_id_++;
+    const std::vector<TrackReport>& reports = *reports_[g];
+    const std::vector<std::uint64_t>& known = known_ids_[g];  // global ids start at 1
+    for (std::size_t k = 0; k < reports.size(); ++k) {
+      TrackReport r = reports[k];
+      const std::uint64_t global = known[k] != 0 ? known[k] : next_id_++;
       if (r.state != TrackState::Deleted) ids_scratch_.emplace_back(r.id, global);
       r.id = global;
       result_.tracks.push_back(r);
     }
-    ids.swap(ids_scratch_);
+    ids_[g].swap(ids_scratch_);
   }
   std::sort(result_.tracks.begin(), result_.tracks.end(),
             [](const TrackReport& a, const TrackReport& b) { return a.id < b.id; });

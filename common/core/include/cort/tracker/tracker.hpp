@@ -196,6 +196,9 @@ class Tracker {
   std::size_t max_in_flight_ = 1;
   std::vector<std::size_t> tracks_scratch_;  // per group: track counts for split()
   std::vector<int> task_order_;  // finish(): active groups, the slowest of the last frame first
+  // finish(): per group, the global id of each of its last reports that had one (0: a new track),
+  // looked up by the group's task on its own thread.
+  std::vector<std::vector<std::uint64_t>> known_ids_;
 };
 
 }  // namespace cort

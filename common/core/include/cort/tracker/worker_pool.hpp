@@ -1,6 +1,6 @@
 #pragma once
 // A fixed pool of threads that runs batches of independent tasks: the Executor the Tracker uses
-// for its class groups and a large group's sparse work items, and that the tracker service
+// for its class groups and a large group's work items, and that the tracker service
 // shares between its streams.
 //
 // The calling thread works too, so `threads` = 2 means one extra thread. Workers spin briefly
@@ -12,7 +12,8 @@
 // Idle workers take tasks from the newest open batch (the innermost work first). The caller of
 // run() takes its own batch's tasks until none is left; while the ones other threads took are
 // still running it helps with batches opened after its own (those its tasks' nested batches
-// open), then waits. A thread only waits at the top of its own stack, for tasks that other
+// open), then waits; a batch opened while it waits wakes it to help again (a thread whose group
+// is done helps the group still running). A thread only waits at the top of its own stack, for tasks that other
 // threads are running, so nesting cannot deadlock; the threads are the pool's and the callers'.
 
 #include <atomic>
