@@ -303,7 +303,8 @@ TEST(SparseTracker, TheMotionGateRefusesAnAppearanceMatchFarFromThePrediction) {
   }
 }
 
-// Counts the batches a Tracker and its solvers hand to the pool (nested ones included).
+// Counts the batches a Tracker and its solvers hand to the pool (nested ones included). It
+// always says a thread is idle (Executor's default), so every work item that can split does.
 class CountingExecutor final : public Executor {
  public:
   explicit CountingExecutor(int threads) : pool_(threads) {}

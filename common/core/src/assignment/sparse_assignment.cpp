@@ -270,7 +270,7 @@ Assignment ComponentAssignment::solve(const std::vector<GatedPair>& pairs, int r
     for (int k = item_start_[static_cast<std::size_t>(t)]; k < item_start_[static_cast<std::size_t>(t) + 1]; ++k)
       solveComponent(k, max_cost, pairs);
   };
-  if (executor != nullptr && items > 1 && total_cells >= parallel_min_cells) {
+  if (executor != nullptr && items > 1 && total_cells >= parallel_min_cells && executor->hasIdleThread()) {
     executor->run(items, solveItem);
   } else {
     for (int t = 0; t < items; ++t) solveItem(t);

@@ -201,8 +201,12 @@ void ClassSolver::bridgeGap(std::int64_t number) {
 
 template <typename Body>
 void ClassSolver::forEachChunk(int count, int min_chunk, const Body& body) {
+  // Only when another thread is idle: while every thread steps a group of its own, a batch
+  // would only add its hand-off (and a wait whenever a preempted thread holds one of its tasks).
   const int threads = executor_ != nullptr ? executor_->threads() : 1;
-  const int chunks = threads > 1 ? std::clamp(count / min_chunk, 1, 4 * threads) : 1;
+  const int chunks = threads > 1 && count >= 2 * min_chunk && executor_->hasIdleThread()
+                         ? std::clamp(count / min_chunk, 1, 4 * threads)
+                         : 1;
   if (chunks <= 1) {
     if (count > 0) body(0, count);
     return;
@@ -340,7 +344,9 @@ void ClassSolver::matchAppearance(const Frame& frame, const std::vector<int>& de
 template <typename Candidates, typename Cost>
 void ClassSolver::gatherPairs(int rows, double max_cost, const Candidates& candidates, const Cost& cost) {
   const int threads = executor_ != nullptr ? executor_->threads() : 1;
-  const int chunks = threads > 1 ? std::clamp(rows / kMinRowsPerChunk, 1, 4 * threads) : 1;
+  const int chunks = threads > 1 && rows >= 2 * kMinRowsPerChunk && executor_->hasIdleThread()
+                         ? std::clamp(rows / kMinRowsPerChunk, 1, 4 * threads)
+                         : 1;
   if (chunk_pairs_.size() < static_cast<std::size_t>(chunks)) chunk_pairs_.resize(static_cast<std::size_t>(chunks));
   const auto gather = [&](int chunk) {
     // Per thread: chunks run on any pool thread.

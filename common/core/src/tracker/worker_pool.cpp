@@ -125,11 +125,19 @@ void WorkerPool::run(int count, const std::function<void(int)>& task) {
   }
   // The tasks other threads took: help with the batches opened since (their nested batches
   // among them), then wait.
+  // Idle meanwhile (hasIdleThread), except while helping.
+  const bool waits = batch.unfinished.load(std::memory_order_acquire) != 0;
+  if (waits) idle_.fetch_add(1, std::memory_order_relaxed);
   for (int spin = 0; batch.unfinished.load(std::memory_order_acquire) != 0; ++spin) {
     // (Checked without the lock first: the workers take their tasks under it.)
-    if (newest_open_.load(std::memory_order_acquire) > batch.sequence + 1 && runOne(nullptr, batch.sequence + 1)) {
-      spin = 0;
-      continue;
+    if (newest_open_.load(std::memory_order_acquire) > batch.sequence + 1) {
+      idle_.fetch_sub(1, std::memory_order_relaxed);
+      const bool ran = runOne(nullptr, batch.sequence + 1);
+      idle_.fetch_add(1, std::memory_order_relaxed);
+      if (ran) {
+        spin = 0;
+        continue;
+      }
     }
     if (spin < kSpinIterations) {
       cpuRelax();
@@ -144,6 +152,7 @@ void WorkerPool::run(int count, const std::function<void(int)>& task) {
     --waiting_callers_;
     spin = 0;
   }
+  if (waits) idle_.fetch_sub(1, std::memory_order_relaxed);
   std::exception_ptr error;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -154,7 +163,9 @@ void WorkerPool::run(int count, const std::function<void(int)>& task) {
 
 void WorkerPool::workerLoop() {
   while (true) {
+    idle_.fetch_add(1, std::memory_order_relaxed);
     for (int spin = 0; open_count_.load(std::memory_order_acquire) == 0 && spin < kSpinIterations; ++spin) cpuRelax();
+    idle_.fetch_sub(1, std::memory_order_relaxed);
     if (runOne(nullptr, 0)) continue;
     std::unique_lock<std::mutex> lock(mutex_);
     wake_.wait(lock, [&] { return stop_ || !open_.empty(); });

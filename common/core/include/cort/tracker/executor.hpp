@@ -20,6 +20,12 @@ class Executor {
 
   // How many threads may run one batch's tasks at once, the caller included.
   virtual int threads() const = 0;
+
+  // Whether a thread other than the caller is idle now, waiting for tasks: a hint for work that
+  // splits only to use an idle core (ClassSolver's work items), where a batch nobody else takes
+  // costs its hand-off and, if another thread takes a task and is then preempted, a wait for it.
+  // Never a reason for a different result.
+  virtual bool hasIdleThread() const { return threads() > 1; }
 };
 
 }  // namespace cort

@@ -39,6 +39,7 @@ class WorkerPool final : public Executor {
 
   void run(int count, const std::function<void(int)>& task) override;
   int threads() const override { return static_cast<int>(workers_.size()) + 1; }
+  bool hasIdleThread() const override { return idle_.load(std::memory_order_relaxed) > 0; }
 
  private:
   struct Batch;
@@ -56,6 +57,7 @@ class WorkerPool final : public Executor {
   std::atomic<int> open_count_{0};
   std::atomic<std::uint64_t> newest_open_{0};  // 1 + the newest open batch's sequence; 0: none
   std::uint64_t next_sequence_ = 0;  // under mutex_
+  std::atomic<int> idle_{0};  // workers looking for a task, and callers waiting for theirs
   int waiting_callers_ = 0;          // callers of run() asleep on done_ (under mutex_)
   bool stop_ = false;
 };
