@@ -103,12 +103,17 @@ void WorkerPool::run(int count, const std::function<void(int)>& task) {
   batch.task = &task;
   batch.count = count;
   batch.unfinished.store(count, std::memory_order_relaxed);
+  bool callers_waiting = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     batch.sequence = next_sequence_++;
     open_.push_back(&batch);
     publishOpen();
+    callers_waiting = waiting_callers_ > 0;
   }
+  // A caller asleep in its wait helps with batches opened after its own (this one may be a
+  // nested batch of its task): wake it, or the batch's tasks wait for its own caller alone.
+  if (callers_waiting) done_.notify_all();
   // Wake only the sleepers the batch can use (the caller takes a task too). Workers still
   // spinning join on their own.
   if (count - 1 >= static_cast<int>(workers_.size())) {
@@ -120,23 +125,34 @@ void WorkerPool::run(int count, const std::function<void(int)>& task) {
   }
   // The tasks other threads took: help with the batches opened since (their nested batches
   // among them), then wait.
+  // Idle meanwhile (hasIdleThread), except while helping.
+  const bool waits = batch.unfinished.load(std::memory_order_acquire) != 0;
+  if (waits) idle_.fetch_add(1, std::memory_order_relaxed);
   for (int spin = 0; batch.unfinished.load(std::memory_order_acquire) != 0; ++spin) {
     // (Checked without the lock first: the workers take their tasks under it.)
-    if (newest_open_.load(std::memory_order_acquire) > batch.sequence + 1 && runOne(nullptr, batch.sequence + 1)) {
-      spin = 0;
-      continue;
+    if (newest_open_.load(std::memory_order_acquire) > batch.sequence + 1) {
+      idle_.fetch_sub(1, std::memory_order_relaxed);
+      const bool ran = runOne(nullptr, batch.sequence + 1);
+      idle_.fetch_add(1, std::memory_order_relaxed);
+      if (ran) {
+        spin = 0;
+        continue;
+      }
     }
     if (spin < kSpinIterations) {
       cpuRelax();
       continue;
     }
     std::unique_lock<std::mutex> lock(mutex_);
+    ++waiting_callers_;
     done_.wait(lock, [&] {
       return batch.unfinished.load(std::memory_order_acquire) == 0 ||
              (!open_.empty() && open_.back()->sequence > batch.sequence);
     });
+    --waiting_callers_;
     spin = 0;
   }
+  if (waits) idle_.fetch_sub(1, std::memory_order_relaxed);
   std::exception_ptr error;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -147,7 +163,9 @@ void WorkerPool::run(int count, const std::function<void(int)>& task) {
 
 void WorkerPool::workerLoop() {
   while (true) {
+    idle_.fetch_add(1, std::memory_order_relaxed);
     for (int spin = 0; open_count_.load(std::memory_order_acquire) == 0 && spin < kSpinIterations; ++spin) cpuRelax();
+    idle_.fetch_sub(1, std::memory_order_relaxed);
     if (runOne(nullptr, 0)) continue;
     std::unique_lock<std::mutex> lock(mutex_);
     wake_.wait(lock, [&] { return stop_ || !open_.empty(); });
