@@ -277,6 +277,17 @@ TEST(PipelineConfig, ASolverWithAnotherConfigurationIsRefused) {
 // GroupFrames that carry another configuration's fingerprint (published here, as a tracker with
 // another configuration would) are refused by a solver: counted, one line, none solved. A last
 // frame with the solver's own fingerprint is answered, so every earlier one has been handled.
+// A cort-solver's peer playing the tracker: the group's frames writer and answers reader.
+struct TrackerSide {
+  TrackerSide(int domain, const std::string& group)
+      : participant("pipeline_config_test", domain),
+        frames(participant, cort::dds::topic::groupFrames(group), cort::dds::groupQos()),
+        answers(participant, cort::dds::topic::groupTracks(group), cort::dds::groupQos()) {}
+  cort::dds::Participant participant;
+  cort::dds::Writer<cort::msg::GroupFrame, cort::msg::GroupFramePubSubType> frames;
+  cort::dds::Reader<cort::msg::GroupTracks, cort::msg::GroupTracksPubSubType> answers;
+};
+
 TEST(PipelineConfig, ASolverRefusesGroupFramesOfAnotherConfiguration) {
   constexpr int kDomain = 183;
   constexpr int kFrames = 20;
@@ -286,11 +297,9 @@ TEST(PipelineConfig, ASolverRefusesGroupFramesOfAnotherConfiguration) {
   Child car(std::string(CORT_SOLVER_BIN) + " --group Car -c synthetic" + domainArg(kDomain) + statsArg(dir / "car.json"),
             dir / "car.log");
   {
-    cort::dds::Participant participant("pipeline_config_test", kDomain);
-    cort::dds::Writer<cort::msg::GroupFrame, cort::msg::GroupFramePubSubType> frames(
-        participant, cort::dds::topic::groupFrames("Car"), cort::dds::groupQos());
-    cort::dds::Reader<cort::msg::GroupTracks, cort::msg::GroupTracksPubSubType> answers(
-        participant, cort::dds::topic::groupTracks("Car"), cort::dds::groupQos());
+    TrackerSide tracker(kDomain, "Car");
+    auto& frames = tracker.frames;
+    auto& answers = tracker.answers;
     ASSERT_TRUE(frames.waitForReaders(1, 20s)) << car.log();
     ASSERT_TRUE(answers.waitForWriters(1, 20s)) << car.log();
     for (int f = 0; f <= kFrames; ++f) {
@@ -357,11 +366,9 @@ TEST(PipelineConfig, ASolverRefusesInvalidGroupFrameBatches) {
   std::vector<std::int64_t> too_long(cort::dds::kMaxBatchFrames + 1);
   for (std::size_t i = 0; i < too_long.size(); ++i) too_long[i] = static_cast<std::int64_t>(i);
   {
-    cort::dds::Participant participant("pipeline_config_test", kDomain);
-    cort::dds::Writer<cort::msg::GroupFrame, cort::msg::GroupFramePubSubType> frames(
-        participant, cort::dds::topic::groupFrames("Car"), cort::dds::groupQos());
-    cort::dds::Reader<cort::msg::GroupTracks, cort::msg::GroupTracksPubSubType> answers(
-        participant, cort::dds::topic::groupTracks("Car"), cort::dds::groupQos());
+    TrackerSide tracker(kDomain, "Car");
+    auto& frames = tracker.frames;
+    auto& answers = tracker.answers;
     ASSERT_TRUE(frames.waitForReaders(1, 20s)) << car.log();
     ASSERT_TRUE(answers.waitForWriters(1, 20s)) << car.log();
     ASSERT_TRUE(frames.write(batch(too_long, 1)));

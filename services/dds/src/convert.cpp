@@ -436,15 +436,24 @@ msg::GroupFrame toGroupFrameMessage(const Frame& frame, const std::vector<int>& 
 
 namespace {
 
-// A batch's frame numbers: strictly ascending (consecutive frames of one run, in order).
-template <class Entries>
-void checkBatchFrames(const std::string& prefix, const Entries& entries) {
+// What GroupFrame and GroupTracks have alike: the stream, the group, and the batch's frame
+// numbers, strictly ascending (consecutive frames of one run, in order). Returns the prefix of
+// the batch's errors ("<topic> frame <first>: ").
+template <class Batch>
+std::string checkBatchHeader(const Batch& message, const std::string& topic_name) {
+  const auto& entries = message.frames();
+  const std::string prefix =
+      topic_name + (entries.empty() ? std::string() : " frame " + std::to_string(entries.front().frame())) + ": ";
+  checkStream(prefix, message.stream());
+  if (message.group().empty()) throw std::invalid_argument(prefix + "group is empty");
+  checkName(prefix, "group", message.group());
   checkSize(prefix, "frames", entries.size(), kMaxBatchFrames);
   for (std::size_t i = 1; i < entries.size(); ++i)
     if (entries[i].frame() <= entries[i - 1].frame())
       throw std::invalid_argument(prefix + "frames[" + std::to_string(i) + "].frame " +
                                   std::to_string(entries[i].frame()) + " does not follow " +
                                   std::to_string(entries[i - 1].frame()));
+  return prefix;
 }
 
 void validateEntry(const std::string& topic_name, const msg::GroupFrameEntry& entry) {
@@ -481,15 +490,10 @@ void validateEntry(const std::string& topic_name, const msg::GroupFrameEntry& en
 void validate(const msg::GroupFrame& message) {
   const std::string topic_name = groupTopic(message.group(), topic::groupFrames);
   const auto& entries = message.frames();
-  const std::string prefix =
-      topic_name + (entries.empty() ? std::string() : " frame " + std::to_string(entries.front().frame())) + ": ";
-  checkStream(prefix, message.stream());
-  if (message.group().empty()) throw std::invalid_argument(prefix + "group is empty");
-  checkName(prefix, "group", message.group());
+  const std::string prefix = checkBatchHeader(message, topic_name);
   if (message.end_of_stream() && !entries.empty())
     throw std::invalid_argument(prefix + "end_of_stream with " + std::to_string(entries.size()) +
                                 " frames (an end of stream holds none)");
-  checkBatchFrames(prefix, entries);
   std::size_t detections = 0;
   for (const msg::GroupFrameEntry& e : entries) detections += e.detections().size();
   if (detections > kMaxDetections)
@@ -545,14 +549,8 @@ msg::GroupTracks toGroupTracksMessage(const std::vector<TrackReport>& reports, c
 }
 
 void validateBatch(const msg::GroupTracks& message) {
-  const std::string topic_name = groupTopic(message.group(), topic::groupTracks);
   const auto& entries = message.frames();
-  const std::string prefix =
-      topic_name + (entries.empty() ? std::string() : " frame " + std::to_string(entries.front().frame())) + ": ";
-  checkStream(prefix, message.stream());
-  if (message.group().empty()) throw std::invalid_argument(prefix + "group is empty");
-  checkName(prefix, "group", message.group());
-  checkBatchFrames(prefix, entries);
+  const std::string prefix = checkBatchHeader(message, groupTopic(message.group(), topic::groupTracks));
   std::size_t tracks = 0;
   for (const msg::GroupTracksEntry& e : entries) tracks += e.tracks().size();
   if (tracks > kMaxTracks)
