@@ -6,8 +6,10 @@
 namespace cort {
 
 namespace {
-// About 20-50 us of polling before a worker blocks: covers the gap between two frames of a
-// 10-detection scene without burning a core when the tracker is idle.
+// Polling before a worker blocks: covers the gap between two frames of a 10-detection scene
+// without burning a core when the tracker is idle. A pause instruction takes about 10 cycles on
+// older x86 cores and over 100 on recent ones: on this project's 2-core machines the 20,000
+// measured about 350 us.
 constexpr int kSpinIterations = 20000;
 
 inline void cpuRelax() {
