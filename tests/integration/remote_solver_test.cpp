@@ -291,8 +291,9 @@ TEST(Pipeline, KillingARemoteSolverWithFramesInFlightLosesNoFrame) {
   // TrackerPipeline.ARemoteThatFailsWithFramesInFlightLosesNoFrame fails over with frames in flight
   // deterministically.
   EXPECT_LE(count(tracked, "failover_in_flight"), 31u) << log;
-  if (count(tracked, "failover_in_flight") > 0)
+  if (count(tracked, "failover_in_flight") > 0) {
     EXPECT_NE(log.find("later frames in flight are solved here too, in order"), std::string::npos) << log;
+  }
   const auto recorded = readStats(dir / "record.json");
   EXPECT_EQ(count(recorded, "frames"), seq.frames.size()) << record.log();
   EXPECT_EQ(count(recorded, "missing_frames"), 0u) << record.log();

@@ -199,14 +199,18 @@ void ClassSolver::bridgeGap(std::int64_t number) {
             [](const TrackReport& a, const TrackReport& b) { return a.id < b.id; });
 }
 
-template <typename Body>
-void ClassSolver::forEachChunk(int count, int min_chunk, const Body& body) {
+int ClassSolver::chunkCount(int count, int min_chunk) const {
   // Only when another thread is idle: while every thread steps a group of its own, a batch
   // would only add its hand-off (and a wait whenever a preempted thread holds one of its tasks).
   const int threads = executor_ != nullptr ? executor_->threads() : 1;
-  const int chunks = threads > 1 && count >= 2 * min_chunk && executor_->hasIdleThread()
-                         ? std::clamp(count / min_chunk, 1, 4 * threads)
-                         : 1;
+  return threads > 1 && count >= 2 * min_chunk && executor_->hasIdleThread()
+             ? std::clamp(count / min_chunk, 1, 4 * threads)
+             : 1;
+}
+
+template <typename Body>
+void ClassSolver::forEachChunk(int count, int min_chunk, const Body& body) {
+  const int chunks = chunkCount(count, min_chunk);
   if (chunks <= 1) {
     if (count > 0) body(0, count);
     return;
@@ -343,10 +347,7 @@ void ClassSolver::matchAppearance(const Frame& frame, const std::vector<int>& de
 
 template <typename Candidates, typename Cost>
 void ClassSolver::gatherPairs(int rows, double max_cost, const Candidates& candidates, const Cost& cost) {
-  const int threads = executor_ != nullptr ? executor_->threads() : 1;
-  const int chunks = threads > 1 && rows >= 2 * kMinRowsPerChunk && executor_->hasIdleThread()
-                         ? std::clamp(rows / kMinRowsPerChunk, 1, 4 * threads)
-                         : 1;
+  const int chunks = chunkCount(rows, kMinRowsPerChunk);
   if (chunk_pairs_.size() < static_cast<std::size_t>(chunks)) chunk_pairs_.resize(static_cast<std::size_t>(chunks));
   const auto gather = [&](int chunk) {
     // Per thread: chunks run on any pool thread.

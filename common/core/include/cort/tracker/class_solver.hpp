@@ -74,9 +74,12 @@ class ClassSolver final : public GroupSolver {
   // The two halves of step(): checks, gap, predict and stage 1; then stage 2, recovery, lifecycle.
   void beginFrame(const Frame& frame, const std::vector<int>& detections);
   void endFrame(const Frame& frame);
-  // Runs body(begin, end) over [0, count) in chunks of at least min_chunk items: as tasks on the
-  // executor when there are two or more chunks and threads, else all on this thread. Each item
-  // must write only its own state, so the chunking changes nothing.
+  // How many work items `count` items make, each at least min_chunk of them: 1 (all on this
+  // thread) unless the executor has another thread, and one is idle.
+  int chunkCount(int count, int min_chunk) const;
+  // Runs body(begin, end) over [0, count) in chunkCount() chunks: as tasks on the executor when
+  // there are two or more, else all on this thread. Each item must write only its own state, so
+  // the chunking changes nothing.
   template <typename Body>
   void forEachChunk(int count, int min_chunk, const Body& body);
   void predict();

@@ -75,15 +75,19 @@ std::uint32_t preallocatedPayload(std::uint32_t generated) {
 }
 // The sample's own fields (keys and names at their bounds) take less than this.
 inline constexpr std::size_t kBatchHeaderBytes = 512;
-template <>
-inline std::uint32_t preallocatedPayload<msg::GroupFrame>(std::uint32_t generated) {
-  const std::size_t one = 4 + kBatchHeaderBytes + msg::GroupFrameEntry::getMaxCdrSerializedSize(0);
+// A batch of one Entry: its header, the sequence length and the entry at fastddsgen's count.
+template <class Entry>
+std::uint32_t oneEntryBatchPayload(std::uint32_t generated) {
+  const std::size_t one = 4 + kBatchHeaderBytes + Entry::getMaxCdrSerializedSize(0);
   return one < generated ? static_cast<std::uint32_t>(one) : generated;
 }
 template <>
+inline std::uint32_t preallocatedPayload<msg::GroupFrame>(std::uint32_t generated) {
+  return oneEntryBatchPayload<msg::GroupFrameEntry>(generated);
+}
+template <>
 inline std::uint32_t preallocatedPayload<msg::GroupTracks>(std::uint32_t generated) {
-  const std::size_t one = 4 + kBatchHeaderBytes + msg::GroupTracksEntry::getMaxCdrSerializedSize(0);
-  return one < generated ? static_cast<std::uint32_t>(one) : generated;
+  return oneEntryBatchPayload<msg::GroupTracksEntry>(generated);
 }
 
 }  // namespace detail
