@@ -1,11 +1,14 @@
 #include "cort/tracker/tracker.hpp"
 
+#include <algorithm>
+#include <memory>
 #include <set>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
 
 #include "cort/synth/synthetic_scene.hpp"
+#include "cort/tracker/class_solver.hpp"
 #include "busy_scene.hpp"
 
 namespace cort {
@@ -307,6 +310,58 @@ TEST(Tracker, ReplacingAGroupSolverEndsItsTracksAndGivesTheNewOnesNewIds) {
   }
   EXPECT_EQ(ended, cars) << "every Car track of the old solver is reported Deleted, once";
   for (const TrackReport& t : tracker.step(scene.detections.frames[31]).tracks) EXPECT_EQ(cars.count(t.id), 0u);
+}
+
+// A group solver that breaks the ascending-local-id rule, as a buggy remote backend might: it
+// reports its ClassSolver's tracks from right to left (by box), an order that changes as the
+// objects cross.
+class ShuffledReports final : public GroupSolver {
+ public:
+  explicit ShuffledReports(std::unique_ptr<ClassSolver> solver) : solver_(std::move(solver)) {}
+  const std::vector<TrackReport>& step(const Frame& frame, const std::vector<int>& detections) override {
+    reports_ = solver_->step(frame, detections);
+    std::sort(reports_.begin(), reports_.end(), [](const TrackReport& a, const TrackReport& b) {
+      return a.box.x1 > b.box.x1 || (a.box.x1 == b.box.x1 && a.id < b.id);
+    });
+    return reports_;
+  }
+  std::size_t trackCount() const override { return solver_->trackCount(); }
+  const StageTimings& timings() const override { return solver_->timings(); }
+
+ private:
+  std::unique_ptr<ClassSolver> solver_;
+  std::vector<TrackReport> reports_;
+};
+
+TEST(Tracker, TracksComeSortedByIdWhateverOrderAGroupReportsIn) {
+  // The merge of the groups' reports relies on each group's run being sorted already; a run
+  // that is not must still give the frame's tracks in ascending id, none lost or repeated.
+  const auto scene = busyScene(13, 40);
+  TrackerConfig c = baseConfig();
+  c.lifecycle.in_patience = 0;
+  Tracker plain(c), shuffled(c);
+  shuffled.replaceGroupSolver(0, std::make_unique<ShuffledReports>(shuffled.makeLocalSolver(0)));
+  std::size_t merged_groups = 0;
+  for (const Frame& f : scene.detections.frames) {
+    const std::vector<TrackReport> expected = plain.step(f).tracks;
+    const std::vector<TrackReport>& got = shuffled.step(f).tracks;
+    ASSERT_TRUE(std::is_sorted(expected.begin(), expected.end(),
+                               [](const TrackReport& a, const TrackReport& b) { return a.id < b.id; }))
+        << "frame " << f.number;
+    ASSERT_TRUE(std::is_sorted(got.begin(), got.end(),
+                               [](const TrackReport& a, const TrackReport& b) { return a.id < b.id; }))
+        << "frame " << f.number;
+    ASSERT_EQ(got.size(), expected.size()) << "frame " << f.number;
+    std::set<std::uint64_t> ids;
+    std::set<ClassId> classes;
+    for (const TrackReport& t : got) {
+      ids.insert(t.id);
+      classes.insert(t.class_id);
+    }
+    EXPECT_EQ(ids.size(), got.size()) << "frame " << f.number << ": an id repeated";
+    if (classes.size() > 1) ++merged_groups;
+  }
+  EXPECT_GT(merged_groups, 10u) << "the scene must give frames with tracks of several groups to merge";
 }
 
 }  // namespace

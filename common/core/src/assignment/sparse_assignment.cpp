@@ -185,13 +185,17 @@ Assignment ComponentAssignment::solve(const std::vector<GatedPair>& pairs, int r
     const int a = find(p.row), b = find(rows + p.col);
     if (a != b) parent_[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
   }
+  // Every parent is a lower node, so one pass in node order points each node at its root: the
+  // lookups below are then one load each instead of a walk up the tree.
+  for (std::size_t i = 0; i < R + C; ++i) parent_[i] = parent_[static_cast<std::size_t>(parent_[i])];
+  const auto root = [&](int node) { return parent_[static_cast<std::size_t>(node)]; };
 
   // Number the components by first appearance in `pairs`, which is by lowest row.
   component_of_root_.assign(R + C, -1);
   component_of_pair_.resize(pairs.size());
   int n = 0;
   for (std::size_t e = 0; e < pairs.size(); ++e) {
-    int& k = component_of_root_[static_cast<std::size_t>(find(pairs[e].row))];
+    int& k = component_of_root_[static_cast<std::size_t>(root(pairs[e].row))];
     if (k < 0) k = n++;
     component_of_pair_[e] = k;
   }
@@ -201,11 +205,11 @@ Assignment ComponentAssignment::solve(const std::vector<GatedPair>& pairs, int r
   component_cols_.assign(N + 1, 0);
   component_pairs_.assign(N + 1, 0);
   for (std::size_t i = 0; i < R; ++i) {
-    const int k = component_of_root_[static_cast<std::size_t>(find(static_cast<int>(i)))];
+    const int k = component_of_root_[static_cast<std::size_t>(root(static_cast<int>(i)))];
     if (k >= 0) ++component_rows_[static_cast<std::size_t>(k) + 1];
   }
   for (std::size_t j = 0; j < C; ++j) {
-    const int k = component_of_root_[static_cast<std::size_t>(find(rows + static_cast<int>(j)))];
+    const int k = component_of_root_[static_cast<std::size_t>(root(rows + static_cast<int>(j)))];
     if (k >= 0) ++component_cols_[static_cast<std::size_t>(k) + 1];
   }
   for (int k : component_of_pair_) ++component_pairs_[static_cast<std::size_t>(k) + 1];
@@ -223,7 +227,7 @@ Assignment ComponentAssignment::solve(const std::vector<GatedPair>& pairs, int r
     std::vector<int>& fill = match_count_;  // scratch until the components are solved
     fill.assign(component_rows_.begin(), component_rows_.end() - 1);
     for (std::size_t i = 0; i < R; ++i) {
-      const int k = component_of_root_[static_cast<std::size_t>(find(static_cast<int>(i)))];
+      const int k = component_of_root_[static_cast<std::size_t>(root(static_cast<int>(i)))];
       if (k < 0) continue;
       const int at = fill[static_cast<std::size_t>(k)]++;
       rows_[static_cast<std::size_t>(at)] = static_cast<int>(i);
@@ -231,7 +235,7 @@ Assignment ComponentAssignment::solve(const std::vector<GatedPair>& pairs, int r
     }
     fill.assign(component_cols_.begin(), component_cols_.end() - 1);
     for (std::size_t j = 0; j < C; ++j) {
-      const int k = component_of_root_[static_cast<std::size_t>(find(rows + static_cast<int>(j)))];
+      const int k = component_of_root_[static_cast<std::size_t>(root(rows + static_cast<int>(j)))];
       if (k < 0) continue;
       const int at = fill[static_cast<std::size_t>(k)]++;
       cols_[static_cast<std::size_t>(at)] = static_cast<int>(j);

@@ -31,6 +31,49 @@ bool allFinite(const EmbeddingMatrix& m, Eigen::Index first_row, Eigen::Index ro
 }
 bool allFinite(const EmbeddingMatrix& m) { return allFinite(m, 0, m.rows()); }
 
+// Sorts `tracks` by id. They come as runs (ending at `run_ends`, ascending), each normally
+// sorted already: a group reports its tracks in local id order, which is the order their global
+// ids were handed out in. Sorted runs are merged in one pass (a sort was 2% of a 3 x 300 frame,
+// all of it on one thread); a run out of order (a remote backend's, say) falls back to the sort.
+void sortById(std::vector<TrackReport>& tracks, const std::vector<std::size_t>& run_ends,
+              std::vector<TrackReport>& merged, std::vector<std::pair<std::uint64_t, std::size_t>>& heads) {
+  const auto by_id = [](const TrackReport& a, const TrackReport& b) { return a.id < b.id; };
+  std::size_t begin = 0;
+  for (const std::size_t end : run_ends) {
+    if (!std::is_sorted(tracks.begin() + static_cast<std::ptrdiff_t>(begin),
+                        tracks.begin() + static_cast<std::ptrdiff_t>(end), by_id)) {
+      std::sort(tracks.begin(), tracks.end(), by_id);
+      return;
+    }
+    begin = end;
+  }
+  // A min-heap of the runs' next ids: (id, position); a run's end is the next run's start.
+  heads.clear();
+  begin = 0;
+  for (const std::size_t end : run_ends) {
+    if (end > begin) heads.emplace_back(tracks[begin].id, begin);
+    begin = end;
+  }
+  if (heads.size() <= 1) return;
+  const auto later = [](const auto& a, const auto& b) { return a.first > b.first; };
+  std::make_heap(heads.begin(), heads.end(), later);
+  merged.clear();
+  merged.reserve(tracks.size());
+  while (!heads.empty()) {
+    std::pop_heap(heads.begin(), heads.end(), later);
+    const std::size_t at = heads.back().second;
+    merged.push_back(tracks[at]);
+    const std::size_t end = *std::upper_bound(run_ends.begin(), run_ends.end(), at);
+    if (at + 1 < end) {
+      heads.back() = {tracks[at + 1].id, at + 1};
+      std::push_heap(heads.begin(), heads.end(), later);
+    } else {
+      heads.pop_back();
+    }
+  }
+  tracks.swap(merged);
+}
+
 // From this many values on, the check is split in row ranges on the executor. It is then also
 // the frame's first batch: a worker asleep since the last frame wakes (tens of microseconds on a
 // virtual machine) while this thread checks, instead of after the groups are handed out.
@@ -378,9 +421,11 @@ void Tracker::finish(const Frame& frame, const std::vector<std::vector<int>>& de
   result_.tracks.clear();
   result_.timings = StageTimings{};
 
+  run_ends_.clear();
   for (std::size_t g = 0; g < removed_pending_.size(); ++g) {
     if (!removed_pending_[g]) continue;
     retire(g, removed_[g]);
+    run_ends_.push_back(result_.tracks.size());
     removed_[g].clear();
     removed_pending_[g] = 0;
   }
@@ -424,7 +469,10 @@ void Tracker::finish(const Frame& frame, const std::vector<std::vector<int>>& de
   for (int a : active) {
     const auto g = static_cast<std::size_t>(a);
     result_.timings += solvers_[g]->timings();
-    if (const std::vector<TrackReport>* ended = solvers_[g]->replaced()) retire(g, *ended);
+    if (const std::vector<TrackReport>* ended = solvers_[g]->replaced()) {
+      retire(g, *ended);
+      run_ends_.push_back(result_.tracks.size());
+    }
     ids_scratch_.clear();
     const std::vector<TrackReport>& reports = *reports_[g];
     const std::vector<std::uint64_t>& known = known_ids_[g];  // global ids start at 1
@@ -436,9 +484,9 @@ void Tracker::finish(const Frame& frame, const std::vector<std::vector<int>>& de
       result_.tracks.push_back(r);
     }
     ids_[g].swap(ids_scratch_);
+    run_ends_.push_back(result_.tracks.size());
   }
-  std::sort(result_.tracks.begin(), result_.tracks.end(),
-            [](const TrackReport& a, const TrackReport& b) { return a.id < b.id; });
+  sortById(result_.tracks, run_ends_, merged_, heads_);
 }
 
 }  // namespace cort

@@ -199,6 +199,10 @@ class Tracker {
   // finish(): per group, the global id of each of its last reports that had one (0: a new track),
   // looked up by the group's task on its own thread.
   std::vector<std::vector<std::uint64_t>> known_ids_;
+  // finish(): where each run of result_.tracks ends, and the scratch of their merge by id.
+  std::vector<std::size_t> run_ends_;
+  std::vector<TrackReport> merged_;
+  std::vector<std::pair<std::uint64_t, std::size_t>> heads_;
 };
 
 }  // namespace cort
