@@ -19,7 +19,9 @@ FIGURE (any of them, or all):
   objects      per-frame time of 10,000 objects (20 classes x 500, 128-d embeddings) on a
                15360x8640 image, where boxes overlap few others, on 1 and 2 threads
   overlap      the same scene on a 1242x375 image, where nearly every box overlaps many
-  threads      3 classes x 300 objects (1242x375, 128-d), 2 threads over 1
+  threads      3 classes x 300 objects (1242x375, 128-d), 2 threads over 1; beside it, as the
+               machine's ceiling for this work, two 1-thread cort-track processes at once over
+               one alone (2 x its time over theirs: 2.0 when the cores do not slow each other)
   rss-track    cort-track's peak memory (max RSS) tracking 100,000 and 1,000,000 frames of the
                3-class demo mix (4 cars, 3 pedestrians, 2 cyclists; no embeddings)
   rss-replay   cort-replay's peak memory publishing the same 1,000,000 frames as fast as it can
@@ -131,7 +133,11 @@ for figure in "${figures[@]}"; do
     threads)
       dir="$(scene three-by-300 --classes Car,Pedestrian,Cyclist --objects 300,300,300 --frames 200 \
              --embedding-dim 128)"
-      for t in 1 2; do timed threads "t$t" "$dir" "$t"; done ;;
+      for t in 1 2; do timed threads "t$t" "$dir" "$t"; done
+      # The ceiling: the same 1-thread run twice at once, as separate processes (no hand-offs).
+      timed threads-pair a "$dir" 1 & pair_a=$!
+      timed threads-pair b "$dir" 1 & pair_b=$!
+      wait "$pair_a" && wait "$pair_b" || { echo "bench-scale: the paired 1-thread runs failed" >&2; exit 1; } ;;
     rss-track)
       for n in 100000 1000000; do
         dir="$(long_scene "$n")"
@@ -150,9 +156,13 @@ rows = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
 json.dump({"version": sys.argv[4], "results": rows}, open(sys.argv[2], "w"), indent=1)
 with open(sys.argv[3], "w") as md:
     md.write(f"# bench-scale ({sys.argv[4]})\n\n| figure | run | value |\n|---|---|---|\n")
-    by = {}
+    by, pair = {}, []
     for r in rows:
-        if "us_per_frame" in r:
+        if r["figure"].endswith("-pair"):
+            pair.append(r["us_per_frame"])
+            md.write(f"| {r['figure']} | 1 thread, process {r['label']} of 2 at once | "
+                     f"{r['us_per_frame'] / 1000:.2f} ms per frame |\n")
+        elif "us_per_frame" in r:
             md.write(f"| {r['figure']} | {r['threads']} thread(s) | {r['us_per_frame'] / 1000:.2f} ms per frame "
                      f"({r['match_us_per_frame'] / 1000:.2f} ms matching) |\n")
             by.setdefault(r["figure"], {})[r["threads"]] = r["us_per_frame"]
@@ -161,5 +171,7 @@ with open(sys.argv[3], "w") as md:
     for f, t in by.items():
         if 1 in t and 2 in t:
             md.write(f"| {f} | 2 threads over 1 | {t[1] / t[2]:.2f}x |\n")
+            if f == "threads" and len(pair) == 2:
+                md.write(f"| {f} | 2 processes over 1 (the ceiling) | {2 * t[1] / (sum(pair) / 2):.2f}x |\n")
 print(open(sys.argv[3]).read())
 EOF
