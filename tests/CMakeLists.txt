@@ -259,6 +259,16 @@ if(TARGET cort_dds)
       CORT_PING_BIN="$<TARGET_FILE:cort-ping>")
     add_dependencies(${test} cort-ping cort-track-subscriber cort-replay cort-record cort-tracker cort-solver cort-track cort-synth)
   endforeach()
+  # cort-tracker --spawn-solvers: its own cort-solver processes, restarted, stopped, and nothing
+  # left after a stopped or killed tracker (spawned_solvers_test, domains 40, 41, 43, 44).
+  cort_add_test(spawned_solvers_test integration/spawned_solvers_test.cpp)
+  target_link_libraries(spawned_solvers_test PRIVATE cort_dds)
+  target_compile_definitions(spawned_solvers_test PRIVATE
+    CORT_REPLAY_BIN="$<TARGET_FILE:cort-replay>"
+    CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"
+    CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
+    CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>")
+  add_dependencies(spawned_solvers_test cort-replay cort-record cort-tracker cort-solver cort-track cort-synth)
   # cort-tracker (and cort-solvers) as child processes against this test process (domains 121-123,
   # 140, 141, 225).
   cort_add_test(tracker_service_test integration/tracker_service_test.cpp)

@@ -12,6 +12,7 @@ add_library(cort_dds
   src/tracker_configuration.cpp
   src/security_profile.cpp
   src/shm_permissions.cpp
+  src/stale_shared_memory.cpp
 )
 target_include_directories(cort_dds PUBLIC include)
 # cort_config: the configuration on cort/tracker_config is YAML (tracker_configuration.hpp).

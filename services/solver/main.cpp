@@ -1,8 +1,13 @@
 // cort-solver: solves one class group of cort-tracker's streams in its own process. The work is
 // SolverNode's (solver_node.hpp); main parses, builds, runs and prints. See README.md.
 
+#include <unistd.h>
+
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -16,6 +21,7 @@
 #include "cort/app/stream_limits.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/shutdown_signal.hpp"
+#include "cort/dds/stale_shared_memory.hpp"
 #include "cort/dds/tracker_configuration.hpp"
 #include "solver_node.hpp"
 
@@ -73,6 +79,23 @@ Exit status: 0 on success (also --help, --version), 1 on bad configuration (an u
 --group included), no configuration within --wait-config, or a DDS failure, 2 on bad
 command-line options.)";
 
+// cort-tracker --spawn-solvers's pid and the domain (set once, before any thread starts).
+pid_t g_spawned_by = 0;
+int g_domain = -1;
+
+// At exit, after Fast DDS has let go of everything: a killed tracker leaves its shared-memory
+// files behind, and keeps the ports it had open (this solver's own among them) from being
+// removed; the solvers it spawned, stopped by its death (their parent-death signal), remove
+// them. A live process's files are locked and stay.
+void cleanUpAfterAKilledTracker() {
+  if (getppid() == g_spawned_by) return;  // the tracker is alive: it stopped this solver
+  const cort::dds::StaleSharedMemory removed = cort::dds::removeStaleSharedMemory("/dev/shm", g_domain);
+  std::fprintf(stderr,
+               "cort-solver: the tracker that started this solver (pid %d) is gone; removed %zu stale shared-memory "
+               "segment(s) and %zu port(s)\n",
+               static_cast<int>(g_spawned_by), removed.segments, removed.ports);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -95,9 +118,21 @@ int main(int argc, char** argv) {
   app.get_option("--busy-poll")->description("Poll for frames instead of sleeping: lower latency, one core kept busy");
   app.get_option("--quiet")->description("No start-up line and no summary (errors still go to stderr)");
   app::addStreamLimitOptions(app, options.limits, "its solver is dropped");
+  pid_t spawned_by = 0;
+  app.add_option("--spawned-by", spawned_by,
+                 "Set by cort-tracker --spawn-solvers: its pid. SIGHUP (the tracker's death) stops the solver; if "
+                 "that tracker is gone when it stops, it removes the Fast DDS shared-memory files no live process holds")
+      ->type_name("PID")->check(CLI::Range(1, std::numeric_limits<int>::max()));
 
   return app::runMain(app, argc, argv, [&] {
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
+    if (spawned_by > 0) {
+      g_spawned_by = spawned_by;
+      g_domain = options.domain;
+      // Registered before Fast DDS is first used: its own static objects, which release this
+      // process's ports, are destroyed before this runs.
+      std::atexit(cleanUpAfterAKilledTracker);
+    }
     options.security = common.security;
     const bool own = !common.config.empty() || !common.overrides.empty() || !common.groups.empty() || !common.mode.empty();
     if (own) {
@@ -116,10 +151,18 @@ int main(int argc, char** argv) {
     options.progress = !common.quiet;
     app::StatsFile stats(common.stats_path, "cort-solver");
     cort::dds::installShutdownHandlers();
+    if (spawned_by > 0) {
+      // The tracker's death reaches this process as SIGHUP (its parent-death signal), maybe twice.
+      cort::dds::installHangupHandler();
+      if (getppid() != spawned_by) cort::dds::requestShutdown();  // it died before the handler was there
+    }
 
-    service::SolverNode node(std::move(options));
-    node.run();
-    const service::SolverSummary& s = node.summary();
+    service::SolverSummary s;
+    {
+      service::SolverNode node(std::move(options));
+      node.run();
+      s = node.summary();
+    }  // the participant is gone, and this process's shared-memory files with it
     if (!common.quiet)
       std::cerr << "cort-solver: solved " << s.solved << " frames, skipped " << s.invalid << " invalid\n";
     stats.write(service::toJson(s));

@@ -299,8 +299,12 @@ DdsGroupSolver::DdsGroupSolver(GroupLink& link, std::string stream, std::uint32_
 }
 
 void DdsGroupSolver::fail(const std::string& reason) {
-  generation_at_failure_ = link_.generation();
-  writer_generation_at_failure_ = link_.writerGeneration();
+  // The generation that failed is the one that answered last: a solver restarted before this
+  // failure was noticed (cort-tracker --spawn-solvers restarts one within a second) is already
+  // newer and gets the group back. Before any answer, the generation seen now.
+  generation_at_failure_ = answered_ ? answered_generation_ : link_.generation();
+  writer_generation_at_failure_ = answered_ ? answered_writer_generation_ : link_.writerGeneration();
+  answered_ = false;
   back_since_.reset();
   throw SolverUnavailable(reason);
 }
@@ -386,6 +390,11 @@ const std::vector<TrackReport>& DdsGroupSolver::step(const Frame& frame, const s
     failStep(std::string("invalid answer: ") + e.what());
   }
   // Only a valid answer replaces the last one (a failure leaves it for the FailoverSolver).
+  if (!answered_) {  // once per solver that answers, not per frame
+    answered_ = true;
+    answered_generation_ = link_.generation();
+    answered_writer_generation_ = link_.writerGeneration();
+  }
   reports_ = std::move(checked);
   timings_ = timings;
   live_ = 0;

@@ -229,6 +229,9 @@ class DdsGroupSolver final : public RemoteGroupSolver {
   std::string send_failure_;            // not empty: a batch could not be sent (its frames are in in_flight_)
   std::int32_t generation_at_failure_ = 0;
   std::int32_t writer_generation_at_failure_ = 0;
+  // The generations matched when the solver that answers now gave its first answer.
+  bool answered_ = false;
+  std::int32_t answered_generation_ = 0, answered_writer_generation_ = 0;
   std::optional<std::chrono::steady_clock::time_point> back_since_;  // when a new solver was first seen
   std::vector<TrackReport> reports_;  // the last valid answer
   std::size_t live_ = 0;

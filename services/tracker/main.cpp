@@ -5,6 +5,9 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -22,6 +25,7 @@
 #include "cort/dds/qos.hpp"
 #include "cort/dds/shutdown_signal.hpp"
 #include "cort/tracker/tracker.hpp"
+#include "solver_processes.hpp"
 #include "tracker_node.hpp"
 #include "tracker_summary_report.hpp"
 
@@ -122,6 +126,17 @@ configuration's fingerprint (cort-solver run with a different -c or --set) is ne
 error line names it and both fingerprints, and its group is solved here. Start cort-solver
 without -c to adopt this tracker's configuration.
 
+Spawned solvers (--spawn-solvers, with --remote-groups): the tracker starts one cort-solver per
+remote group itself (--solver-program, default the cort-solver beside cort-tracker, else on
+PATH), on its domain and security profile and with its configuration (the solvers adopt it),
+each pinned to a core of --solver-cores when given. One that dies is restarted (after 0.5 s,
+doubling up to 30 s while it keeps dying within 10 s of its start); meanwhile its group fails over
+here and is handed back once the new process announces itself, as above. At exit the tracker
+stops them (SIGTERM; SIGKILL after 3 s). Should the tracker itself be killed, the kernel sends
+each solver SIGHUP (their parent-death signal), and they stop and remove the shared-memory files the
+killed tracker left in /dev/shm: no process and no file outlives it. --stats has
+solver_restarts.
+
 Start-up order: remote solvers (--wait-solvers), then --wait-subscribers cort/tracks readers
 (e.g. the recorder), and only then the input readers. A cort-replay that waits for its
 subscribers therefore starts once the whole chain listens, and no frame's tracks are lost.
@@ -192,7 +207,8 @@ void describe(const service::TrackerNode& node, const app::EffectiveConfig& effe
 // cort-tracker's own options: those that fill TrackerNodeOptions directly, and those kept here
 // in command-line units (milliseconds, seconds, names) until apply().
 struct TrackerCli {
-  std::string reliability = "reliable", remote_groups;
+  std::string reliability = "reliable", remote_groups, solver_cores, solver_program;
+  bool spawn_solvers = false;
   int join_wait_ms = 20, solver_timeout_ms = 500, reid_wait_ms = 50;
   std::int64_t max_frame_gap = 1000;
   double wait_solvers = 10.0, wait_timeout = 10.0;
@@ -215,6 +231,15 @@ struct TrackerCli {
         ->type_name("S")->capture_default_str()->check(app::seconds());
     app.add_option("--remote-groups", remote_groups,
                    "Class groups solved by cort-solver processes: all or NAME,NAME (default: none, all local)");
+    auto* spawn = app.add_flag("--spawn-solvers", spawn_solvers,
+                               "Start one cort-solver process per --remote-groups group, restart one that dies, stop "
+                               "them at exit");
+    app.add_option("--solver-cores", solver_cores,
+                   "With --spawn-solvers: pin the k-th group's solver to the k-th core of LIST (cycling), e.g. 1 or 0,1")
+        ->type_name("LIST")->needs(spawn);
+    app.add_option("--solver-program", solver_program,
+                   "With --spawn-solvers: the cort-solver to run (default: the one beside cort-tracker, else on PATH)")
+        ->type_name("PATH")->needs(spawn);
     app.add_option("--solver-timeout-ms", solver_timeout_ms, "Longest wait for a remote solver's answer before failover")
         ->capture_default_str()->check(CLI::Range(1, 600000));
     app.add_option("--pipeline-depth", options.pipeline_depth,
@@ -247,6 +272,39 @@ struct TrackerCli {
     options.wait_solvers = app::toMilliseconds(wait_solvers);
     options.wait_subscribers_timeout = app::toMilliseconds(wait_timeout);
     options.max_frame_gap = max_frame_gap;
+    if (spawn_solvers && options.remote_groups.empty())
+      throw app::UsageError("--spawn-solvers needs --remote-groups (the groups whose solvers it starts)");
+  }
+
+  // --spawn-solvers: the processes for the node's remote groups, on its domain and security.
+  service::SolverProcessOptions solverProcesses(const service::TrackerNode& node) const {
+    service::SolverProcessOptions p;
+    p.program = solver_program.empty() ? besideThisProgram("cort-solver") : solver_program;
+    p.groups = node.remoteGroups();
+    for (const std::string& core : app::splitList(solver_cores)) {
+      try {
+        std::size_t used = 0;
+        p.cores.push_back(std::stoi(core, &used));
+        if (used != core.size()) throw std::invalid_argument(core);
+      } catch (const std::exception&) {
+        throw app::UsageError("--solver-cores: '" + core + "' is not a core number (LIST: e.g. 1 or 0,1)");
+      }
+    }
+    p.domain = node.domainId();
+    p.security = node.securityProfile();  // --security, or CORT_SECURITY (which the children inherit too)
+    return p;
+  }
+
+  // `name` in this executable's directory when it is there (an installed tree), else `name`
+  // alone, looked up on PATH.
+  static std::string besideThisProgram(const std::string& name) {
+    std::error_code error;
+    const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
+    if (!error) {
+      const std::filesystem::path beside = self.parent_path() / name;
+      if (std::filesystem::exists(beside, error)) return beside.string();
+    }
+    return name;
   }
 };
 
@@ -278,10 +336,19 @@ int main(int argc, char** argv) {
     cort::dds::installShutdownHandlers();
     service::TrackerNode node(options);
     if (!common.quiet) describe(node, config, options, cli.reliability);
+    std::unique_ptr<service::SolverProcesses> spawned;
+    if (cli.spawn_solvers)
+      spawned = std::make_unique<service::SolverProcesses>(cli.solverProcesses(node), std::cerr);
     node.run();
+    if (spawned) spawned->stop();
     const service::TrackerNodeSummary s = node.summary();
     if (!common.quiet) service::printSummary(s, !options.remote_groups.empty(), stdout);
-    stats.write(service::toJson(s));
+    nlohmann::json j = service::toJson(s);
+    if (spawned) {
+      j["solver_restarts"] = spawned->restarts();
+      if (!common.quiet) std::printf("spawned solvers restarted %llu time(s)\n", static_cast<unsigned long long>(spawned->restarts()));
+    }
+    stats.write(j);
     return 0;
   });
 }

@@ -17,7 +17,11 @@ extern "C" void onShutdownSignal(int signal) {
     std::raise(signal);
   }
 }
+// Every time, and never "now": see installHangupHandler().
+extern "C" void onHangupSignal(int) { g_shutdown.store(true); }
 }  // namespace
+
+void installHangupHandler() { std::signal(SIGHUP, onHangupSignal); }
 
 void installShutdownHandlers() {
   std::signal(SIGINT, onShutdownSignal);

@@ -9,6 +9,12 @@ namespace cort::dds {
 // a second one terminates the process at once, so a stuck process can still be stopped.
 void installShutdownHandlers();
 
+// SIGHUP turns into the same flag, every time, never terminating at once: a process whose parent
+// set SIGHUP as its parent-death signal (cort-tracker's spawned cort-solvers) may get it more
+// than once, since the kernel sends it again each time the orphan is handed to another of the
+// dying parent's threads.
+void installHangupHandler();
+
 bool shutdownRequested();
 
 // For tests and for tools that stop themselves (e.g. after --count messages).
