@@ -244,10 +244,11 @@ if(TARGET cort_dds)
   # cort-record against this test process (domains 111-113), the example subscriber (118) and
   # cort-ping (125) in replay_record_test; the whole replay -> tracker -> record pipeline (114,
   # 115, 120, 126, 127) in pipeline_test; with remote cort-solvers (116, 117, 119) in
-  # remote_solver_test.
+  # remote_solver_test; cort-tracker --spawn-solvers, its solvers restarted, stopped, and nothing
+  # left after a stopped or killed tracker (40, 41, 43, 44) in spawned_solvers_test.
   # The configuration carried by the pipeline (cort/tracker_config): recorder, solvers and class
   # tables in pipeline_config_test (domains 180-185, 188, 200) and class_table_test (186, 187).
-  foreach(test replay_record_test pipeline_test remote_solver_test pipeline_config_test class_table_test)
+  foreach(test replay_record_test pipeline_test remote_solver_test spawned_solvers_test pipeline_config_test class_table_test)
     cort_add_test(${test} integration/${test}.cpp)
     target_link_libraries(${test} PRIVATE cort_dds)
     target_compile_definitions(${test} PRIVATE
@@ -259,16 +260,6 @@ if(TARGET cort_dds)
       CORT_PING_BIN="$<TARGET_FILE:cort-ping>")
     add_dependencies(${test} cort-ping cort-track-subscriber cort-replay cort-record cort-tracker cort-solver cort-track cort-synth)
   endforeach()
-  # cort-tracker --spawn-solvers: its own cort-solver processes, restarted, stopped, and nothing
-  # left after a stopped or killed tracker (spawned_solvers_test, domains 40, 41, 43, 44).
-  cort_add_test(spawned_solvers_test integration/spawned_solvers_test.cpp)
-  target_link_libraries(spawned_solvers_test PRIVATE cort_dds)
-  target_compile_definitions(spawned_solvers_test PRIVATE
-    CORT_REPLAY_BIN="$<TARGET_FILE:cort-replay>"
-    CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"
-    CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
-    CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>")
-  add_dependencies(spawned_solvers_test cort-replay cort-record cort-tracker cort-solver cort-track cort-synth)
   # cort-tracker (and cort-solvers) as child processes against this test process (domains 121-123,
   # 140, 141, 225).
   cort_add_test(tracker_service_test integration/tracker_service_test.cpp)

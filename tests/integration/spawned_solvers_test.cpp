@@ -143,6 +143,35 @@ bool allStopped(const std::vector<pid_t>& pids, std::chrono::milliseconds timeou
   }
 }
 
+// cort-record, a spawning cort-tracker (with `options`) and cort-replay of the scene in `dir` at
+// `pace`, on `domain`, started in that order.
+struct SpawnedPipeline {
+  SpawnedPipeline(const fs::path& dir, const std::string& frames, int domain, const std::string& options)
+      : dir(dir),
+        domain(domain),
+        record(recorder(dir / "out", frames, domain), dir / "record.log"),
+        tracker(spawningTracker(options, frames, domain, dir / "tracker.json"), dir / "tracker.log") {}
+
+  // Starts the replay once the tracker has started its solvers, and returns once the recorder has
+  // echoed frame `until`; `solvers` are then the solvers' pids.
+  ::testing::AssertionResult start(const std::string& pace, int until) {
+    if (!waitForLog(tracker, "started cort-solver for group Cyclist"))
+      return ::testing::AssertionFailure() << "no solvers started\n" << tracker.log();
+    replay = std::make_unique<Child>(replayer(sceneArgs(dir / "scene"), pace, domain), dir / "replay.log");
+    if (!waitForLog(record, "scene " + std::to_string(until) + " "))
+      return ::testing::AssertionFailure() << "frame " << until << " not recorded\n" << record.log() << tracker.log();
+    solvers = spawnedPids(tracker.log());
+    if (solvers.size() != 3) return ::testing::AssertionFailure() << "not 3 solvers\n" << tracker.log();
+    return ::testing::AssertionSuccess();
+  }
+
+  fs::path dir;
+  int domain;
+  Child record, tracker;
+  std::unique_ptr<Child> replay;
+  std::vector<pid_t> solvers;
+};
+
 class SpawnedSolvers : public ::testing::Test {
  protected:
   void SetUp() override { prctl(PR_SET_CHILD_SUBREAPER, 1); }
@@ -188,20 +217,16 @@ TEST_F(SpawnedSolvers, GiveCortTracksTracksAndStopWithTheTracker) {
   std::set<std::string> segments;
   std::vector<pid_t> solvers;
   {
-    Child record(recorder(dir / "out", frames, kDomain), dir / "record.log");
-    Child tracker(spawningTracker("--solver-cores 0 --lossless", frames, kDomain, dir / "tracker.json"), dir / "tracker.log");
-    ASSERT_TRUE(waitForLog(tracker, "started cort-solver for group Cyclist")) << tracker.log();
-    Child replay(replayer(scene, "--rate 100", kDomain), dir / "replay.log");
-    ASSERT_TRUE(waitForLog(record, "scene 20 ")) << record.log() << tracker.log();
-    solvers = spawnedPids(tracker.log());
-    for (pid_t p : solvers) addMappedSegments(p, segments);
-    addMappedSegments(tracker.pid(), segments);
-    ASSERT_EQ(replay.wait(60s), 0) << replay.log();
-    EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
-    EXPECT_EQ(record.wait(60s), 0) << record.log();
-    const std::string log = tracker.log();
+    SpawnedPipeline p(dir, frames, kDomain, "--solver-cores 0 --lossless");
+    ASSERT_TRUE(p.start("--rate 100", 20));
+    solvers = p.solvers;
+    for (pid_t pid : solvers) addMappedSegments(pid, segments);
+    addMappedSegments(p.tracker.pid(), segments);
+    ASSERT_EQ(p.replay->wait(60s), 0) << p.replay->log();
+    EXPECT_EQ(p.tracker.wait(60s), 0) << p.tracker.log();
+    EXPECT_EQ(p.record.wait(60s), 0) << p.record.log();
+    const std::string log = p.tracker.log();
     EXPECT_EQ(readFile(dir / "out" / "scene.txt"), readFile(dir / "track.txt")) << log;
-    ASSERT_EQ(solvers.size(), 3u) << log;
     EXPECT_NE(log.find("core 0)"), std::string::npos) << log;
     const auto stats = readStats(dir / "tracker.json");
     EXPECT_EQ(count(stats, "remote_frames"), 3 * seq.frames.size()) << log;
@@ -224,21 +249,17 @@ TEST_F(SpawnedSolvers, ADeadSolverIsRestartedAndGetsItsGroupBack) {
   const std::string scene = sceneArgs(dir / "scene");
   const std::string frames = std::to_string(seq.frames.size());
   std::set<std::string> segments;
-  Child record(recorder(dir / "out", frames, kDomain), dir / "record.log");
-  Child tracker(spawningTracker("--solver-timeout-ms 500", frames, kDomain, dir / "tracker.json"), dir / "tracker.log");
-  ASSERT_TRUE(waitForLog(tracker, "started cort-solver for group Cyclist")) << tracker.log();
   // 400 frames at 50 Hz: 8 s. The kill at frame 60; the restart comes 0.5 s later and the
   // hand-back about 1.5 s after the new solver matched.
-  Child replay(replayer(scene, "--rate 50", kDomain), dir / "replay.log");
-  ASSERT_TRUE(waitForLog(record, "scene 60 ")) << record.log() << tracker.log();
-  const std::vector<pid_t> first = spawnedPids(tracker.log());
-  ASSERT_EQ(first.size(), 3u) << tracker.log();
+  SpawnedPipeline p(dir, frames, kDomain, "--solver-timeout-ms 500");
+  ASSERT_TRUE(p.start("--rate 50", 60));
+  const std::vector<pid_t> first = p.solvers;
   addOwnFiles(first[0], segments);
   ASSERT_EQ(::kill(first[0], SIGKILL), 0);
-  ASSERT_EQ(replay.wait(60s), 0) << replay.log();
-  EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
-  EXPECT_EQ(record.wait(60s), 0) << record.log();
-  const std::string log = tracker.log();
+  ASSERT_EQ(p.replay->wait(60s), 0) << p.replay->log();
+  EXPECT_EQ(p.tracker.wait(60s), 0) << p.tracker.log();
+  EXPECT_EQ(p.record.wait(60s), 0) << p.record.log();
+  const std::string log = p.tracker.log();
   EXPECT_NE(log.find("cort-solver for group Car (pid " + std::to_string(first[0]) + ") was killed"), std::string::npos)
       << log;
   EXPECT_NE(log.find("restarted cort-solver for group Car"), std::string::npos) << log;
@@ -281,14 +302,12 @@ TEST_F(SpawnedSolvers, NeitherAStoppedNorAKilledTrackerLeavesAProcessOrAFile) {
     std::vector<pid_t> solvers;
     std::string log;
     {
-      Child record(recorder(dir / "out", frames, domain), dir / "record.log");
-      Child tracker(spawningTracker("", frames, domain, dir / "tracker.json"), dir / "tracker.log");
-      ASSERT_TRUE(waitForLog(tracker, "started cort-solver for group Cyclist")) << tracker.log();
-      Child replay(replayer(scene, "--rate 50", domain), dir / "replay.log");
-      ASSERT_TRUE(waitForLog(record, "scene 50 ")) << record.log() << tracker.log();
-      solvers = spawnedPids(tracker.log());
-      for (pid_t p : solvers) addOwnFiles(p, owned);
-      addOwnFiles(tracker.pid(), owned);
+      SpawnedPipeline p(dir, frames, domain, "");
+      ASSERT_TRUE(p.start("--rate 50", 50));
+      solvers = p.solvers;
+      for (pid_t pid : solvers) addOwnFiles(pid, owned);
+      addOwnFiles(p.tracker.pid(), owned);
+      Child& tracker = p.tracker;
       tracker.signal(sig);
       const int code = tracker.wait(30s);
       if (sig == SIGTERM) {
@@ -296,8 +315,8 @@ TEST_F(SpawnedSolvers, NeitherAStoppedNorAKilledTrackerLeavesAProcessOrAFile) {
       }
       EXPECT_TRUE(allStopped(solvers, 15s)) << "a spawned solver outlived its tracker\n" << tracker.log();
       log = tracker.log();  // with the solvers' last lines
-      replay.signal(SIGTERM);
-      record.signal(SIGTERM);
+      p.replay->signal(SIGTERM);
+      p.record.signal(SIGTERM);
     }
     ASSERT_EQ(solvers.size(), 3u) << log;
     // A segment and a port at least for each of the 4 (loopback.xml: discovery stays on UDP).
