@@ -42,6 +42,9 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+# bin, etc (sysconfdir) and share under the install prefix (cmake --install; docs/operating.md).
+include(GNUInstallDirs)
+
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(CORT_BUILD_FUZZERS)
   include(tests/fuzz/sanitizers.cmake)

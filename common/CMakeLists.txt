@@ -94,7 +94,11 @@ add_library(cort_app
   app/src/rate_limited_log.cpp
   app/src/stream_limits.cpp
   app/src/option_config.cpp
+  app/src/config_search.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/version.cpp"
 )
 target_include_directories(cort_app PUBLIC app/include)
+# The last step of the configuration search (config_search.hpp): the installed sysconfdir's cort/.
+set_property(SOURCE app/src/config_search.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             CORT_INSTALL_CONFIG_DIR="${CMAKE_INSTALL_FULL_SYSCONFDIR}/cort")
 target_link_libraries(cort_app PUBLIC cort_core cort_io cort_config CLI11::CLI11 nlohmann_json::nlohmann_json)

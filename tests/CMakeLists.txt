@@ -11,7 +11,8 @@ set(CORT_DDS_TEST_PROFILE "${PROJECT_SOURCE_DIR}/deploy/dds/loopback.xml")
 set(CORT_TEST_ENV_MODIFICATION "FASTRTPS_DEFAULT_PROFILES_FILE=set:${CORT_DDS_TEST_PROFILE}")
 
 function(cort_add_test name)
-  add_executable(${name} ${ARGN})
+  # support/hermetic_config_search.cpp: no configuration of the machine's reaches a test.
+  add_executable(${name} ${ARGN} ${CMAKE_CURRENT_SOURCE_DIR}/support/hermetic_config_search.cpp)
   target_link_libraries(${name} PRIVATE cort_app cort_synth GTest::gtest_main nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
@@ -44,6 +45,10 @@ cort_add_test(frame_gap_test unit/frame_gap_test.cpp)
 cort_add_test(latency_histogram_test unit/latency_histogram_test.cpp)
 cort_add_test(reported_track_count_test unit/reported_track_count_test.cpp)
 cort_add_test(effective_config_test unit/effective_config_test.cpp)
+# The configuration search order: -c, $CORT_CONFIG, the configuration directory, the default.
+cort_add_test(config_search_test unit/config_search_test.cpp)
+target_compile_definitions(config_search_test PRIVATE CORT_CONFIG_BIN="$<TARGET_FILE:cort-config>")
+add_dependencies(config_search_test cort-track cort-config)
 cort_add_test(result_writer_test unit/result_writer_test.cpp)
 cort_add_test(stream_limits_test unit/stream_limits_test.cpp)
 cort_add_test(run_main_test unit/run_main_test.cpp)

@@ -3,7 +3,6 @@
 // runs and prints.
 
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -12,11 +11,11 @@
 #include <nlohmann/json.hpp>
 
 #include "cort/app/common_options.hpp"
+#include "cort/app/config_search.hpp"
 #include "cort/app/option_checks.hpp"
 #include "cort/app/option_config.hpp"
 #include "cort/app/run_main.hpp"
 #include "cort/app/stats_file.hpp"
-#include "cort/config/presets.hpp"
 #include "cort/config/service_option_tables.hpp"
 #include "cort/dds/shutdown_signal.hpp"
 #include "detector_config.hpp"
@@ -84,7 +83,8 @@ int main(int argc, char** argv) {
                         app::kConfig | app::kSet | app::kPrintConfig | app::kDomain | app::kSecurity | app::kQuiet |
                             app::kStats);
   app.get_option("--config")
-      ->description("cort-detector YAML file (deploy/config/README.md); or a tracker preset name: its classes");
+      ->description("cort-detector YAML file (deploy/config/README.md); or a tracker preset name: its classes" +
+                    app::searchOrderHelp(app::detectorConfigKind()));
   app.get_option("--set")->description("KEY=VALUE on top of the configuration, e.g. backend=onnx (repeatable; VALUE is YAML)");
   app.get_option("--quiet")->description("No start-up and progress lines (the summary still prints)");
   app.add_option("--stream", options.stream, "Stream name (default: the source's name; at most 80 bytes)");
@@ -148,13 +148,13 @@ int main(int argc, char** argv) {
   return app::runMain(app, argc, argv, [&] {
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
     options.security = common.security;
-    // -c PRESET: a tracker preset, as cort-detector took before it had a configuration of its own.
-    std::string file = common.config;
+    // -c (or $CORT_DETECTOR_CONFIG, or the configuration directory's detector.yaml; config_search.hpp).
+    // A tracker preset's name sets the class table alone, as cort-detector took before it had a
+    // configuration of its own.
+    const app::ConfigLocation where = app::locateConfig(common.config, app::detectorConfigKind());
+    const std::string file = where.path;
     std::vector<std::string> overrides;
-    if (!file.empty() && !std::filesystem::is_regular_file(file) && config::presetYaml(file)) {
-      overrides.push_back("classes=" + app::yamlQuoted(file));
-      file.clear();
-    }
+    if (!where.preset.empty()) overrides.push_back("classes=" + app::yamlQuoted(where.preset));
     overrides.insert(overrides.end(), common.overrides.begin(), common.overrides.end());
     overrides.insert(overrides.end(), shortcuts.begin(), shortcuts.end());
     const config::OptionValues values = app::effectiveOptions(config::detectorOptionTable(), file, overrides);

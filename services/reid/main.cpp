@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cort/app/common_options.hpp"
+#include "cort/app/config_search.hpp"
 #include "cort/app/option_checks.hpp"
 #include "cort/app/option_config.hpp"
 #include "cort/app/run_main.hpp"
@@ -70,7 +71,8 @@ int main(int argc, char** argv) {
   app::addCommonOptions(app, common,
                         app::kConfig | app::kSet | app::kPrintConfig | app::kDomain | app::kSecurity | app::kQuiet |
                             app::kStats);
-  app.get_option("--config")->description("cort-reid YAML file (deploy/config/README.md); none: the defaults");
+  app.get_option("--config")->description("cort-reid YAML file (deploy/config/README.md); none: the defaults" +
+                                              app::searchOrderHelp(app::reidConfigKind()));
   app.get_option("--set")->description("KEY=VALUE on top of the configuration, e.g. backend=onnx (repeatable; VALUE is YAML)");
   // Shortcuts for --set KEY=VALUE: the configuration's reader checks them as it checks the file.
   std::vector<std::string> shortcuts;
@@ -95,7 +97,9 @@ int main(int argc, char** argv) {
     options.security = common.security;
     std::vector<std::string> overrides = common.overrides;
     overrides.insert(overrides.end(), shortcuts.begin(), shortcuts.end());
-    const config::OptionValues values = app::effectiveOptions(config::reidOptionTable(), common.config, overrides);
+    // -c, else $CORT_REID_CONFIG, else the configuration directory's reid.yaml (config_search.hpp).
+    const std::string file = app::locateConfig(common.config, app::reidConfigKind()).path;
+    const config::OptionValues values = app::effectiveOptions(config::reidOptionTable(), file, overrides);
     if (common.print_config) {
       std::cout << config::optionsYaml(config::reidOptionTable(), values);
       return 0;

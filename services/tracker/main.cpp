@@ -160,7 +160,9 @@ void describe(const service::TrackerNode& node, const app::EffectiveConfig& effe
   std::cerr << "cort-tracker: domain " << node.domainId()
             << (node.securityProfile().empty() ? "" : " (secured: " + node.securityProfile() + ")") << ", "
             << effective.source
-            << (effective.default_config ? " (no --config)" : "") << ", mode " << toString(effective.modes.front())
+            << (effective.default_config ? " (no --config)"
+                : effective.origin != "-c" ? " (from " + effective.origin + ")" : std::string())
+            << ", mode " << toString(effective.modes.front())
             << ", groups " << makeClassGroups(config, ClassNames(config.classes)).describe() << ", threads "
             << node.threads() << " (one pool for every stream), up to " << options.limits.max_streams << " streams"
             << (options.limits.expires() ? " (idle " + app::formatSeconds(options.limits.idle_timeout_s) + " s: expired)"

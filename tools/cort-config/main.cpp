@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "cort/app/config_search.hpp"
 #include "cort/app/output_file.hpp"
 #include "cort/config/config_reference.hpp"
 #include "cort/config/service_option_tables.hpp"
@@ -112,7 +113,9 @@ int main(int argc, char** argv) {
     } else if (*schema) {
       std::cout << (table ? cort::config::optionsSchemaJson(*table) : cort::config::configSchemaJson());
     } else if (*check_command) {
-      check(config_name, overrides);
+      // Named as every binary names it: a file, the configuration directory's, or a preset.
+      const cort::app::ConfigLocation where = cort::app::locateConfig(config_name, cort::app::trackerConfigKind());
+      check(where.path.empty() ? where.preset : where.path, overrides);
     }
     cort::app::flushStandardOutput();  // `cort-config schema > /dev/full` is a failure
   } catch (const std::exception& e) {

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cort/app/common_options.hpp"
+#include "cort/app/config_search.hpp"
 #include "cort/app/effective_config.hpp"
 #include "cort/app/input_options.hpp"
 #include "cort/app/option_checks.hpp"
@@ -46,7 +47,8 @@ INPUT layouts (--format auto tells them apart):
   pointrcnn  a root holding Pedestrian/ Car/ Cyclist/ with <sequence>.txt in each
 
 Class names come from --config (a YAML file or preset: default, kitti, mot, synthetic) and
---set; without --config the preset matching the input: mot for MOT input, else kitti (the
+--set; without --config $CORT_CONFIG, then the configuration directory's tracker.yaml
+(docs/operating.md), else the preset matching the input: mot for MOT input, else kitti (the
 rule every CORT tool follows). Every DetectionFrame carries that class table (class_names), and
 cort-tracker refuses frames whose table is not its own, naming both: track MOT input with
 cort-tracker -c mot.
@@ -106,7 +108,9 @@ int main(int argc, char** argv) {
   std::string reliability = "reliable", image_size;
   app::addInputOptions(app, input);
   app::addCommonOptions(app, common, app::kConfig | app::kSet | app::kDomain | app::kSecurity | app::kQuiet | app::kStats);
-  app.get_option("--config")->description("YAML file or preset name for the class names (default: kitti, or mot for MOT input)");
+  app.get_option("--config")->description("YAML file or preset name for the class names" +
+                                            app::searchOrderHelp(app::trackerConfigKind()) +
+                                            "; else kitti, or mot for MOT input");
   app.get_option("--embeddings")->description("Embeddings CSV, or a folder of <sequence>.csv; also publishes cort/embeddings");
   app.get_option("--quiet")->description("No progress and no per-sequence lines (the summary still prints)");
   app.add_option("--stream", options.stream,

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cort/app/common_options.hpp"
+#include "cort/app/config_search.hpp"
 #include "cort/app/effective_config.hpp"
 #include "cort/app/input_options.hpp"
 #include "cort/app/run_main.hpp"
@@ -46,8 +47,9 @@ Output: --output FILE for one sequence, otherwise a folder of <sequence>.txt (wi
 subfolder per mode when several modes are compared).
 
 Configuration: --config takes a YAML file or a preset name (default, kitti, mot, synthetic);
-without it the preset matching the input: mot for MOT input, else kitti (the rule every CORT
-tool follows). --set, --groups, --threads and --mode apply on top, in that order;
+without it $CORT_CONFIG, then the configuration directory's tracker.yaml (docs/operating.md),
+else the preset matching the input: mot for MOT input, else kitti (the rule every CORT tool
+follows). --set, --groups, --threads and --mode apply on top, in that order;
 deploy/config/README.md documents every key. --print-config prints the result and exits.
 
 Lazy re-ID (--set reid.mode=lazy, --set reid.refresh_period=N): stage 2 and new tracks use
@@ -72,7 +74,8 @@ int main(int argc, char** argv) {
   std::string output_format;
   app::addInputOptions(app, input);
   app::addCommonOptions(app, common, app::kTrackerConfig | app::kQuiet | app::kStats);
-  app.get_option("--config")->description("YAML file or preset name (default: kitti, or mot for MOT input)");
+  app.get_option("--config")->description("YAML file or preset name" + app::searchOrderHelp(app::trackerConfigKind()) +
+                                          "; else kitti, or mot for MOT input");
   app.get_option("--mode")->description("cort, monolithic or iou-only (default: the configuration's `mode`); a comma "
                                         "list (cort,monolithic) compares them side by side");
   app.get_option("--quiet")->description("No progress bar and no per-sequence lines");

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cort/app/config_search.hpp"
 #include "cort/app/option_checks.hpp"
 #include "cort/app/version.hpp"
 
@@ -16,7 +17,8 @@ void addVersionFlag(CLI::App& app) {
 void addCommonOptions(CLI::App& app, CommonOptions& options, unsigned which) {
   addVersionFlag(app);
   if (which & kConfig)
-    app.add_option("-c,--config", options.config, "YAML file or preset name (default, kitti, mot, synthetic, ...)");
+    app.add_option("-c,--config", options.config,
+                   "YAML file or preset name (default, kitti, mot, synthetic, ...)" + searchOrderHelp(trackerConfigKind()));
   if (which & kSet)
     app.add_option("--set", options.overrides, "Override a configuration key, e.g. --set track.out_patience=20 (repeatable)")
         ->type_name("KEY=VALUE")

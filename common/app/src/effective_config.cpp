@@ -1,7 +1,6 @@
 #include "cort/app/effective_config.hpp"
 
-#include <filesystem>
-
+#include "cort/app/config_search.hpp"
 #include "cort/app/run_main.hpp"
 #include "cort/tracker/class_groups.hpp"
 
@@ -24,9 +23,11 @@ config::CortConfig EffectiveConfig::printable() const {
 
 EffectiveConfig effectiveConfig(const CommonOptions& options, InputFormat input, bool mode_list) {
   EffectiveConfig e;
-  e.default_config = options.config.empty();
-  const std::string name = e.default_config ? defaultPreset(input) : options.config;
-  e.source = std::filesystem::is_regular_file(name) ? name : "preset " + name;
+  const ConfigLocation where = locateConfig(options.config, trackerConfigKind());
+  e.default_config = where.isDefault();
+  e.origin = where.origin;
+  const std::string name = e.default_config ? defaultPreset(input) : where.path.empty() ? where.preset : where.path;
+  e.source = where.path.empty() ? "preset " + name : where.path;
 
   // Loaded once without the overrides, so that an error then is the file's (exit 1) and an error
   // with them is a --set's (exit 2).

@@ -1,7 +1,8 @@
 #pragma once
 // The tracker configuration a process runs, built the same way in every tool from its common
 // options (common_options.hpp), in this order:
-//   1. -c FILE or PRESET; without -c the default preset, by one rule for every tool:
+//   1. -c FILE or PRESET, else $CORT_CONFIG, else the configuration directory's tracker.yaml
+//      (config_search.hpp); none of them: the default preset, by one rule for every tool:
 //      defaultPreset() of the tool's input ("mot" for MOTChallenge input, else "kitti")
 //   2. --set KEY=VALUE overrides, in order
 //   3. -t threads, -g groups (per-class, all, or a spec list)
@@ -12,8 +13,8 @@
 // not apply, a bad -g or -m, or the conflict are UsageError (exit 2); validation failures are
 // std::invalid_argument (exit 1).
 //
-// Whether -c was given is kept (`default_config`): a process that can take its configuration from
-// elsewhere (the tracker's, published on DDS) only falls back to the default preset.
+// Whether a configuration was given (-c, $CORT_CONFIG or the directory's file) is kept
+// (`default_config`): the default preset is only the last resort.
 
 #include <string>
 #include <vector>
@@ -34,7 +35,8 @@ struct EffectiveConfig {
   std::vector<TrackerMode> modes;  // one, or several when the tool compares modes (cort-track)
   std::vector<std::string> mode_names;  // as given (for labels), same order as `modes`
   std::string source;              // "preset kitti" or the file's path
-  bool default_config = false;     // no -c: `source` is defaultPreset()
+  std::string origin;              // where it was chosen: "-c", "$CORT_CONFIG", the directory's file; empty: none
+  bool default_config = false;     // none given (config_search.hpp): `source` is defaultPreset()
 
   // config.tracker with `mode` applied (already validated).
   TrackerConfig tracker(TrackerMode mode) const;
