@@ -44,6 +44,7 @@ cort_generate_idl(cort cort_idl)
 cort_generate_idl(cort_shared_image cort_shared_image_idl)
 
 add_subdirectory(dds)
+add_subdirectory(systemd)
 add_subdirectory(examples/track_subscriber)
 add_subdirectory(examples/cyclone_peer)
 

@@ -333,6 +333,13 @@ if(TARGET cort_dds)
   add_dependencies(security_test cort-replay cort-record cort-tracker cort-solver cort-track-subscriber cort-ping cort-track cort-synth)
   # Incompatible QoS reported once per endpoint with the policy's name (this test process and
   # cort-tracker, domains 135 and 136).
+  # Type=notify readiness: cort-tracker's and cort-solver's READY=1 and STOPPING=1 on a
+  # NOTIFY_SOCKET the test opens (domains 30-32).
+  cort_add_test(systemd_notify_test integration/systemd_notify_test.cpp)
+  target_compile_definitions(systemd_notify_test PRIVATE
+    CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
+    CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>")
+  add_dependencies(systemd_notify_test cort-tracker cort-solver)
   cort_add_test(dds_incompatible_qos_test integration/dds_incompatible_qos_test.cpp)
   target_link_libraries(dds_incompatible_qos_test PRIVATE cort_dds)
   target_compile_definitions(dds_incompatible_qos_test PRIVATE CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>")

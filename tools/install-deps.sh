@@ -21,6 +21,8 @@ PACKAGES=(
   libopencv-dev                  # OpenCV 4.6 (find_package(OpenCV)): cort-synth's rendered frames and video, cort-detector
   python3-onnx                   # the tests' tiny ONNX models (tests/support/make_yolo_models.py, /usr/bin/python3)
   python3-matplotlib             # benchmark plots (tools/plot-bench.py, /usr/bin/python3; docs/benchmarks.md)
+  libsystemd-dev pkg-config      # sd_notify for the Type=notify units (services/systemd, deploy/systemd)
+  systemd                        # systemd-analyze verify on the installed units (tests/install)
 )
 
 missing=()

@@ -17,6 +17,7 @@
 #include "cort/dds/participant.hpp"
 #include "cort/dds/shutdown_signal.hpp"
 #include "cort/dds/tracker_configuration.hpp"
+#include "cort/systemd/service_notifier.hpp"
 #include "solver_node.hpp"
 
 using namespace cort;
@@ -69,6 +70,10 @@ Security: --security DIR, else the CORT_SECURITY environment variable: DDS Secur
 profile (deploy/security/README.md: authenticated, access-controlled, encrypted); a missing or
 bad file of it is an error naming the file (exit 1). Without either: unsecured.
 
+Under systemd (Type=notify, $NOTIFY_SOCKET set) it sends READY=1 once it serves its group (its
+configuration adopted or its own, its group topics created) and STOPPING=1 when it stops
+(docs/operating.md).
+
 Exit status: 0 on success (also --help, --version), 1 on bad configuration (an unknown
 --group included), no configuration within --wait-config, or a DDS failure, 2 on bad
 command-line options.)";
@@ -115,6 +120,10 @@ int main(int argc, char** argv) {
     options.busy_poll = common.busy_poll;
     options.progress = !common.quiet;
     app::StatsFile stats(common.stats_path, "cort-solver");
+    // Type=notify units (deploy/systemd): READY=1 once it serves its group, STOPPING=1 at stop;
+    // nothing without $NOTIFY_SOCKET.
+    options.on_ready = [](const std::string& status) { cort::systemd::notifyReady(status); };
+    options.on_stopping = [](const std::string& status) { cort::systemd::notifyStopping(status); };
     cort::dds::installShutdownHandlers();
 
     service::SolverNode node(std::move(options));

@@ -172,6 +172,9 @@ void SolverNode::run() {
     log_ << "cort-solver: domain " << summary_.domain
          << (participant_.securityProfile().empty() ? "" : " (secured: " + participant_.securityProfile() + ")") << ", group " << configuration_->group.name << ", solver_id "
          << summary_.solver_id << ", configuration " << summary_.config_fingerprint << "\n";
+  if (options_.on_ready && !stopping())
+    options_.on_ready("serving group " + configuration_->group.name + " on domain " + std::to_string(summary_.domain) +
+                      ", configuration " + summary_.config_fingerprint);
   bool active = false;
   while (!stopping()) {
     while (auto config = configs_->take(std::chrono::nanoseconds(0))) check(*config);
@@ -186,6 +189,7 @@ void SolverNode::run() {
     expireIdleStreams(std::chrono::steady_clock::now());
     tracks_->unregisterAcknowledged();  // the ended streams' instances (forget)
   }
+  if (options_.on_stopping) options_.on_stopping("stopping after " + std::to_string(summary_.solved) + " frames");
   if (tracks_->matchedReaders() > 0) tracks_->waitForAcknowledgments(std::chrono::seconds(2));
   summary_.streams = solvers_.size();
   summary_.log_lines_held_back = warnings_.heldBack();

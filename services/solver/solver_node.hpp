@@ -32,6 +32,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <map>
 #include <memory>
@@ -68,6 +69,12 @@ struct SolverNodeOptions {
   // Streams held at once and their expiry: longer than cort-tracker's 10 s by default, so that a
   // live tracker's end of run comes first.
   app::StreamLimits limits = {app::StreamLimits::kDefaultMaxStreams, 30.0};
+  // Told once the solver serves its group (its configuration, own or adopted, and its group
+  // topics are there), which is "ready" for a Type=notify unit: a solver cannot wait for the
+  // tracker to match it, since the tracker waits for its solvers before it is ready itself
+  // (docs/operating.md); and told when run() leaves its loop. empty: not told.
+  std::function<void(const std::string& status)> on_ready;
+  std::function<void(const std::string& status)> on_stopping;
 };
 
 struct SolverSummary {

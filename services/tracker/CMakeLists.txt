@@ -6,4 +6,4 @@ add_library(cort_tracker_node STATIC tracker_node.cpp dds_group_solver.cpp track
 target_include_directories(cort_tracker_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cort_tracker_node PUBLIC cort_dds cort_service cort_app)
 add_executable(cort-tracker main.cpp)
-target_link_libraries(cort-tracker PRIVATE cort_tracker_node)
+target_link_libraries(cort-tracker PRIVATE cort_tracker_node cort_systemd)

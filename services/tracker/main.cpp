@@ -21,6 +21,7 @@
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/shutdown_signal.hpp"
+#include "cort/systemd/service_notifier.hpp"
 #include "cort/tracker/tracker.hpp"
 #include "tracker_node.hpp"
 #include "tracker_summary_report.hpp"
@@ -125,6 +126,9 @@ without -c to adopt this tracker's configuration.
 Start-up order: remote solvers (--wait-solvers), then --wait-subscribers cort/tracks readers
 (e.g. the recorder), and only then the input readers. A cort-replay that waits for its
 subscribers therefore starts once the whole chain listens, and no frame's tracks are lost.
+Under systemd (Type=notify, $NOTIFY_SOCKET set) the tracker then sends READY=1, its STATUS
+naming the remote groups matched and those solved here, and STOPPING=1 when it stops
+(docs/operating.md).
 
 Slow track readers: by default a reader that falls 1024 frames behind loses the oldest (the
 tracker never waits for a subscriber). With --lossless publishing waits for the slowest RELIABLE
@@ -277,6 +281,10 @@ int main(int argc, char** argv) {
     cli.apply(options);
     app::StatsFile stats(common.stats_path, "cort-tracker");
 
+    // Type=notify units (deploy/systemd): READY=1 once started up, STOPPING=1 at stop; nothing
+    // without $NOTIFY_SOCKET.
+    options.on_ready = [](const std::string& status) { cort::systemd::notifyReady(status); };
+    options.on_stopping = [](const std::string& status) { cort::systemd::notifyStopping(status); };
     cort::dds::installShutdownHandlers();
     service::TrackerNode node(options);
     if (!common.quiet) describe(node, config, options, cli.reliability);

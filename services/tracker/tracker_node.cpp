@@ -689,11 +689,16 @@ void TrackerNode::startUp() {
   // Remote groups: wait (bounded) for each group's solver before subscribing. A group whose
   // solver never came fails over on its first frame.
   const auto solvers_deadline = Clock::now() + options_.wait_solvers;
+  std::string matched, missing;  // remote groups, for the readiness status
   for (auto& [g, link] : links_) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(solvers_deadline - Clock::now());
-    if (!link->waitForSolver(std::max(left, std::chrono::milliseconds(0))))
+    if (link->waitForSolver(std::max(left, std::chrono::milliseconds(0)))) {
+      matched += (matched.empty() ? "" : ",") + link->group();
+    } else {
+      missing += (missing.empty() ? "" : ",") + link->group();
       log_ << "cort-tracker: warning: no cort-solver for group " << link->group() << " within "
            << options_.wait_solvers.count() << " ms; its frames are solved locally until one appears\n";
+    }
   }
   // Lazy re-ID: a request written before cort-reid's reader matched would be lost (VOLATILE), so
   // the input waits (bounded, as for the tracks subscribers) for one.
@@ -728,6 +733,12 @@ void TrackerNode::startUp() {
                                                      kQueueCapacity);
     embeddings_->setWaitMode(options_.wait_mode);
   }
+  if (options_.on_ready && !stopping()) {
+    std::string status = "tracking on domain " + std::to_string(participant_.domainId());
+    if (!matched.empty()) status += "; remote groups " + matched + " matched";
+    if (!missing.empty()) status += "; no solver for " + missing + " (solved here until one appears)";
+    options_.on_ready(status);
+  }
 }
 
 bool TrackerNode::stopping() const { return stop_ || dds::shutdownRequested(); }
@@ -751,6 +762,7 @@ void TrackerNode::run(std::chrono::milliseconds ack_timeout) {
     unregisterEndedStreams();
     if (options_.idle_timeout_s > 0 && had_input && Clock::now() - last_input > idle) break;
   }
+  if (options_.on_stopping) options_.on_stopping("stopping after " + std::to_string(frames_) + " frames");
   forgetRemoteStreams();
   if (tracks_->matchedReaders() > 0 && !tracks_->waitForAcknowledgments(ack_timeout))
     log_ << "cort-tracker: warning: not every " << dds::topic::kTracks << " reader acknowledged within "

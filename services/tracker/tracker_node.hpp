@@ -71,6 +71,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <iosfwd>
 #include <map>
 #include <memory>
@@ -141,6 +142,14 @@ struct TrackerNodeOptions {
   app::StreamLimits limits;
   // A step of more than this many frames after the run's last is an absurd jump: a restart (see above).
   std::int64_t max_frame_gap = 1000;
+  // Told once start-up is done, which is what "ready" means for a Type=notify unit
+  // (docs/operating.md): the participant, the writers and the input readers exist, the
+  // configuration is published, and every remote group's solver is matched both ways and
+  // announced, or its --wait-solvers ran out (`status` then names the groups solved here); and
+  // told when run() leaves its loop to stop. cort-tracker's main() passes them to systemd
+  // (cort_systemd); empty: not told.
+  std::function<void(const std::string& status)> on_ready;
+  std::function<void(const std::string& status)> on_stopping;
 };
 
 struct TrackerNodeSummary {
