@@ -55,6 +55,8 @@ add_subdirectory(common)
 add_subdirectory(services)
 add_subdirectory(tools)
 
+include(cmake/install.cmake)
+
 if(CORT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

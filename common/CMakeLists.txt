@@ -25,7 +25,11 @@ add_library(cort_core
   core/src/tracker/lazy_reid.cpp
   core/src/offline/offline_track_buffer.cpp
 )
-target_include_directories(cort_core PUBLIC core/include)
+target_include_directories(cort_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# cort::core, as find_package(cort) gives it to other projects (cmake/install.cmake).
+set_target_properties(cort_core PROPERTIES EXPORT_NAME core)
+add_library(cort::core ALIAS cort_core)
 target_link_libraries(cort_core PUBLIC Eigen3::Eigen Threads::Threads)
 
 # cort_io: file formats. Standard library only, on top of the core's types.

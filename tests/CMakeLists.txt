@@ -353,3 +353,16 @@ if(TARGET cort-bench)
                    ${PROJECT_SOURCE_DIR}/tools/plot-bench.py ${CMAKE_CURRENT_BINARY_DIR}/cort_bench_plot_smoke)
   set_tests_properties(cort_bench_plot_smoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
+
+# cmake --install into a scratch prefix (tests/install/install_test.sh): the FHS layout and the
+# installed binaries on the installed presets; a consumer project built against the prefix alone
+# (find_package(cort), cort::core); systemd-analyze verify on the installed units (skipped, with
+# a message, without systemd-analyze). They install what the build made, so they need the whole
+# build (as ctest runs after tools/build.sh).
+foreach(mode layout consumer units)
+  add_test(NAME install_${mode}
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh ${mode} ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/install_${mode})
+  set_tests_properties(install_${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+                       ENVIRONMENT "CORT_CONSUMER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}")
+endforeach()
