@@ -38,7 +38,8 @@ camera that stops delivering, an image that is gone, does not decode or has anot
 the stream the same way after the frames before it; the error names the file or camera and the
 frame, and cort-detector exits 1 (--stats: source_error).
 
-The configuration (-c FILE.yaml; deploy/config/README.md has every key, deploy/config/detector/
+The configuration (-c FILE.yaml, else $CORT_DETECTOR_CONFIG, else the configuration directory's
+detector.yaml: docs/operating.md; deploy/config/README.md has every key, deploy/config/detector/
 has samples) chooses the backend and sets its options; --set KEY=VALUE overrides a key and
 --print-config prints the result. Its `classes` key names the tracker configuration (file or
 preset, default kitti) whose class table the detections carry; -c PRESET, a tracker preset

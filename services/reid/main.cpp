@@ -33,7 +33,8 @@ stream and frame, crops each detection from its image and publishes one cort::ms
 per frame on cort/embeddings: a row per detection, in the frame's order, and the model's name.
 Run cort-tracker with --embeddings (and a --join-wait-ms that covers this process's delay).
 
-The configuration (-c FILE.yaml; deploy/config/README.md has every key, deploy/config/reid/ has
+The configuration (-c FILE.yaml, else $CORT_REID_CONFIG, else the configuration directory's
+reid.yaml: docs/operating.md; deploy/config/README.md has every key, deploy/config/reid/ has
 samples) chooses the backend; --set KEY=VALUE overrides a key (--stripes, --hue-bins,
 --value-bins and --image-reliability are shortcuts for it, applied after) and --print-config
 prints the result.

@@ -91,7 +91,8 @@ int main(int argc, char** argv) {
                         app::kConfig | app::kSet | app::kGroups | app::kMode | app::kPrintConfig | app::kDomain | app::kSecurity |
                             app::kBusyPoll | app::kQuiet | app::kStats);
   app.get_option("--config")->description(
-      "YAML file or preset name; must give cort-tracker's configuration (default: adopt the tracker's)");
+      "YAML file or preset name; must give cort-tracker's configuration (default: adopt the tracker's; "
+      "$CORT_CONFIG and the configuration directory count only with --set, -g or -m)");
   app.get_option("--groups")->description("Class groups, as cort-tracker --groups (must match the tracker's)");
   app.get_option("--print-config")->description("Print the configuration -c/--set/--groups/--mode give, and exit");
   app.add_option("--wait-config", wait_config,

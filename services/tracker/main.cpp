@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cort/app/common_options.hpp"
+#include "cort/app/config_search.hpp"
 #include "cort/app/effective_config.hpp"
 #include "cort/app/option_checks.hpp"
 #include "cort/app/run_main.hpp"
@@ -94,7 +95,8 @@ rejected: one error per stream naming both tables, then counted (invalid_frames,
 class_table_mismatches). cort-replay publishes its table: replay MOT input to a tracker run
 with -c mot.
 
-Configuration: --config takes a YAML file or a preset name (without it the preset kitti);
+Configuration: --config takes a YAML file or a preset name (without it $CORT_CONFIG, then the
+configuration directory's tracker.yaml, else the preset kitti: docs/operating.md);
 --set, --groups, --threads and --mode apply on top, as in cort-track; deploy/config/README.md
 documents every key. --print-config prints the result and exits. The offline refinement (the `offline.*` keys:
 backfilling, interpolation, min_track_hits) needs whole sequences and does NOT apply to this
@@ -205,7 +207,8 @@ struct TrackerCli {
 
   void add(CLI::App& app, service::TrackerNodeOptions& options) {
     app.get_option("--threads")->description("Worker threads, one pool shared by every stream; 0 = one per core (default: config `threads`)");
-    app.get_option("--config")->description("YAML file or preset name (default: kitti)");
+    app.get_option("--config")->description("YAML file or preset name" + app::searchOrderHelp(app::trackerConfigKind()) +
+                                            "; else kitti");
     app.get_option("--quiet")->description("No start-up line and no summary (errors still go to stderr)");
     app.add_flag("-e,--embeddings", options.expect_embeddings, "Subscribe cort/embeddings and join them with the detections");
     app.add_option("--join-wait-ms", join_wait_ms, "Longest wait for a frame's embeddings before tracking it IoU-only")
