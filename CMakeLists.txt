@@ -42,6 +42,9 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+# bin, etc (sysconfdir) and share under the install prefix (cmake --install; docs/operating.md).
+include(GNUInstallDirs)
+
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(CORT_BUILD_FUZZERS)
   include(tests/fuzz/sanitizers.cmake)
@@ -51,6 +54,8 @@ add_subdirectory(common)
 # services/ first: tools/ builds cort-replay and cort-record only when cort_dds exists.
 add_subdirectory(services)
 add_subdirectory(tools)
+
+include(cmake/install.cmake)
 
 if(CORT_BUILD_TESTS)
   enable_testing()

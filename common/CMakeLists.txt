@@ -25,7 +25,11 @@ add_library(cort_core
   core/src/tracker/lazy_reid.cpp
   core/src/offline/offline_track_buffer.cpp
 )
-target_include_directories(cort_core PUBLIC core/include)
+target_include_directories(cort_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# cort::core, as find_package(cort) gives it to other projects (cmake/install.cmake).
+set_target_properties(cort_core PROPERTIES EXPORT_NAME core)
+add_library(cort::core ALIAS cort_core)
 target_link_libraries(cort_core PUBLIC Eigen3::Eigen Threads::Threads)
 
 # cort_io: file formats. Standard library only, on top of the core's types.
@@ -94,7 +98,11 @@ add_library(cort_app
   app/src/rate_limited_log.cpp
   app/src/stream_limits.cpp
   app/src/option_config.cpp
+  app/src/config_search.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/version.cpp"
 )
 target_include_directories(cort_app PUBLIC app/include)
+# The last step of the configuration search (config_search.hpp): the installed sysconfdir's cort/.
+set_property(SOURCE app/src/config_search.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             CORT_INSTALL_CONFIG_DIR="${CMAKE_INSTALL_FULL_SYSCONFDIR}/cort")
 target_link_libraries(cort_app PUBLIC cort_core cort_io cort_config CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -11,7 +11,8 @@ set(CORT_DDS_TEST_PROFILE "${PROJECT_SOURCE_DIR}/deploy/dds/loopback.xml")
 set(CORT_TEST_ENV_MODIFICATION "FASTRTPS_DEFAULT_PROFILES_FILE=set:${CORT_DDS_TEST_PROFILE}")
 
 function(cort_add_test name)
-  add_executable(${name} ${ARGN})
+  # support/hermetic_config_search.cpp: no configuration of the machine's reaches a test.
+  add_executable(${name} ${ARGN} ${CMAKE_CURRENT_SOURCE_DIR}/support/hermetic_config_search.cpp)
   target_link_libraries(${name} PRIVATE cort_app cort_synth GTest::gtest_main nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
@@ -44,6 +45,10 @@ cort_add_test(frame_gap_test unit/frame_gap_test.cpp)
 cort_add_test(latency_histogram_test unit/latency_histogram_test.cpp)
 cort_add_test(reported_track_count_test unit/reported_track_count_test.cpp)
 cort_add_test(effective_config_test unit/effective_config_test.cpp)
+# The configuration search order: -c, $CORT_CONFIG, the configuration directory, the default.
+cort_add_test(config_search_test unit/config_search_test.cpp)
+target_compile_definitions(config_search_test PRIVATE CORT_CONFIG_BIN="$<TARGET_FILE:cort-config>")
+add_dependencies(config_search_test cort-track cort-config)
 cort_add_test(result_writer_test unit/result_writer_test.cpp)
 cort_add_test(stream_limits_test unit/stream_limits_test.cpp)
 cort_add_test(run_main_test unit/run_main_test.cpp)
@@ -329,6 +334,13 @@ if(TARGET cort_dds)
   add_dependencies(security_test cort-replay cort-record cort-tracker cort-solver cort-track-subscriber cort-ping cort-track cort-synth)
   # Incompatible QoS reported once per endpoint with the policy's name (this test process and
   # cort-tracker, domains 135 and 136).
+  # Type=notify readiness: cort-tracker's and cort-solver's READY=1 and STOPPING=1 on a
+  # NOTIFY_SOCKET the test opens (domains 30-32).
+  cort_add_test(systemd_notify_test integration/systemd_notify_test.cpp)
+  target_compile_definitions(systemd_notify_test PRIVATE
+    CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
+    CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>")
+  add_dependencies(systemd_notify_test cort-tracker cort-solver)
   cort_add_test(dds_incompatible_qos_test integration/dds_incompatible_qos_test.cpp)
   target_link_libraries(dds_incompatible_qos_test PRIVATE cort_dds)
   target_compile_definitions(dds_incompatible_qos_test PRIVATE CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>")
@@ -342,3 +354,16 @@ if(TARGET cort-bench)
                    ${PROJECT_SOURCE_DIR}/tools/plot-bench.py ${CMAKE_CURRENT_BINARY_DIR}/cort_bench_plot_smoke)
   set_tests_properties(cort_bench_plot_smoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
+
+# cmake --install into a scratch prefix (tests/install/install_test.sh): the FHS layout and the
+# installed binaries on the installed presets; a consumer project built against the prefix alone
+# (find_package(cort), cort::core); systemd-analyze verify on the installed units (skipped, with
+# a message, without systemd-analyze). They install what the build made, so they need the whole
+# build (as ctest runs after tools/build.sh).
+foreach(mode layout consumer units)
+  add_test(NAME install_${mode}
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh ${mode} ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/install_${mode})
+  set_tests_properties(install_${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+                       ENVIRONMENT "CORT_CONSUMER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}")
+endforeach()

@@ -23,6 +23,7 @@
 #include "cort/dds/shutdown_signal.hpp"
 #include "cort/dds/stale_shared_memory.hpp"
 #include "cort/dds/tracker_configuration.hpp"
+#include "cort/systemd/service_notifier.hpp"
 #include "solver_node.hpp"
 
 using namespace cort;
@@ -75,6 +76,10 @@ Security: --security DIR, else the CORT_SECURITY environment variable: DDS Secur
 profile (deploy/security/README.md: authenticated, access-controlled, encrypted); a missing or
 bad file of it is an error naming the file (exit 1). Without either: unsecured.
 
+Under systemd (Type=notify, $NOTIFY_SOCKET set) it sends READY=1 once it serves its group (its
+configuration adopted or its own, its group topics created) and STOPPING=1 when it stops
+(docs/operating.md).
+
 Exit status: 0 on success (also --help, --version), 1 on bad configuration (an unknown
 --group included), no configuration within --wait-config, or a DDS failure, 2 on bad
 command-line options.)";
@@ -109,7 +114,8 @@ int main(int argc, char** argv) {
                         app::kConfig | app::kSet | app::kGroups | app::kMode | app::kPrintConfig | app::kDomain | app::kSecurity |
                             app::kBusyPoll | app::kQuiet | app::kStats);
   app.get_option("--config")->description(
-      "YAML file or preset name; must give cort-tracker's configuration (default: adopt the tracker's)");
+      "YAML file or preset name; must give cort-tracker's configuration (default: adopt the tracker's; "
+      "$CORT_CONFIG and the configuration directory count only with --set, -g or -m)");
   app.get_option("--groups")->description("Class groups, as cort-tracker --groups (must match the tracker's)");
   app.get_option("--print-config")->description("Print the configuration -c/--set/--groups/--mode give, and exit");
   app.add_option("--wait-config", wait_config,
@@ -150,6 +156,10 @@ int main(int argc, char** argv) {
     options.busy_poll = common.busy_poll;
     options.progress = !common.quiet;
     app::StatsFile stats(common.stats_path, "cort-solver");
+    // Type=notify units (deploy/systemd): READY=1 once it serves its group, STOPPING=1 at stop;
+    // nothing without $NOTIFY_SOCKET.
+    options.on_ready = [](const std::string& status) { cort::systemd::notifyReady(status); };
+    options.on_stopping = [](const std::string& status) { cort::systemd::notifyStopping(status); };
     cort::dds::installShutdownHandlers();
     if (spawned_by > 0) {
       // The tracker's death reaches this process as SIGHUP (its parent-death signal), maybe twice.

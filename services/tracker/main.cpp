@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cort/app/common_options.hpp"
+#include "cort/app/config_search.hpp"
 #include "cort/app/effective_config.hpp"
 #include "cort/app/option_checks.hpp"
 #include "cort/app/run_main.hpp"
@@ -24,6 +25,7 @@
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/shutdown_signal.hpp"
+#include "cort/systemd/service_notifier.hpp"
 #include "cort/tracker/tracker.hpp"
 #include "solver_processes.hpp"
 #include "tracker_node.hpp"
@@ -97,7 +99,8 @@ rejected: one error per stream naming both tables, then counted (invalid_frames,
 class_table_mismatches). cort-replay publishes its table: replay MOT input to a tracker run
 with -c mot.
 
-Configuration: --config takes a YAML file or a preset name (without it the preset kitti);
+Configuration: --config takes a YAML file or a preset name (without it $CORT_CONFIG, then the
+configuration directory's tracker.yaml, else the preset kitti: docs/operating.md);
 --set, --groups, --threads and --mode apply on top, as in cort-track; deploy/config/README.md
 documents every key. --print-config prints the result and exits. The offline refinement (the `offline.*` keys:
 backfilling, interpolation, min_track_hits) needs whole sequences and does NOT apply to this
@@ -140,6 +143,9 @@ solver_restarts.
 Start-up order: remote solvers (--wait-solvers), then --wait-subscribers cort/tracks readers
 (e.g. the recorder), and only then the input readers. A cort-replay that waits for its
 subscribers therefore starts once the whole chain listens, and no frame's tracks are lost.
+Under systemd (Type=notify, $NOTIFY_SOCKET set) the tracker then sends READY=1, its STATUS
+naming the remote groups matched and those solved here, and STOPPING=1 when it stops
+(docs/operating.md).
 
 Slow track readers: by default a reader that falls 1024 frames behind loses the oldest (the
 tracker never waits for a subscriber). With --lossless publishing waits for the slowest RELIABLE
@@ -175,7 +181,9 @@ void describe(const service::TrackerNode& node, const app::EffectiveConfig& effe
   std::cerr << "cort-tracker: domain " << node.domainId()
             << (node.securityProfile().empty() ? "" : " (secured: " + node.securityProfile() + ")") << ", "
             << effective.source
-            << (effective.default_config ? " (no --config)" : "") << ", mode " << toString(effective.modes.front())
+            << (effective.default_config ? " (no --config)"
+                : effective.origin != "-c" ? " (from " + effective.origin + ")" : std::string())
+            << ", mode " << toString(effective.modes.front())
             << ", groups " << makeClassGroups(config, ClassNames(config.classes)).describe() << ", threads "
             << node.threads() << " (one pool for every stream), up to " << options.limits.max_streams << " streams"
             << (options.limits.expires() ? " (idle " + app::formatSeconds(options.limits.idle_timeout_s) + " s: expired)"
@@ -215,7 +223,8 @@ struct TrackerCli {
 
   void add(CLI::App& app, service::TrackerNodeOptions& options) {
     app.get_option("--threads")->description("Worker threads, one pool shared by every stream; 0 = one per core (default: config `threads`)");
-    app.get_option("--config")->description("YAML file or preset name (default: kitti)");
+    app.get_option("--config")->description("YAML file or preset name" + app::searchOrderHelp(app::trackerConfigKind()) +
+                                            "; else kitti");
     app.get_option("--quiet")->description("No start-up line and no summary (errors still go to stderr)");
     app.add_flag("-e,--embeddings", options.expect_embeddings, "Subscribe cort/embeddings and join them with the detections");
     app.add_option("--join-wait-ms", join_wait_ms, "Longest wait for a frame's embeddings before tracking it IoU-only")
@@ -333,6 +342,10 @@ int main(int argc, char** argv) {
     cli.apply(options);
     app::StatsFile stats(common.stats_path, "cort-tracker");
 
+    // Type=notify units (deploy/systemd): READY=1 once started up, STOPPING=1 at stop; nothing
+    // without $NOTIFY_SOCKET.
+    options.on_ready = [](const std::string& status) { cort::systemd::notifyReady(status); };
+    options.on_stopping = [](const std::string& status) { cort::systemd::notifyStopping(status); };
     cort::dds::installShutdownHandlers();
     service::TrackerNode node(options);
     if (!common.quiet) describe(node, config, options, cli.reliability);
