@@ -249,9 +249,10 @@ TEST_F(SpawnedSolvers, ADeadSolverIsRestartedAndGetsItsGroupBack) {
   const std::string scene = sceneArgs(dir / "scene");
   const std::string frames = std::to_string(seq.frames.size());
   std::set<std::string> segments;
-  // 400 frames at 50 Hz: 8 s. The kill at frame 60; the restart comes 0.5 s later and the
-  // hand-back about 1.5 s after the new solver matched.
-  SpawnedPipeline p(dir, frames, kDomain, "--solver-timeout-ms 500");
+  // 400 frames at 50 Hz: 8 s. The kill at frame 60; the restart comes 0.5 s later, the new
+  // solver matches well within the 3 s solver timeout, so before the failure is noticed (it must
+  // still get the group back), and the hand-back comes about 1.5 s after it matched.
+  SpawnedPipeline p(dir, frames, kDomain, "--solver-timeout-ms 3000");
   ASSERT_TRUE(p.start("--rate 50", 60));
   const std::vector<pid_t> first = p.solvers;
   addOwnFiles(first[0], segments);
