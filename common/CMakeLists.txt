@@ -19,6 +19,7 @@ add_library(cort_core
   core/src/tracker/tracker_config.cpp
   core/src/tracker/frame_limits.cpp
   core/src/tracker/class_solver.cpp
+  core/src/tracker/class_solver_snapshot.cpp
   core/src/tracker/worker_pool.cpp
   core/src/tracker/failover_solver.cpp
   core/src/tracker/tracker.cpp

@@ -5,6 +5,8 @@
 // track that was briefly seen from a bad angle still matches its good views. Storage is fixed at
 // capacity x dimension when the track is born: a 24-hour track costs what a 1-second one does.
 
+#include <utility>
+
 #include <Eigen/Core>
 
 namespace cort {
@@ -12,7 +14,11 @@ namespace cort {
 class EmbeddingHistory {
  public:
   EmbeddingHistory() = default;
+  using Rows = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   EmbeddingHistory(int capacity, int dimension);
+  // A history as stored (a restored snapshot): `rows` capacity x dimension, `size` of them
+  // filled, `next` the one the next push overwrites.
+  EmbeddingHistory(Rows rows, int size, int next) : rows_(std::move(rows)), size_(size), next_(next) {}
 
   // Stores the L2-normalised copy of `embedding` (length = dimension), overwriting the oldest
   // entry when full. A zero vector is stored as zero and matches nothing.
@@ -26,9 +32,11 @@ class EmbeddingHistory {
   int capacity() const { return static_cast<int>(rows_.rows()); }
   int dimension() const { return static_cast<int>(rows_.cols()); }
   bool empty() const { return size_ == 0; }
+  const Rows& rows() const { return rows_; }  // as stored (ring order)
+  int next() const { return next_; }
 
  private:
-  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows_;
+  Rows rows_;
   int size_ = 0;
   int next_ = 0;
 };

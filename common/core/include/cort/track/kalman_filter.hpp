@@ -26,6 +26,9 @@ class KalmanBoxFilter {
 
   KalmanBoxFilter() = default;
   KalmanBoxFilter(const Box& initial, const MotionNoise& noise);
+  // A filter at a given state and covariance (a restored snapshot).
+  KalmanBoxFilter(const State& state, const Covariance& covariance, const MotionNoise& noise)
+      : noise_(noise), x_(state), p_(covariance) {}
 
   // Advances one frame. Sizes never go negative: a shrinking velocity that would cross zero is
   // stopped first, so dead reckoning through a long occlusion keeps a usable box.

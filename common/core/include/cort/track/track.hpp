@@ -2,6 +2,7 @@
 // One track inside a ClassSolver: motion, appearance, lifecycle and reported class.
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "cort/track/embedding_history.hpp"
@@ -17,6 +18,8 @@ class ClassVote {
  public:
   ClassVote() = default;
   explicit ClassVote(std::size_t group_classes) : votes_(group_classes > 1 ? group_classes : 0, 0.0) {}
+  explicit ClassVote(std::vector<double> votes) : votes_(std::move(votes)) {}  // a restored snapshot's
+  const std::vector<double>& votes() const { return votes_; }
 
   void add(std::size_t position_in_group, double score) {
     if (!votes_.empty()) votes_[position_in_group] += score;

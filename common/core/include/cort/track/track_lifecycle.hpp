@@ -26,6 +26,10 @@ class TrackLifecycle {
  public:
   TrackLifecycle() : TrackLifecycle(LifecycleParams{}) {}
   explicit TrackLifecycle(const LifecycleParams& params);
+  // A lifecycle at given counters (a restored snapshot).
+  TrackLifecycle(const LifecycleParams& params, TrackState state, std::uint32_t in_counter, std::uint32_t age,
+                 std::uint32_t hits, std::uint32_t misses)
+      : params_(params), state_(state), in_counter_(in_counter), age_(age), hits_(hits), misses_(misses) {}
 
   void beginFrame() { ++age_; }  // once per frame, before matching
   void onMatch();
@@ -38,6 +42,7 @@ class TrackLifecycle {
   std::uint32_t age() const { return age_; }
   std::uint32_t hits() const { return hits_; }
   std::uint32_t misses() const { return misses_; }
+  std::uint32_t inCounter() const { return in_counter_; }
 
  private:
   LifecycleParams params_;

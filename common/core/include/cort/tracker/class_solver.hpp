@@ -27,6 +27,7 @@
 #include "cort/tracker/executor.hpp"
 #include "cort/tracker/frame_refused.hpp"
 #include "cort/tracker/group_solver.hpp"
+#include "cort/tracker/group_snapshot.hpp"
 #include "cort/tracker/stage_timings.hpp"
 #include "cort/track/track.hpp"
 #include "cort/tracker/track_report.hpp"
@@ -66,6 +67,16 @@ class ClassSolver final : public GroupSolver {
   std::size_t trackCount() const override { return tracks_.size(); }
   // Missing frames the last step() stepped without detections before its frame (0: no gap).
   std::int64_t gapFrames() const { return gap_frames_; }
+
+  // Everything this solver carries to its next frame (group_snapshot.hpp). Between frames only:
+  // std::logic_error mid-frame (after matchFirstStage).
+  GroupSnapshot snapshot() const;
+  // Replaces this solver's tracks and counters with `snapshot`'s (taken from a solver of the same
+  // group and parameters). std::invalid_argument, naming the track and field, for one that is not
+  // consistent (ids not ascending or not below next_local_id, a vote or embedding store of the
+  // wrong size, a value that is not finite, a deleted track), and then nothing changed;
+  // std::logic_error mid-frame.
+  void restore(const GroupSnapshot& snapshot);
 
  private:
   // Steps the frames between the previous frame and `number` as frames without detections;
