@@ -247,7 +247,10 @@ if(TARGET cort_dds)
   # remote_solver_test.
   # The configuration carried by the pipeline (cort/tracker_config): recorder, solvers and class
   # tables in pipeline_config_test (domains 180-185, 188, 200) and class_table_test (186, 187).
-  foreach(test replay_record_test pipeline_test remote_solver_test pipeline_config_test class_table_test)
+  # Across hosts: tracker, solvers and replay/recorder in three network namespaces
+  # (tools/netns-hosts.sh, root only, else skipped), on deploy/dds/multihost-udp.xml, with multicast
+  # discovery, a discovery server and DDS Security (multihost_test, domains 20-25).
+  foreach(test replay_record_test pipeline_test remote_solver_test pipeline_config_test class_table_test multihost_test)
     cort_add_test(${test} integration/${test}.cpp)
     target_link_libraries(${test} PRIVATE cort_dds)
     target_compile_definitions(${test} PRIVATE

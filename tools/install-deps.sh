@@ -17,6 +17,7 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools   # DDS service (services/, idl/)
   cyclonedds-dev cyclonedds-tools   # another vendor's DDS: cort-cyclone-peer and its interop test
   clang libclang-rt-14-dev       # fuzz targets (tools/fuzz.sh): clang, libFuzzer, ASan and UBSan runtimes
+  iproute2                       # ip: the multi-host test's network namespaces (tools/netns-hosts.sh; unshare, nsenter, setpriv: util-linux)
   openssl libssl-dev             # DDS Security: deploy/security/make-security.sh, profile checks in cort_dds
   libopencv-dev                  # OpenCV 4.6 (find_package(OpenCV)): cort-synth's rendered frames and video, cort-detector
   python3-onnx                   # the tests' tiny ONNX models (tests/support/make_yolo_models.py, /usr/bin/python3)

@@ -1,0 +1,339 @@
+// The pipeline across hosts: three network namespaces made by tools/netns-hosts.sh (each with its
+// own /dev/shm, joined by veth pairs through a bridge in a fourth namespace, and to nothing
+// else), cort-tracker on "tracker", the cort-solver workers on "solver", cort-replay and
+// cort-record on "io", all on deploy/dds/multihost-udp.xml (UDP only: nothing between hosts can
+// go through shared memory). Each case runs the deployment twice:
+//   - every class group remote, at full speed with back-pressure: cort-track's file byte for byte,
+//     no failover, and no process opened anything in /dev/shm;
+//   - the solver host taken down mid-run (its cable: the bridge port down, and every cort-solver
+//     SIGKILLed), then brought back (port up, the solvers started again): every group fails over
+//     to the tracker's local solver, no frame is lost (every frame tracked and recorded), and each
+//     group is handed back to its new solver (the tracker's log and --stats, as
+//     remote_solver_test checks them).
+// The cases: multicast discovery (Fast DDS's simple discovery), a discovery server (`fastdds
+// discovery` on the bridge's namespace; every process its client through ROS_DISCOVERY_SERVER, no
+// multicast), and DDS Security on (deploy/security/make-security.sh's profiles, every process
+// with its role's).
+//
+// Needs root (CAP_NET_ADMIN): where namespaces cannot be made the cases skip, saying why. The
+// namespaces are removed when the test ends, however it ends (tools/netns-hosts.sh: their holders
+// die with the script, which stops with this process).
+//
+// Domains 20-27, this file's alone (the namespaces are private networks anyway).
+
+#include <signal.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cort/io/formats.hpp"
+#include "integration/child_process.hpp"
+#include "integration/dds_pipeline.hpp"
+#include "integration/run_command.hpp"
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using namespace cort::testing;
+
+namespace {
+
+using Child = ChildProcess;
+
+const std::string kHostsScript = std::string(CORT_SOURCE_DIR) + "/tools/netns-hosts.sh";
+const std::string kProfile = std::string(CORT_SOURCE_DIR) + "/deploy/dds/multihost-udp.xml";
+const std::vector<std::string> kGroups = {"Car", "Pedestrian", "Cyclist"};
+constexpr int kSkip = 77;  // tools/netns-hosts.sh hold: namespaces cannot be made here
+
+// The hosts of one case, held by `tools/netns-hosts.sh hold` for as long as this object lives.
+// Declare it before the processes that run in it: they are stopped first.
+class Hosts {
+ public:
+  explicit Hosts(const fs::path& dir)
+      : dir_(dir / "hosts"),
+        holder_(kHostsScript + " hold " + dir_.string() + " tracker solver io", dir / "hosts.log") {
+    const auto deadline = std::chrono::steady_clock::now() + 20s;
+    while (!fs::exists(dir_ / "ready") && holder_.running() && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(10ms);
+    if (fs::exists(dir_ / "ready")) return;
+    exit_code_ = holder_.running() ? -1 : holder_.wait(0ms);
+  }
+  ~Hosts() {
+    holder_.signal(SIGTERM);
+    holder_.wait(10s);
+  }
+  Hosts(const Hosts&) = delete;
+  Hosts& operator=(const Hosts&) = delete;
+
+  bool ready() const { return exit_code_ == 0; }
+  bool unavailable() const { return exit_code_ == kSkip; }
+  std::string log() const { return holder_.log(); }
+
+  // `command` run on `host` (its network namespace and /dev/shm): the process is the command's.
+  std::string on(const std::string& host, const std::string& command) const {
+    return kHostsScript + " exec " + dir_.string() + " " + host + " " + command;
+  }
+  // The host's cable: its bridge port up or down.
+  void link(const std::string& host, bool up) const {
+    const auto r = runCommand(kHostsScript + " link " + dir_.string() + " " + host + (up ? " up" : " down"));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+  }
+  // The output of `command` run on `host`.
+  std::string output(const std::string& host, const std::string& command) const {
+    const auto r = runCommand(on(host, command));
+    EXPECT_EQ(r.exit_code, 0) << command << ": " << r.output;
+    return r.output;
+  }
+
+ private:
+  fs::path dir_;
+  mutable Child holder_;
+  int exit_code_ = 0;
+};
+
+// How the processes find and trust each other: multicast discovery or a discovery server, DDS
+// Security or none.
+struct Deployment {
+  std::string discovery_server;  // ADDR:PORT, or empty for multicast discovery
+  fs::path security;             // make-security.sh's OUTDIR, or empty
+
+  // The environment and command of a CORT process of `role` (deploy/security/README.md's roles).
+  std::string command(const std::string& program, const std::string& role, const std::string& args) const {
+    std::string env = "env FASTRTPS_DEFAULT_PROFILES_FILE=" + kProfile;
+    if (!discovery_server.empty()) env += " ROS_DISCOVERY_SERVER=" + discovery_server;
+    return env + " " + program + " " + args + (security.empty() ? "" : " --security " + (security / role).string());
+  }
+};
+
+// Every frame has rows up to the end of the scene, and no id twice in a frame. Returns the
+// number of frames with rows.
+std::size_t checkRows(const fs::path& recorded, std::int64_t last_frame, const std::string& log) {
+  EXPECT_TRUE(fs::exists(recorded)) << recorded;
+  std::int64_t last = -1;
+  std::map<std::int64_t, std::set<std::int64_t>> ids;
+  for (const auto& row : cort::io::readKittiTracks(recorded.string())) {
+    last = std::max<std::int64_t>(last, row.frame);
+    EXPECT_TRUE(ids[row.frame].insert(row.id).second) << "id " << row.id << " twice in frame " << row.frame;
+  }
+  EXPECT_GE(last, last_frame - 5) << log;
+  return ids.size();
+}
+
+// Lines of `log` matching `pattern`.
+std::size_t countLines(const std::string& log, const std::regex& pattern) {
+  std::istringstream in(log);
+  std::size_t n = 0;
+  for (std::string line; std::getline(in, line);) n += std::regex_search(line, pattern) ? 1 : 0;
+  return n;
+}
+
+// The /dev/shm files process `pid` has mapped (none on a UDP-only profile).
+std::vector<std::string> shmMappings(pid_t pid) {
+  std::vector<std::string> files;
+  std::ifstream maps("/proc/" + std::to_string(pid) + "/maps");
+  for (std::string line; std::getline(maps, line);)
+    if (const auto at = line.find("/dev/shm/"); at != std::string::npos) files.push_back(line.substr(at));
+  return files;
+}
+
+class MultiHost : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir_ = scratchDir("multihost-" + name);
+    hosts_ = std::make_unique<Hosts>(dir_);
+    if (hosts_->unavailable()) GTEST_SKIP() << "network namespaces cannot be made here: " << hosts_->log();
+    ASSERT_TRUE(hosts_->ready()) << hosts_->log();
+    // Each host has lo and its veth, nothing else: no path to the machine's interfaces.
+    for (const char* host : {"tracker", "solver", "io"}) {
+      const std::string links = hosts_->output(host, "ip -o link show");
+      EXPECT_EQ(countLines(links, std::regex(R"(^\d+: )")), 2u) << host << ":\n" << links;
+      EXPECT_NE(links.find(" lo: "), std::string::npos) << links;
+      EXPECT_NE(links.find(" eth0@"), std::string::npos) << links;
+    }
+  }
+
+  std::string solverCommand(const std::string& group, int domain, const std::string& extra = "") const {
+    return hosts_->on("solver", deployment_.command(CORT_SOLVER_BIN, "solver",
+                                                    "--group " + group + domainArg(domain) + extra));
+  }
+
+  // One cort-solver per group on the solver host, started once `tracker` is up (it waits for them
+  // with --wait-solvers). Secured, a solver started before the tracker's participant sometimes never
+  // completed its handshake with it (1 in 3 runs; Fast DDS 2.9.1).
+  std::vector<std::unique_ptr<Child>> startSolvers(Child& tracker, int domain, const fs::path& run,
+                                                   const std::string& prefix, const std::string& extra = "") const {
+    EXPECT_TRUE(waitForLog(tracker, "cort-tracker: remote groups ")) << tracker.log();
+    std::vector<std::unique_ptr<Child>> solvers;
+    for (const auto& g : kGroups)
+      solvers.push_back(std::make_unique<Child>(solverCommand(g, domain, extra), run / (prefix + g + ".log")));
+    return solvers;
+  }
+
+  // Every group remote at full speed with back-pressure: cort-track's file byte for byte.
+  void expectTheSameTracks(int domain) {
+    const fs::path run = dir_ / "same";
+    const auto seq = makeScene(run / "scene", 150, 17);
+    const std::string scene = sceneArgs(run / "scene");
+    const auto track = runCommand(std::string(CORT_TRACK_BIN) + " " + scene + " -q -o " + (run / "track.txt").string());
+    ASSERT_EQ(track.exit_code, 0) << track.output;
+    const std::string frames = std::to_string(seq.frames.size());
+
+    Child record(hosts_->on("io", deployment_.command(CORT_RECORD_BIN, "recorder",
+                                                      "-q -o " + (run / "out").string() + " --expect-frames " + frames +
+                                                          domainArg(domain) + statsArg(run / "record.json"))),
+                 run / "record.log");
+    Child tracker(hosts_->on("tracker", deployment_.command(CORT_TRACKER_BIN, "tracker",
+                                                            "-c synthetic --embeddings --join-wait-ms 5000 "
+                                                            "--remote-groups all --lossless --solver-timeout-ms 5000 "
+                                                            "--wait-solvers 30 --wait-subscribers 1 --wait-timeout 30 "
+                                                            "--frames " + frames + domainArg(domain) +
+                                                                statsArg(run / "tracker.json"))),
+                  run / "tracker.log");
+    const auto solvers = startSolvers(tracker, domain, run, "solver-");
+    Child replay(hosts_->on("io", deployment_.command(CORT_REPLAY_BIN, "replay",
+                                                      scene + " -q --max-speed --wait-timeout 40" + domainArg(domain))),
+                 run / "replay.log");
+    ASSERT_EQ(replay.wait(60s), 0) << replay.log() << tracker.log();
+    EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
+    EXPECT_EQ(record.wait(60s), 0) << record.log();
+    EXPECT_EQ(readFile(run / "out" / "scene.txt"), readFile(run / "track.txt")) << tracker.log();
+    const auto tracked = readStats(run / "tracker.json");
+    EXPECT_EQ(count(tracked, "frames"), seq.frames.size()) << tracker.log();
+    EXPECT_EQ(count(tracked, "failovers"), 0u) << tracker.log();
+    EXPECT_EQ(count(tracked, "remote_frames"), kGroups.size() * seq.frames.size()) << tracker.log();
+    const auto recorded = readStats(run / "record.json");
+    EXPECT_EQ(count(recorded, "frames"), seq.frames.size()) << record.log();
+    EXPECT_EQ(count(recorded, "missing_frames"), 0u) << record.log();
+    // UDP only: the solvers (still running) map no shared memory, and no host has any.
+    for (auto& s : solvers) {
+      ASSERT_TRUE(s->running()) << s->log();
+      EXPECT_TRUE(shmMappings(s->pid()).empty()) << s->log();
+    }
+    for (const char* host : {"tracker", "solver", "io"})
+      EXPECT_EQ(hosts_->output(host, "ls -A /dev/shm"), "") << host << "'s /dev/shm";
+    for (auto& s : solvers) {
+      s->signal(SIGINT);
+      EXPECT_EQ(s->wait(10s), 0) << s->log();
+    }
+  }
+
+  // The solver host goes down mid-run (its cable pulled, its solvers killed) and comes back.
+  void expectFailoverAndHandBack(int domain) {
+    const fs::path run = dir_ / "failover";
+    // 500 frames at 50 Hz: 10 s. Down at frame 60, back at frame 120; each group is handed back
+    // about 1.5 s after its new solver matched (kHandBackDelay), well before frame 500 even on a loaded machine.
+    const auto seq = makeScene(run / "scene", 500, 29);
+    ASSERT_EQ(seq.frames.size(), 500u);
+    const std::string scene = sceneArgs(run / "scene");
+    const std::string frames = std::to_string(seq.frames.size());
+
+    Child record(hosts_->on("io", deployment_.command(CORT_RECORD_BIN, "recorder",
+                                                      "-q --echo -o " + (run / "out").string() + " --expect-frames " +
+                                                          frames + domainArg(domain) + statsArg(run / "record.json"))),
+                 run / "record.log");
+    Child tracker(hosts_->on("tracker", deployment_.command(CORT_TRACKER_BIN, "tracker",
+                                                            "-c synthetic --embeddings --join-wait-ms 5000 "
+                                                            "--remote-groups all --solver-timeout-ms 500 "
+                                                            "--wait-solvers 30 --wait-subscribers 1 --wait-timeout 30 "
+                                                            "--frames " + frames + domainArg(domain) +
+                                                                statsArg(run / "tracker.json"))),
+                  run / "tracker.log");
+    const auto solvers = startSolvers(tracker, domain, run, "solver-");
+    Child replay(hosts_->on("io", deployment_.command(CORT_REPLAY_BIN, "replay",
+                                                      scene + " -q --rate 50 --wait-timeout 40" + domainArg(domain))),
+                 run / "replay.log");
+    ASSERT_TRUE(waitForLog(record, "scene 60 ", 60s)) << record.log() << tracker.log();
+    hosts_->link("solver", false);
+    for (auto& s : solvers) s->signal(SIGKILL);
+    for (auto& s : solvers) s->wait(10s);
+    ASSERT_TRUE(waitForLog(record, "scene 120 ")) << record.log() << tracker.log();
+    hosts_->link("solver", true);
+    std::vector<std::unique_ptr<Child>> back;
+    for (const auto& g : kGroups)
+      back.push_back(std::make_unique<Child>(solverCommand(g, domain, statsArg(run / ("back-" + g + ".json"))),
+                                             run / ("back-" + g + ".log")));
+    ASSERT_EQ(replay.wait(60s), 0) << replay.log();
+    EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
+    EXPECT_EQ(record.wait(60s), 0) << record.log() << tracker.log();
+
+    const std::string log = tracker.log();
+    const auto tracked = readStats(run / "tracker.json");
+    EXPECT_EQ(count(tracked, "frames"), seq.frames.size()) << log;
+    EXPECT_GE(count(tracked, "failovers"), kGroups.size()) << log;
+    EXPECT_GE(count(tracked, "handbacks"), kGroups.size()) << log;
+    for (const auto& g : kGroups) {
+      EXPECT_GE(countLines(log, std::regex("failover #[0-9]+: group " + g + ",")), 1u) << g << "\n" << log;
+      EXPECT_GE(countLines(log, std::regex("hand-back #[0-9]+: group " + g + ",")), 1u) << g << "\n" << log;
+    }
+    const auto recorded = readStats(run / "record.json");
+    EXPECT_EQ(count(recorded, "frames"), seq.frames.size()) << record.log();
+    EXPECT_EQ(count(recorded, "missing_frames"), 0u) << record.log();
+    EXPECT_GT(checkRows(run / "out" / "scene.txt", seq.frames.back().number, log), 450u);
+    // The solvers that came back really solved frames after the hand-back.
+    for (std::size_t i = 0; i < kGroups.size(); ++i) {
+      back[i]->signal(SIGINT);
+      EXPECT_EQ(back[i]->wait(10s), 0) << back[i]->log();
+      EXPECT_GT(count(readStats(run / ("back-" + kGroups[i] + ".json")), "solved"), 0u) << back[i]->log();
+    }
+  }
+
+  fs::path dir_;
+  std::unique_ptr<Hosts> hosts_;
+  Deployment deployment_;
+};
+
+// Fast DDS's simple discovery: multicast on the hosts' links.
+TEST_F(MultiHost, MulticastDiscovery) {
+  expectTheSameTracks(20);
+  expectFailoverAndHandBack(21);
+}
+
+// A discovery server on the bridge's own namespace (10.77.0.254); every process is its client.
+TEST_F(MultiHost, DiscoveryServer) {
+  // `fastdds discovery` is a Python wrapper that runs this program as its child (and leaves it
+  // running when it is killed): run the server itself, so that its pid is the Child's.
+  const std::string server_program = "/usr/bin/fast-discovery-server";
+  if (!fs::exists(server_program))
+    GTEST_SKIP() << server_program << " (`fastdds discovery`, Debian fastdds-tools) is missing: no discovery server";
+  deployment_.discovery_server = "10.77.0.254:11811";
+  Child server(hosts_->on("switch", "env -u FASTRTPS_DEFAULT_PROFILES_FILE " + server_program +
+                                        " -i 0 -l 10.77.0.254 -p 11811"),
+               dir_ / "discovery-server.log");
+  // Listening once its UDP port (11811 = 0x2E23) is bound on the switch.
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while (hosts_->output("switch", "cat /proc/net/udp").find(":2E23 ") == std::string::npos) {
+    ASSERT_TRUE(server.running()) << server.log();
+    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "the discovery server did not start: " << server.log();
+    std::this_thread::sleep_for(50ms);
+  }
+  expectTheSameTracks(22);
+  // Clients of the server: none of the tracker host's sockets joined the discovery multicast group.
+  const std::string igmp = hosts_->output("tracker", "cat /proc/net/igmp");
+  EXPECT_EQ(igmp.find("0100FFEF"), std::string::npos) << igmp;
+  expectFailoverAndHandBack(23);
+  ASSERT_TRUE(server.running()) << server.log();
+}
+
+// DDS Security: every process authenticated by the deployment's CA, with its role's permissions.
+TEST_F(MultiHost, Secured) {
+  const auto made = runCommand(std::string(CORT_SOURCE_DIR) + "/deploy/security/make-security.sh " +
+                               (dir_ / "sec").string());
+  ASSERT_EQ(made.exit_code, 0) << made.output;
+  deployment_.security = dir_ / "sec";
+  expectTheSameTracks(24);
+  expectFailoverAndHandBack(25);
+}
+
+}  // namespace
