@@ -48,12 +48,19 @@ Options:
   --security DIR    DDS Security: every process runs with its role's profile DIR/ROLE, DIR being
                     what deploy/security/make-security.sh made (authenticated, encrypted);
                     tools/bench-security.sh compares secured and plain runs
+  --netns           across hosts: cort-tracker, the cort-solvers, and cort-replay with cort-record
+                    each in a network namespace of its own (tools/netns-hosts.sh: veth pairs
+                    through a private bridge, a private /dev/shm each; needs root), on
+                    deploy/dds/multihost-udp.xml (UDP only) unless FASTRTPS_DEFAULT_PROFILES_FILE
+                    is set. Every hop of the pipeline then crosses a veth. Runs the threads and
+                    remote scenarios only (ping and ddsperf are one host's floor)
   --out DIR         work and result folder (default out/bench-pipeline)
   -h, --help        this text
 
 DDS: every process runs on the Fast DDS profile of $FASTRTPS_DEFAULT_PROFILES_FILE when it is set,
 else on deploy/dds/loopback.xml (UDP on 127.0.0.1 only, no multicast, data over shared memory:
-no DDS traffic leaves this host). deploy/dds/README.md describes the profiles.
+no DDS traffic leaves this host), or with --netns on deploy/dds/multihost-udp.xml (the
+namespaces have no link but theirs). deploy/dds/README.md describes the profiles.
 
 Writes DIR/bench.json and DIR/bench.md (the table it prints). Every figure comes from the
 processes' --stats JSON files (DIR/ping-PACE.json, DIR/SCENARIO-PACE/record.json and
@@ -74,6 +81,7 @@ depth=(--pipeline-depth 16)
 only="ddsperf,ping,threads,remote"
 domain=77
 security=""
+netns=0
 out="$root/out/bench-pipeline"
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -85,6 +93,7 @@ while [[ $# -gt 0 ]]; do
     --pipeline-depth) depth=(--pipeline-depth "$2"); shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
     --security) security="$2"; shift 2 ;;
+    --netns) netns=1; shift ;;
     --out) out="$2"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "bench-pipeline: unknown option '$1' (see --help)" >&2; exit 2 ;;
@@ -122,19 +131,40 @@ mapfile -t sec_tracker < <(sec tracker)
 mapfile -t sec_solver < <(sec solver)
 mapfile -t sec_record < <(sec recorder)
 
-# The loopback-only DDS profile unless the caller chose one (deploy/dds/README.md).
-export FASTRTPS_DEFAULT_PROFILES_FILE="${FASTRTPS_DEFAULT_PROFILES_FILE:-$root/deploy/dds/loopback.xml}"
+# The loopback-only DDS profile unless the caller chose one (deploy/dds/README.md); across
+# namespaces the UDP-only one.
+if (( netns )); then default_profile="$root/deploy/dds/multihost-udp.xml"; else default_profile="$root/deploy/dds/loopback.xml"; fi
+export FASTRTPS_DEFAULT_PROFILES_FILE="${FASTRTPS_DEFAULT_PROFILES_FILE:-$default_profile}"
 
 mkdir -p "$out"
 config=synthetic
 groups=(Car Pedestrian Cyclist)
 pids=()
+hosts_pid=""
 cleanup() {
   for p in "${pids[@]:-}"; do [[ -n "$p" ]] && kill "$p" 2>/dev/null || true; done
+  [[ -z "$hosts_pid" ]] || kill "$hosts_pid" 2>/dev/null || true
   wait 2>/dev/null || true
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
+
+# Where each process runs: this host, or with --netns its namespace ("host"), e.g.
+# "${on_tracker[@]}" cort-tracker ...
+on_tracker=() on_solver=() on_io=()
+if (( netns )); then
+  hosts="$out/hosts"
+  rm -f "$hosts/ready"  # a previous run's
+  "$root/tools/netns-hosts.sh" hold "$hosts" tracker solver io 2>"$out/hosts.log" &
+  hosts_pid=$!
+  while [[ ! -e "$hosts/ready" ]]; do
+    kill -0 "$hosts_pid" 2>/dev/null || { cat "$out/hosts.log" >&2; echo "bench-pipeline: --netns: no namespaces" >&2; exit 1; }
+    sleep 0.05
+  done
+  on_tracker=("$root/tools/netns-hosts.sh" exec "$hosts" tracker)
+  on_solver=("$root/tools/netns-hosts.sh" exec "$hosts" solver)
+  on_io=("$root/tools/netns-hosts.sh" exec "$hosts" io)
+fi
 
 # A figure of a process's --stats JSON: json_num FILE KEY[.KEY...] [KEY...]: the sum of the
 # keys' values, empty when the file or a key is missing. Every figure of this script comes from
@@ -241,32 +271,32 @@ run_pipeline() {  # mode(threads|remote) pace_name replay_pace_args frames
   local emb_replay=() emb_tracker=() remote=()
   if (( embeddings )); then emb_replay=(-e "$input/embeddings.csv"); emb_tracker=(--embeddings --join-wait-ms 50); fi
   pids=()
-  "$record" -o "$dir/live" --latency --expect-frames "$n" --domain "$domain" --idle-timeout 30 \
+  "${on_io[@]}" "$record" -o "$dir/live" --latency --expect-frames "$n" --domain "$domain" --idle-timeout 30 \
     --stats "$dir/record.json" -q "${busy[@]}" "${sec_record[@]}" >"$dir/record.log" 2>&1 &
   local rec=$!
   pids+=("$rec")
   if [[ "$mode" == remote ]]; then
     for g in "${groups[@]}"; do
-      "$solver" --group "$g" --domain "$domain" "${busy[@]}" "${sec_solver[@]}" >"$dir/solver-$g.log" 2>&1 &
+      "${on_solver[@]}" "$solver" --group "$g" --domain "$domain" "${busy[@]}" "${sec_solver[@]}" >"$dir/solver-$g.log" 2>&1 &
       pids+=($!)
     done
     remote=(--remote-groups all --wait-solvers 30 --solver-timeout-ms 2000 "${depth[@]}")
   fi
   # Start-up chain: the tracker subscribes to detections only once the recorder (and the solvers)
   # are matched, and cort-replay waits for the tracker's readers, so no frame is published early.
-  "$tracker" -c "$config" --frames "$n" --domain "$domain" --wait-subscribers 1 --wait-timeout 30 --idle-timeout 20 --lossless \
+  "${on_tracker[@]}" "$tracker" -c "$config" --frames "$n" --domain "$domain" --wait-subscribers 1 --wait-timeout 30 --idle-timeout 20 --lossless \
     --stats "$dir/tracker.json" "${emb_tracker[@]}" "${remote[@]}" "${busy[@]}" "${sec_tracker[@]}" >"$dir/tracker.log" 2>&1 &
   local trk=$!
   pids+=("$trk")
   # shellcheck disable=SC2086
-  "$replay" "$input/detections.txt" "${emb_replay[@]}" -c "$config" --domain "$domain" --wait-timeout 60 -q \
+  "${on_io[@]}" "$replay" "$input/detections.txt" "${emb_replay[@]}" -c "$config" --domain "$domain" --wait-timeout 60 -q \
     --stream bench "${sec_replay[@]}" $pace >"$dir/replay.log" 2>&1 ||
     { echo "bench-pipeline: cort-replay failed:" >&2; cat "$dir/replay.log" >&2; exit 1; }
   wait "$trk" || { echo "bench-pipeline: cort-tracker failed:" >&2; cat "$dir/tracker.log" >&2; exit 1; }
   wait "$rec" || { echo "bench-pipeline: cort-record failed:" >&2; cat "$dir/record.log" >&2; exit 1; }
   local p
   for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done  # the solvers
-  wait 2>/dev/null || true
+  wait "${pids[@]}" 2>/dev/null || true  # not the --netns hosts' holder
   pids=()
 
   # Correctness: identical to cort-track on the same input.
@@ -292,7 +322,7 @@ run_pipeline() {  # mode(threads|remote) pace_name replay_pace_args frames
 }
 
 failed=()
-want() { [[ ",$only," == *",$1,"* ]]; }
+want() { [[ ",$only," == *",$1,"* ]] && { (( ! netns )) || [[ "$1" == threads || "$1" == remote ]]; }; }
 scene "$out/scene-$frames_10hz" "$frames_10hz"
 scene "$out/scene-$frames_max" "$frames_max"
 want ddsperf && run_ddsperf "$frames_10hz"
@@ -307,6 +337,7 @@ want remote && run_pipeline remote max "--max-speed" "$frames_max"
   echo "CORT pipeline benchmark, $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, build $build_type,"
   echo "synthetic scene ~10 detections/frame, $( (( embeddings )) && echo "with 16-d embeddings" || echo "no embeddings (IoU-only)"), $( (( ${#busy[@]} )) && echo "busy polling" || echo "blocking waits")."
   echo "DDS profile: $FASTRTPS_DEFAULT_PROFILES_FILE; DDS Security: ${security:-none}."
+  (( netns )) && echo "Across network namespaces (--netns): cort-tracker | cort-solver x3 | cort-replay + cort-record, joined by veth through a bridge."
   echo "Latency = detections published -> tracks received (ping: one bare DDS hop; ddsperf: a Cyclone DDS round trip), microseconds."
   echo
   echo "| scenario | pace | frames | received | p50 us | p99 us | max us | frames/s | notes |"
@@ -314,7 +345,7 @@ want remote && run_pipeline remote max "--max-speed" "$frames_max"
   printf '%s\n' "${rows[@]}"
 } | tee "$out/bench.md"
 {
-  echo "{\"date\":\"$(date -u +%Y-%m-%dT%H:%M:%SZ)\",\"cores\":$(nproc),\"build\":\"$build_type\",\"embeddings\":$embeddings,\"busy_poll\":$( (( ${#busy[@]} )) && echo true || echo false),\"dds_profile\":\"$FASTRTPS_DEFAULT_PROFILES_FILE\",\"security\":\"$security\",\"runs\":["
+  echo "{\"date\":\"$(date -u +%Y-%m-%dT%H:%M:%SZ)\",\"cores\":$(nproc),\"build\":\"$build_type\",\"embeddings\":$embeddings,\"busy_poll\":$( (( ${#busy[@]} )) && echo true || echo false),\"dds_profile\":\"$FASTRTPS_DEFAULT_PROFILES_FILE\",\"security\":\"$security\",\"netns\":$( (( netns )) && echo true || echo false),\"runs\":["
   (IFS=,; echo "${json_rows[*]}")
   echo "]}"
 } >"$out/bench.json"
