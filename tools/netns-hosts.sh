@@ -62,7 +62,8 @@ hold() {
   mkdir -p "$dir"
   dir=$(cd "$dir" && pwd)
   rm -f "$dir"/*.pid "$dir/ready"
-  local parent=$PPID pids=()
+  # Globals, not locals: the EXIT trap runs teardown after hold has returned.
+  parent=$PPID pids=() hold_dir=$dir
   teardown() {
     trap - EXIT INT TERM
     # Whatever still runs on a host (a daemon's orphaned child, say) would keep its namespace:
@@ -76,7 +77,7 @@ hold() {
     done
     for p in "${pids[@]:-}"; do [[ -n "$p" ]] && kill -KILL "$p" 2>/dev/null || true; done
     wait 2>/dev/null || true
-    rm -f "$dir"/*.pid "$dir/ready"
+    rm -f "$hold_dir"/*.pid "$hold_dir/ready"
   }
   trap teardown EXIT
   trap 'exit 0' INT TERM
@@ -125,8 +126,10 @@ hold() {
   for name in switch "$@"; do mv "$dir/$name.pid.tmp" "$dir/$name.pid"; done
   : >"$dir/ready"
   echo "netns-hosts: $* (10.77.0.1-$#) and switch (10.77.0.254) ready in $dir" >&2
-  # Hold until stopped, or until the parent (the test, the bench) is gone.
-  while kill -0 "$parent" 2>/dev/null; do
+  # Hold until stopped, or until the parent (the test, the bench) is gone: this script is then
+  # someone else's child (a dead parent not yet reaped still answers kill -0).
+  parent_of_this() { local pid comm state ppid; read -r pid comm state ppid _ </proc/$$/stat; echo "$ppid"; }
+  while [[ "$(parent_of_this)" == "$parent" ]]; do
     for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null || die "a namespace holder died"; done
     sleep 0.2 &
     wait $! || true
