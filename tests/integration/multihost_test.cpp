@@ -19,7 +19,7 @@
 // namespaces are removed when the test ends, however it ends (tools/netns-hosts.sh: their holders
 // die with the script, which stops with this process).
 //
-// Domains 20-27, this file's alone (the namespaces are private networks anyway).
+// Domains 20-25, this file's alone (the namespaces are private networks anyway).
 
 #include <signal.h>
 
@@ -153,7 +153,7 @@ class MultiHost : public ::testing::Test {
     const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
     dir_ = scratchDir("multihost-" + name);
     hosts_ = std::make_unique<Hosts>(dir_);
-    if (hosts_->unavailable()) GTEST_SKIP() << "network namespaces cannot be made here: " << hosts_->log();
+    if (hosts_->unavailable()) GTEST_SKIP() << hosts_->log();  // "netns-hosts: cannot make network namespaces here: ..."
     ASSERT_TRUE(hosts_->ready()) << hosts_->log();
     // Each host has lo and its veth, nothing else: no path to the machine's interfaces.
     for (const char* host : {"tracker", "solver", "io"}) {
