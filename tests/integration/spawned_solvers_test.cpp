@@ -309,6 +309,13 @@ TEST_F(SpawnedSolvers, NeitherAStoppedNorAKilledTrackerLeavesAProcessOrAFile) {
       for (pid_t pid : solvers) addOwnFiles(pid, owned);
       addOwnFiles(p.tracker.pid(), owned);
       Child& tracker = p.tracker;
+      if (sig == SIGTERM) {
+        // The input first, as an operator stops a pipeline: Fast DDS keeps the tracker's port
+        // while a process that writes to it runs, and forever if that process is then killed
+        // (which ChildProcess does to a replay that does not stop within 3 s).
+        p.replay->signal(SIGTERM);
+        EXPECT_NE(p.replay->wait(10s), -1) << "cort-replay did not stop on SIGTERM\n" << p.replay->log();  // 130: stopped early
+      }
       tracker.signal(sig);
       const int code = tracker.wait(30s);
       if (sig == SIGTERM) {
