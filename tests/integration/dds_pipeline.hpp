@@ -7,7 +7,11 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
+#include <cstdint>
 #include <filesystem>
+#include <map>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -73,6 +77,20 @@ inline nlohmann::json readStats(const std::filesystem::path& file) {
 // A figure of a --stats JSON (0 when absent; the test then fails on the value).
 inline std::uint64_t count(const nlohmann::json& stats, const std::string& key) {
   return stats.is_object() && stats.contains(key) ? stats[key].get<std::uint64_t>() : 0;
+}
+
+// A recorded KITTI file has rows right up to the end of the scene (the last frames with
+// detections have tracks) and no id twice in a frame. Returns the number of frames with rows.
+inline std::size_t checkRows(const std::filesystem::path& recorded, std::int64_t last_frame, const std::string& log) {
+  EXPECT_TRUE(std::filesystem::exists(recorded)) << recorded;
+  std::int64_t last = -1;
+  std::map<std::int64_t, std::set<std::int64_t>> ids;
+  for (const auto& row : io::readKittiTracks(recorded.string())) {
+    last = std::max<std::int64_t>(last, row.frame);
+    EXPECT_TRUE(ids[row.frame].insert(row.id).second) << "id " << row.id << " twice in frame " << row.frame;
+  }
+  EXPECT_GE(last, last_frame - 5) << log;
+  return ids.size();
 }
 
 // Waits until `child`'s log contains `text` (a log message, e.g. a start-up line), at most

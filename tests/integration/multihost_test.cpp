@@ -116,19 +116,6 @@ struct Deployment {
   }
 };
 
-// Every frame has rows up to the end of the scene, and no id twice in a frame. Returns the
-// number of frames with rows.
-std::size_t checkRows(const fs::path& recorded, std::int64_t last_frame, const std::string& log) {
-  EXPECT_TRUE(fs::exists(recorded)) << recorded;
-  std::int64_t last = -1;
-  std::map<std::int64_t, std::set<std::int64_t>> ids;
-  for (const auto& row : cort::io::readKittiTracks(recorded.string())) {
-    last = std::max<std::int64_t>(last, row.frame);
-    EXPECT_TRUE(ids[row.frame].insert(row.id).second) << "id " << row.id << " twice in frame " << row.frame;
-  }
-  EXPECT_GE(last, last_frame - 5) << log;
-  return ids.size();
-}
 
 // Lines of `log` matching `pattern`.
 std::size_t countLines(const std::string& log, const std::regex& pattern) {
@@ -181,41 +168,85 @@ class MultiHost : public ::testing::Test {
     return solvers;
   }
 
+  // cort-record on the io host (RUN/out, RUN/record.json), with `options`.
+  std::unique_ptr<Child> startRecorder(const fs::path& run, const std::string& frames, int domain,
+                                       const std::string& options) const {
+    return std::make_unique<Child>(
+        hosts_->on("io", deployment_.command(CORT_RECORD_BIN, "recorder",
+                                             "-q " + options + " -o " + (run / "out").string() + " --expect-frames " +
+                                                 frames + domainArg(domain) + statsArg(run / "record.json"))),
+        run / "record.log");
+  }
+
+  // cort-tracker on the tracker host, every group remote, with `options` (RUN/tracker.json).
+  std::unique_ptr<Child> startTracker(const fs::path& run, const std::string& frames, int domain,
+                                      const std::string& options) const {
+    return std::make_unique<Child>(
+        hosts_->on("tracker", deployment_.command(CORT_TRACKER_BIN, "tracker",
+                                                  "-c synthetic --embeddings --join-wait-ms 5000 --remote-groups all " +
+                                                      options + " --wait-solvers 30 --wait-subscribers 1 " +
+                                                      "--wait-timeout 30 --frames " + frames + domainArg(domain) +
+                                                      statsArg(run / "tracker.json"))),
+        run / "tracker.log");
+  }
+
+  // cort-replay of `scene` on the io host at `pace`.
+  std::unique_ptr<Child> startReplay(const fs::path& run, const std::string& scene, const std::string& pace,
+                                     int domain) const {
+    return std::make_unique<Child>(
+        hosts_->on("io", deployment_.command(CORT_REPLAY_BIN, "replay",
+                                             scene + " -q " + pace + " --wait-timeout 40" + domainArg(domain))),
+        run / "replay.log");
+  }
+
   // Every group remote at full speed with back-pressure: cort-track's file byte for byte.
-  void expectTheSameTracks(int domain) {
-    const fs::path run = dir_ / "same";
+  // Fast DDS 2.9.1 with DDS Security now and then never completes one participant's handshake
+  // (1 run in 3 to 10 here, more often under load): the replay then finds no subscriber, or the
+  // tracker no solver. The phase then runs again with fresh processes, saying so, up to
+  // kAttempts times in all; a failure on the last attempt is the test's.
+  static constexpr int kAttempts = 3;
+  bool handshakeFailed(const Child& replay, const Child& tracker, int attempt) const {
+    if (deployment_.security.empty() || attempt + 1 >= kAttempts) return false;
+    const bool failed = replay.log().find("fewer than 1 subscriber(s) after") != std::string::npos ||
+                        tracker.log().find("warning: no cort-solver for group") != std::string::npos;
+    if (failed) std::cerr << "MultiHost: a secure handshake did not complete (Fast DDS 2.9.1): the phase runs again\n";
+    return failed;
+  }
+
+  // Each phase, run again once when a secure handshake did not complete (handshakeFailed).
+  void sameTracks(int domain) {
+    bool retry = true;
+    for (int attempt = 0; retry && attempt < kAttempts; ++attempt) expectTheSameTracks(domain, attempt, retry);
+  }
+  void failoverAndHandBack(int domain) {
+    bool retry = true;
+    for (int attempt = 0; retry && attempt < kAttempts; ++attempt) expectFailoverAndHandBack(domain, attempt, retry);
+  }
+
+  void expectTheSameTracks(int domain, int attempt, bool& retry) {
+    const fs::path run = dir_ / ("same" + (attempt > 0 ? "-" + std::to_string(attempt + 1) : std::string()));
     const auto seq = makeScene(run / "scene", 150, 17);
     const std::string scene = sceneArgs(run / "scene");
     const auto track = runCommand(std::string(CORT_TRACK_BIN) + " " + scene + " -q -o " + (run / "track.txt").string());
     ASSERT_EQ(track.exit_code, 0) << track.output;
     const std::string frames = std::to_string(seq.frames.size());
 
-    Child record(hosts_->on("io", deployment_.command(CORT_RECORD_BIN, "recorder",
-                                                      "-q -o " + (run / "out").string() + " --expect-frames " + frames +
-                                                          domainArg(domain) + statsArg(run / "record.json"))),
-                 run / "record.log");
-    Child tracker(hosts_->on("tracker", deployment_.command(CORT_TRACKER_BIN, "tracker",
-                                                            "-c synthetic --embeddings --join-wait-ms 5000 "
-                                                            "--remote-groups all --lossless --solver-timeout-ms 5000 "
-                                                            "--wait-solvers 30 --wait-subscribers 1 --wait-timeout 30 "
-                                                            "--frames " + frames + domainArg(domain) +
-                                                                statsArg(run / "tracker.json"))),
-                  run / "tracker.log");
-    const auto solvers = startSolvers(tracker, domain, run, "solver-");
-    Child replay(hosts_->on("io", deployment_.command(CORT_REPLAY_BIN, "replay",
-                                                      scene + " -q --max-speed --wait-timeout 40" + domainArg(domain))),
-                 run / "replay.log");
-    ASSERT_EQ(replay.wait(60s), 0) << replay.log() << tracker.log();
-    EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
-    EXPECT_EQ(record.wait(60s), 0) << record.log();
-    EXPECT_EQ(readFile(run / "out" / "scene.txt"), readFile(run / "track.txt")) << tracker.log();
+    const auto record = startRecorder(run, frames, domain, "");
+    const auto tracker = startTracker(run, frames, domain, "--lossless --solver-timeout-ms 5000");
+    const auto solvers = startSolvers(*tracker, domain, run, "solver-");
+    const auto replay = startReplay(run, scene, "--max-speed", domain);
+    ASSERT_EQ(replay->wait(60s), 0) << replay->log() << tracker->log();
+    if ((retry = handshakeFailed(*replay, *tracker, attempt))) return;
+    EXPECT_EQ(tracker->wait(60s), 0) << tracker->log();
+    EXPECT_EQ(record->wait(60s), 0) << record->log();
+    EXPECT_EQ(readFile(run / "out" / "scene.txt"), readFile(run / "track.txt")) << tracker->log();
     const auto tracked = readStats(run / "tracker.json");
-    EXPECT_EQ(count(tracked, "frames"), seq.frames.size()) << tracker.log();
-    EXPECT_EQ(count(tracked, "failovers"), 0u) << tracker.log();
-    EXPECT_EQ(count(tracked, "remote_frames"), kGroups.size() * seq.frames.size()) << tracker.log();
+    EXPECT_EQ(count(tracked, "frames"), seq.frames.size()) << tracker->log();
+    EXPECT_EQ(count(tracked, "failovers"), 0u) << tracker->log();
+    EXPECT_EQ(count(tracked, "remote_frames"), kGroups.size() * seq.frames.size()) << tracker->log();
     const auto recorded = readStats(run / "record.json");
-    EXPECT_EQ(count(recorded, "frames"), seq.frames.size()) << record.log();
-    EXPECT_EQ(count(recorded, "missing_frames"), 0u) << record.log();
+    EXPECT_EQ(count(recorded, "frames"), seq.frames.size()) << record->log();
+    EXPECT_EQ(count(recorded, "missing_frames"), 0u) << record->log();
     // UDP only: the solvers (still running) map no shared memory, and no host has any.
     for (auto& s : solvers) {
       ASSERT_TRUE(s->running()) << s->log();
@@ -230,8 +261,8 @@ class MultiHost : public ::testing::Test {
   }
 
   // The solver host goes down mid-run (its cable pulled, its solvers killed) and comes back.
-  void expectFailoverAndHandBack(int domain) {
-    const fs::path run = dir_ / "failover";
+  void expectFailoverAndHandBack(int domain, int attempt, bool& retry) {
+    const fs::path run = dir_ / ("failover" + (attempt > 0 ? "-" + std::to_string(attempt + 1) : std::string()));
     // 500 frames at 50 Hz: 10 s. Down at frame 60, back at frame 120; each group is handed back
     // about 1.5 s after its new solver matched (kHandBackDelay), well before frame 500 even on a loaded machine.
     const auto seq = makeScene(run / "scene", 500, 29);
@@ -239,36 +270,27 @@ class MultiHost : public ::testing::Test {
     const std::string scene = sceneArgs(run / "scene");
     const std::string frames = std::to_string(seq.frames.size());
 
-    Child record(hosts_->on("io", deployment_.command(CORT_RECORD_BIN, "recorder",
-                                                      "-q --echo -o " + (run / "out").string() + " --expect-frames " +
-                                                          frames + domainArg(domain) + statsArg(run / "record.json"))),
-                 run / "record.log");
-    Child tracker(hosts_->on("tracker", deployment_.command(CORT_TRACKER_BIN, "tracker",
-                                                            "-c synthetic --embeddings --join-wait-ms 5000 "
-                                                            "--remote-groups all --solver-timeout-ms 500 "
-                                                            "--wait-solvers 30 --wait-subscribers 1 --wait-timeout 30 "
-                                                            "--frames " + frames + domainArg(domain) +
-                                                                statsArg(run / "tracker.json"))),
-                  run / "tracker.log");
-    const auto solvers = startSolvers(tracker, domain, run, "solver-");
-    Child replay(hosts_->on("io", deployment_.command(CORT_REPLAY_BIN, "replay",
-                                                      scene + " -q --rate 50 --wait-timeout 40" + domainArg(domain))),
-                 run / "replay.log");
-    ASSERT_TRUE(waitForLog(record, "scene 60 ", 60s)) << record.log() << tracker.log();
+    const auto record = startRecorder(run, frames, domain, "--echo");
+    const auto tracker = startTracker(run, frames, domain, "--solver-timeout-ms 500");
+    const auto solvers = startSolvers(*tracker, domain, run, "solver-");
+    const auto replay = startReplay(run, scene, "--rate 50", domain);
+    const bool mid_run = waitForLog(*record, "scene 60 ", 60s);
+    if (!mid_run && (retry = handshakeFailed(*replay, *tracker, attempt))) return;
+    ASSERT_TRUE(mid_run) << record->log() << tracker->log();
     hosts_->link("solver", false);
     for (auto& s : solvers) s->signal(SIGKILL);
     for (auto& s : solvers) s->wait(10s);
-    ASSERT_TRUE(waitForLog(record, "scene 120 ")) << record.log() << tracker.log();
+    ASSERT_TRUE(waitForLog(*record, "scene 120 ")) << record->log() << tracker->log();
     hosts_->link("solver", true);
     std::vector<std::unique_ptr<Child>> back;
     for (const auto& g : kGroups)
       back.push_back(std::make_unique<Child>(solverCommand(g, domain, statsArg(run / ("back-" + g + ".json"))),
                                              run / ("back-" + g + ".log")));
-    ASSERT_EQ(replay.wait(60s), 0) << replay.log();
-    EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
-    EXPECT_EQ(record.wait(60s), 0) << record.log() << tracker.log();
+    ASSERT_EQ(replay->wait(60s), 0) << replay->log();
+    EXPECT_EQ(tracker->wait(60s), 0) << tracker->log();
+    EXPECT_EQ(record->wait(60s), 0) << record->log() << tracker->log();
 
-    const std::string log = tracker.log();
+    const std::string log = tracker->log();
     const auto tracked = readStats(run / "tracker.json");
     EXPECT_EQ(count(tracked, "frames"), seq.frames.size()) << log;
     EXPECT_GE(count(tracked, "failovers"), kGroups.size()) << log;
@@ -278,8 +300,8 @@ class MultiHost : public ::testing::Test {
       EXPECT_GE(countLines(log, std::regex("hand-back #[0-9]+: group " + g + ",")), 1u) << g << "\n" << log;
     }
     const auto recorded = readStats(run / "record.json");
-    EXPECT_EQ(count(recorded, "frames"), seq.frames.size()) << record.log();
-    EXPECT_EQ(count(recorded, "missing_frames"), 0u) << record.log();
+    EXPECT_EQ(count(recorded, "frames"), seq.frames.size()) << record->log();
+    EXPECT_EQ(count(recorded, "missing_frames"), 0u) << record->log();
     EXPECT_GT(checkRows(run / "out" / "scene.txt", seq.frames.back().number, log), 450u);
     // The solvers that came back really solved frames after the hand-back.
     for (std::size_t i = 0; i < kGroups.size(); ++i) {
@@ -296,8 +318,8 @@ class MultiHost : public ::testing::Test {
 
 // Fast DDS's simple discovery: multicast on the hosts' links.
 TEST_F(MultiHost, MulticastDiscovery) {
-  expectTheSameTracks(20);
-  expectFailoverAndHandBack(21);
+  sameTracks(20);
+  failoverAndHandBack(21);
 }
 
 // A discovery server on the bridge's own namespace (10.77.0.254); every process is its client.
@@ -318,11 +340,11 @@ TEST_F(MultiHost, DiscoveryServer) {
     ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "the discovery server did not start: " << server.log();
     std::this_thread::sleep_for(50ms);
   }
-  expectTheSameTracks(22);
+  sameTracks(22);
   // Clients of the server: none of the tracker host's sockets joined the discovery multicast group.
   const std::string igmp = hosts_->output("tracker", "cat /proc/net/igmp");
   EXPECT_EQ(igmp.find("0100FFEF"), std::string::npos) << igmp;
-  expectFailoverAndHandBack(23);
+  failoverAndHandBack(23);
   ASSERT_TRUE(server.running()) << server.log();
 }
 
@@ -332,8 +354,8 @@ TEST_F(MultiHost, Secured) {
                                (dir_ / "sec").string());
   ASSERT_EQ(made.exit_code, 0) << made.output;
   deployment_.security = dir_ / "sec";
-  expectTheSameTracks(24);
-  expectFailoverAndHandBack(25);
+  sameTracks(24);
+  failoverAndHandBack(25);
 }
 
 }  // namespace

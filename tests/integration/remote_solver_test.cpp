@@ -42,20 +42,6 @@ namespace {
 
 using Child = cort::testing::ChildProcess;
 
-// Every frame has rows up to the end of the scene, and no id twice in a frame. Returns the
-// number of frames with rows.
-std::size_t checkRows(const fs::path& recorded, std::int64_t last_frame, const std::string& log) {
-  EXPECT_TRUE(fs::exists(recorded)) << recorded;
-  std::int64_t last = -1;
-  std::map<std::int64_t, std::set<std::int64_t>> ids;
-  for (const auto& row : cort::io::readKittiTracks(recorded.string())) {
-    last = std::max<std::int64_t>(last, row.frame);
-    EXPECT_TRUE(ids[row.frame].insert(row.id).second) << "id " << row.id << " twice in frame " << row.frame;
-  }
-  // Rows right up to the end: the last frames with detections have tracks.
-  EXPECT_GE(last, last_frame - 5) << log;
-  return ids.size();
-}
 
 // The pipeline's processes on `domain`, written once; each test adds what it is about.
 std::string solverCommand(const std::string& group, int domain) {
