@@ -23,7 +23,7 @@ set(CORT_CMAKE_PACKAGE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/cort")
 # --- the binaries: those this build made -----------------------------------------------------
 set(cort_installed_programs "")
 foreach(program cort-track cort-eval cort-config cort-synth cort-tracker cort-solver cort-detector cort-reid
-                cort-record cort-replay cort-ping cort-view cort-track-subscriber cort-cyclone-peer)
+                cort-record cort-replay cort-ping cort-status cort-view cort-track-subscriber cort-cyclone-peer)
   if(TARGET ${program})
     list(APPEND cort_installed_programs ${program})
   endif()

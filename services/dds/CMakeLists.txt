@@ -13,10 +13,12 @@ add_library(cort_dds
   src/security_profile.cpp
   src/shm_permissions.cpp
   src/stale_shared_memory.cpp
+  src/health.cpp
 )
 target_include_directories(cort_dds PUBLIC include)
 # cort_config: the configuration on cort/tracker_config is YAML (tracker_configuration.hpp).
-target_link_libraries(cort_dds PUBLIC cort_idl cort_core cort_config Threads::Threads)
+# cort_app: the health publisher's latency histogram (health.hpp).
+target_link_libraries(cort_dds PUBLIC cort_idl cort_core cort_config cort_app Threads::Threads)
 # OpenSSL: security_profile.cpp checks a profile's files as Fast DDS's security plugins will read
 # them, to name a bad one (libfastrtps-dev depends on libssl-dev, so it is there with Fast DDS).
 find_package(OpenSSL REQUIRED)

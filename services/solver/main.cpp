@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
   double wait_config = 60.0;
   app::addCommonOptions(app, common,
                         app::kConfig | app::kSet | app::kGroups | app::kMode | app::kPrintConfig | app::kDomain | app::kSecurity |
-                            app::kBusyPoll | app::kQuiet | app::kStats);
+                            app::kBusyPoll | app::kQuiet | app::kStats | app::kHealth);
   app.get_option("--config")->description(
       "YAML file or preset name; must give cort-tracker's configuration (default: adopt the tracker's; "
       "$CORT_CONFIG and the configuration directory count only with --set, -g or -m)");
@@ -140,6 +140,7 @@ int main(int argc, char** argv) {
       std::atexit(cleanUpAfterAKilledTracker);
     }
     options.security = common.security;
+    options.health_period_s = common.health_period_s;
     const bool own = !common.config.empty() || !common.overrides.empty() || !common.groups.empty() || !common.mode.empty();
     if (own) {
       const app::EffectiveConfig config = app::effectiveConfig(common);

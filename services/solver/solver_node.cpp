@@ -69,6 +69,7 @@ SolverNode::SolverNode(SolverNodeOptions options)
   summary_.domain = participant_.domainId();
   // Always read the trackers' configurations: to adopt one, or to say loudly which differ.
   configs_ = std::make_unique<ConfigReader>(participant_, dds::topic::kTrackerConfig, dds::trackerConfigQos(), 64);
+  health_ = std::make_unique<dds::HealthPublisher>(participant_, "cort-solver", options_.health_period_s);
   if (configuration_) {
     summary_.config_source = "own";
     startServing();
@@ -110,6 +111,7 @@ bool SolverNode::adopt() {
                                std::string(dds::topic::kTrackerConfig) + " within " + seconds(options_.wait_config) +
                                " s (domain " + std::to_string(summary_.domain) +
                                "): start cort-tracker, or give cort-solver its configuration with -c");
+    health_->poll([this] { return healthFigures(); }, msg::HEALTH_STARTING);
     auto message = configs_->take(std::chrono::milliseconds(100));
     if (!message) continue;
     dds::AdoptedConfiguration adopted;
@@ -188,11 +190,23 @@ void SolverNode::run() {
     if (received) solve(received->sample, received->writer);
     expireIdleStreams(std::chrono::steady_clock::now());
     tracks_->unregisterAcknowledged();  // the ended streams' instances (forget)
+    health_->poll([this] { return healthFigures(); });
   }
   if (options_.on_stopping) options_.on_stopping("stopping after " + std::to_string(summary_.solved) + " frames");
+  health_->stop(healthFigures());
   if (tracks_->matchedReaders() > 0) tracks_->waitForAcknowledgments(std::chrono::seconds(2));
   summary_.streams = solvers_.size();
   summary_.log_lines_held_back = warnings_.heldBack();
+}
+
+dds::HealthFigures SolverNode::healthFigures() const {
+  dds::HealthFigures f;
+  f.frames = summary_.solved;
+  f.dropped = frames_ ? frames_->dropped() : 0;
+  f.lost = frames_ ? frames_->lost() : 0;
+  f.invalid = summary_.invalid + summary_.refused_frames + summary_.refused_streams + summary_.refused_expired +
+              (frames_ ? frames_->refused() : 0);
+  return f;
 }
 
 void SolverNode::solve(const msg::GroupFrame& message, const dds::WriterId& tracker) {
@@ -239,7 +253,9 @@ void SolverNode::solve(const msg::GroupFrame& message, const dds::WriterId& trac
     std::iota(local_.begin(), local_.end(), 0);
     const std::vector<TrackReport>* step = nullptr;
     try {
+      const auto started = std::chrono::steady_clock::now();
       step = &solver.step(frame, local_);
+      health_->addLatency(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - started).count());
     } catch (const FrameRefused& e) {
       // Refused before the solver changed: its stream goes on with the next frame (the tracker
       // gets no answer for this one and fails over).

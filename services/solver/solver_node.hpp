@@ -45,6 +45,7 @@
 #include "cort/app/rate_limited_log.hpp"
 #include "cort/app/stream_limits.hpp"
 #include "cort/config/tracker_config_yaml.hpp"
+#include "cort/dds/health.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/topic_io.hpp"
 #include "cort/tracker/class_groups.hpp"
@@ -75,6 +76,8 @@ struct SolverNodeOptions {
   // (docs/operating.md); and told when run() leaves its loop. empty: not told.
   std::function<void(const std::string& status)> on_ready;
   std::function<void(const std::string& status)> on_stopping;
+  // Seconds between cort/health samples (cort/dds health.hpp), published from run()'s loop; 0: none.
+  double health_period_s = 1.0;
 };
 
 struct SolverSummary {
@@ -158,6 +161,10 @@ class SolverNode {
   void forget(const std::string& stream);
   // Drops the streams idle for limits.idle_timeout_s (checked a few times a timeout).
   void expireIdleStreams(std::chrono::steady_clock::time_point now);
+  // cort/health's figures: frames solved; dropped and lost group frames; invalid: frames skipped
+  // or refused (another configuration, beyond max_streams, an expired run) and samples refused
+  // by their type. Read on the run() thread.
+  dds::HealthFigures healthFigures() const;
 
   SolverNodeOptions options_;
   std::ostream& log_;
@@ -183,6 +190,7 @@ class SolverNode {
   std::chrono::steady_clock::time_point next_expiry_check_{};
   app::RateLimitedLog warnings_;
   SolverSummary summary_;
+  std::unique_ptr<dds::HealthPublisher> health_;  // cort/health, fed by run(); before the endpoints go
 };
 
 nlohmann::json toJson(const SolverSummary& summary);

@@ -325,12 +325,13 @@ int main(int argc, char** argv) {
   app::CommonOptions common;
   service::TrackerNodeOptions options;
   TrackerCli cli;
-  app::addCommonOptions(app, common, app::kTrackerConfig | app::kDomain | app::kSecurity | app::kBusyPoll | app::kQuiet | app::kStats);
+  app::addCommonOptions(app, common, app::kTrackerConfig | app::kDomain | app::kSecurity | app::kBusyPoll | app::kQuiet | app::kStats | app::kHealth);
   cli.add(app, options);
 
   return app::runMain(app, argc, argv, [&] {
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
     options.security = common.security;
+    options.health_period_s = common.health_period_s;
     const app::EffectiveConfig config = app::effectiveConfig(common);
     if (common.print_config) {
       std::cout << config::toYaml(config.printable());

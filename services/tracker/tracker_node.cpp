@@ -89,6 +89,7 @@ TrackerNode::TrackerNode(TrackerNodeOptions options)
       dds::tracksQos(options_.lossless ? dds::SlowReader::BlocksWriter : dds::SlowReader::LosesOldest)
           .withMaxStreams(writerStreams()));
   status_ = std::make_unique<StatusWriter>(participant_, dds::topic::kSolverStatus, dds::solverStatusQos());
+  health_ = std::make_unique<dds::HealthPublisher>(participant_, "cort-tracker", options_.health_period_s);
   publishConfiguration();
   if (!options_.remote_groups.empty()) {
     const ClassGroups groups = makeClassGroups(options_.config, classes_);
@@ -678,6 +679,7 @@ void TrackerNode::track(std::vector<JoinedFrame>& released) {
         continue;
       }
       step_us_.add(job.step_us);
+      health_->addLatency(job.step_us);
       publish(job.message);
       ++frames_;
     }
@@ -760,9 +762,11 @@ void TrackerNode::run(std::chrono::milliseconds ack_timeout) {
     expireIdleStreams(Clock::now());
     reportDdsRejections();
     unregisterEndedStreams();
+    health_->poll([this] { return healthFigures(); });
     if (options_.idle_timeout_s > 0 && had_input && Clock::now() - last_input > idle) break;
   }
   if (options_.on_stopping) options_.on_stopping("stopping after " + std::to_string(frames_) + " frames");
+  health_->stop(healthFigures());
   forgetRemoteStreams();
   if (tracks_->matchedReaders() > 0 && !tracks_->waitForAcknowledgments(ack_timeout))
     log_ << "cort-tracker: warning: not every " << dds::topic::kTracks << " reader acknowledged within "
@@ -772,6 +776,16 @@ void TrackerNode::run(std::chrono::milliseconds ack_timeout) {
   if (config_writer_->matchedReaders() > 0 && !config_writer_->waitForAcknowledgments(ack_timeout))
     log_ << "cort-tracker: warning: not every " << dds::topic::kTrackerConfig << " reader acknowledged within "
          << ack_timeout.count() << " ms\n";
+}
+
+dds::HealthFigures TrackerNode::healthFigures() const {
+  dds::HealthFigures f;
+  f.frames = frames_;
+  f.dropped = (detections_ ? detections_->dropped() : 0) + (embeddings_ ? embeddings_->dropped() : 0);
+  f.lost = (detections_ ? detections_->lost() : 0) + (embeddings_ ? embeddings_->lost() : 0);
+  f.invalid = invalid_frames_ + invalid_embeddings_ + refused_frames_ + (detections_ ? detections_->refused() : 0) +
+              (embeddings_ ? embeddings_->refused() : 0);
+  return f;
 }
 
 TrackerNodeSummary TrackerNode::summary() const {

@@ -80,6 +80,7 @@
 #include <utility>
 #include <vector>
 
+#include "cort/dds/health.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/topic_io.hpp"
@@ -150,6 +151,8 @@ struct TrackerNodeOptions {
   // (cort_systemd); empty: not told.
   std::function<void(const std::string& status)> on_ready;
   std::function<void(const std::string& status)> on_stopping;
+  // Seconds between cort/health samples (cort/dds health.hpp), published from run()'s loop; 0: none.
+  double health_period_s = 1.0;
 };
 
 struct TrackerNodeSummary {
@@ -359,6 +362,10 @@ class TrackerNode {
   // readers' acknowledgments before they are unregistered.
   std::int32_t writerStreams() const { return static_cast<std::int32_t>(2 * options_.limits.max_streams); }
   bool stopping() const;  // stop() or SIGINT/SIGTERM
+  // cort/health's figures: frames tracked; dropped and lost input; invalid: frames and embeddings
+  // refused by validation or the tracker, samples refused by their type, frames of streams
+  // beyond max_streams. Read on the run() thread (the counters' own; the readers' are atomic).
+  dds::HealthFigures healthFigures() const;
 
   TrackerNodeOptions options_;
   std::ostream& log_;
@@ -370,6 +377,7 @@ class TrackerNode {
   std::unique_ptr<StatusWriter> status_;
   std::unique_ptr<ConfigWriter> config_writer_;
   std::unique_ptr<RequestsWriter> requests_;  // lazy re-ID only
+  std::unique_ptr<dds::HealthPublisher> health_;  // cort/health, fed by run()
   bool lazy_ = false;                         // config.reid.mode lazy and expect_embeddings
   std::uint64_t reid_frames_ = 0, reid_requests_ = 0, reid_requested_ = 0, reid_timeouts_ = 0, reid_mismatched_ = 0;
   std::uint64_t reid_stale_answers_ = 0;

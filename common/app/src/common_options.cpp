@@ -45,6 +45,12 @@ void addCommonOptions(CLI::App& app, CommonOptions& options, unsigned which) {
   if (which & kStats)
     app.add_option("--stats", options.stats_path, "Write the summary as JSON to this file (with the tool and version)")
         ->type_name("FILE");
+  if (which & kHealth)
+    app.add_option("--health-period", options.health_period_s,
+                   "Seconds between this process's samples on cort/health (cort-status shows them); 0 = none")
+        ->type_name("S")
+        ->capture_default_str()
+        ->check(nonNegativeNumber(3600.0));
   if (which & kQuiet) app.add_flag("-q,--quiet", options.quiet, "Fewer lines on the terminal");
 }
 

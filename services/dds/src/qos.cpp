@@ -154,6 +154,14 @@ EndpointQos trackerConfigQos() {
   return qos;
 }
 
+EndpointQos healthQos() {
+  EndpointQos qos;
+  qos.depth = 1;
+  qos.liveliness_lease = eprosima::fastrtps::Duration_t(kHealthLeaseSeconds);
+  qos.max_streams = kMaxHealthProcesses;
+  return qos;
+}
+
 EndpointQos groupQos() {
   EndpointQos qos;
   qos.depth = kGroupDepth;

@@ -13,6 +13,7 @@
 //   --busy-poll               wait for DDS input by polling instead of sleeping
 //   -q,--quiet                fewer lines (what each tool drops is in its help)
 //   --stats FILE              write the run's summary as JSON (stats_file.hpp)
+//   --health-period S         seconds between cort/health samples; 0 = none (cort/dds health.hpp)
 //
 // A tool whose option needs a more specific help text sets it after adding them:
 //   app.get_option("--quiet")->description("Only the summary line");
@@ -38,6 +39,8 @@ struct CommonOptions {
   bool quiet = false;
   bool print_config = false;
   std::string stats_path;              // empty: no --stats
+  double health_period_s = kDefaultHealthPeriod;  // --health-period; 0: no health published
+  static constexpr double kDefaultHealthPeriod = 1.0;
 };
 
 // Which options a tool takes: a bitwise or.
@@ -53,6 +56,7 @@ enum CommonOption : unsigned {
   kQuiet = 1u << 8,
   kStats = 1u << 9,
   kSecurity = 1u << 10,
+  kHealth = 1u << 11,
   // What building a tracker configuration takes (effectiveConfig()).
   kTrackerConfig = kConfig | kSet | kGroups | kMode | kThreads | kPrintConfig,
 };

@@ -48,6 +48,7 @@ CORT_DDS_MESSAGE_KEY(GroupFrame, stream);
 CORT_DDS_MESSAGE_KEY(GroupTracks, stream);
 CORT_DDS_MESSAGE_KEY(TrackerConfiguration, tracker);
 CORT_DDS_MESSAGE_KEY(SolverStatus, solver_id);
+CORT_DDS_MESSAGE_KEY(Health, process);
 #undef CORT_DDS_MESSAGE_KEY
 
 // The longest stream name, in bytes (80; idl/cort.idl says why).
@@ -59,9 +60,10 @@ static_assert(MessageKey<msg::EmbeddingFrame>::bound == kMaxStreamName &&
                   MessageKey<msg::GroupFrame>::bound == kMaxStreamName &&
                   MessageKey<msg::GroupTracks>::bound == kMaxStreamName,
               "every stream-scoped message bounds `stream` alike");
-// The longest process key: TrackerConfiguration.tracker, SolverStatus.solver_id (255).
+// The longest process key: TrackerConfiguration.tracker, SolverStatus.solver_id, Health.process (255).
 inline constexpr std::size_t kMaxProcessKey = MessageKey<msg::TrackerConfiguration>::bound;
-static_assert(MessageKey<msg::SolverStatus>::bound == kMaxProcessKey, "process keys are bounded alike");
+static_assert(MessageKey<msg::SolverStatus>::bound == kMaxProcessKey && MessageKey<msg::Health>::bound == kMaxProcessKey,
+              "process keys are bounded alike");
 
 // Why `name` cannot be a stream name, or "" when it can: empty, longer than kMaxStreamName bytes,
 // or holding a control character (bytes 0-31 and 127: stream names are printed in log lines and

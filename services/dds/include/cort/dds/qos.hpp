@@ -34,6 +34,8 @@ inline constexpr const char* kImages = "cort/images";
 inline constexpr const char* kSolverStatus = "cort/solver_status";
 // The tracker's effective configuration (TrackerConfiguration, keyed on `tracker`).
 inline constexpr const char* kTrackerConfig = "cort/tracker_config";
+// Every CORT process's health (Health, keyed on `process`; health.hpp).
+inline constexpr const char* kHealth = "cort/health";
 // A class group's traffic between the tracker and its remote solver.
 std::string groupFrames(const std::string& group);  // "cort/group/<group>/frames"
 std::string groupTracks(const std::string& group);  // "cort/group/<group>/tracks"
@@ -74,6 +76,13 @@ inline constexpr std::int32_t kReaderInstancesPerStream = 4;
 inline constexpr std::int32_t kHeartbeatPeriodMs = 5;
 // Remote solvers are declared not alive this long after they stop asserting liveliness.
 inline constexpr double kSolverLeaseSeconds = 0.5;
+// A process's cort/health instance is declared not alive this long after its participant stops
+// asserting liveliness (a killed or frozen process): longer than the solvers' 0.5 s, as health is
+// for people and a loaded host should not make processes blink out.
+inline constexpr double kHealthLeaseSeconds = 2.0;
+// Processes a cort/health reader holds at once (its EndpointQos::max_streams; cort-status shows at
+// most this many). A writer holds one instance: its own.
+inline constexpr std::int32_t kMaxHealthProcesses = 256;
 
 // The policies CORT forces on the writers and readers of one topic, always chosen together.
 // applyTo() sets every one of them, whatever the profile said:
@@ -148,6 +157,11 @@ EndpointQos solverStatusQos();
 // per-frame topics (infinite). The writer heartbeats every kHeartbeatPeriodMs, so a late reader
 // that missed the first send is repaired at once, not 3 s later.
 EndpointQos trackerConfigQos();
+// cort/health: RELIABLE (the last STOPPING sample and the unregistration must arrive; KEEP_LAST
+// never makes the writer wait), VOLATILE (a late reader waits one period), KEEP_LAST 1 per
+// process, LIVELINESS AUTOMATIC with a kHealthLeaseSeconds lease; the reader holds
+// kMaxHealthProcesses processes (x kReaderInstancesPerStream instances), a writer its own one.
+EndpointQos healthQos();
 // cort/group/<group>/frames and .../tracks: RELIABLE, KEEP_LAST 256, VOLATILE. A lost group
 // frame would desynchronise the remote solver's tracks, hence RELIABLE.
 EndpointQos groupQos();
