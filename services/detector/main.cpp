@@ -149,6 +149,7 @@ int main(int argc, char** argv) {
   return app::runMain(app, argc, argv, [&] {
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
     options.security = common.security;
+    options.health_period_s = common.health_period_s;
     // -c (or $CORT_DETECTOR_CONFIG, or the configuration directory's detector.yaml; config_search.hpp).
     // A tracker preset's name sets the class table alone, as cort-detector took before it had a
     // configuration of its own.

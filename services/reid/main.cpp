@@ -96,6 +96,7 @@ int main(int argc, char** argv) {
   return app::runMain(app, argc, argv, [&] {
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
     options.security = common.security;
+    options.health_period_s = common.health_period_s;
     std::vector<std::string> overrides = common.overrides;
     overrides.insert(overrides.end(), shortcuts.begin(), shortcuts.end());
     // -c, else $CORT_REID_CONFIG, else the configuration directory's reid.yaml (config_search.hpp).

@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
   std::string format = "kitti";
   app.add_option("-o,--output", options.output, "Output folder (OUT/<stream>.txt; later runs OUT/<stream>+2.txt...)")->required();
   app.add_option("--format", format, "Result format: kitti or mot")->capture_default_str()->check(CLI::IsMember({"kitti", "mot"}));
-  app::addCommonOptions(app, common, app::kDomain | app::kSecurity | app::kBusyPoll | app::kQuiet | app::kStats);
+  app::addCommonOptions(app, common, app::kDomain | app::kSecurity | app::kBusyPoll | app::kQuiet | app::kStats | app::kHealth);
   // Accepted only to say why they are refused: the configuration is the tracker's.
   std::vector<std::string> configuration;
   for (const char* name : {"-c,--config", "--set", "-g,--groups", "-m,--mode"})
@@ -115,6 +115,7 @@ int main(int argc, char** argv) {
           "give these options to cort-tracker");
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
     options.security = common.security;
+    options.health_period_s = common.health_period_s;
     cort::dds::installShutdownHandlers();
     options.format = app::parseResultFormat(format);
     options.busy_poll = common.busy_poll;

@@ -57,6 +57,7 @@ RecordNode::RecordNode(RecordNodeOptions options)
       warnings_(log_, "cort-record: warning: ") {
   if (options_.limits.max_streams < 1 || options_.limits.max_streams > app::StreamLimits::kMaxMaxStreams)
     throw std::invalid_argument("max_streams must be 1.." + std::to_string(app::StreamLimits::kMaxMaxStreams));
+  health_ = std::make_unique<dds::HealthPublisher>(participant_, "cort-record", options_.health_period_s);
   // The configurations first: TRANSIENT_LOCAL brings those of trackers already running.
   configs_ = std::make_unique<ConfigReader>(participant_, dds::topic::kTrackerConfig, dds::trackerConfigQos(), 64);
   // A deep queue: the listener never blocks, and a recorder must not drop what DDS delivered.
@@ -86,6 +87,7 @@ void RecordNode::run() {
     // what is still in flight, and a busy recorder does not pay a write per frame.
     for (int n = 0; received && !finished(); ++n) {
       onMessage(std::move(*received), now);
+      health_->addLatency(std::chrono::duration<double, std::micro>(Clock::now() - now).count());
       if (n + 1 >= kBatch) break;
       received = reader_->takeReceived(std::chrono::nanoseconds(0));
       now = Clock::now();
@@ -94,6 +96,7 @@ void RecordNode::run() {
     giveUpWaiting(now);
     closeIdleFiles(now);
     reportDdsRejections();
+    health_->poll([this] { return healthFigures(); });
     if (options_.idle_timeout_s > 0 && summary_.messages > 0 &&
         std::chrono::duration<double>(now - last_arrival_).count() >= options_.idle_timeout_s)
       break;
@@ -380,6 +383,16 @@ void RecordNode::close(Streams::iterator stream, FileEnd why) {
   streams_.erase(stream);
 }
 
+dds::HealthFigures RecordNode::healthFigures() const {
+  dds::HealthFigures f;
+  f.frames = summary_.frames;
+  f.dropped = reader_->dropped();
+  f.lost = reader_->lost();
+  f.invalid = summary_.invalid + summary_.refused_frames + summary_.unrecordable + summary_.invalid_configurations +
+              reader_->refused() + configs_->refused();
+  return f;
+}
+
 void RecordNode::finish() {
   // Frames still waiting for their configuration get a last, bounded chance.
   for (auto deadline = Clock::now() + kConfigurationGrace; !unconfigured_.empty() && Clock::now() < deadline;)
@@ -405,6 +418,7 @@ void RecordNode::finish() {
   summary_.latency_max_us = latencies_.max();
   summary_.latency_mean_us = latencies_.mean();
   summary_.latency_count = latencies_.count();
+  health_->stop(healthFigures());
   if (summary_.dropped > 0) log_ << "cort-record: warning: " << summary_.dropped << " messages dropped\n";
   if (summary_.refused > 0)
     log_ << "cort-record: warning: " << summary_.refused

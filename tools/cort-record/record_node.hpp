@@ -56,6 +56,7 @@
 #include "cort/app/stream_limits.hpp"
 #include "cort/app/result_writer.hpp"
 #include "cort/app/stream_runs.hpp"
+#include "cort/dds/health.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/topic_io.hpp"
 #include "cort/tracker/class_names.hpp"
@@ -76,6 +77,7 @@ struct RecordNodeOptions {
   bool busy_poll = false;
   bool progress = true;             // the start-up line on the log
   std::ostream* log = nullptr;      // nullptr = std::cerr
+  double health_period_s = 1.0;     // seconds between cort/health samples (cort/dds health.hpp); 0: none
   // Files open at once, and when an idle one is closed: longer than cort-tracker's 10 s by
   // default, so that a live tracker's end of run comes first.
   app::StreamLimits limits = {app::StreamLimits::kDefaultMaxStreams, 30.0};
@@ -230,12 +232,16 @@ class RecordNode {
   void flush();
   void reportDdsRejections();
   void finish();
+  // cort/health's figures: frames written; dropped and lost tracks; invalid: frames skipped,
+  // refused (beyond max_streams), unrecordable, and configurations and samples refused.
+  dds::HealthFigures healthFigures() const;
 
   RecordNodeOptions options_;
   std::ostream& log_;
   std::atomic<bool> stop_{false};
   app::ResultWriter writer_;
   dds::Participant participant_;
+  std::unique_ptr<dds::HealthPublisher> health_;  // cort/health, fed by run()
   std::unique_ptr<ConfigReader> configs_;
   std::unique_ptr<TracksReader> reader_;
   std::map<std::uint64_t, ClassNames> tables_;  // class names by configuration fingerprint

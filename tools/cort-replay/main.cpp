@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
   tools::ReplayNodeOptions options;
   std::string reliability = "reliable", image_size;
   app::addInputOptions(app, input);
-  app::addCommonOptions(app, common, app::kConfig | app::kSet | app::kDomain | app::kSecurity | app::kQuiet | app::kStats);
+  app::addCommonOptions(app, common, app::kConfig | app::kSet | app::kDomain | app::kSecurity | app::kQuiet | app::kStats | app::kHealth);
   app.get_option("--config")->description("YAML file or preset name for the class names" +
                                             app::searchOrderHelp(app::trackerConfigKind()) +
                                             "; else kitti, or mot for MOT input");
@@ -132,6 +132,7 @@ int main(int argc, char** argv) {
     if (!image_size.empty()) options.image_size = parseImageSize(image_size);
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
     options.security = common.security;
+    options.health_period_s = common.health_period_s;
     options.reliability = reliability == "best-effort" ? cort::dds::Reliability::BestEffort : cort::dds::Reliability::Reliable;
     if (options.max_speed && options.reliability == cort::dds::Reliability::BestEffort)
       std::cerr << "cort-replay: warning: --max-speed with best-effort may lose frames\n";

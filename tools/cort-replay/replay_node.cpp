@@ -62,9 +62,14 @@ ReplayNode::ReplayNode(ReplayNodeOptions options)
     embeddings_ = std::make_unique<EmbeddingsWriter>(participant_, dds::topic::kEmbeddings,
                                                      dds::embeddingsQos(options_.reliability).withMaxStreams(streams));
   summary_.domain = participant_.domainId();
+  health_ = std::make_unique<dds::HealthPublisher>(participant_, "cort-replay", options_.health_period_s);
 }
 
 ReplayNode::~ReplayNode() = default;
+
+void ReplayNode::pollHealth(msg::HealthState state) {
+  health_->poll([this] { return dds::HealthFigures{published_, 0, 0, 0}; }, state);
+}
 
 bool ReplayNode::stopping() const { return stop_ || dds::shutdownRequested(); }
 
@@ -74,6 +79,7 @@ bool ReplayNode::waitForReaders(W& writer) {
   const auto deadline = Clock::now() + std::chrono::duration<double>(options_.wait_timeout_s);
   while (!stopping()) {
     if (writer.waitForReaders(options_.wait_subscribers, 50ms)) return true;
+    pollHealth(msg::HEALTH_STARTING);
     if (Clock::now() >= deadline) return false;
   }
   return false;
@@ -83,6 +89,7 @@ bool ReplayNode::waitForAcknowledgments() {
   while (!stopping()) {
     const bool done = detections_->waitForAcknowledgments(100ms) && (!embeddings_ || embeddings_->waitForAcknowledgments(100ms));
     if (done) return true;
+    pollHealth();
   }
   return false;
 }
@@ -109,6 +116,7 @@ void ReplayNode::run() {
   summary_.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   summary_.frames_per_second = summary_.seconds > 0 ? static_cast<double>(summary_.frames) / summary_.seconds : 0.0;
   summary_.interrupted = stopping() || !acknowledged;
+  health_->stop(dds::HealthFigures{published_, 0, 0, 0});
 }
 
 void ReplayNode::publish(const app::SequenceInput& input, std::size_t index, app::ProgressBar& bar) {
@@ -148,12 +156,15 @@ void ReplayNode::publish(const app::SequenceInput& input, std::size_t index, app
     if (read == nullptr) break;
     const Frame& frame = *read;
     if (!options_.max_speed) {
-      while (Clock::now() < next && !stopping())
+      while (Clock::now() < next && !stopping()) {
         std::this_thread::sleep_for(std::min<Clock::duration>(next - Clock::now(), 100ms));
+        pollHealth();
+      }
       next += period;
     } else if (reliable && s.frames > 0 && s.frames % kAckEvery == 0) {
       if (!waitForAcknowledgments()) break;
     }
+    const auto frame_started = Clock::now();
     // stamp_ns is the publication time, for end-to-end latency, not the capture time, so
     // frame_rate stays 0 (toDetectionsMessage): the tracker then counts the frames in between by
     // their numbers, as cort-track does, and not by these stamps (which follow the pace, and
@@ -176,6 +187,9 @@ void ReplayNode::publish(const app::SequenceInput& input, std::size_t index, app
       throw std::runtime_error(detections_->describeFailure(detections, stream) + ", frame " +
                                std::to_string(frame.number) + " not published");
     ++s.frames;
+    ++published_;
+    health_->addLatency(std::chrono::duration<double, std::micro>(Clock::now() - frame_started).count());
+    pollHealth();
     s.detections += frame.detections.size();
     if ((s.frames & 63) == 0) bar.update(index * 1000 + s.frames * 1000 / seq.frameCount(), stream);
   }

@@ -25,6 +25,7 @@
 
 #include "cort/app/sequence_source.hpp"
 #include "cort/app/sequence_stream.hpp"
+#include "cort/dds/health.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/topic_io.hpp"
@@ -54,6 +55,7 @@ struct ReplayNodeOptions {
   std::size_t max_streams = dds::kDefaultMaxStreams;  // the writers' instance limit
   bool progress = true;     // per-sequence lines on the log
   std::ostream* log = nullptr;  // progress and warnings; nullptr = std::cerr
+  double health_period_s = 1.0;  // seconds between cort/health samples (cort/dds health.hpp); 0: none
 };
 
 struct ReplayStreamSummary {
@@ -99,11 +101,15 @@ class ReplayNode {
   void publish(const app::SequenceInput& input, std::size_t index, app::ProgressBar& bar);
   // The stream's end_of_stream message, after its frames are acknowledged (RELIABLE).
   void endStream(const std::string& stream, std::int64_t last_frame);
+  // cort/health: frames published so far (a replay refuses no input: a bad file is an error).
+  void pollHealth(msg::HealthState state = msg::HEALTH_RUNNING);
 
   ReplayNodeOptions options_;
   std::ostream& log_;
   std::atomic<bool> stop_{false};
   dds::Participant participant_;
+  std::unique_ptr<dds::HealthPublisher> health_;  // cort/health, fed by run()
+  std::uint64_t published_ = 0;                   // frames published, over the sequences
   std::unique_ptr<DetectionsWriter> detections_;
   std::unique_ptr<EmbeddingsWriter> embeddings_;
   std::vector<std::string> class_names_ = options_.classes.names();  // DetectionFrame.class_names
