@@ -266,7 +266,8 @@ if(TARGET cort_dds)
     add_dependencies(${test} cort-ping cort-track-subscriber cort-replay cort-record cort-tracker cort-solver cort-track cort-synth)
   endforeach()
   # cort/health and cort-status: the table's checks and bounds alone (health_table_test), and a
-  # replay -> tracker (+ remote solver) -> record pipeline watched by cort-status (domains 50, 51).
+  # replay -> tracker (+ remote solver) -> record pipeline and the camera side (detector -> re-ID ->
+  # tracker) watched by cort-status (domains 50-52).
   cort_add_test(health_table_test unit/health_table_test.cpp)
   target_link_libraries(health_table_test PRIVATE cort_health_table)
   cort_add_test(health_test integration/health_test.cpp)
@@ -275,8 +276,11 @@ if(TARGET cort_dds)
     CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"
     CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
     CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>"
-    CORT_STATUS_BIN="$<TARGET_FILE:cort-status>")
-  add_dependencies(health_test cort-replay cort-record cort-tracker cort-solver cort-status cort-track cort-synth)
+    CORT_STATUS_BIN="$<TARGET_FILE:cort-status>"
+    CORT_DETECTOR_BIN="$<TARGET_FILE:cort-detector>"
+    CORT_REID_BIN="$<TARGET_FILE:cort-reid>")
+  add_dependencies(health_test cort-replay cort-record cort-tracker cort-solver cort-status cort-detector cort-reid
+                   cort-track cort-synth)
   # cort-tracker (and cort-solvers) as child processes against this test process (domains 121-123,
   # 140, 141, 225).
   cort_add_test(tracker_service_test integration/tracker_service_test.cpp)

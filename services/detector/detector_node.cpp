@@ -49,15 +49,22 @@ DetectorNode::DetectorNode(DetectorNodeOptions options)
     images_ = std::make_unique<ImagesWriter>(participant_, dds::topic::kImages, dds::imagesQos(options_.image_reliability));
   summary_.domain = participant_.domainId();
   summary_.stream = options_.stream;
+  health_ = std::make_unique<dds::HealthPublisher>(participant_, "cort-detector", options_.health_period_s);
 }
 
 DetectorNode::~DetectorNode() = default;
 
+void DetectorNode::pollHealth(msg::HealthState state) {
+  health_->poll([this] { return dds::HealthFigures{summary_.frames, 0, 0, 0}; }, state);
+}
+
 bool DetectorNode::stopping() const { return stop_ || dds::shutdownRequested(); }
 
 bool DetectorNode::waitForAcknowledgments() {
-  while (!stopping())
+  while (!stopping()) {
     if (detections_->waitForAcknowledgments(100ms)) return true;
+    pollHealth();
+  }
   return false;
 }
 
@@ -70,8 +77,10 @@ void DetectorNode::run() {
     bool matched = false;
     // With images, a subscriber of them too (cort-reid): its first frames must not be lost.
     while (!stopping() && !(matched = detections_->waitForReaders(options_.wait_subscribers, 50ms) &&
-                                      (!images_ || images_->waitForReaders(1, 0ms))))
+                                      (!images_ || images_->waitForReaders(1, 0ms)))) {
       if (Clock::now() >= deadline) break;
+      pollHealth(msg::HEALTH_STARTING);
+    }
     summary_.subscribers_matched = matched;
     if (!matched && !stopping())
       log_ << "cort-detector: warning: fewer than " << options_.wait_subscribers << " subscriber(s) after "
@@ -93,16 +102,19 @@ void DetectorNode::run() {
   for (std::int64_t number = 0; !stopping();) {
     if (options_.max_frames > 0 && static_cast<std::int64_t>(summary_.frames) >= options_.max_frames) break;
     if (paced) {
-      while (Clock::now() < next && !stopping()) std::this_thread::sleep_for(std::min<Clock::duration>(next - Clock::now(), 100ms));
+      while (Clock::now() < next && !stopping()) {
+        std::this_thread::sleep_for(std::min<Clock::duration>(next - Clock::now(), 100ms));
+        pollHealth();
+      }
       next += period;
     } else if (summary_.frames > 0 && summary_.frames % kAckEvery == 0 && !waitForAcknowledgments()) {
       break;
     } else if (reliable_images && summary_.frames > 0 && summary_.frames % (dds::kImagesDepth / 2) == 0) {
       // RELIABLE KEEP_LAST 4: unacknowledged images would be replaced; wait every half history.
-      while (!stopping() && !images_->waitForAcknowledgments(100ms)) {
-      }
+      while (!stopping() && !images_->waitForAcknowledgments(100ms)) pollHealth();
     }
     auto t = Clock::now();
+    const auto frame_started = t;
     try {
       if (!source_.read(image, number)) break;
     } catch (const std::runtime_error& error) {
@@ -141,6 +153,8 @@ void DetectorNode::run() {
     ++summary_.frames;
     summary_.detections += frame.detections.size();
     last = number;
+    health_->addLatency(std::chrono::duration<double, std::micro>(Clock::now() - frame_started).count());
+    pollHealth();
     if (options_.progress && source_.frameCount() > 0 && summary_.frames % 100 == 0)
       log_ << "cort-detector: " << summary_.frames << "/" << source_.frameCount() << " frames\n";
   }
@@ -152,6 +166,7 @@ void DetectorNode::run() {
   summary_.detect_ms = detect_ms / n;
   summary_.publish_ms = publish_ms / n;
   summary_.interrupted = stopping();
+  health_->stop(dds::HealthFigures{summary_.frames, 0, 0, 0});
 }
 
 void DetectorNode::endStream(std::int64_t last_frame) {

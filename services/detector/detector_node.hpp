@@ -28,6 +28,7 @@
 #include "cort/detector/yolo_detector.hpp"
 #include "cort/tracker/class_names.hpp"
 #include "cort/vision/image_message.hpp"
+#include "cort/dds/health.hpp"
 #include "cortPubSubTypes.h"
 
 namespace cort::detector {
@@ -51,6 +52,7 @@ struct DetectorNodeOptions {
   double wait_timeout_s = 10.0;
   bool progress = true;
   std::ostream* log = nullptr;  // nullptr = std::cerr
+  double health_period_s = 1.0;  // seconds between cort/health samples (cort/dds health.hpp); 0: none
 };
 
 struct DetectorSummary {
@@ -84,12 +86,15 @@ class DetectorNode {
   bool stopping() const;
   bool waitForAcknowledgments();
   void endStream(std::int64_t last_frame);
+  // cort/health: frames published (a detector refuses no input: a bad source ends its stream).
+  void pollHealth(msg::HealthState state = msg::HEALTH_RUNNING);
 
   DetectorNodeOptions options_;
   std::ostream& log_;
   FrameSource source_;
   std::unique_ptr<DetectorBackend> backend_;
   dds::Participant participant_;
+  std::unique_ptr<dds::HealthPublisher> health_;  // cort/health, fed by run()
   std::unique_ptr<DetectionsWriter> detections_;
   std::unique_ptr<ImagesWriter> images_;
   DetectorSummary summary_;

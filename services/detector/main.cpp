@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
   app.add_option("SOURCE", options.source, "A folder of images, a video file, or camera:N (required unless --print-config)");
   app::addCommonOptions(app, common,
                         app::kConfig | app::kSet | app::kPrintConfig | app::kDomain | app::kSecurity | app::kQuiet |
-                            app::kStats);
+                            app::kStats | app::kHealth);
   app.get_option("--config")
       ->description("cort-detector YAML file (deploy/config/README.md); or a tracker preset name: its classes" +
                     app::searchOrderHelp(app::detectorConfigKind()));

@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
   reid::ReidNodeOptions options;
   app::addCommonOptions(app, common,
                         app::kConfig | app::kSet | app::kPrintConfig | app::kDomain | app::kSecurity | app::kQuiet |
-                            app::kStats);
+                            app::kStats | app::kHealth);
   app.get_option("--config")->description("cort-reid YAML file (deploy/config/README.md); none: the defaults" +
                                               app::searchOrderHelp(app::reidConfigKind()));
   app.get_option("--set")->description("KEY=VALUE on top of the configuration, e.g. backend=onnx (repeatable; VALUE is YAML)");

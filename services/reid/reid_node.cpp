@@ -34,6 +34,18 @@ ReidNode::ReidNode(ReidNodeOptions options)
     requests_ = std::make_unique<dds::Reader<msg::EmbeddingRequest, msg::EmbeddingRequestPubSubType>>(
         participant_, dds::topic::kEmbeddingRequests, dds::embeddingRequestsQos().withMaxStreams(streams));
   summary_.domain = participant_.domainId();
+  health_ = std::make_unique<dds::HealthPublisher>(participant_, "cort-reid", options_.health_period_s);
+}
+
+dds::HealthFigures ReidNode::healthFigures() const {
+  dds::HealthFigures f;
+  f.frames = summary_.frames;
+  f.dropped = detections_->dropped() + images_->dropped() + (requests_ ? requests_->dropped() : 0);
+  f.lost = detections_->lost() + images_->lost() + (requests_ ? requests_->lost() : 0);
+  f.invalid = summary_.invalid_images + summary_.invalid_detections + summary_.invalid_requests +
+              summary_.refused_streams + detections_->refused() + images_->refused() +
+              (requests_ ? requests_->refused() : 0);
+  return f;
 }
 
 ReidNode::~ReidNode() = default;
@@ -62,7 +74,9 @@ void ReidNode::run() {
                now - last_input > std::chrono::duration<double>(options_.idle_timeout_s)) {
       break;
     }
+    health_->poll([this] { return healthFigures(); });
   }
+  health_->stop(healthFigures());
   (void)embeddings_->waitForAcknowledgments(5s);
   summary_.embed_ms = summary_.frames > 0 ? embed_ms_total_ / static_cast<double>(summary_.frames) : 0.0;
   summary_.interrupted = stopping();
@@ -251,6 +265,7 @@ void ReidNode::publish(const std::string& stream, std::int64_t frame, const msg:
   // An answer to a request always lists its rows; an eager frame only when some were left out.
   if (!boxes.empty() && (rows || chosen.size() < detections.detections().size())) out.detection_index(chosen);
   embed_ms_total_ += std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  health_->addLatency(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
   if (!embeddings_->write(out))
     throw std::runtime_error(embeddings_->describeFailure(out, stream) + ", frame " + std::to_string(frame) + " not published");
   ++summary_.frames;

@@ -34,6 +34,7 @@
 #include <opencv2/core.hpp>
 
 #include "cort/app/rate_limited_log.hpp"
+#include "cort/dds/health.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/topic_io.hpp"
@@ -60,6 +61,7 @@ struct ReidNodeOptions {
   std::size_t max_streams = dds::kDefaultMaxStreams;
   bool progress = true;
   std::ostream* log = nullptr;  // nullptr = std::cerr
+  double health_period_s = 1.0;  // seconds between cort/health samples (cort/dds health.hpp); 0: none
 };
 
 struct ReidSummary {
@@ -103,6 +105,10 @@ class ReidNode {
   StreamState* stateOf(const std::string& stream, std::int64_t frame);
   void join(const std::string& stream, StreamState& s, std::int64_t frame);
   void onRequest(const msg::EmbeddingRequest& request);
+  // cort/health's figures: frames published; dropped and lost input; invalid: images,
+  // detections and requests refused, frames of streams beyond max_streams, samples refused by
+  // their type. Read on the run() thread.
+  dds::HealthFigures healthFigures() const;
   // Embeds `rows` of the frame (all when null) and publishes the EmbeddingFrame.
   void publish(const std::string& stream, std::int64_t frame, const msg::DetectionFrame& detections,
                const cv::Mat& image, const std::vector<std::int32_t>* rows);
@@ -116,6 +122,7 @@ class ReidNode {
   app::RateLimitedLog warnings_;
   std::unique_ptr<Embedder> embedder_;
   dds::Participant participant_;
+  std::unique_ptr<dds::HealthPublisher> health_;  // cort/health, fed by run()
   std::unique_ptr<dds::Reader<msg::DetectionFrame, msg::DetectionFramePubSubType>> detections_;
   std::unique_ptr<dds::Reader<msg::Image, msg::ImagePubSubType>> images_;
   std::unique_ptr<dds::Writer<msg::EmbeddingFrame, msg::EmbeddingFramePubSubType>> embeddings_;

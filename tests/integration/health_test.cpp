@@ -3,10 +3,11 @@
 // frames are what it tracked, the solver's what it solved, the recorder's what it wrote, the
 // replay's what it published), a killed process shows as gone, processes that stop cleanly as
 // stopped. A live cort-status --json (one JSON object per refresh and line) watches from the
-// start; cort-status --once --json is asked while the pipeline stands.
+// start; cort-status --once --json is asked while the pipeline stands. The camera side too:
+// cort-detector --publish-images -> cort-reid -> cort-tracker --embeddings.
 //
 // No wall-clock threshold: every wait is for a condition, bounded only so that a broken build
-// fails instead of hanging. Domains 50, 51.
+// fails instead of hanging. Domains 50 to 52.
 
 #include <signal.h>
 
@@ -175,4 +176,45 @@ TEST(Health, APeriodOfZeroPublishesNothing) {
     EXPECT_NE(help.output.find(word), std::string::npos) << word;
   tracker.signal(SIGINT);
   EXPECT_EQ(tracker.wait(10s), 0) << tracker.log();
+}
+
+// The camera side: cort-detector publishes images and detections, cort-reid embeds them, the
+// tracker tracks them; each stops cleanly with the frames it handled.
+TEST(Health, TheCameraSideShowsItsFiguresToo) {
+  constexpr int kDomain = 52;
+  constexpr int kFrames = 30;
+  const ShmCleanup cleanup(kDomain);
+  const fs::path dir = scratchDir("health-camera");
+  const auto clip = runCommand(std::string(CORT_SYNTH_BIN) + " --preset mix-2-2-2 --frames " + std::to_string(kFrames) +
+                               " --width 480 --height 180 --render png --output " + (dir / "clip").string());
+  ASSERT_EQ(clip.exit_code, 0) << clip.output;
+  Child live(statusCommand(kDomain) + " --json --period 0.2", dir / "live.log");
+  Child tracker(std::string(CORT_TRACKER_BIN) + " -q -c synthetic --embeddings --join-wait-ms 10000 --frames " +
+                    std::to_string(kFrames) + " --health-period 0.2" + domainArg(kDomain) + statsArg(dir / "tracker.json"),
+                dir / "tracker.log");
+  Child reid(std::string(CORT_REID_BIN) + " -q --frames " + std::to_string(kFrames) + " --health-period 0.2" +
+                 domainArg(kDomain) + statsArg(dir / "reid.json"),
+             dir / "reid.log");
+  const auto detector = runCommand(std::string(CORT_DETECTOR_BIN) + " -q -c synthetic --stream clip --publish-images " +
+                                   "--rate 20 --wait-subscribers 2 --wait-timeout 30 --health-period 0.2 " +
+                                   (dir / "clip" / "img1").string() + domainArg(kDomain) +
+                                   statsArg(dir / "detector.json"));
+  ASSERT_EQ(detector.exit_code, 0) << detector.output;
+  EXPECT_EQ(reid.wait(60s), 0) << reid.log();
+  EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
+  const auto stopped = waitForStatus(live, [&](const nlohmann::json& j) {
+    return hasState(rowOf(j, "cort-detector"), "stopped") && hasState(rowOf(j, "cort-reid"), "stopped") &&
+           hasState(rowOf(j, "cort-tracker"), "stopped");
+  });
+  ASSERT_TRUE(stopped.is_object()) << live.log();
+  EXPECT_EQ(rowOf(stopped, "cort-detector")["frames"], count(readStats(dir / "detector.json"), "frames"));
+  EXPECT_EQ(rowOf(stopped, "cort-reid")["frames"], count(readStats(dir / "reid.json"), "frames"));
+  EXPECT_EQ(rowOf(stopped, "cort-tracker")["frames"], kFrames);
+  for (const char* program : {"cort-detector", "cort-reid", "cort-tracker"}) {
+    EXPECT_EQ(rowOf(stopped, program)["invalid"], 0) << program << ": " << stopped.dump();
+    EXPECT_EQ(rowOf(stopped, program)["dropped"], 0) << program << ": " << stopped.dump();
+  }
+  EXPECT_EQ(count(readStats(dir / "detector.json"), "frames"), static_cast<std::uint64_t>(kFrames));
+  live.signal(SIGINT);
+  EXPECT_EQ(live.wait(10s), 0) << live.log();
 }
