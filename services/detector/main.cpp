@@ -68,6 +68,8 @@ A folder or file is published as fast as RELIABLE flow control allows (no frame 
 --rate frames per second; a camera as it delivers. --stats FILE writes frames, detections,
 frames per second and the mean milliseconds per frame to read, detect and publish.
 
+Health: every --health-period seconds (default 1; 0: none) it publishes its state and frames
+published on cort/health; cort-status shows it.
 Domain: --domain, else CORT_DOMAIN_ID, else 0. Security: --security DIR, else CORT_SECURITY.
 Exit status: 0 on success (also --help, --version), 1 on a bad source, image, configuration or
 a DDS failure, 2 on bad command-line options, 130 when interrupted (SIGINT/SIGTERM).)";

@@ -58,6 +58,8 @@ Bounded: 64 unjoined frames per stream on each side (the oldest go, counted: unj
 embeddings, unjoined, invalid_images, invalid_detections, refused_streams, the request counts
 (lazy) and the mean ms per frame to decode, crop and embed.
 
+Health: every --health-period seconds (default 1; 0: none) it publishes its state, frames
+embedded, dropped, lost and invalid input on cort/health; cort-status shows it.
 Domain: --domain, else CORT_DOMAIN_ID, else 0. Security: --security DIR, else CORT_SECURITY.
 Exit status: 0 on success (also --help, --version), 1 on a bad configuration or model or a DDS
 failure, 2 on bad options, 130 when interrupted (SIGINT/SIGTERM).)";

@@ -76,6 +76,10 @@ Security: --security DIR, else the CORT_SECURITY environment variable: DDS Secur
 profile (deploy/security/README.md: authenticated, access-controlled, encrypted); a missing or
 bad file of it is an error naming the file (exit 1). Without either: unsecured.
 
+Health: every --health-period seconds (default 1; 0: none) it publishes its state, frames
+solved, dropped, lost and invalid input and the p50/p99 of its step on cort/health; cort-status
+shows it (docs/operating.md, "Reading health").
+
 Under systemd (Type=notify, $NOTIFY_SOCKET set) it sends READY=1 once it serves its group (its
 configuration adopted or its own, its group topics created) and STOPPING=1 when it stops
 (docs/operating.md).

@@ -152,6 +152,10 @@ tracker never waits for a subscriber). With --lossless publishing waits for the 
 reader; with cort-replay --max-speed the whole chain then runs at the pace of its slowest part
 and loses nothing (what recording a dataset through the service needs).
 
+Health: every --health-period seconds (default 1; 0: none) it publishes its state, frames
+tracked, dropped, lost and invalid input and the p50/p99 of Tracker::step on cort/health, and
+STOPPING at exit; cort-status shows it (docs/operating.md, "Reading health").
+
 --busy-poll: the main thread polls its input (yielding the core between polls) instead of
 sleeping until a message arrives. It saves a thread wake-up per frame (about 0.3 ms at p50 at
 10 Hz on an idle 2-core VM) and keeps a core busy; for a dedicated core and low rates.

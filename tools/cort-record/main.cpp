@@ -74,6 +74,8 @@ that did not deserialize or fit their type, e.g. a stream longer than 80 bytes: 
 the queue, the 1st, 2nd, 4th... on stderr), unrecordable, invalid_configurations and, with
 --latency, latency_us (p50, p99, max, mean, count).
 
+Health: every --health-period seconds (default 1; 0: none) it publishes its state, frames
+written, dropped, lost and invalid input on cort/health; cort-status shows it.
 Domain: --domain, else the CORT_DOMAIN_ID environment variable, else 0.
 Security: --security DIR, else the CORT_SECURITY environment variable: DDS Security with that
 profile (deploy/security/README.md: authenticated, access-controlled, encrypted); a missing or

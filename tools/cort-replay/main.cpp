@@ -69,6 +69,8 @@ readers that never acknowledge the ends) is an error naming the stream and the l
 What a subscriber's DDS reader drops (a full instance table) it counts itself: cort-tracker's
 refused_frames and dds_rejected.
 
+Health: every --health-period seconds (default 1; 0: none) it publishes its state and frames
+published on cort/health; cort-status shows it.
 Domain: --domain, else the CORT_DOMAIN_ID environment variable, else 0.
 Security: --security DIR, else the CORT_SECURITY environment variable: DDS Security with that
 profile (deploy/security/README.md: authenticated, access-controlled, encrypted); a missing or
