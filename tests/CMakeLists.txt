@@ -109,9 +109,10 @@ if(TARGET cort-tracker)
     CORT_SUBSCRIBER_BIN="$<TARGET_FILE:cort-track-subscriber>"
     CORT_PING_BIN="$<TARGET_FILE:cort-ping>"
     CORT_DETECTOR_BIN="$<TARGET_FILE:cort-detector>"
-    CORT_REID_BIN="$<TARGET_FILE:cort-reid>")
+    CORT_REID_BIN="$<TARGET_FILE:cort-reid>"
+    CORT_STATUS_BIN="$<TARGET_FILE:cort-status>")
   add_dependencies(cli_conventions_test cort-replay cort-record cort-tracker cort-solver cort-track-subscriber cort-ping
-                   cort-detector cort-reid)
+                   cort-detector cort-reid cort-status)
 endif()
 
 # Strict numeric options in every binary, and writers on a full device (CORT_DOMAIN_ID 223: only
@@ -267,10 +268,11 @@ if(TARGET cort_dds)
   endforeach()
   # cort/health and cort-status: the table's checks and bounds alone (health_table_test), and a
   # replay -> tracker (+ remote solver) -> record pipeline and the camera side (detector -> re-ID ->
-  # tracker) watched by cort-status (domains 50-52).
+  # tracker) watched by cort-status, and a hostile cort/health peer (domains 50-53).
   cort_add_test(health_table_test unit/health_table_test.cpp)
   target_link_libraries(health_table_test PRIVATE cort_health_table)
   cort_add_test(health_test integration/health_test.cpp)
+  target_link_libraries(health_test PRIVATE cort_dds)
   target_compile_definitions(health_test PRIVATE
     CORT_REPLAY_BIN="$<TARGET_FILE:cort-replay>"
     CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"

@@ -87,6 +87,7 @@ std::vector<Binary> binaries() {
        renderedFrames() + " --min-area -1", "/nonexistent/frames --wait-subscribers 0",
        renderedFrames() + " -c synthetic --wait-subscribers 0"},
       {"cort-reid", CORT_REID_BIN, "", "--stripes 0", "-c /nonexistent/reid.yaml", "-q"},
+      {"cort-status", CORT_STATUS_BIN, "--once", "--once --period 0", "", ""},
   };
   b.insert(b.end(), dds.begin(), dds.end());
 #endif

@@ -7,13 +7,15 @@
 // cort-detector --publish-images -> cort-reid -> cort-tracker --embeddings.
 //
 // No wall-clock threshold: every wait is for a condition, bounded only so that a broken build
-// fails instead of hanging. Domains 50 to 52.
+// fails instead of hanging. Domains 50 to 53.
 
 #include <signal.h>
 
 #include <chrono>
 #include <filesystem>
+#include <cmath>
 #include <functional>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -21,6 +23,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cort/dds/participant.hpp"
+#include "cort/dds/qos.hpp"
+#include "cort/dds/topic_io.hpp"
+#include "cortPubSubTypes.h"
 #include "integration/child_process.hpp"
 #include "integration/dds_pipeline.hpp"
 #include "integration/run_command.hpp"
@@ -217,4 +223,57 @@ TEST(Health, TheCameraSideShowsItsFiguresToo) {
   EXPECT_EQ(count(readStats(dir / "detector.json"), "frames"), static_cast<std::uint64_t>(kFrames));
   live.signal(SIGINT);
   EXPECT_EQ(live.wait(10s), 0) << live.log();
+}
+
+// A hostile peer on cort/health: every bad field is refused and counted, nothing else shown,
+// the good process beside it is; far more processes than --max-processes never grow the table.
+TEST(Health, CortStatusRefusesWhatAHostilePeerPublishes) {
+  constexpr int kDomain = 53;
+  const fs::path dir = scratchDir("health-hostile");
+  Child status(statusCommand(kDomain) + " --json --period 0.2 --max-processes 4", dir / "status.log");
+  cort::dds::Participant participant("health-test", kDomain);
+  using HealthWriter = cort::dds::Writer<cort::msg::Health, cort::msg::HealthPubSubType>;
+  HealthWriter writer(participant, cort::dds::topic::kHealth, cort::dds::healthQos().withMaxStreams(64));
+  ASSERT_TRUE(writer.waitForReaders(1, 30s));
+  const auto good = [](int pid) {
+    cort::msg::Health h;
+    h.process("peer:" + std::to_string(pid) + ":cort-tracker");
+    h.program("cort-tracker");
+    h.host("peer");
+    h.state(cort::msg::HEALTH_RUNNING);
+    h.stamp_ns(1000);
+    h.uptime_s(1.0);
+    h.period_s(1.0);
+    h.frames(5);
+    return h;
+  };
+  const double nan = std::nan("");
+  std::vector<cort::msg::Health> bad;
+  for (int i = 0; i < 7; ++i) bad.push_back(good(100 + i));
+  bad[0].latency_p50_us(static_cast<float>(nan));
+  bad[1].uptime_s(-1.0);
+  bad[2].state(static_cast<cort::msg::HealthState>(7));
+  bad[3].program("cort tracker\n");
+  bad[4].process("peer:104:cort-solver");  // not its program
+  bad[5].period_s(std::numeric_limits<double>::infinity());
+  bad[6].host(std::string("\x1b[2J", 4));
+  for (const auto& h : bad) ASSERT_TRUE(writer.write(h));
+  ASSERT_TRUE(writer.write(good(1)));
+  const auto seen = waitForStatus(status, [&](const nlohmann::json& j) {
+    return j["refused"].get<std::uint64_t>() >= bad.size() && rowOf(j, "cort-tracker").is_object();
+  });
+  ASSERT_TRUE(seen.is_object()) << status.log();
+  EXPECT_EQ(seen["refused"], bad.size()) << seen.dump();
+  ASSERT_EQ(seen["processes"].size(), 1u) << seen.dump();
+  EXPECT_EQ(seen["processes"][0]["process"], "peer:1:cort-tracker");
+  // 40 more live processes: 3 fit beside the first, the rest are refused.
+  for (int pid = 2; pid < 42; ++pid) ASSERT_TRUE(writer.write(good(pid)));
+  const auto full = waitForStatus(status, [&](const nlohmann::json& j) {
+    return j["refused"].get<std::uint64_t>() >= bad.size() + 37;
+  });
+  ASSERT_TRUE(full.is_object()) << status.log();
+  EXPECT_EQ(full["processes"].size(), 4u) << full.dump();
+  EXPECT_EQ(full["refused"], bad.size() + 37) << full.dump();
+  status.signal(SIGINT);
+  EXPECT_EQ(status.wait(10s), 0) << status.log();
 }

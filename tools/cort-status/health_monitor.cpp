@@ -103,6 +103,14 @@ void HealthMonitor::Listener::on_liveliness_changed(fdds::DataReader*, const fdd
     table.writerAlive(writer);
 }
 
+void HealthMonitor::Listener::on_sample_rejected(fdds::DataReader*, const fdds::SampleRejectedStatus& status) {
+  if (status.last_reason != fdds::REJECTED_BY_INSTANCES_LIMIT) return;
+  std::lock_guard<std::mutex> lock(mutex);
+  table.refuse(1, std::string(dds::topic::kHealth) +
+                      ": a new process's sample dropped by DDS: the reader's instance table is full "
+                      "(peers hold instances they never unregister)");
+}
+
 std::string HealthMonitor::text(Clock::time_point now) {
   std::lock_guard<std::mutex> lock(listener_.mutex);
   return formatTable(listener_.table.rows(now), listener_.table);

@@ -43,6 +43,10 @@ class HealthMonitor {
     void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
     void on_liveliness_changed(eprosima::fastdds::dds::DataReader* reader,
                                const eprosima::fastdds::dds::LivelinessChangedStatus& status) override;
+    // Samples of new processes Fast DDS dropped because the reader's instance table was full
+    // (peers holding instances they never unregister): counted as refusals.
+    void on_sample_rejected(eprosima::fastdds::dds::DataReader* reader,
+                            const eprosima::fastdds::dds::SampleRejectedStatus& status) override;
     std::mutex mutex;
     HealthTable table;
     dds::detail::SampleRefusalCounter refusals;
