@@ -127,8 +127,10 @@ if(TARGET cort-tracker)
     CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
     CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>"
     CORT_SUBSCRIBER_BIN="$<TARGET_FILE:cort-track-subscriber>"
-    CORT_PING_BIN="$<TARGET_FILE:cort-ping>")
-  add_dependencies(strict_options_test cort-replay cort-record cort-tracker cort-solver cort-track-subscriber cort-ping)
+    CORT_PING_BIN="$<TARGET_FILE:cort-ping>"
+    CORT_STATUS_BIN="$<TARGET_FILE:cort-status>")
+  add_dependencies(strict_options_test cort-replay cort-record cort-tracker cort-solver cort-track-subscriber cort-ping
+                   cort-status)
 endif()
 
 # The DDS layer is optional (services/ skips itself without Fast DDS). Each DDS test uses its own

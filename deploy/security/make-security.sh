@@ -51,17 +51,18 @@ command -v openssl >/dev/null || { echo "make-security: openssl not found (Debia
 # What each role publishes and subscribes: exactly the topics its process uses
 # (docs/dds-interface.md). fnmatch patterns: `*` in a topic name also matches '/'.
 declare -A PUBLISH SUBSCRIBE
-ROLES=(camera detector reid replay tracker solver recorder viewer ping)
+ROLES=(camera detector reid replay tracker solver recorder viewer ping status)
 PUBLISH[camera]="cort/images";                         SUBSCRIBE[camera]=""
-PUBLISH[detector]="cort/detections";                   SUBSCRIBE[detector]="cort/images"
-PUBLISH[reid]="cort/embeddings";                       SUBSCRIBE[reid]="cort/images cort/detections cort/embedding_requests"
-PUBLISH[replay]="cort/detections cort/embeddings";     SUBSCRIBE[replay]=""
-PUBLISH[tracker]="cort/tracks cort/tracker_config cort/solver_status cort/group/*/frames cort/embedding_requests"
+PUBLISH[detector]="cort/detections cort/health";       SUBSCRIBE[detector]="cort/images"
+PUBLISH[reid]="cort/embeddings cort/health";           SUBSCRIBE[reid]="cort/images cort/detections cort/embedding_requests"
+PUBLISH[replay]="cort/detections cort/embeddings cort/health"; SUBSCRIBE[replay]=""
+PUBLISH[tracker]="cort/tracks cort/tracker_config cort/solver_status cort/group/*/frames cort/embedding_requests cort/health"
 SUBSCRIBE[tracker]="cort/detections cort/embeddings cort/solver_status cort/group/*/tracks"
-PUBLISH[solver]="cort/group/*/tracks cort/solver_status"
+PUBLISH[solver]="cort/group/*/tracks cort/solver_status cort/health"
 SUBSCRIBE[solver]="cort/tracker_config cort/group/*/frames"
-PUBLISH[recorder]="";                                  SUBSCRIBE[recorder]="cort/tracks cort/tracker_config"
+PUBLISH[recorder]="cort/health";                       SUBSCRIBE[recorder]="cort/tracks cort/tracker_config"
 PUBLISH[viewer]="";                                    SUBSCRIBE[viewer]="cort/tracks cort/tracker_config cort/images"
+PUBLISH[status]="";                                    SUBSCRIBE[status]="cort/health"
 PUBLISH[ping]="cort/ping";                             SUBSCRIBE[ping]="cort/ping"
 
 mkdir -p "$out/ca"

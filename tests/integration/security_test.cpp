@@ -190,7 +190,7 @@ Outgoing sceneMessages(const std::string& stream, int frames, std::uint32_t seed
 TEST(Security, ProfileScriptMakesEveryRoleAndIsIdempotent) {
   const fs::path dir = scratchDir("security-script");
   makeProfiles(dir / "sec");
-  for (const char* role : {"camera", "detector", "reid", "replay", "tracker", "solver", "recorder", "viewer", "ping"})
+  for (const char* role : {"camera", "detector", "reid", "replay", "tracker", "solver", "recorder", "viewer", "ping", "status"})
     for (const char* file :
          {"identity_ca.pem", "cert.pem", "key.pem", "permissions_ca.pem", "governance.p7s", "permissions.p7s"}) {
       const fs::path f = dir / "sec" / role / file;
@@ -207,7 +207,11 @@ TEST(Security, ProfileScriptMakesEveryRoleAndIsIdempotent) {
   // Each grant names exactly its role's topics (docs/dds-interface.md), nothing else.
   const std::string recorder = readFile(dir / "sec" / "recorder" / "permissions.xml");
   EXPECT_NE(recorder.find("<subscribe>"), std::string::npos);
-  EXPECT_EQ(recorder.find("<publish>"), std::string::npos) << recorder;
+  // It publishes its health only.
+  const auto publish = recorder.find("<publish>");
+  ASSERT_NE(publish, std::string::npos) << recorder;
+  EXPECT_EQ(recorder.find("<publish>", publish + 1), std::string::npos) << recorder;
+  EXPECT_NE(recorder.find("<topic>cort/health</topic>", publish), std::string::npos) << recorder;
   EXPECT_NE(recorder.find("<topic>cort/tracks</topic>"), std::string::npos);
   EXPECT_EQ(recorder.find("cort/detections"), std::string::npos);
   EXPECT_NE(recorder.find("<subject_name>CN=cort-recorder,O=CORT</subject_name>"), std::string::npos) << recorder;

@@ -84,6 +84,12 @@ std::vector<BadOption> badOptions() {
       {CORT_SOLVER_BIN, "--group Car --wait-config nan", "--wait-config: 'nan' is not a number in [0, 1000000]"},
       {CORT_SOLVER_BIN, "--group Car --domain -1", "--domain: Value -1 not in range 0 to 232"},
       {CORT_SUBSCRIBER_BIN, "--domain -1", "bad value '-1' for --domain"},
+      {CORT_TRACKER_BIN, "--health-period nan", "--health-period: 'nan' is not a number in [0, 3600]"},
+      {CORT_TRACKER_BIN, "--health-period -1", "--health-period: '-1' is not a number in [0, 3600]"},
+      {CORT_RECORD_BIN, "-o " + out + " --health-period inf", "--health-period: 'inf' is not a number in [0, 3600]"},
+      {CORT_STATUS_BIN, "--period 0", "--period: '0' is not a number in (0, 3600]"},
+      {CORT_STATUS_BIN, "--wait nan", "--wait: 'nan' is not a number in [0, 1000000]"},
+      {CORT_STATUS_BIN, "--max-processes 0", "--max-processes: Value 0 not in range 1 to 256"},
   };
   rows.insert(rows.end(), dds.begin(), dds.end());
 #endif
