@@ -706,22 +706,26 @@ void TrackerNode::startUp() {
   // the input waits (bounded, as for the tracks subscribers) for one.
   if (lazy_) {
     const auto deadline = Clock::now() + options_.wait_subscribers_timeout;
-    while (!stopping() && !requests_->waitForReaders(1, std::chrono::milliseconds(50)))
+    while (!stopping() && !requests_->waitForReaders(1, std::chrono::milliseconds(50))) {
+      health_->poll([this] { return healthFigures(); }, msg::HEALTH_STARTING);
       if (Clock::now() >= deadline) {
         log_ << "cort-tracker: warning: no " << dds::topic::kEmbeddingRequests << " subscriber (cort-reid --mode lazy) after "
              << options_.wait_subscribers_timeout.count() << " ms; starting anyway (frames without an answer wait "
              << std::chrono::duration_cast<std::chrono::milliseconds>(options_.reid_wait).count() << " ms each)\n";
         break;
       }
+    }
   }
   if (options_.wait_subscribers > 0) {
     const auto deadline = Clock::now() + options_.wait_subscribers_timeout;
-    while (!stopping() && !tracks_->waitForReaders(options_.wait_subscribers, std::chrono::milliseconds(50)))
+    while (!stopping() && !tracks_->waitForReaders(options_.wait_subscribers, std::chrono::milliseconds(50))) {
+      health_->poll([this] { return healthFigures(); }, msg::HEALTH_STARTING);
       if (Clock::now() >= deadline) {
         log_ << "cort-tracker: warning: fewer than " << options_.wait_subscribers << " " << dds::topic::kTracks
              << " subscriber(s) after " << options_.wait_subscribers_timeout.count() << " ms; starting anyway\n";
         break;
       }
+    }
   }
   // The input last: a replay waiting for its subscribers starts only once everything above is up.
   const auto streams = static_cast<std::int32_t>(options_.limits.max_streams);
