@@ -78,7 +78,15 @@ TEST(Health, EveryProcessOfAPipelineShowsItsFiguresAndAKilledOneIsGone) {
   const std::string scene = sceneArgs(dir / "scene");
 
   Child live(statusCommand(kDomain) + " --json --period 0.2", dir / "live.log");
-  Child solver(std::string(CORT_SOLVER_BIN) + " --group Car -c synthetic -q --health-period 0.2" + domainArg(kDomain),
+  // The solver is killed below: on UDP only (the loopback profile without shared memory), so it
+  // leaves nothing in /dev/shm for another test's stale-segment count to find.
+  std::string profile = readFile(CORT_DDS_TEST_PROFILE);
+  const std::string shm_use = "<transport_id>cort_shm</transport_id>\n        <transport_id>cort_udp_loopback";
+  ASSERT_NE(profile.find(shm_use), std::string::npos) << "deploy/dds/loopback.xml changed: " << profile;
+  profile.replace(profile.find(shm_use), shm_use.size(), "<transport_id>cort_udp_loopback");
+  writeFile(dir / "udp-loopback.xml", profile);
+  Child solver("/usr/bin/env FASTRTPS_DEFAULT_PROFILES_FILE=" + (dir / "udp-loopback.xml").string() + " " +
+                   CORT_SOLVER_BIN + " --group Car -c synthetic -q --health-period 0.2" + domainArg(kDomain),
                dir / "solver.log");
   Child record(std::string(CORT_RECORD_BIN) + " -q -o " + (dir / "out").string() + " --health-period 0.2" +
                    domainArg(kDomain) + statsArg(dir / "record.json"),
