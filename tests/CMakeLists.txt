@@ -110,9 +110,10 @@ if(TARGET cort-tracker)
     CORT_SUBSCRIBER_BIN="$<TARGET_FILE:cort-track-subscriber>"
     CORT_PING_BIN="$<TARGET_FILE:cort-ping>"
     CORT_DETECTOR_BIN="$<TARGET_FILE:cort-detector>"
-    CORT_REID_BIN="$<TARGET_FILE:cort-reid>")
+    CORT_REID_BIN="$<TARGET_FILE:cort-reid>"
+    CORT_STATUS_BIN="$<TARGET_FILE:cort-status>")
   add_dependencies(cli_conventions_test cort-replay cort-record cort-tracker cort-solver cort-track-subscriber cort-ping
-                   cort-detector cort-reid)
+                   cort-detector cort-reid cort-status)
 endif()
 
 # Strict numeric options in every binary, and writers on a full device (CORT_DOMAIN_ID 223: only
@@ -127,8 +128,10 @@ if(TARGET cort-tracker)
     CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
     CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>"
     CORT_SUBSCRIBER_BIN="$<TARGET_FILE:cort-track-subscriber>"
-    CORT_PING_BIN="$<TARGET_FILE:cort-ping>")
-  add_dependencies(strict_options_test cort-replay cort-record cort-tracker cort-solver cort-track-subscriber cort-ping)
+    CORT_PING_BIN="$<TARGET_FILE:cort-ping>"
+    CORT_STATUS_BIN="$<TARGET_FILE:cort-status>")
+  add_dependencies(strict_options_test cort-replay cort-record cort-tracker cort-solver cort-track-subscriber cort-ping
+                   cort-status)
 endif()
 
 # The DDS layer is optional (services/ skips itself without Fast DDS). Each DDS test uses its own
@@ -270,6 +273,23 @@ if(TARGET cort_dds)
       CORT_PING_BIN="$<TARGET_FILE:cort-ping>")
     add_dependencies(${test} cort-ping cort-track-subscriber cort-replay cort-record cort-tracker cort-solver cort-track cort-synth)
   endforeach()
+  # cort/health and cort-status: the table's checks and bounds alone (health_table_test), and a
+  # replay -> tracker (+ remote solver) -> record pipeline and the camera side (detector -> re-ID ->
+  # tracker) watched by cort-status, and a hostile cort/health peer (domains 50-53).
+  cort_add_test(health_table_test unit/health_table_test.cpp)
+  target_link_libraries(health_table_test PRIVATE cort_health_table)
+  cort_add_test(health_test integration/health_test.cpp)
+  target_link_libraries(health_test PRIVATE cort_dds)
+  target_compile_definitions(health_test PRIVATE
+    CORT_REPLAY_BIN="$<TARGET_FILE:cort-replay>"
+    CORT_RECORD_BIN="$<TARGET_FILE:cort-record>"
+    CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
+    CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>"
+    CORT_STATUS_BIN="$<TARGET_FILE:cort-status>"
+    CORT_DETECTOR_BIN="$<TARGET_FILE:cort-detector>"
+    CORT_REID_BIN="$<TARGET_FILE:cort-reid>")
+  add_dependencies(health_test cort-replay cort-record cort-tracker cort-solver cort-status cort-detector cort-reid
+                   cort-track cort-synth)
   # cort-tracker (and cort-solvers) as child processes against this test process (domains 121-123,
   # 140, 141, 225).
   cort_add_test(tracker_service_test integration/tracker_service_test.cpp)

@@ -68,6 +68,8 @@ A folder or file is published as fast as RELIABLE flow control allows (no frame 
 --rate frames per second; a camera as it delivers. --stats FILE writes frames, detections,
 frames per second and the mean milliseconds per frame to read, detect and publish.
 
+Health: every --health-period seconds (default 1; 0: none) it publishes its state and frames
+published on cort/health; cort-status shows it.
 Domain: --domain, else CORT_DOMAIN_ID, else 0. Security: --security DIR, else CORT_SECURITY.
 Exit status: 0 on success (also --help, --version), 1 on a bad source, image, configuration or
 a DDS failure, 2 on bad command-line options, 130 when interrupted (SIGINT/SIGTERM).)";
@@ -82,7 +84,7 @@ int main(int argc, char** argv) {
   app.add_option("SOURCE", options.source, "A folder of images, a video file, or camera:N (required unless --print-config)");
   app::addCommonOptions(app, common,
                         app::kConfig | app::kSet | app::kPrintConfig | app::kDomain | app::kSecurity | app::kQuiet |
-                            app::kStats);
+                            app::kStats | app::kHealth);
   app.get_option("--config")
       ->description("cort-detector YAML file (deploy/config/README.md); or a tracker preset name: its classes" +
                     app::searchOrderHelp(app::detectorConfigKind()));
@@ -149,6 +151,7 @@ int main(int argc, char** argv) {
   return app::runMain(app, argc, argv, [&] {
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
     options.security = common.security;
+    options.health_period_s = common.health_period_s;
     // -c (or $CORT_DETECTOR_CONFIG, or the configuration directory's detector.yaml; config_search.hpp).
     // A tracker preset's name sets the class table alone, as cort-detector took before it had a
     // configuration of its own.

@@ -58,6 +58,8 @@ Bounded: 64 unjoined frames per stream on each side (the oldest go, counted: unj
 embeddings, unjoined, invalid_images, invalid_detections, refused_streams, the request counts
 (lazy) and the mean ms per frame to decode, crop and embed.
 
+Health: every --health-period seconds (default 1; 0: none) it publishes its state, frames
+embedded, dropped, lost and invalid input on cort/health; cort-status shows it.
 Domain: --domain, else CORT_DOMAIN_ID, else 0. Security: --security DIR, else CORT_SECURITY.
 Exit status: 0 on success (also --help, --version), 1 on a bad configuration or model or a DDS
 failure, 2 on bad options, 130 when interrupted (SIGINT/SIGTERM).)";
@@ -71,7 +73,7 @@ int main(int argc, char** argv) {
   reid::ReidNodeOptions options;
   app::addCommonOptions(app, common,
                         app::kConfig | app::kSet | app::kPrintConfig | app::kDomain | app::kSecurity | app::kQuiet |
-                            app::kStats);
+                            app::kStats | app::kHealth);
   app.get_option("--config")->description("cort-reid YAML file (deploy/config/README.md); none: the defaults" +
                                               app::searchOrderHelp(app::reidConfigKind()));
   app.get_option("--set")->description("KEY=VALUE on top of the configuration, e.g. backend=onnx (repeatable; VALUE is YAML)");
@@ -96,6 +98,7 @@ int main(int argc, char** argv) {
   return app::runMain(app, argc, argv, [&] {
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
     options.security = common.security;
+    options.health_period_s = common.health_period_s;
     std::vector<std::string> overrides = common.overrides;
     overrides.insert(overrides.end(), shortcuts.begin(), shortcuts.end());
     // -c, else $CORT_REID_CONFIG, else the configuration directory's reid.yaml (config_search.hpp).

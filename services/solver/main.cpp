@@ -76,6 +76,10 @@ Security: --security DIR, else the CORT_SECURITY environment variable: DDS Secur
 profile (deploy/security/README.md: authenticated, access-controlled, encrypted); a missing or
 bad file of it is an error naming the file (exit 1). Without either: unsecured.
 
+Health: every --health-period seconds (default 1; 0: none) it publishes its state, frames
+solved, dropped, lost and invalid input and the p50/p99 of its step on cort/health; cort-status
+shows it (docs/operating.md, "Reading health").
+
 Under systemd (Type=notify, $NOTIFY_SOCKET set) it sends READY=1 once it serves its group (its
 configuration adopted or its own, its group topics created) and STOPPING=1 when it stops
 (docs/operating.md).
@@ -112,7 +116,7 @@ int main(int argc, char** argv) {
   double wait_config = 60.0;
   app::addCommonOptions(app, common,
                         app::kConfig | app::kSet | app::kGroups | app::kMode | app::kPrintConfig | app::kDomain | app::kSecurity |
-                            app::kBusyPoll | app::kQuiet | app::kStats);
+                            app::kBusyPoll | app::kQuiet | app::kStats | app::kHealth);
   app.get_option("--config")->description(
       "YAML file or preset name; must give cort-tracker's configuration (default: adopt the tracker's; "
       "$CORT_CONFIG and the configuration directory count only with --set, -g or -m)");
@@ -140,6 +144,7 @@ int main(int argc, char** argv) {
       std::atexit(cleanUpAfterAKilledTracker);
     }
     options.security = common.security;
+    options.health_period_s = common.health_period_s;
     const bool own = !common.config.empty() || !common.overrides.empty() || !common.groups.empty() || !common.mode.empty();
     if (own) {
       const app::EffectiveConfig config = app::effectiveConfig(common);

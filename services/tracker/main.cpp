@@ -152,6 +152,10 @@ tracker never waits for a subscriber). With --lossless publishing waits for the 
 reader; with cort-replay --max-speed the whole chain then runs at the pace of its slowest part
 and loses nothing (what recording a dataset through the service needs).
 
+Health: every --health-period seconds (default 1; 0: none) it publishes its state, frames
+tracked, dropped, lost and invalid input and the p50/p99 of Tracker::step on cort/health, and
+STOPPING at exit; cort-status shows it (docs/operating.md, "Reading health").
+
 --busy-poll: the main thread polls its input (yielding the core between polls) instead of
 sleeping until a message arrives. It saves a thread wake-up per frame (about 0.3 ms at p50 at
 10 Hz on an idle 2-core VM) and keeps a core busy; for a dedicated core and low rates.
@@ -325,12 +329,13 @@ int main(int argc, char** argv) {
   app::CommonOptions common;
   service::TrackerNodeOptions options;
   TrackerCli cli;
-  app::addCommonOptions(app, common, app::kTrackerConfig | app::kDomain | app::kSecurity | app::kBusyPoll | app::kQuiet | app::kStats);
+  app::addCommonOptions(app, common, app::kTrackerConfig | app::kDomain | app::kSecurity | app::kBusyPoll | app::kQuiet | app::kStats | app::kHealth);
   cli.add(app, options);
 
   return app::runMain(app, argc, argv, [&] {
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
     options.security = common.security;
+    options.health_period_s = common.health_period_s;
     const app::EffectiveConfig config = app::effectiveConfig(common);
     if (common.print_config) {
       std::cout << config::toYaml(config.printable());

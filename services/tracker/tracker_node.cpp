@@ -89,6 +89,7 @@ TrackerNode::TrackerNode(TrackerNodeOptions options)
       dds::tracksQos(options_.lossless ? dds::SlowReader::BlocksWriter : dds::SlowReader::LosesOldest)
           .withMaxStreams(writerStreams()));
   status_ = std::make_unique<StatusWriter>(participant_, dds::topic::kSolverStatus, dds::solverStatusQos());
+  health_ = std::make_unique<dds::HealthPublisher>(participant_, "cort-tracker", options_.health_period_s);
   publishConfiguration();
   if (!options_.remote_groups.empty()) {
     const ClassGroups groups = makeClassGroups(options_.config, classes_);
@@ -678,6 +679,7 @@ void TrackerNode::track(std::vector<JoinedFrame>& released) {
         continue;
       }
       step_us_.add(job.step_us);
+      health_->addLatency(job.step_us);
       publish(job.message);
       ++frames_;
     }
@@ -704,22 +706,26 @@ void TrackerNode::startUp() {
   // the input waits (bounded, as for the tracks subscribers) for one.
   if (lazy_) {
     const auto deadline = Clock::now() + options_.wait_subscribers_timeout;
-    while (!stopping() && !requests_->waitForReaders(1, std::chrono::milliseconds(50)))
+    while (!stopping() && !requests_->waitForReaders(1, std::chrono::milliseconds(50))) {
+      health_->poll([this] { return healthFigures(); }, msg::HEALTH_STARTING);
       if (Clock::now() >= deadline) {
         log_ << "cort-tracker: warning: no " << dds::topic::kEmbeddingRequests << " subscriber (cort-reid --mode lazy) after "
              << options_.wait_subscribers_timeout.count() << " ms; starting anyway (frames without an answer wait "
              << std::chrono::duration_cast<std::chrono::milliseconds>(options_.reid_wait).count() << " ms each)\n";
         break;
       }
+    }
   }
   if (options_.wait_subscribers > 0) {
     const auto deadline = Clock::now() + options_.wait_subscribers_timeout;
-    while (!stopping() && !tracks_->waitForReaders(options_.wait_subscribers, std::chrono::milliseconds(50)))
+    while (!stopping() && !tracks_->waitForReaders(options_.wait_subscribers, std::chrono::milliseconds(50))) {
+      health_->poll([this] { return healthFigures(); }, msg::HEALTH_STARTING);
       if (Clock::now() >= deadline) {
         log_ << "cort-tracker: warning: fewer than " << options_.wait_subscribers << " " << dds::topic::kTracks
              << " subscriber(s) after " << options_.wait_subscribers_timeout.count() << " ms; starting anyway\n";
         break;
       }
+    }
   }
   // The input last: a replay waiting for its subscribers starts only once everything above is up.
   const auto streams = static_cast<std::int32_t>(options_.limits.max_streams);
@@ -760,9 +766,11 @@ void TrackerNode::run(std::chrono::milliseconds ack_timeout) {
     expireIdleStreams(Clock::now());
     reportDdsRejections();
     unregisterEndedStreams();
+    health_->poll([this] { return healthFigures(); });
     if (options_.idle_timeout_s > 0 && had_input && Clock::now() - last_input > idle) break;
   }
   if (options_.on_stopping) options_.on_stopping("stopping after " + std::to_string(frames_) + " frames");
+  health_->stop(healthFigures());
   forgetRemoteStreams();
   if (tracks_->matchedReaders() > 0 && !tracks_->waitForAcknowledgments(ack_timeout))
     log_ << "cort-tracker: warning: not every " << dds::topic::kTracks << " reader acknowledged within "
@@ -772,6 +780,16 @@ void TrackerNode::run(std::chrono::milliseconds ack_timeout) {
   if (config_writer_->matchedReaders() > 0 && !config_writer_->waitForAcknowledgments(ack_timeout))
     log_ << "cort-tracker: warning: not every " << dds::topic::kTrackerConfig << " reader acknowledged within "
          << ack_timeout.count() << " ms\n";
+}
+
+dds::HealthFigures TrackerNode::healthFigures() const {
+  dds::HealthFigures f;
+  f.frames = frames_;
+  f.dropped = (detections_ ? detections_->dropped() : 0) + (embeddings_ ? embeddings_->dropped() : 0);
+  f.lost = (detections_ ? detections_->lost() : 0) + (embeddings_ ? embeddings_->lost() : 0);
+  f.invalid = invalid_frames_ + invalid_embeddings_ + refused_frames_ + (detections_ ? detections_->refused() : 0) +
+              (embeddings_ ? embeddings_->refused() : 0);
+  return f;
 }
 
 TrackerNodeSummary TrackerNode::summary() const {

@@ -74,6 +74,8 @@ that did not deserialize or fit their type, e.g. a stream longer than 80 bytes: 
 the queue, the 1st, 2nd, 4th... on stderr), unrecordable, invalid_configurations and, with
 --latency, latency_us (p50, p99, max, mean, count).
 
+Health: every --health-period seconds (default 1; 0: none) it publishes its state, frames
+written, dropped, lost and invalid input on cort/health; cort-status shows it.
 Domain: --domain, else the CORT_DOMAIN_ID environment variable, else 0.
 Security: --security DIR, else the CORT_SECURITY environment variable: DDS Security with that
 profile (deploy/security/README.md: authenticated, access-controlled, encrypted); a missing or
@@ -91,7 +93,7 @@ int main(int argc, char** argv) {
   std::string format = "kitti";
   app.add_option("-o,--output", options.output, "Output folder (OUT/<stream>.txt; later runs OUT/<stream>+2.txt...)")->required();
   app.add_option("--format", format, "Result format: kitti or mot")->capture_default_str()->check(CLI::IsMember({"kitti", "mot"}));
-  app::addCommonOptions(app, common, app::kDomain | app::kSecurity | app::kBusyPoll | app::kQuiet | app::kStats);
+  app::addCommonOptions(app, common, app::kDomain | app::kSecurity | app::kBusyPoll | app::kQuiet | app::kStats | app::kHealth);
   // Accepted only to say why they are refused: the configuration is the tracker's.
   std::vector<std::string> configuration;
   for (const char* name : {"-c,--config", "--set", "-g,--groups", "-m,--mode"})
@@ -115,6 +117,7 @@ int main(int argc, char** argv) {
           "give these options to cort-tracker");
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
     options.security = common.security;
+    options.health_period_s = common.health_period_s;
     cort::dds::installShutdownHandlers();
     options.format = app::parseResultFormat(format);
     options.busy_poll = common.busy_poll;

@@ -69,6 +69,8 @@ readers that never acknowledge the ends) is an error naming the stream and the l
 What a subscriber's DDS reader drops (a full instance table) it counts itself: cort-tracker's
 refused_frames and dds_rejected.
 
+Health: every --health-period seconds (default 1; 0: none) it publishes its state and frames
+published on cort/health; cort-status shows it.
 Domain: --domain, else the CORT_DOMAIN_ID environment variable, else 0.
 Security: --security DIR, else the CORT_SECURITY environment variable: DDS Security with that
 profile (deploy/security/README.md: authenticated, access-controlled, encrypted); a missing or
@@ -107,7 +109,7 @@ int main(int argc, char** argv) {
   tools::ReplayNodeOptions options;
   std::string reliability = "reliable", image_size;
   app::addInputOptions(app, input);
-  app::addCommonOptions(app, common, app::kConfig | app::kSet | app::kDomain | app::kSecurity | app::kQuiet | app::kStats);
+  app::addCommonOptions(app, common, app::kConfig | app::kSet | app::kDomain | app::kSecurity | app::kQuiet | app::kStats | app::kHealth);
   app.get_option("--config")->description("YAML file or preset name for the class names" +
                                             app::searchOrderHelp(app::trackerConfigKind()) +
                                             "; else kitti, or mot for MOT input");
@@ -132,6 +134,7 @@ int main(int argc, char** argv) {
     if (!image_size.empty()) options.image_size = parseImageSize(image_size);
     app::checkOptions([&] { options.domain = cort::dds::resolveDomainId(common.domain); });
     options.security = common.security;
+    options.health_period_s = common.health_period_s;
     options.reliability = reliability == "best-effort" ? cort::dds::Reliability::BestEffort : cort::dds::Reliability::Reliable;
     if (options.max_speed && options.reliability == cort::dds::Reliability::BestEffort)
       std::cerr << "cort-replay: warning: --max-speed with best-effort may lose frames\n";
