@@ -131,7 +131,8 @@ without -c to adopt this tracker's configuration.
 
 Spawned solvers (--spawn-solvers, with --remote-groups): the tracker starts one cort-solver per
 remote group itself (--solver-program, default the cort-solver beside cort-tracker, else on
-PATH), on its domain and security profile and with its configuration (the solvers adopt it),
+PATH), on its domain, with --solver-security's profile when the tracker is secured, and with
+its configuration (the solvers adopt it),
 each pinned to a core of --solver-cores when given. One that dies is restarted (after 0.5 s,
 doubling up to 30 s while it keeps dying within 10 s of its start); meanwhile its group fails over
 here and is handed back once the new process announces itself, as above. At exit the tracker
@@ -219,7 +220,7 @@ void describe(const service::TrackerNode& node, const app::EffectiveConfig& effe
 // cort-tracker's own options: those that fill TrackerNodeOptions directly, and those kept here
 // in command-line units (milliseconds, seconds, names) until apply().
 struct TrackerCli {
-  std::string reliability = "reliable", remote_groups, solver_cores, solver_program;
+  std::string reliability = "reliable", remote_groups, solver_cores, solver_program, solver_security;
   bool spawn_solvers = false;
   int join_wait_ms = 20, solver_timeout_ms = 500, reid_wait_ms = 50;
   std::int64_t max_frame_gap = 1000;
@@ -253,6 +254,9 @@ struct TrackerCli {
     app.add_option("--solver-program", solver_program,
                    "With --spawn-solvers: the cort-solver to run (default: the one beside cort-tracker, else on PATH)")
         ->type_name("PATH")->needs(spawn);
+    app.add_option("--solver-security", solver_security,
+                   "With --spawn-solvers and DDS Security: the solvers' own profile (make-security.sh's solver role)")
+        ->type_name("DIR")->needs(spawn);
     app.add_option("--solver-timeout-ms", solver_timeout_ms, "Longest wait for a remote solver's answer before failover")
         ->capture_default_str()->check(CLI::Range(1, 600000));
     app.add_option("--pipeline-depth", options.pipeline_depth,
@@ -304,7 +308,10 @@ struct TrackerCli {
       }
     }
     p.domain = node.domainId();
-    p.security = node.securityProfile();  // --security, or CORT_SECURITY (which the children inherit too)
+    // A solver authenticates as a solver, not with the tracker's identity and permissions.
+    if (!node.securityProfile().empty() && solver_security.empty())
+      throw app::UsageError("--spawn-solvers with DDS Security needs --solver-security DIR (the solver role's profile)");
+    p.security = solver_security;
     return p;
   }
 

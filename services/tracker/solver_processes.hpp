@@ -28,7 +28,7 @@ struct SolverProcessOptions {
   std::vector<std::string> groups;  // one process per group
   std::vector<int> cores;           // empty: not pinned; else group k runs on cores[k % size]
   int domain = 0;
-  std::string security;             // --security DIR for the children ("" = none)
+  std::string security;             // --security DIR for the children: the solver role's ("" = none)
   // After a death, the restart waits first_backoff, doubled for each death within
   // stable_after of its start, at most max_backoff: a solver that cannot start is retried, not
   // respawned in a loop.

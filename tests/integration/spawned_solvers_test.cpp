@@ -201,6 +201,15 @@ TEST(SpawnedSolversCli, BadOptionsAreErrorsNamingTheOption) {
   EXPECT_EQ(no_program.exit_code, 1) << no_program.output;
   EXPECT_NE(no_program.output.find("--solver-program /nonexistent/cort-solver: not found"), std::string::npos)
       << no_program.output;
+  // Secured, the solvers need their own role's profile, not the tracker's.
+  const fs::path sec = scratchDir("spawned-solvers-security");
+  const auto made = runCommand(std::string(CORT_SOURCE_DIR) + "/deploy/security/make-security.sh " + sec.string());
+  ASSERT_EQ(made.exit_code, 0) << made.output;
+  const auto secured = runCommand(std::string(CORT_TRACKER_BIN) + " -c synthetic --remote-groups all --spawn-solvers" +
+                                  " --wait-solvers 0 --security " + (sec / "tracker").string() + domainArg(40));
+  EXPECT_EQ(secured.exit_code, 2) << secured.output;
+  EXPECT_NE(secured.output.find("--spawn-solvers with DDS Security needs --solver-security DIR"), std::string::npos)
+      << secured.output;
 }
 
 // Every group on a spawned solver, pinned: cort-track's file byte for byte, no failover; the
@@ -284,7 +293,9 @@ TEST_F(SpawnedSolvers, ADeadSolverIsRestartedAndGetsItsGroupBack) {
   // The killed solver's segment and ports went with it (the tracker removed them when it reaped it).
   EXPECT_GE(segments.size(), 2u) << "its segment and its port, at least";
   EXPECT_EQ(join(leftoversOf(segments)), "") << log;
-  EXPECT_NE(log.find("cort-tracker: removed 1 stale shared-memory segment(s) and "), std::string::npos) << log;
+  // (At least its own: the cleanup also takes what other killed processes left, e.g. another
+  // test's running beside this one.)
+  EXPECT_TRUE(std::regex_search(log, std::regex("cort-tracker: removed [1-9][0-9]* stale shared-memory segment"))) << log;
 }
 
 // The tracker stopped by SIGTERM, and killed by SIGKILL, mid-run: its solvers stop with it, and
