@@ -201,8 +201,8 @@ class MultiHost : public ::testing::Test {
 
   // Every group remote at full speed with back-pressure: cort-track's file byte for byte.
   // Fast DDS 2.9.1 with DDS Security now and then never completes one participant's handshake
-  // (1 run in 3 to 10 here, more often under load): the replay then finds no subscriber, or the
-  // tracker no solver. The phase then runs again with fresh processes, saying so, up to
+  // (1 run in 3 to 10 here, more often under load): the replay then finds no subscriber, the
+  // tracker no solver, or a restarted solver never gets its group back. The phase then runs again with fresh processes, saying so, up to
   // kAttempts times in all; a failure on the last attempt is the test's.
   static constexpr int kAttempts = 3;
   bool handshakeFailed(const Child& replay, const Child& tracker, int attempt) const {
@@ -291,6 +291,16 @@ class MultiHost : public ::testing::Test {
     EXPECT_EQ(record->wait(60s), 0) << record->log() << tracker->log();
 
     const std::string log = tracker->log();
+    // A restarted solver whose secure handshake never completed never gets its group back.
+    if (!deployment_.security.empty() && attempt + 1 < kAttempts) {
+      for (const auto& g : kGroups) {
+        if (countLines(log, std::regex("hand-back #[0-9]+: group " + g + ",")) > 0) continue;
+        std::cerr << "MultiHost: group " << g << " was not handed back: a secure handshake did not complete "
+                  << "(Fast DDS 2.9.1): the phase runs again\n";
+        retry = true;
+        return;
+      }
+    }
     const auto tracked = readStats(run / "tracker.json");
     EXPECT_EQ(count(tracked, "frames"), seq.frames.size()) << log;
     EXPECT_GE(count(tracked, "failovers"), kGroups.size()) << log;
