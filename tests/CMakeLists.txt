@@ -39,6 +39,7 @@ cort_add_test(frame_validation_test unit/frame_validation_test.cpp)
 cort_add_test(offline_track_buffer_test unit/offline_track_buffer_test.cpp)
 cort_add_test(worker_pool_test unit/worker_pool_test.cpp)
 cort_add_test(failover_solver_test unit/failover_solver_test.cpp)
+cort_add_test(failover_recovery_test unit/failover_recovery_test.cpp)
 cort_add_test(tracker_pipeline_test unit/tracker_pipeline_test.cpp)
 cort_add_test(shared_executor_test unit/shared_executor_test.cpp)
 cort_add_test(frame_gap_test unit/frame_gap_test.cpp)
@@ -143,6 +144,9 @@ if(TARGET cort_dds)
   # The cort/tracker_config message and its checks, without DDS traffic.
   cort_add_test(tracker_configuration_test unit/tracker_configuration_test.cpp)
   target_link_libraries(tracker_configuration_test PRIVATE cort_dds)
+  # cort/group/<group>/state: the snapshot on the wire and its checks, without DDS traffic.
+  cort_add_test(group_state_test unit/group_state_test.cpp)
+  target_link_libraries(group_state_test PRIVATE cort_dds)
   # cort_unbounded_idl: idl/cort.idl without its string bounds, in module cort_unbounded
   # (support/unbounded_idl.cmake): what a hostile or broken peer can put on the wire.
   set(CORT_UNBOUNDED_DIR ${CMAKE_CURRENT_BINARY_DIR}/unbounded_idl)

@@ -44,6 +44,8 @@ Options:
   --only LIST       comma list of scenarios to run: ddsperf,ping,threads,remote (default: all)
   --pipeline-depth N  remote: cort-tracker --pipeline-depth N, frames of the stream in flight to
                     the solvers at once (default 16, cort-tracker's default; 1 = one round trip per frame)
+  --state-period N  remote: cort-solver --state-period N, frames of a stream between two published
+                    track states (default the solver's, 10; 0: none, state recovery off)
   --domain N        DDS domain id (default 77); every process of the run uses it
   --security DIR    DDS Security: every process runs with its role's profile DIR/ROLE, DIR being
                     what deploy/security/make-security.sh made (authenticated, encrypted);
@@ -82,6 +84,7 @@ only="ddsperf,ping,threads,remote"
 domain=77
 security=""
 netns=0
+state_period=()
 out="$root/out/bench-pipeline"
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -91,6 +94,7 @@ while [[ $# -gt 0 ]]; do
     --busy-poll) busy=(--busy-poll); shift ;;
     --only) only="$2"; shift 2 ;;
     --pipeline-depth) depth=(--pipeline-depth "$2"); shift 2 ;;
+    --state-period) state_period=(--state-period "$2"); shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
     --security) security="$2"; shift 2 ;;
     --netns) netns=1; shift ;;
@@ -277,7 +281,7 @@ run_pipeline() {  # mode(threads|remote) pace_name replay_pace_args frames
   pids+=("$rec")
   if [[ "$mode" == remote ]]; then
     for g in "${groups[@]}"; do
-      "${on_solver[@]}" "$solver" --group "$g" --domain "$domain" "${busy[@]}" "${sec_solver[@]}" >"$dir/solver-$g.log" 2>&1 &
+      "${on_solver[@]}" "$solver" --group "$g" --domain "$domain" "${busy[@]}" "${state_period[@]}" "${sec_solver[@]}" >"$dir/solver-$g.log" 2>&1 &
       pids+=($!)
     done
     remote=(--remote-groups all --wait-solvers 30 --solver-timeout-ms 2000 "${depth[@]}")

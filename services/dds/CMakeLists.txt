@@ -5,6 +5,7 @@ add_library(cort_dds
   src/qos.cpp
   src/incompatible_qos.cpp
   src/convert.cpp
+  src/group_state.cpp
   src/guarded_type.cpp
   src/message_keys.cpp
   src/sample_refusal.cpp

@@ -39,7 +39,10 @@ that stream's cort::ClassSolver, and the tracks (local ids, detection indices ma
 frame) of the batch are published on cort/group/<NAME>/tracks, one message per batch. A batch
 that is invalid as a whole (too long, frames out of order, one bad frame) is refused, counted
 (refused_batches).
-The tracks are identical to those of the tracker's own local solver. A stream's solver is dropped
+The tracks are identical to those of the tracker's own local solver. Every --state-period frames of a stream
+the solver publishes its tracks on cort/group/<NAME>/state (TRANSIENT_LOCAL): should the solver
+die, the tracker goes on from the newest of them with the same ids, and when a solver takes the
+group back the tracker sends it the group's tracks with the first frame (GroupFrame.resume). A stream's solver is dropped
 when the tracker ends the stream's run (a GroupFrame with end_of_stream), and replaced by a fresh
 one when a frame of another run (GroupFrame.run) comes.
 
@@ -128,6 +131,10 @@ int main(int argc, char** argv) {
   app.get_option("--busy-poll")->description("Poll for frames instead of sleeping: lower latency, one core kept busy");
   app.get_option("--quiet")->description("No start-up line and no summary (errors still go to stderr)");
   app::addStreamLimitOptions(app, options.limits, "its solver is dropped");
+  app.add_option("--state-period", options.state_period,
+                 "Publish each stream's track state every N frames (cort/group/<group>/state), so that the tracker "
+                 "goes on from it, ids included, should this solver die (0 = never: a failover restarts the group)")
+      ->type_name("N")->capture_default_str()->check(CLI::Range(0u, 100000u));
   pid_t spawned_by = 0;
   app.add_option("--spawned-by", spawned_by,
                  "Set by cort-tracker --spawn-solvers: its pid. SIGHUP (the tracker's death) stops the solver; if "

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cort/dds/convert.hpp"
+#include "cort/dds/group_state.hpp"
 #include "cort/dds/message_keys.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/shutdown_signal.hpp"
@@ -87,6 +88,9 @@ void SolverNode::startServing() {
   tracks_ = std::make_unique<TracksWriter>(participant_, dds::topic::groupTracks(group.name),
                                            dds::groupQos().withMaxStreams(2 * streams));
   status_writer_ = std::make_unique<StatusWriter>(participant_, dds::topic::kSolverStatus, dds::solverStatusQos());
+  if (options_.state_period > 0)
+    states_ = std::make_unique<StateWriter>(participant_, dds::topic::groupState(group.name),
+                                            dds::groupStateQos().withMaxStreams(2 * streams));
   frames_ = std::make_unique<FramesReader>(participant_, dds::topic::groupFrames(group.name),
                                            dds::groupQos().withMaxStreams(streams), 1024);
   if (options_.busy_poll) frames_->setWaitMode(dds::WaitMode::Spin);
@@ -190,6 +194,7 @@ void SolverNode::run() {
     if (received) solve(received->sample, received->writer);
     expireIdleStreams(std::chrono::steady_clock::now());
     tracks_->unregisterAcknowledged();  // the ended streams' instances (forget)
+    if (states_) states_->unregisterAcknowledged();
     health_->poll([this] { return healthFigures(); });
   }
   if (options_.on_stopping) options_.on_stopping("stopping after " + std::to_string(summary_.solved) + " frames");
@@ -232,6 +237,24 @@ void SolverNode::solve(const msg::GroupFrame& message, const dds::WriterId& trac
   if (found == nullptr) return;  // refused: counted, logged
   ClassSolver& solver = *found;
   const std::string stream = message.stream().to_string();
+  StreamSolver& held = solvers_.at(stream);
+  if (!message.resume().empty()) {
+    // A hand-back: the tracker's tracks replace whatever this solver had of the run.
+    try {
+      solver.restore(dds::toGroupSnapshot(message.resume().front()));
+    } catch (const std::invalid_argument& e) {
+      ++summary_.refused_resumes;
+      ++summary_.refused_batches;
+      summary_.invalid += message.frames().size();
+      warnings_.print("resume", [&] {
+        return "refused batch: " + dds::topic::groupFrames(group.name) + " stream '" + stream +
+               "': its resume state does not suit the group: " + e.what();
+      });
+      return;
+    }
+    ++summary_.resumed;
+    held.since_state = 0;
+  }
   msg::GroupTracks answer;
   answer.stream(message.stream());
   answer.run(message.run());
@@ -276,6 +299,16 @@ void SolverNode::solve(const msg::GroupFrame& message, const dds::WriterId& trac
   }
   ++summary_.batches;
   publish();
+  held.since_state += static_cast<std::uint32_t>(message.frames().size());
+  if (states_ && held.since_state >= options_.state_period) {
+    // After the answer, so that it costs the tracker's wait nothing.
+    held.since_state = 0;
+    if (states_->write(dds::toGroupStateMessage(solver.snapshot(), stream, message.run(), group.name,
+                                                configuration_->fingerprint)))
+      ++summary_.states_published;
+    else
+      ++summary_.publish_failures;
+  }
 }
 
 namespace {
@@ -331,6 +364,7 @@ ClassSolver* SolverNode::solverOf(const msg::GroupFrame& message, const dds::Wri
     s.solver = std::make_unique<ClassSolver>(group, groupConfig(configuration_->tracker, group));
     s.run = message.run();
     s.tracker = tracker;
+    s.since_state = 0;
   }
   s.last_frame = std::chrono::steady_clock::now();
   return s.solver.get();
@@ -349,6 +383,11 @@ void SolverNode::forget(const std::string& stream) {
   msg::GroupTracks key;
   key.stream(stream);
   tracks_->unregisterWhenAcknowledged(key);
+  if (states_) {
+    msg::GroupState state_key;
+    state_key.stream(stream);
+    states_->unregisterWhenAcknowledged(state_key);
+  }
 }
 
 void SolverNode::expireIdleStreams(std::chrono::steady_clock::time_point now) {
@@ -383,6 +422,9 @@ nlohmann::json toJson(const SolverSummary& summary) {
           {"refused_batches", summary.refused_batches},
           {"refused_configurations", summary.refused_configurations},
           {"publish_failures", summary.publish_failures},
+          {"states_published", summary.states_published},
+          {"resumed", summary.resumed},
+          {"refused_resumes", summary.refused_resumes},
           {"streams", summary.streams},
           {"runs_ended", summary.runs_ended},
           {"runs_replaced", summary.runs_replaced},

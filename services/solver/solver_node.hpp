@@ -12,6 +12,12 @@
 // line (both fingerprints, the first differing key), and a GroupFrame whose config_fingerprint is
 // not the solver's is not solved (counted, one line per fingerprint).
 //
+// State (cort/group/<group>/state, group_state.hpp): every state_period frames of a stream the
+// node publishes its solver's state, so that the tracker can go on from it should this process
+// or its host die. A GroupFrame with a resume state (a hand-back with state recovery) replaces
+// the stream's solver's tracks with it before its frames are solved; a state that does not suit
+// the group refuses the batch (counted; the tracker gets no answer and goes on itself).
+//
 // Runs: a GroupFrame with end_of_stream true drops the stream's ClassSolver (memory is bounded
 // by the streams running), and a GroupFrame whose run differs from the stream's solver's, or
 // that comes from another tracker (another group-frames writer: a restarted tracker starts its
@@ -78,6 +84,10 @@ struct SolverNodeOptions {
   std::function<void(const std::string& status)> on_stopping;
   // Seconds between cort/health samples (cort/dds health.hpp), published from run()'s loop; 0: none.
   double health_period_s = 1.0;
+  // Frames of a stream between two published states (cort/group/<group>/state); 0: none (a
+  // failover then restarts the group empty).
+  std::uint32_t state_period = kDefaultStatePeriod;
+  static constexpr std::uint32_t kDefaultStatePeriod = 10;
 };
 
 struct SolverSummary {
@@ -93,6 +103,9 @@ struct SolverSummary {
   std::uint64_t refused_frames = 0;          // GroupFrames of another configuration, not solved
   std::uint64_t refused_configurations = 0;  // trackers' configurations seen that differ from its own
   std::uint64_t publish_failures = 0;
+  std::uint64_t states_published = 0;  // cort/group/<group>/state samples
+  std::uint64_t resumed = 0;           // batches that carried the tracker's state (hand-backs), restored
+  std::uint64_t refused_resumes = 0;   // such states that did not suit the group: their batch refused
   std::size_t streams = 0;    // streams with a solver at the end
   std::uint64_t runs_ended = 0;    // streams dropped by an end_of_stream GroupFrame
   std::uint64_t runs_replaced = 0;  // a frame of another run replaced a stream's solver (no end_of_stream seen)
@@ -124,6 +137,7 @@ class SolverNode {
  private:
   using TracksWriter = dds::Writer<msg::GroupTracks, msg::GroupTracksPubSubType>;
   using StatusWriter = dds::Writer<msg::SolverStatus, msg::SolverStatusPubSubType>;
+  using StateWriter = dds::Writer<msg::GroupState, msg::GroupStatePubSubType>;
   using FramesReader = dds::Reader<msg::GroupFrame, msg::GroupFramePubSubType>;
   using ConfigReader = dds::Reader<msg::TrackerConfiguration, msg::TrackerConfigurationPubSubType>;
 
@@ -175,6 +189,7 @@ class SolverNode {
   std::set<std::uint64_t> refused_configs_, refused_frames_;  // fingerprints reported
   std::unique_ptr<TracksWriter> tracks_;
   std::unique_ptr<StatusWriter> status_writer_;
+  std::unique_ptr<StateWriter> states_;  // none when state_period is 0
   std::unique_ptr<FramesReader> frames_;
   msg::SolverStatus status_;
   struct StreamSolver {
@@ -182,6 +197,7 @@ class SolverNode {
     std::unique_ptr<ClassSolver> solver;
     std::chrono::steady_clock::time_point last_frame;
     dds::WriterId tracker;  // whose frames these are
+    std::uint32_t since_state = 0;  // frames solved since its last published state
   };
   std::map<std::string, StreamSolver> solvers_;  // per stream
   std::vector<int> index_, local_;                                // reused per frame

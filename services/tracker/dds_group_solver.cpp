@@ -142,12 +142,74 @@ void SolverMonitor::Listener::on_liveliness_changed(fdds::DataReader*, const fdd
 // --- GroupLink -----------------------------------------------------------------------------------
 
 GroupLink::GroupLink(dds::Participant& participant, const std::string& group, const SolverMonitor& monitor,
-                     dds::WaitMode wait_mode, std::int32_t max_streams)
+                     dds::WaitMode wait_mode, std::int32_t max_streams, bool states)
     : group_(group),
       monitor_(monitor),
       frames_(participant, dds::topic::groupFrames(group), dds::groupQos().withMaxStreams(max_streams)),
       tracks_(participant, dds::topic::groupTracks(group), dds::groupQos().withMaxStreams(max_streams), 1024) {
   tracks_.setWaitMode(wait_mode);
+  // A short queue: states come every few frames, and take() drains it at every answered frame.
+  if (states)
+    states_ = std::make_unique<dds::Reader<msg::GroupState, msg::GroupStatePubSubType>>(
+        participant, dds::topic::groupState(group), dds::groupStateQos().withMaxStreams(max_streams), 16);
+}
+
+void GroupLink::takeStates() {
+  while (auto m = states_->take(std::chrono::nanoseconds(0))) {
+    const std::string stream = m->stream().to_string();
+    try {
+      if (m->group() != group_ || m->config_fingerprint() != monitor_.fingerprint())
+        throw std::invalid_argument("another group or configuration");
+      dds::validate(*m);
+    } catch (const std::invalid_argument&) {
+      ++refused_states_;
+      continue;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const auto box = mailboxes_.find(stream);
+      if (box == mailboxes_.end() || box->second.run != m->run()) {
+        ++refused_states_;
+        continue;
+      }
+    }
+    HeldStates& held = held_[stream];
+    if (held.run != m->run()) held = HeldStates{m->run(), {}};
+    auto& newest = held.newest;
+    const auto at = std::find_if(newest.begin(), newest.end(),
+                                 [&](const msg::GroupState& s) { return s.last_frame() >= m->last_frame(); });
+    if (at != newest.end() && at->last_frame() == m->last_frame()) {
+      *at = std::move(*m);  // (a duplicate solver's, or a repeat)
+    } else {
+      newest.insert(at, std::move(*m));
+    }
+    while (newest.size() > kStatesPerStream) newest.pop_front();
+  }
+}
+
+std::optional<GroupSnapshot> GroupLink::stateBefore(const std::string& stream, std::uint32_t run, std::int64_t frame) {
+  if (!states_) return std::nullopt;
+  std::lock_guard<std::mutex> lock(states_mutex_);
+  takeStates();
+  const auto it = held_.find(stream);
+  if (it == held_.end() || it->second.run != run) return std::nullopt;
+  const auto& newest = it->second.newest;
+  for (auto s = newest.rbegin(); s != newest.rend(); ++s)
+    if (!s->stepped() || s->last_frame() < frame) return dds::toGroupSnapshot(*s);
+  return std::nullopt;
+}
+
+std::optional<std::int64_t> GroupLink::stateFrameAtMost(const std::string& stream, std::uint32_t run,
+                                                        std::int64_t frame) {
+  if (!states_) return std::nullopt;
+  std::lock_guard<std::mutex> lock(states_mutex_);
+  takeStates();
+  const auto it = held_.find(stream);
+  if (it == held_.end() || it->second.run != run) return std::nullopt;
+  const auto& newest = it->second.newest;
+  for (auto s = newest.rbegin(); s != newest.rend(); ++s)
+    if (s->stepped() && s->last_frame() <= frame) return s->last_frame();
+  return std::nullopt;
 }
 
 bool GroupLink::waitForSolver(std::chrono::milliseconds timeout) {
@@ -233,6 +295,8 @@ void GroupLink::abandon(const std::string& stream) {
 
 void GroupLink::endStream(const std::string& stream, std::uint32_t run) {
   {
+    std::lock_guard<std::mutex> states_lock(states_mutex_);
+    held_.erase(stream);
     std::lock_guard<std::mutex> lock(mutex_);
     mailboxes_.erase(stream);
   }
@@ -321,11 +385,27 @@ bool DdsGroupSolver::ready() {
   return now - *back_since_ >= kHandBackDelay;
 }
 
+std::optional<GroupSnapshot> DdsGroupSolver::stateBefore(std::int64_t frame) {
+  return link_.stateBefore(stream_, run_, frame);
+}
+
+std::optional<std::int64_t> DdsGroupSolver::stateFrameAtMost(std::int64_t frame) {
+  return link_.stateFrameAtMost(stream_, run_, frame);
+}
+
+bool DdsGroupSolver::resumeFrom(const GroupSnapshot& state) {
+  if (!link_.readsStates()) return false;
+  resume_ = dds::toGroupStateMessage(state, stream_, run_, link_.group(), link_.fingerprint());
+  return true;
+}
+
 void DdsGroupSolver::submit(const Frame& frame, const std::vector<int>& detections) {
   if (!link_.alive()) {
     // The buffered frames will not be answered: their steps fail at once instead of timing out.
     if (!batch_.frames().empty() && send_failure_.empty()) send_failure_ = link_.unavailableReason();
     batch_.frames().clear();
+    batch_.resume().clear();
+    resume_.reset();
     batch_detections_ = 0;
     fail(link_.unavailableReason());
   }
@@ -335,6 +415,12 @@ void DdsGroupSolver::submit(const Frame& frame, const std::vector<int>& detectio
   // always fits (the Tracker refuses frames over kMaxDetections).
   if (batch_.frames().size() >= dds::kMaxBatchFrames || batch_detections_ + detections.size() > dds::kMaxDetections)
     flush();
+  if (resume_) {
+    // The state goes with the first frame it precedes, at the head of a batch.
+    flush();
+    batch_.resume().push_back(std::move(*resume_));
+    resume_.reset();
+  }
   batch_.frames().push_back(dds::toGroupFrameEntry(frame, detections));
   batch_detections_ += detections.size();
   in_flight_.push_back(frame.number);
@@ -345,12 +431,15 @@ void DdsGroupSolver::flush() {
   if (send_failure_.empty() && !link_.send(batch_))
     send_failure_ = "cannot publish " + dds::topic::groupFrames(link_.group());
   batch_.frames().clear();
+  batch_.resume().clear();
   batch_detections_ = 0;
 }
 
 void DdsGroupSolver::failStep(const std::string& reason) {
   in_flight_.clear();  // the solver's tracks are lost, and with them the frames in flight
   batch_.frames().clear();
+  batch_.resume().clear();
+  resume_.reset();
   batch_detections_ = 0;
   send_failure_.clear();
   link_.abandon(stream_);

@@ -40,6 +40,13 @@
 // is never alive() nor ready(), so its group is solved locally (and fails over if that solver
 // had it), and the SolverMonitor reports it once, naming the solver, both fingerprints and the
 // fix. Every GroupFrame carries the tracker's fingerprint, so a solver can refuse it as well.
+//
+// State recovery (cort-tracker without --no-state-recovery; FailoverSolver, Recovery::On): the
+// GroupLink reads the solver's cort/group/<group>/state and holds the newest kStatesPerStream
+// states of each stream it sends frames of (validated, of that stream's current run and the
+// tracker's configuration; anything else is refused and counted). A DdsGroupSolver serves them
+// to its FailoverSolver, and sends the state it is given at a hand-back with the next batch
+// (GroupFrame.resume).
 
 #include <atomic>
 #include <chrono>
@@ -48,6 +55,7 @@
 #include <deque>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <set>
@@ -59,6 +67,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 
 #include "cort/dds/convert.hpp"
+#include "cort/dds/group_state.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/topic_io.hpp"
 #include "cort/tracker/remote_group_solver.hpp"
@@ -128,9 +137,28 @@ class SolverMonitor {
 class GroupLink {
  public:
   // `max_streams`: the instances its endpoints hold at once (dds::EndpointQos::max_streams).
+  // `states`: read the solver's cort/group/<group>/state (state recovery).
   GroupLink(dds::Participant& participant, const std::string& group, const SolverMonitor& monitor,
-            dds::WaitMode wait_mode = dds::WaitMode::Block, std::int32_t max_streams = dds::kDefaultMaxStreams);
+            dds::WaitMode wait_mode = dds::WaitMode::Block, std::int32_t max_streams = dds::kDefaultMaxStreams,
+            bool states = false);
   const std::string& group() const { return group_; }
+  std::uint64_t fingerprint() const { return monitor_.fingerprint(); }
+  bool readsStates() const { return states_ != nullptr; }
+  // The newest state held of (stream, run) after a frame before `frame`; nothing when none is
+  // held. Throws std::invalid_argument when its tracks do not convert (cannot happen for a
+  // validated state; the message names the topic).
+  std::optional<GroupSnapshot> stateBefore(const std::string& stream, std::uint32_t run, std::int64_t frame);
+  // The last_frame of the newest state held of (stream, run) that is at most `frame`.
+  std::optional<std::int64_t> stateFrameAtMost(const std::string& stream, std::uint32_t run, std::int64_t frame);
+  // States refused: invalid, of another group or configuration, of a stream this tracker sends
+  // no frames of or of another of its runs (a peer's, or an earlier tracker's left on a
+  // TRANSIENT_LOCAL writer), and those refused by their type support.
+  std::uint64_t refusedStates() const {
+    return refused_states_.load() + (states_ ? states_->refused() : 0);
+  }
+  // States held per stream: a failover at frame F needs one before F, and the solver may have
+  // published newer ones (for frames in flight) before it died.
+  static constexpr std::size_t kStatesPerStream = 4;
   // True once a solver is matched both ways (its frames reader and its tracks writer) and
   // announced: usable, or refused for another configuration (reported by the SolverMonitor).
   bool waitForSolver(std::chrono::milliseconds timeout);
@@ -172,6 +200,7 @@ class GroupLink {
 
  private:
   void deliver(msg::GroupTracks&& message);  // under mutex_: splits the batch into the mailbox
+  void takeStates();                         // under states_mutex_: from the reader into held_
 
   std::string group_;
   const SolverMonitor& monitor_;
@@ -189,6 +218,15 @@ class GroupLink {
   };
   std::map<std::string, Mailbox> mailboxes_;
   std::atomic<std::uint64_t> refused_answers_{0};
+  // State recovery. Lock order: states_mutex_, then mutex_.
+  std::unique_ptr<dds::Reader<msg::GroupState, msg::GroupStatePubSubType>> states_;
+  std::mutex states_mutex_;
+  struct HeldStates {
+    std::uint32_t run = 0;
+    std::deque<msg::GroupState> newest;  // ascending last_frame, at most kStatesPerStream
+  };
+  std::map<std::string, HeldStates> held_;  // streams with a mailbox only
+  std::atomic<std::uint64_t> refused_states_{0};
 };
 
 class DdsGroupSolver final : public RemoteGroupSolver {
@@ -212,6 +250,11 @@ class DdsGroupSolver final : public RemoteGroupSolver {
   std::size_t trackCount() const override { return live_; }
   const StageTimings& timings() const override { return timings_; }
   bool ready() override;
+  std::optional<GroupSnapshot> stateBefore(std::int64_t frame) override;
+  std::optional<std::int64_t> stateFrameAtMost(std::int64_t frame) override;
+  // Sent with the next batch (GroupFrame.resume); false when the link reads no states (state
+  // recovery off).
+  bool resumeFrom(const GroupSnapshot& state) override;
 
  private:
   // Remembers which solver generation failed (ready() waits for a newer one) and throws.
@@ -225,6 +268,7 @@ class DdsGroupSolver final : public RemoteGroupSolver {
   std::chrono::milliseconds timeout_;
   std::deque<std::int64_t> in_flight_;  // submitted (sent or buffered), answer not yet awaited, in order
   msg::GroupFrame batch_;               // the buffered frames, not yet sent (stream, group, run set)
+  std::optional<msg::GroupState> resume_;  // sent with the next frame submitted
   std::size_t batch_detections_ = 0;    // in batch_
   std::string send_failure_;            // not empty: a batch could not be sent (its frames are in in_flight_)
   std::int32_t generation_at_failure_ = 0;

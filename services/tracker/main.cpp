@@ -115,8 +115,13 @@ cort-solver (cort/group/<NAME>/frames) and the tracks come back on cort/group/<N
 the result is identical to solving locally. At start the tracker waits up to --wait-solvers
 seconds for each remote group's solver. Failover: when a solver does not answer within
 --solver-timeout-ms or loses liveliness, the frame (and the following ones) are solved by a
-fresh local solver, so no frame is missing; that group's tracks restart empty (new ids). A
-solver that comes back gets the group back from the next frame, again starting empty.
+local solver, so no frame is missing. State recovery (the default): each cort-solver publishes
+its tracks every --state-period frames (cort/group/<NAME>/state); the local solver goes on from
+the newest of them, stepping the frames since again, so the group's tracks and ids continue as
+if nothing had happened; a solver that comes back is sent the group's tracks with its first
+frame and goes on with them. Without a usable state (none arrived, refused, too old) the group's
+tracks restart empty (new ids), with a "state lost" line saying why. --no-state-recovery: every
+switch restarts the group empty. --stats: state_recoveries, state_losses, refused_states.
 --pipeline-depth N (default 16; 1: one round trip per frame, as before) frames
 of a stream are in flight to the solvers at once, so a solver works on the next frames while
 an answer travels; the frames that queue meanwhile go to a solver as one batch (one message per
@@ -259,6 +264,9 @@ struct TrackerCli {
         ->type_name("DIR")->needs(spawn);
     app.add_option("--solver-timeout-ms", solver_timeout_ms, "Longest wait for a remote solver's answer before failover")
         ->capture_default_str()->check(CLI::Range(1, 600000));
+    app.add_flag("--state-recovery,!--no-state-recovery", options.state_recovery,
+                 "Remote groups: a failover goes on from the solver's published state, and a hand-back gives the "
+                 "solver the group's tracks, so ids continue (default: on)");
     app.add_option("--pipeline-depth", options.pipeline_depth,
                    "Remote groups: frames of a stream in flight to the solvers at once (1 = one round trip per frame); "
                    "the tracks are the same at any depth")

@@ -118,7 +118,7 @@ TrackerNode::TrackerNode(TrackerNodeOptions options)
     }
     for (auto& [g, link] : links_)
       link = std::make_unique<GroupLink>(participant_, groups.groups()[g].name, *monitor_, options_.wait_mode,
-                                         writerStreams());
+                                         writerStreams(), options_.state_recovery);
   }
   announceSolvers();
 }
@@ -447,12 +447,14 @@ bool TrackerNode::ingest(Clock::time_point until) {
 std::unique_ptr<Tracker> TrackerNode::makeTracker(const std::string& stream, std::uint32_t run) {
   auto tracker = std::make_unique<Tracker>(options_.config, pool_);
   Tracker* t = tracker.get();
+  const Recovery recovery = options_.state_recovery ? Recovery::On : Recovery::Off;
   for (auto& [g, link] : links_) {
     const std::size_t group = g;
     tracker->replaceGroupSolver(
         g, std::make_unique<FailoverSolver>(std::make_unique<DdsGroupSolver>(*link, stream, run, options_.solver_timeout),
                                             [t, group] { return t->makeLocalSolver(group); },
-                                            std::make_unique<FailoverLog>(*remote_stats_, link->group(), stream)));
+                                            std::make_unique<FailoverLog>(*remote_stats_, link->group(), stream, recovery),
+                                            recovery));
   }
   // Pipelining pays only where a group waits for a remote answer; lazy re-ID steps one frame at
   // a time (a remote group cannot split its step).
@@ -848,10 +850,15 @@ TrackerNodeSummary TrackerNode::summary() const {
     s.failovers = remote_stats_->failovers.load();
     s.handbacks = remote_stats_->handbacks.load();
     s.remote_frames = remote_stats_->remote_frames.load();
+    s.state_recoveries = remote_stats_->state_recoveries.load();
+    s.state_losses = remote_stats_->state_losses.load();
     s.pipeline_peak = remote_stats_->pipeline_peak.load();
     s.failover_in_flight = remote_stats_->failover_in_flight.load();
   }
-  for (const auto& [g, link] : links_) s.refused_answers += link ? link->refusedAnswers() : 0;
+  for (const auto& [g, link] : links_) {
+    s.refused_answers += link ? link->refusedAnswers() : 0;
+    s.refused_states += link ? link->refusedStates() : 0;
+  }
   return s;
 }
 

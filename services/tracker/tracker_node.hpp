@@ -119,6 +119,10 @@ struct TrackerNodeOptions {
   // Class groups solved by cort-solver processes ({"all"} = every group); empty = all local.
   std::vector<std::string> remote_groups;
   std::chrono::milliseconds solver_timeout{500};  // longest wait for a remote answer, then failover
+  // A failover goes on from the solver's last published state plus the frames since, and a
+  // hand-back sends the solver the group's tracks, so ids continue (FailoverSolver, Recovery::On);
+  // off: the group restarts empty at each switch.
+  bool state_recovery = true;
   // Frames of a stream in flight to its remote solvers at once (Tracker::submit / collect): 1 is
   // one round trip per frame; more lets the solvers work on the next frames while an answer
   // travels. Bounded (1..Tracker::kMaxInFlight); the tracks are the same at any depth. The
@@ -196,6 +200,9 @@ struct TrackerNodeSummary {
   std::uint64_t failovers = 0;          // switches of a remote group to a local solver (failover_log.hpp)
   std::uint64_t handbacks = 0;
   std::uint64_t remote_frames = 0;      // group frames answered by a remote solver
+  std::uint64_t state_recoveries = 0;   // failovers whose tracks and ids went on (a state, or no live track)
+  std::uint64_t state_losses = 0;       // failovers with state recovery on that restarted empty
+  std::uint64_t refused_states = 0;     // cort/group/<g>/state samples refused (dds_group_solver.hpp)
   // Remote answers refused: for no frame in flight (late after a failover, a duplicate, another
   // run, a stream never asked about) or out of order (dds_group_solver.hpp).
   std::uint64_t refused_answers = 0;

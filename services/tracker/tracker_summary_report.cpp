@@ -55,6 +55,9 @@ nlohmann::json toJson(const TrackerNodeSummary& s) {
           {"remote_frames", s.remote_frames},
           {"failovers", s.failovers},
           {"handbacks", s.handbacks},
+          {"state_recoveries", s.state_recoveries},
+          {"state_losses", s.state_losses},
+          {"refused_states", s.refused_states},
           {"refused_answers", s.refused_answers},
           {"pipeline_peak", s.pipeline_peak},
           {"failover_in_flight", s.failover_in_flight}};
@@ -98,6 +101,9 @@ void printSummary(const TrackerNodeSummary& s, bool remote_groups, std::FILE* ou
     line("remote_frames", s.remote_frames);
     line("failovers", s.failovers);
     line("handbacks", s.handbacks);
+    line("state_recoveries", s.state_recoveries);
+    line("state_losses", s.state_losses);
+    line("refused_states", s.refused_states);
     line("refused_answers", s.refused_answers);
     line("pipeline_peak", s.pipeline_peak);
     line("invalid_statuses", s.invalid_statuses);

@@ -19,7 +19,8 @@ nlohmann::json toJson(const TrackerNodeSummary& summary);
 // class_table_mismatches, refused_frames, refused_streams, dds_rejected, duplicate_frames,
 // frame_jumps, invalid_embeddings,
 // stale_embeddings (stale + mismatched), dropped (dropped + publish failures), lost,
-// step_mean_us, step_p99_us and, with remote groups, remote_frames, failovers, handbacks.
+// step_mean_us, step_p99_us and, with remote groups, remote_frames, failovers, handbacks,
+// state_recoveries, state_losses, refused_states.
 void printSummary(const TrackerNodeSummary& summary, bool remote_groups, std::FILE* out);
 
 }  // namespace cort::service

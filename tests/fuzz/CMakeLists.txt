@@ -31,7 +31,7 @@ cort_add_fuzzer(config_fuzz cort_config)
 # Incoming DDS messages (cort_dds's validation and conversion on the generated types).
 if(TARGET cort_dds)
   foreach(type detection_frame embedding_frame embedding_request track_frame tracker_configuration group_frame
-               group_tracks solver_status)
+               group_tracks group_state solver_status)
     cort_add_fuzzer(msg_${type}_fuzz cort_dds)
   endforeach()
   # Not a fuzzer: writes the message targets' seed corpora (tools/fuzz.sh runs it).

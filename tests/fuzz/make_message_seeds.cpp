@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -18,8 +19,10 @@
 
 #include "cort/config/tracker_config_yaml.hpp"
 #include "cort/dds/convert.hpp"
+#include "cort/dds/group_state.hpp"
 #include "cort/dds/tracker_configuration.hpp"
 #include "cort/io/formats.hpp"
+#include "cort/tracker/class_solver.hpp"
 #include "cort/tracker/tracker.hpp"
 #include "cortPubSubTypes.h"
 
@@ -75,6 +78,7 @@ int main(int argc, char** argv) {
     const std::string stream = "cam0";
     std::vector<msg::GroupFrame> batch_frames;   // per group: the frames so far, one batch
     std::vector<msg::GroupTracks> batch_tracks;  // and their answers
+    std::vector<std::unique_ptr<ClassSolver>> group_solvers;  // per group, as a cort-solver steps it
     // A few frames only: seeds stay small, and the fuzzer mutates from there.
     for (std::size_t i = 0; i < 6 && i < sequence.frames.size(); ++i) {
       const Frame& frame = sequence.frames[i];
@@ -104,6 +108,23 @@ int main(int argc, char** argv) {
         msg::GroupFrame group_frame = dds::toGroupFrameMessage(frame, indices, stream, group.name);
         writeSeed("msg_group_frame_fuzz", "frame" + n + "-" + group.name,
                   serialize<msg::GroupFramePubSubType>(group_frame));
+        // The group's state after the frame (cort/group/<g>/state), and the next frame handed
+        // back with it (GroupFrame.resume).
+        if (group_solvers.size() <= g) group_solvers.resize(g + 1);
+        if (!group_solvers[g]) group_solvers[g] = std::make_unique<ClassSolver>(group, groupConfig(tracker_config, group));
+        if (i > 0) {
+          msg::GroupFrame resumed = group_frame;
+          resumed.resume().push_back(dds::toGroupStateMessage(group_solvers[g]->snapshot(), stream, 0, group.name, 0));
+          writeSeed("msg_group_frame_fuzz", "resume" + n + "-" + group.name, serialize<msg::GroupFramePubSubType>(resumed));
+        }
+        std::vector<int> local;
+        const Frame sub = dds::toGroupFrame(group_frame.frames().front(), &local);
+        local.resize(sub.detections.size());
+        for (std::size_t k = 0; k < local.size(); ++k) local[k] = static_cast<int>(k);
+        (void)group_solvers[g]->step(sub, local);
+        writeSeed("msg_group_state_fuzz", "frame" + n + "-" + group.name,
+                  serialize<msg::GroupStatePubSubType>(
+                      dds::toGroupStateMessage(group_solvers[g]->snapshot(), stream, 0, group.name, 0)));
         std::vector<TrackReport> reports;
         for (const TrackReport& r : result.tracks)
           if (tracker.groups().groupOf(r.class_id) == static_cast<int>(g)) reports.push_back(r);

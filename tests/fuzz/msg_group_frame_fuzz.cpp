@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cort/dds/convert.hpp"
+#include "cort/dds/group_state.hpp"
 #include "dds_receive.hpp"
 #include "expect.hpp"
 
@@ -25,6 +26,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       detections += frame.detections.size();
     }
     cort::fuzz::expect(detections <= cort::dds::kMaxDetections, "a valid batch's detections are bounded");
+    // A hand-back's state (validated with the batch), as cort-solver converts it.
+    if (!message.resume().empty()) (void)cort::dds::toGroupSnapshot(message.resume().front());
   } catch (const std::invalid_argument&) {
   }
   return 0;

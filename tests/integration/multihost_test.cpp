@@ -9,7 +9,8 @@
 //     SIGKILLed), then brought back (port up, the solvers started again): every group fails over
 //     to the tracker's local solver, no frame is lost (every frame tracked and recorded), and each
 //     group is handed back to its new solver (the tracker's log and --stats, as
-//     remote_solver_test checks them).
+//     remote_solver_test checks them), and with state recovery (the solvers' states, the tracks
+//     handed back) the file is cort-track's byte for byte: not one id changed.
 // The cases: multicast discovery (Fast DDS's simple discovery), a discovery server (`fastdds
 // discovery` on the bridge's namespace; every process its client through ROS_DISCOVERY_SERVER, no
 // multicast), and DDS Security on (deploy/security/make-security.sh's profiles, every process
@@ -260,7 +261,8 @@ class MultiHost : public ::testing::Test {
     }
   }
 
-  // The solver host goes down mid-run (its cable pulled, its solvers killed) and comes back.
+  // The solver host goes down mid-run (its cable pulled, its solvers killed) and comes back: no
+// frame lost, and with state recovery no id changed.
   void expectFailoverAndHandBack(int domain, int attempt, bool& retry) {
     const fs::path run = dir_ / ("failover" + (attempt > 0 ? "-" + std::to_string(attempt + 1) : std::string()));
     // 500 frames at 50 Hz: 10 s. Down at frame 60, back at frame 120; each group is handed back
@@ -313,6 +315,14 @@ class MultiHost : public ::testing::Test {
     EXPECT_EQ(count(recorded, "frames"), seq.frames.size()) << record->log();
     EXPECT_EQ(count(recorded, "missing_frames"), 0u) << record->log();
     EXPECT_GT(checkRows(run / "out" / "scene.txt", seq.frames.back().number, log), 450u);
+    // State recovery: every failover went on from the solvers' published states (sent over UDP
+    // from the solver host before it went down) and every hand-back carried the tracks to the
+    // new solvers, so not one id changed: the file is cort-track's.
+    EXPECT_EQ(count(tracked, "state_losses"), 0u) << log;
+    EXPECT_EQ(count(tracked, "state_recoveries"), count(tracked, "failovers")) << log;
+    const auto track = runCommand(std::string(CORT_TRACK_BIN) + " " + scene + " -q -o " + (run / "track.txt").string());
+    ASSERT_EQ(track.exit_code, 0) << track.output;
+    EXPECT_EQ(readFile(run / "out" / "scene.txt"), readFile(run / "track.txt")) << log;
     // The solvers that came back really solved frames after the hand-back.
     for (std::size_t i = 0; i < kGroups.size(); ++i) {
       back[i]->signal(SIGINT);

@@ -12,7 +12,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <numeric>
@@ -25,10 +27,12 @@
 #include <nlohmann/json.hpp>
 
 #include "cort/dds/convert.hpp"
+#include "cort/dds/group_state.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/topic_io.hpp"
 #include "cort/io/formats.hpp"
+#include "cort/tracker/class_solver.hpp"
 #include "cortPubSubTypes.h"
 #include "integration/child_process.hpp"
 #include "integration/dds_pipeline.hpp"
@@ -115,8 +119,9 @@ TEST(Pipeline, RemoteSolversGiveTheSameTracks) {
   EXPECT_EQ(count(solved, "invalid"), 0u);
 }
 
-// SIGKILL the Car solver mid-run: the tracker fails over to a local solver and still outputs every
-// frame, with valid rows and unique ids per frame.
+// SIGKILL the Car solver mid-run, without state recovery: the tracker fails over to a local
+// solver that starts empty and still outputs every frame, with valid rows and unique ids per
+// frame (the Car tracks get new ids, so the file is not cort-track's).
 TEST(Pipeline, KillingARemoteSolverLosesNoFrame) {
   constexpr int kDomain = 117;
   const ShmCleanup cleanup(kDomain);
@@ -129,8 +134,8 @@ TEST(Pipeline, KillingARemoteSolverLosesNoFrame) {
   Child car(solverCommand("Car", kDomain), dir / "car.log");
   Child pedestrian(solverCommand("Pedestrian", kDomain), dir / "pedestrian.log");
   Child record(recordCommand(dir / "out", frames, kDomain, true), dir / "record.log");
-  Child tracker(trackerCommand("Car,Pedestrian", "--solver-timeout-ms 500 --wait-timeout 30", frames, kDomain,
-                               dir / "tracker.json"),
+  Child tracker(trackerCommand("Car,Pedestrian", "--solver-timeout-ms 500 --wait-timeout 30 --no-state-recovery",
+                               frames, kDomain, dir / "tracker.json"),
                 dir / "tracker.log");
   Child replay(replayCommand(scene, "--rate 100", kDomain), dir / "replay.log");
   // Mid-run: once the recorder has frame 100 of 300 (--echo: "stream frame ntracks total_us").
@@ -145,14 +150,20 @@ TEST(Pipeline, KillingARemoteSolverLosesNoFrame) {
   const auto tracked = readStats(dir / "tracker.json");
   EXPECT_EQ(count(tracked, "frames"), seq.frames.size()) << log;
   EXPECT_GE(count(tracked, "failovers"), 1u) << log;
+  EXPECT_EQ(count(tracked, "state_recoveries"), 0u) << log;
+  EXPECT_NE(log.find("(the group's tracks restart empty)"), std::string::npos) << log;
   EXPECT_GT(checkRows(dir / "out" / "scene.txt", seq.frames.back().number, log), 200u);
+  const auto track = runCommand(std::string(CORT_TRACK_BIN) + " " + scene + " -q -o " + (dir / "track.txt").string());
+  ASSERT_EQ(track.exit_code, 0) << track.output;
+  EXPECT_NE(readFile(dir / "out" / "scene.txt"), readFile(dir / "track.txt")) << "the Car tracks restarted with new ids";
   pedestrian.signal(SIGINT);
   EXPECT_EQ(pedestrian.wait(10s), 0) << pedestrian.log();
 }
 
-// Kill the Car solver, then start a new one: the tracker fails over to a local solver, hands the
-// group back to the new solver once it is matched both ways, and still outputs every frame with
-// unique ids in each frame (the group's tracks restart with new ids at each switch).
+// Kill the Car solver, then start a new one: the tracker fails over to a local solver that goes
+// on from the solver's last published state (cort/group/Car/state) plus the frames since, hands
+// the group back with its tracks to the new solver once it is matched both ways, and the file is
+// cort-track's byte for byte: no frame lost, no id changed by either switch.
 TEST(Pipeline, ASolverThatComesBackGetsItsGroupBack) {
   constexpr int kDomain = 119;
   const ShmCleanup cleanup(kDomain);
@@ -185,11 +196,21 @@ TEST(Pipeline, ASolverThatComesBackGetsItsGroupBack) {
   const auto tracked = readStats(dir / "tracker.json");
   EXPECT_EQ(count(tracked, "frames"), seq.frames.size()) << log;
   EXPECT_GE(count(tracked, "handbacks"), 1u) << log;
+  EXPECT_EQ(count(tracked, "state_recoveries"), count(tracked, "failovers")) << log;
+  EXPECT_EQ(count(tracked, "state_losses"), 0u) << log;
+  EXPECT_EQ(count(tracked, "refused_states"), 0u) << log;
+  EXPECT_NE(log.find("goes on with its tracks"), std::string::npos) << log;
   EXPECT_GT(checkRows(dir / "out" / "scene.txt", seq.frames.back().number, log), 400u);
+  const auto track = runCommand(std::string(CORT_TRACK_BIN) + " " + scene + " -q -o " + (dir / "track.txt").string());
+  ASSERT_EQ(track.exit_code, 0) << track.output;
+  EXPECT_EQ(readFile(dir / "out" / "scene.txt"), readFile(dir / "track.txt")) << log;
   // The new solver really solved frames after the hand-back.
   car2.signal(SIGINT);
   EXPECT_EQ(car2.wait(10s), 0) << car2.log();
-  EXPECT_GT(count(readStats(dir / "car2.json"), "solved"), 0u) << car2.log();
+  const auto solved = readStats(dir / "car2.json");
+  EXPECT_GT(count(solved, "solved"), 0u) << car2.log();
+  EXPECT_EQ(count(solved, "resumed"), 1u) << car2.log();
+  EXPECT_GT(count(solved, "states_published"), 0u) << car2.log();
 }
 
 // --- pipelining (cort-tracker --pipeline-depth) ------------------------------------------------
@@ -294,7 +315,9 @@ TEST(Pipeline, KillingARemoteSolverWithFramesInFlightLosesNoFrame) {
 // (refused_answers), none is held, and the tracks are still cort-track's byte for byte. So are
 // batches: one answering frames not in flight (each of its answers refused), and batches that
 // are invalid as a whole even though they name the very frames the tracker sends first (more
-// than kMaxBatchFrames answers; two answers out of order), whose every answer is refused.
+// than kMaxBatchFrames answers; two answers out of order), whose every answer is refused. And
+// states on cort/group/Car/state that the tracker may not use (malformed, another group or
+// configuration, a stream or run it never sent) are each refused and counted (refused_states).
 TEST(Pipeline, AnswersForNoFrameInFlightAreRefusedAndCounted) {
   constexpr int kDomain = 85;
   constexpr int kEach = 60;
@@ -337,6 +360,34 @@ TEST(Pipeline, AnswersForNoFrameInFlightAreRefusedAndCounted) {
   const std::uint64_t batch_answers = oversized.size() + 2 + 3;
   // In the tracker's reader before the first real answer: the first wait for one takes them all.
   ASSERT_TRUE(answers.waitForAcknowledgments(30s));
+  // States (cort/group/Car/state) no tracker may use, each its own stream (KEEP_LAST 1 per
+  // stream): malformed, of another group or configuration, of a stream or run never sent.
+  cort::dds::Writer<cort::msg::GroupState, cort::msg::GroupStatePubSubType> states(
+      participant, cort::dds::topic::groupState("Car"), cort::dds::groupStateQos());
+  ASSERT_TRUE(states.waitForReaders(1, 30s)) << tracker.log();
+  cort::TrackerConfig cars;
+  cars.classes = {"Car"};
+  cort::ClassSolver one({"Car", {0}}, cars);
+  cort::Frame born;
+  born.detections.push_back({0, 0.9f, cort::Box{10, 10, 60, 40}});
+  one.step(born, {0});
+  const std::vector<std::function<void(cort::msg::GroupState&)>> spoiled = {
+      [](cort::msg::GroupState& m) { m.tracks()[0].kalman_covariance()[0] = std::nan(""); },
+      [](cort::msg::GroupState& m) { m.tracks()[0].lifecycle(cort::msg::TRACK_DELETED); },
+      [](cort::msg::GroupState& m) { m.tracks()[0].embedding_capacity(100000); },
+      [](cort::msg::GroupState& m) { m.tracks()[0].embedding_dimension(4); m.tracks()[0].embeddings({1.0f}); },
+      [](cort::msg::GroupState& m) { m.group("Pedestrian"); },
+      [](cort::msg::GroupState& m) { m.config_fingerprint(1); },
+      [](cort::msg::GroupState&) {},                             // a stream never sent
+      [](cort::msg::GroupState& m) { m.stream("scene"); m.run(5); },  // another run
+  };
+  for (std::size_t k = 0; k < spoiled.size(); ++k) {
+    cort::msg::GroupState m =
+        cort::dds::toGroupStateMessage(one.snapshot(), "spoiled" + std::to_string(k), 0, "Car", 0);
+    spoiled[k](m);
+    ASSERT_TRUE(states.write(m));
+  }
+  ASSERT_TRUE(states.waitForAcknowledgments(30s));
   Child replay(replayCommand(scene, "--max-speed", kDomain), dir / "replay.log");
   ASSERT_EQ(replay.wait(60s), 0) << replay.log();
   EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
@@ -346,6 +397,7 @@ TEST(Pipeline, AnswersForNoFrameInFlightAreRefusedAndCounted) {
   EXPECT_EQ(count(tracked, "frames"), seq.frames.size()) << tracker.log();
   EXPECT_EQ(count(tracked, "failovers"), 0u) << tracker.log();
   EXPECT_EQ(count(tracked, "refused_answers"), 3u * kEach + batch_answers) << tracker.log();
+  EXPECT_EQ(count(tracked, "refused_states"), spoiled.size()) << tracker.log();
   car.signal(SIGINT);
   EXPECT_EQ(car.wait(10s), 0) << car.log();
 }

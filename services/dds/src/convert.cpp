@@ -4,6 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "cort/dds/group_state.hpp"
 #include "cort/dds/message_keys.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/geometry/box_check.hpp"
@@ -500,6 +501,18 @@ void validate(const msg::GroupFrame& message) {
     throw std::invalid_argument(prefix + "frames hold " + std::to_string(detections) +
                                 " detections in all, more than the limit of " + std::to_string(kMaxDetections));
   for (const msg::GroupFrameEntry& e : entries) validateEntry(topic_name, e);
+  if (message.resume().empty()) return;
+  // A hand-back's state: of this very stream, run, group and configuration, taken before the
+  // batch's first frame.
+  const msg::GroupState& state = message.resume().front();
+  if (entries.empty()) throw std::invalid_argument(prefix + "resume without a frame");
+  if (state.stream() != message.stream() || state.run() != message.run() || state.group() != message.group() ||
+      state.config_fingerprint() != message.config_fingerprint())
+    throw std::invalid_argument(prefix + "resume is of another stream, run, group or configuration");
+  if (state.stepped() && state.last_frame() >= entries.front().frame())
+    throw std::invalid_argument(prefix + "resume is a state after frame " + std::to_string(state.last_frame()) +
+                                ", not before the batch's first frame");
+  validate(state);
 }
 
 Frame toGroupFrame(const msg::GroupFrameEntry& entry, std::vector<int>* detection_index) {

@@ -12,6 +12,7 @@ namespace fdds = eprosima::fastdds::dds;
 
 std::string topic::groupFrames(const std::string& group) { return "cort/group/" + group + "/frames"; }
 std::string topic::groupTracks(const std::string& group) { return "cort/group/" + group + "/tracks"; }
+std::string topic::groupState(const std::string& group) { return "cort/group/" + group + "/state"; }
 
 namespace {
 
@@ -165,6 +166,14 @@ EndpointQos healthQos() {
 EndpointQos groupQos() {
   EndpointQos qos;
   qos.depth = kGroupDepth;
+  qos.heartbeat_period_ms = kHeartbeatPeriodMs;
+  return qos;
+}
+
+EndpointQos groupStateQos() {
+  EndpointQos qos;
+  qos.durability = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  qos.depth = 1;
   qos.heartbeat_period_ms = kHeartbeatPeriodMs;
   return qos;
 }

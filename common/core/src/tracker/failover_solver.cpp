@@ -6,9 +6,30 @@
 
 namespace cort {
 
+namespace {
+
+// Whether the replayed solver reports what the remote answered for the same frame: the same
+// tracks in the same states and boxes (detection indices differ: the remote's are frame-level).
+// A state from another solver (a diverged peer) would not.
+std::string firstDifference(const std::vector<TrackReport>& replayed, const std::vector<TrackReport>& answered) {
+  if (replayed.size() != answered.size())
+    return std::to_string(replayed.size()) + " tracks, the remote answered " + std::to_string(answered.size());
+  for (std::size_t i = 0; i < replayed.size(); ++i) {
+    const TrackReport& a = replayed[i];
+    const TrackReport& b = answered[i];
+    if (a.id != b.id || a.state != b.state || a.hits != b.hits || a.misses != b.misses || a.class_id != b.class_id ||
+        !(a.box.x1 == b.box.x1 && a.box.y1 == b.box.y1 && a.box.x2 == b.box.x2 && a.box.y2 == b.box.y2))
+      return "track " + std::to_string(a.id) + " differs from the remote's track " + std::to_string(b.id);
+  }
+  return {};
+}
+
+}  // namespace
+
 FailoverSolver::FailoverSolver(std::unique_ptr<RemoteGroupSolver> remote, LocalFactory make_local,
-                               std::unique_ptr<FailoverObserver> observer)
-    : remote_(std::move(remote)), make_local_(std::move(make_local)), observer_(std::move(observer)) {
+                               std::unique_ptr<FailoverObserver> observer, Recovery recovery)
+    : remote_(std::move(remote)), make_local_(std::move(make_local)), observer_(std::move(observer)),
+      recovery_(recovery) {
   if (!remote_) throw std::invalid_argument("FailoverSolver: null remote solver");
   if (!make_local_) throw std::invalid_argument("FailoverSolver: no local solver factory");
 }
@@ -32,11 +53,109 @@ void FailoverSolver::retireBackend() {
   last_ = nullptr;
 }
 
+void FailoverSolver::keep(const Frame& frame, const std::vector<int>& detections) {
+  Kept k;
+  k.frame.number = frame.number;
+  k.frame.detections.reserve(detections.size());
+  for (int d : detections) k.frame.detections.push_back(frame.detections[static_cast<std::size_t>(d)]);
+  if (frame.hasEmbeddings()) {
+    k.frame.embeddings.resize(static_cast<Eigen::Index>(detections.size()), frame.embeddings.cols());
+    for (std::size_t i = 0; i < detections.size(); ++i)
+      k.frame.embeddings.row(static_cast<Eigen::Index>(i)) = frame.embeddings.row(detections[i]);
+    if (!frame.embedded.empty()) {
+      k.frame.embedded.reserve(detections.size());
+      for (int d : detections) k.frame.embedded.push_back(frame.embedded[static_cast<std::size_t>(d)]);
+    }
+  }
+  k.detections.resize(detections.size());
+  for (std::size_t i = 0; i < detections.size(); ++i) k.detections[i] = static_cast<int>(i);
+  kept_.push_back(std::move(k));
+  if (kept_.size() > kMaxReplayFrames) {
+    kept_after_ = kept_.front().frame.number;
+    kept_.pop_front();
+  }
+  // The newest state the remote published for a frame it answered: what came before is covered.
+  const std::optional<std::int64_t> covered = remote_->stateFrameAtMost(frame.number);
+  if (!covered || (kept_after_ && *covered <= *kept_after_)) return;
+  if (handed_ && *covered <= handed_->last_frame) return;  // (an older solver's)
+  handed_.reset();
+  while (!kept_.empty() && kept_.front().frame.number <= *covered) kept_.pop_front();
+  kept_after_ = *covered;
+}
+
+std::unique_ptr<ClassSolver> FailoverSolver::recover(const Frame& frame, std::string& why) {
+  std::optional<GroupSnapshot> state;
+  try {
+    state = remote_->stateBefore(frame.number);
+  } catch (const std::invalid_argument& e) {
+    why = e.what();
+  }
+  if (handed_ && (!state || state->last_frame < handed_->last_frame)) state = std::move(handed_);
+  if (!state) {
+    if (why.empty()) why = "no state of the remote solver arrived before frame " + std::to_string(frame.number);
+    return nullptr;
+  }
+  const std::string after = "the state after frame " + std::to_string(state->last_frame);
+  if (kept_after_ && state->last_frame < *kept_after_) {
+    why = after + " is older than the frames kept for a replay (after frame " + std::to_string(*kept_after_) + ")";
+    return nullptr;
+  }
+  std::unique_ptr<ClassSolver> local = make_local_();
+  if (!local) throw std::logic_error("FailoverSolver: the local solver factory returned null");
+  try {
+    local->restore(*state);
+  } catch (const std::invalid_argument& e) {
+    why = after + " is refused: " + e.what();
+    return nullptr;
+  }
+  std::size_t replayed = 0;
+  const std::vector<TrackReport>* reports = nullptr;
+  for (const Kept& k : kept_) {
+    if (state->stepped && k.frame.number <= state->last_frame) continue;
+    try {
+      reports = &local->step(k.frame, k.detections);
+    } catch (const std::exception& e) {
+      why = after + ": frame " + std::to_string(k.frame.number) + " cannot be stepped again: " + e.what();
+      return nullptr;
+    }
+    ++replayed;
+  }
+  if (reports != nullptr && last_ != nullptr) {
+    const std::string difference = firstDifference(*reports, *last_);
+    if (!difference.empty()) {
+      why = after + " replayed to frame " + std::to_string(kept_.back().frame.number) +
+            " does not give the remote's answer (" + difference + ")";
+      return nullptr;
+    }
+  }
+  if (observer_) observer_->onStateRecovered(frame.number, state->last_frame, replayed);
+  return local;
+}
+
 void FailoverSolver::failover(const Frame& frame, const std::string& reason) {
+  if (observer_) observer_->onFailover(frame.number, reason);
+  std::string why;
+  std::unique_ptr<ClassSolver> recovered = recovery_ == Recovery::On ? recover(frame, why) : nullptr;
+  kept_.clear();
+  kept_after_.reset();
+  handed_.reset();
+  if (recovered) {
+    // The same tracks under the same local ids: nothing is replaced, the Tracker's ids go on.
+    local_ = std::move(recovered);
+    return;
+  }
+  bool live = false;
+  if (last_ != nullptr)
+    for (const TrackReport& r : *last_) live = live || r.state != TrackState::Deleted;
   retireBackend();
   local_ = make_local_();
   if (!local_) throw std::logic_error("FailoverSolver: the local solver factory returned null");
-  if (observer_) observer_->onFailover(frame.number, reason);
+  if (!observer_ || recovery_ == Recovery::Off) return;
+  if (live) {
+    observer_->onStateLost(frame.number, why);
+  } else {
+    observer_->onNothingToRecover(frame.number);
+  }
 }
 
 void FailoverSolver::submit(const Frame& frame, const std::vector<int>& detections) {
@@ -47,17 +166,70 @@ void FailoverSolver::submit(const Frame& frame, const std::vector<int>& detectio
   if (!remote_next_ && remote_->ready()) {
     s.hand_back = true;
     remote_next_ = true;
+    deferring_ = recovery_ == Recovery::On;
   }
   if (remote_next_) {
     s.remote = true;
-    try {
-      remote_->submit(frame, detections);
-    } catch (const SolverUnavailable& e) {
-      s.failure = e.what();
-      remote_next_ = false;  // the frames after it are solved locally (until ready())
+    if (deferring_) {
+      s.deferred_frame = &frame;
+      s.deferred_detections = &detections;
+    } else {
+      try {
+        remote_->submit(frame, detections);
+      } catch (const SolverUnavailable& e) {
+        s.failure = e.what();
+        remote_next_ = false;  // the frames after it are solved locally (until ready())
+      }
     }
   }
   submitted_.push_back(std::move(s));
+}
+
+void FailoverSolver::handBackWithState(Submitted& s) {
+  deferring_ = false;
+  if (local_) {
+    GroupSnapshot state = local_->snapshot();
+    const bool carried = remote_->resumeFrom(state);
+    if (carried) {
+      // The remote goes on with the local tracks: nothing is replaced. Their last reports
+      // outlive the local solver, for a failover of this very frame to end them.
+      held_ = *last_;
+      last_ = &held_;
+      handed_ = std::move(state);
+      kept_.clear();
+      kept_after_ = handed_->last_frame;
+    } else {
+      retireBackend();
+    }
+    local_.reset();
+    if (observer_) {
+      observer_->onHandBack(s.frame);
+      observer_->onStateHandedBack(s.frame, carried);
+    }
+  }
+  // This frame and the deferred ones after it go to the remote now, in order; from the first
+  // that cannot be sent on, they are solved locally (that one fails over when stepped).
+  bool sent = true;
+  const auto send = [this](Submitted& x) {
+    try {
+      remote_->submit(*x.deferred_frame, *x.deferred_detections);
+    } catch (const SolverUnavailable& e) {
+      x.failure = e.what();
+    }
+    x.deferred_frame = nullptr;
+    x.deferred_detections = nullptr;
+    return x.failure.empty();
+  };
+  sent = send(s);
+  for (Submitted& later : submitted_) {
+    if (later.deferred_frame == nullptr) continue;
+    if (sent) {
+      sent = send(later);
+    } else {
+      later = Submitted{later.frame, false, false, {}, nullptr, nullptr};
+    }
+  }
+  if (!sent) remote_next_ = false;
 }
 
 const std::vector<TrackReport>& FailoverSolver::step(const Frame& frame, const std::vector<int>& detections) {
@@ -65,11 +237,13 @@ const std::vector<TrackReport>& FailoverSolver::step(const Frame& frame, const s
   if (submitted_.front().frame != frame.number)
     throw std::logic_error("FailoverSolver::step: frame " + std::to_string(frame.number) +
                            " is not the next submitted frame " + std::to_string(submitted_.front().frame));
-  const Submitted s = std::move(submitted_.front());
+  Submitted s = std::move(submitted_.front());
   submitted_.pop_front();
   replaced_ = false;
   ended_.clear();
-  if (s.hand_back && local_) {
+  if (s.deferred_frame != nullptr) {
+    handBackWithState(s);
+  } else if (s.hand_back && local_) {
     retireBackend();  // reads the local solver's last reports: before it goes
     local_.reset();
     if (observer_) observer_->onHandBack(frame.number);
@@ -81,6 +255,7 @@ const std::vector<TrackReport>& FailoverSolver::step(const Frame& frame, const s
       try {
         last_ = &remote_->step(frame, detections);
         if (observer_) observer_->onRemoteFrame(frame.number);
+        if (recovery_ == Recovery::On) keep(frame, detections);
         return *last_;
       } catch (const SolverUnavailable& e) {
         std::size_t later = 0;
@@ -89,8 +264,9 @@ const std::vector<TrackReport>& FailoverSolver::step(const Frame& frame, const s
         failover(frame, e.what());
         // The frames in flight after this one were sent to the failed remote, whose tracks are
         // lost: they are solved locally, in order, when stepped (the remote dropped them).
-        for (Submitted& later : submitted_) later = Submitted{later.frame, false, false, {}};
+        for (Submitted& later : submitted_) later = Submitted{later.frame, false, false, {}, nullptr, nullptr};
         remote_next_ = false;
+        deferring_ = false;
       }
     }
   }

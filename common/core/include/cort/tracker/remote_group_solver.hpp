@@ -3,9 +3,12 @@
 // and can therefore fail. It is the transport only: a FailoverSolver (failover_solver.hpp) wraps
 // it, solves locally while it is unavailable and hands the group back when it is ready.
 
+#include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
+#include "cort/tracker/group_snapshot.hpp"
 #include "cort/tracker/group_solver.hpp"
 
 namespace cort {
@@ -29,6 +32,22 @@ class RemoteGroupSolver : public GroupSolver {
   // the group is solved locally. The transport's own hand-back policy lives here (e.g. only a
   // newly matched solver, once discovery has settled).
   virtual bool ready() = 0;
+
+  // State recovery (FailoverSolver with Recovery::On). A transport whose remote solver publishes
+  // its state every few frames (cort-solver --state-period) says what it holds; the defaults
+  // hold nothing, and the group then starts empty at every switch.
+  //
+  // The newest state the remote published after a frame before `frame` (last_frame < frame), of
+  // this solver's stream and run. Throws std::invalid_argument when that state is malformed
+  // (the reason names the topic and field).
+  virtual std::optional<GroupSnapshot> stateBefore(std::int64_t /*frame*/) { return std::nullopt; }
+  // The last_frame of the newest state held that is at most `frame`: the frames up to it need no
+  // longer be kept for a replay.
+  virtual std::optional<std::int64_t> stateFrameAtMost(std::int64_t /*frame*/) { return std::nullopt; }
+  // The next frame submitted is to be solved from `state` (taken after the frame before it)
+  // instead of from empty: a hand-back that keeps the group's tracks and ids. False: this
+  // transport cannot carry it, and the remote starts empty.
+  virtual bool resumeFrom(const GroupSnapshot& /*state*/) { return false; }
 };
 
 }  // namespace cort

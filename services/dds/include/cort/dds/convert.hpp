@@ -115,7 +115,9 @@ msg::GroupFrame toGroupFrameMessage(const Frame& frame, const std::vector<int>& 
 // than kMaxBatchFrames frames, frame numbers not ascending, more than kMaxDetections detections
 // in all; in a frame: detection_index not the same size as detections or not ascending and
 // >= 0, embeddings not count x dimension finite values, boxes the core's rule refuses (as for
-// DetectionFrame), non-finite scores. An end_of_stream batch must hold no frame.
+// DetectionFrame), non-finite scores. An end_of_stream batch must hold no frame. A resume state
+// must come with frames, be of the batch's stream, run, group and configuration, follow a frame
+// before the first one, and pass validate(GroupState) (group_state.hpp).
 void validate(const msg::GroupFrame& message);
 // Converts one frame of a validated batch (validate(GroupFrame)) to a Frame holding just the
 // group's detections (indices 0..n-1, the embeddings bit for bit); `detection_index`

@@ -46,6 +46,7 @@ CORT_DDS_MESSAGE_KEY(TrackFrame, stream);
 CORT_DDS_MESSAGE_KEY(Image, stream);
 CORT_DDS_MESSAGE_KEY(GroupFrame, stream);
 CORT_DDS_MESSAGE_KEY(GroupTracks, stream);
+CORT_DDS_MESSAGE_KEY(GroupState, stream);
 CORT_DDS_MESSAGE_KEY(TrackerConfiguration, tracker);
 CORT_DDS_MESSAGE_KEY(SolverStatus, solver_id);
 CORT_DDS_MESSAGE_KEY(Health, process);
@@ -58,7 +59,8 @@ static_assert(MessageKey<msg::EmbeddingFrame>::bound == kMaxStreamName &&
                   MessageKey<msg::TrackFrame>::bound == kMaxStreamName &&
                   MessageKey<msg::Image>::bound == kMaxStreamName &&
                   MessageKey<msg::GroupFrame>::bound == kMaxStreamName &&
-                  MessageKey<msg::GroupTracks>::bound == kMaxStreamName,
+                  MessageKey<msg::GroupTracks>::bound == kMaxStreamName &&
+                  MessageKey<msg::GroupState>::bound == kMaxStreamName,
               "every stream-scoped message bounds `stream` alike");
 // The longest process key: TrackerConfiguration.tracker, SolverStatus.solver_id, Health.process (255).
 inline constexpr std::size_t kMaxProcessKey = MessageKey<msg::TrackerConfiguration>::bound;

@@ -39,6 +39,7 @@ inline constexpr const char* kHealth = "cort/health";
 // A class group's traffic between the tracker and its remote solver.
 std::string groupFrames(const std::string& group);  // "cort/group/<group>/frames"
 std::string groupTracks(const std::string& group);  // "cort/group/<group>/tracks"
+std::string groupState(const std::string& group);   // "cort/group/<group>/state" (group_state.hpp)
 }  // namespace topic
 
 // Sensor streams may choose: RELIABLE for offline replays and tests (no frame may be lost),
@@ -165,5 +166,9 @@ EndpointQos healthQos();
 // cort/group/<group>/frames and .../tracks: RELIABLE, KEEP_LAST 256, VOLATILE. A lost group
 // frame would desynchronise the remote solver's tracks, hence RELIABLE.
 EndpointQos groupQos();
+// cort/group/<group>/state: RELIABLE + TRANSIENT_LOCAL, KEEP_LAST 1 per stream (only a stream's
+// newest state matters; a tracker that matches late still gets it), heartbeat every
+// kHeartbeatPeriodMs (a state lost on UDP is repaired before the solver's next one).
+EndpointQos groupStateQos();
 
 }  // namespace cort::dds
