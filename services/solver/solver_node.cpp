@@ -34,6 +34,13 @@ ClassGroup findGroup(const TrackerConfig& config, const std::string& name) {
   }
 }
 
+// At full speed a stream's frames come thousands a second: a state every state_period frames
+// would be one more sample per batch and cost about 9 % of the remote pipeline's throughput
+// (tools/bench-pipeline.sh --only remote). At most one per stream this often (at 8,000 frames/s,
+// one per 80 frames, well within the tracker's FailoverSolver::kMaxReplayFrames); at a camera's
+// pace it changes nothing.
+constexpr auto kMinStateInterval = std::chrono::milliseconds(10);
+
 std::string seconds(std::chrono::milliseconds ms) {
   char text[32];
   std::snprintf(text, sizeof text, "%g", static_cast<double>(ms.count()) / 1000.0);
@@ -300,9 +307,11 @@ void SolverNode::solve(const msg::GroupFrame& message, const dds::WriterId& trac
   ++summary_.batches;
   publish();
   held.since_state += static_cast<std::uint32_t>(message.frames().size());
-  if (states_ && held.since_state >= options_.state_period) {
+  const auto now = std::chrono::steady_clock::now();
+  if (states_ && held.since_state >= options_.state_period && now - held.last_state >= kMinStateInterval) {
     // After the answer, so that it costs the tracker's wait nothing.
     held.since_state = 0;
+    held.last_state = now;
     if (states_->write(dds::toGroupStateMessage(solver.snapshot(), stream, message.run(), group.name,
                                                 configuration_->fingerprint)))
       ++summary_.states_published;

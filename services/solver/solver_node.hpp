@@ -12,8 +12,8 @@
 // line (both fingerprints, the first differing key), and a GroupFrame whose config_fingerprint is
 // not the solver's is not solved (counted, one line per fingerprint).
 //
-// State (cort/group/<group>/state, group_state.hpp): every state_period frames of a stream the
-// node publishes its solver's state, so that the tracker can go on from it should this process
+// State (cort/group/<group>/state, group_state.hpp): every state_period frames of a stream (and
+// at most one every 10 ms per stream) the node publishes its solver's state, so that the tracker can go on from it should this process
 // or its host die. A GroupFrame with a resume state (a hand-back with state recovery) replaces
 // the stream's solver's tracks with it before its frames are solved; a state that does not suit
 // the group refuses the batch (counted; the tracker gets no answer and goes on itself).
@@ -84,8 +84,8 @@ struct SolverNodeOptions {
   std::function<void(const std::string& status)> on_stopping;
   // Seconds between cort/health samples (cort/dds health.hpp), published from run()'s loop; 0: none.
   double health_period_s = 1.0;
-  // Frames of a stream between two published states (cort/group/<group>/state); 0: none (a
-  // failover then restarts the group empty).
+  // Frames of a stream between two published states (cort/group/<group>/state; at most one
+  // every 10 ms per stream); 0: none (a failover then restarts the group empty).
   std::uint32_t state_period = kDefaultStatePeriod;
   static constexpr std::uint32_t kDefaultStatePeriod = 10;
 };
@@ -198,6 +198,7 @@ class SolverNode {
     std::chrono::steady_clock::time_point last_frame;
     dds::WriterId tracker;  // whose frames these are
     std::uint32_t since_state = 0;  // frames solved since its last published state
+    std::chrono::steady_clock::time_point last_state{};
   };
   std::map<std::string, StreamSolver> solvers_;  // per stream
   std::vector<int> index_, local_;                                // reused per frame
