@@ -42,9 +42,9 @@ that is invalid as a whole (too long, frames out of order, one bad frame) is ref
 The tracks are identical to those of the tracker's own local solver. Every --state-period frames of a stream
 the solver publishes its tracks on cort/group/<NAME>/state (TRANSIENT_LOCAL): should the solver
 die, the tracker goes on from the newest of them with the same ids, and when a solver takes the
-group back the tracker sends it the group's tracks with the first frame (GroupFrame.resume). A stream's solver is dropped
-when the tracker ends the stream's run (a GroupFrame with end_of_stream), and replaced by a fresh
-one when a frame of another run (GroupFrame.run) comes.
+group back the tracker sends it the group's tracks with the first frame (GroupFrame.resume).
+A stream's solver is dropped when the tracker ends the stream's run (a GroupFrame with
+end_of_stream), and replaced by a fresh one when a frame of another run (GroupFrame.run) comes.
 
 Configuration. Without -c, --set, --groups and --mode (the usual way) the solver adopts the
 tracker's: it waits, up to --wait-config seconds (0: no limit; Ctrl-C stops it), for the first

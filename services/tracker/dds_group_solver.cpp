@@ -187,15 +187,18 @@ void GroupLink::takeStates() {
   }
 }
 
+const std::deque<msg::GroupState>* GroupLink::heldStates(const std::string& stream, std::uint32_t run) {
+  takeStates();
+  const auto it = held_.find(stream);
+  return it == held_.end() || it->second.run != run ? nullptr : &it->second.newest;
+}
+
 std::optional<GroupSnapshot> GroupLink::stateBefore(const std::string& stream, std::uint32_t run, std::int64_t frame) {
   if (!states_) return std::nullopt;
   std::lock_guard<std::mutex> lock(states_mutex_);
-  takeStates();
-  const auto it = held_.find(stream);
-  if (it == held_.end() || it->second.run != run) return std::nullopt;
-  const auto& newest = it->second.newest;
-  for (auto s = newest.rbegin(); s != newest.rend(); ++s)
-    if (!s->stepped() || s->last_frame() < frame) return dds::toGroupSnapshot(*s);
+  if (const auto* newest = heldStates(stream, run))
+    for (auto s = newest->rbegin(); s != newest->rend(); ++s)
+      if (!s->stepped() || s->last_frame() < frame) return dds::toGroupSnapshot(*s);
   return std::nullopt;
 }
 
@@ -203,12 +206,9 @@ std::optional<std::int64_t> GroupLink::stateFrameAtMost(const std::string& strea
                                                         std::int64_t frame) {
   if (!states_) return std::nullopt;
   std::lock_guard<std::mutex> lock(states_mutex_);
-  takeStates();
-  const auto it = held_.find(stream);
-  if (it == held_.end() || it->second.run != run) return std::nullopt;
-  const auto& newest = it->second.newest;
-  for (auto s = newest.rbegin(); s != newest.rend(); ++s)
-    if (s->stepped() && s->last_frame() <= frame) return s->last_frame();
+  if (const auto* newest = heldStates(stream, run))
+    for (auto s = newest->rbegin(); s != newest->rend(); ++s)
+      if (s->stepped() && s->last_frame() <= frame) return s->last_frame();
   return std::nullopt;
 }
 

@@ -201,6 +201,9 @@ class GroupLink {
  private:
   void deliver(msg::GroupTracks&& message);  // under mutex_: splits the batch into the mailbox
   void takeStates();                         // under states_mutex_: from the reader into held_
+  // Under states_mutex_, after takeStates(): the states held of (stream, run), ascending
+  // last_frame; null when none.
+  const std::deque<msg::GroupState>* heldStates(const std::string& stream, std::uint32_t run);
 
   std::string group_;
   const SolverMonitor& monitor_;

@@ -19,7 +19,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -31,10 +33,14 @@
 #include "cort/config/presets.hpp"
 #include "cort/config/tracker_config_yaml.hpp"
 #include "cort/dds/convert.hpp"
+#include "cort/dds/group_state.hpp"
 #include "cort/dds/participant.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/dds/topic_io.hpp"
 #include "cort/dds/tracker_configuration.hpp"
+#include "cort/tracker/class_groups.hpp"
+#include "cort/tracker/class_names.hpp"
+#include "cort/tracker/class_solver.hpp"
 #include "cort/tracker/tracker.hpp"
 #include "cortPubSubTypes.h"
 #include "integration/child_process.hpp"
@@ -332,7 +338,9 @@ TEST(PipelineConfig, ASolverRefusesGroupFramesOfAnotherConfiguration) {
 // frames out of order, one bad frame in an otherwise valid batch, more detections in all than a
 // frame may hold. cort-solver refuses each as a whole without crashing (counted as
 // refused_batches, their frames as invalid, one rate-limited line), and still answers the valid
-// batch that follows with one GroupTracks sample holding an answer per frame, in order.
+// batch that follows with one GroupTracks sample holding an answer per frame, in order. The
+// same for hand-back states (GroupFrame.resume) that are malformed or do not suit the group; a
+// valid one is restored, and its tracks go on under their ids.
 TEST(PipelineConfig, ASolverRefusesInvalidGroupFrameBatches) {
   constexpr int kDomain = 209;
   const fs::path dir = scratchDir("pipeline-config-hostile-batches");
@@ -392,14 +400,52 @@ TEST(PipelineConfig, ASolverRefusesInvalidGroupFrameBatches) {
       EXPECT_EQ(answer->frames()[i].frame(), static_cast<std::int64_t>(i));
       EXPECT_EQ(answer->frames()[i].tracks().size(), 2u) << "frame " << i;
     }
+    // Hand-backs (GroupFrame.resume): the tracker's state of the group after frame 9, made by a
+    // ClassSolver of the solver's configuration, its ids moved to 41 and 42. Malformed (NaN): the
+    // batch is refused by validation; not suiting the group (a class vote for a one-class
+    // group): refused by restore (refused_resumes); valid: the batch is solved from it.
+    cort::TrackerConfig car_config = synthetic.tracker;
+    cort::applyMode(car_config, synthetic.mode);
+    const cort::ClassNames classes(car_config.classes);
+    const cort::ClassGroup car_group =
+        cort::findClassGroup(cort::makeClassGroups(car_config, classes), classes, "Car");
+    cort::ClassSolver handed(car_group, cort::groupConfig(car_config, car_group));
+    for (std::int64_t f = 0; f < 10; ++f) {
+      cort::Frame frame = cort::dds::toGroupFrame(batch({f}, 2).frames().front());
+      handed.step(frame, {0, 1});
+    }
+    cort::GroupSnapshot state = handed.snapshot();
+    ASSERT_EQ(state.tracks.size(), 2u);
+    for (cort::TrackSnapshot& t : state.tracks) t.local_id += 40;
+    state.next_local_id += 40;
+    const auto resumed = [&](const std::function<void(cort::msg::GroupState&)>& change) {
+      cort::msg::GroupFrame m = batch({10, 11}, 2);
+      m.resume().push_back(cort::dds::toGroupStateMessage(state, "cam0", 0, "Car", fingerprint));
+      change(m.resume().front());
+      return m;
+    };
+    ASSERT_TRUE(frames.write(resumed([](cort::msg::GroupState& m) { m.tracks()[0].kalman_state()[0] = std::nan(""); })));
+    ASSERT_TRUE(frames.write(resumed([](cort::msg::GroupState& m) { m.tracks()[1].votes({0.5, 0.5}); })));
+    ASSERT_TRUE(frames.write(resumed([](cort::msg::GroupState&) {})));
+    const auto goes_on = answers.take(20s);
+    ASSERT_TRUE(goes_on) << car.log();
+    ASSERT_EQ(goes_on->frames().size(), 2u);
+    for (const cort::msg::GroupTracksEntry& e : goes_on->frames()) {
+      ASSERT_EQ(e.tracks().size(), 2u) << "frame " << e.frame();
+      EXPECT_EQ(e.tracks()[0].id(), 41u) << "the handed-back tracks go on under their ids";
+      EXPECT_EQ(e.tracks()[1].id(), 42u);
+      EXPECT_EQ(e.tracks()[0].hits(), static_cast<std::uint32_t>(e.frame() + 1)) << "and their counts";
+    }
     EXPECT_FALSE(answers.take(200ms)) << "nothing answers the refused batches";
   }
   car.signal(SIGINT);
   ASSERT_EQ(car.wait(10s), 0) << car.log();
   const auto solver = readStats(dir / "car.json");
-  EXPECT_EQ(count(solver, "refused_batches"), 4u) << car.log();
-  EXPECT_EQ(count(solver, "invalid"), too_long.size() + 2 + 3 + 2) << car.log();
-  EXPECT_EQ(count(solver, "solved"), 5u) << car.log();
+  EXPECT_EQ(count(solver, "refused_batches"), 6u) << car.log();
+  EXPECT_EQ(count(solver, "invalid"), too_long.size() + 2 + 3 + 2 + 2 + 2) << car.log();
+  EXPECT_EQ(count(solver, "solved"), 7u) << car.log();
+  EXPECT_EQ(count(solver, "refused_resumes"), 1u) << car.log();
+  EXPECT_EQ(count(solver, "resumed"), 1u) << car.log();
   const std::string log = car.log();
   EXPECT_NE(log.find("cort/group/Car/frames frame 0: frames has 65 elements, more than the limit of 64"),
             std::string::npos)

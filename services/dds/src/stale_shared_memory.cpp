@@ -76,7 +76,7 @@ StaleSharedMemory removeStaleSharedMemory(const std::string& path, int domain) n
         struct stat st {};
         if (fstatat(fd, (port + kLockSuffix).c_str(), &st, AT_SYMLINK_NOFOLLOW) == 0) continue;  // listened on
         if (!ownRegularFile(fd, port)) continue;
-        removeIfOwn(fd, port);
+        unlinkat(fd, port.c_str(), 0);  // (checked just above)
         removeIfOwn(fd, "sem." + port + "_mutex");
         ++removed.ports;
       }
