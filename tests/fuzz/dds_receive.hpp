@@ -31,6 +31,7 @@ template <> struct GeneratedType<msg::TrackFrame> { using type = msg::TrackFrame
 template <> struct GeneratedType<msg::TrackerConfiguration> { using type = msg::TrackerConfigurationPubSubType; };
 template <> struct GeneratedType<msg::GroupFrame> { using type = msg::GroupFramePubSubType; };
 template <> struct GeneratedType<msg::GroupTracks> { using type = msg::GroupTracksPubSubType; };
+template <> struct GeneratedType<msg::GroupState> { using type = msg::GroupStatePubSubType; };
 template <> struct GeneratedType<msg::SolverStatus> { using type = msg::SolverStatusPubSubType; };
 template <typename Message>
 using ReaderType = dds::GuardedType<typename GeneratedType<Message>::type>;
