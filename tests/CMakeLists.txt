@@ -387,9 +387,10 @@ endif()
 # cmake --install into a scratch prefix (tests/install/install_test.sh): the FHS layout and the
 # installed binaries on the installed presets; a consumer project built against the prefix alone
 # (find_package(cort), cort::core); systemd-analyze verify on the installed units (skipped, with
-# a message, without systemd-analyze). They install what the build made, so they need the whole
+# a message, without systemd-analyze); the installed units under a real systemd, PID 1 of a
+# private namespace (skipped, with a message, where it cannot run; DDS domain 33). They install what the build made, so they need the whole
 # build (as ctest runs after tools/build.sh).
-foreach(mode layout consumer units)
+foreach(mode layout consumer units systemd)
   add_test(NAME install_${mode}
            COMMAND ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh ${mode} ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/install_${mode})

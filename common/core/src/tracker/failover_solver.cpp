@@ -193,8 +193,10 @@ void FailoverSolver::handBackWithState(Submitted& s) {
     if (carried) {
       // The remote goes on with the local tracks: nothing is replaced. Their last reports
       // outlive the local solver, for a failover of this very frame to end them.
-      held_ = *last_;
-      last_ = &held_;
+      if (last_ != nullptr) {
+        held_ = *last_;
+        last_ = &held_;
+      }
       handed_ = std::move(state);
       kept_.clear();
       kept_after_ = handed_->last_frame;
