@@ -29,6 +29,7 @@ foreach(program cort-track cort-eval cort-config cort-synth cort-tracker cort-so
   endif()
 endforeach()
 install(TARGETS ${cort_installed_programs} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/cort-tune/cort-tune DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # --- cort::core: the Eigen-only library and its headers ---------------------------------------
 install(TARGETS cort_core EXPORT cortTargets

@@ -384,6 +384,13 @@ if(TARGET cort-bench)
   set_tests_properties(cort_bench_plot_smoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 
+# cort-tune (tools/cort-tune): a small grid and random search on the KITTI dev data, checked
+# against cort-track and cort-eval run by hand (tests/tools/cort_tune_test.sh; skipped, with a
+# message, without the data).
+add_test(NAME cort_tune
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/cort_tune_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cort_tune)
+set_tests_properties(cort_tune PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 ENVIRONMENT "${CORT_TEST_ENV}")
+
 # cmake --install into a scratch prefix (tests/install/install_test.sh): the FHS layout and the
 # installed binaries on the installed presets; a consumer project built against the prefix alone
 # (find_package(cort), cort::core); systemd-analyze verify on the installed units (skipped, with

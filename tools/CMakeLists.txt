@@ -20,6 +20,9 @@ if(CORT_BUILD_BENCHMARKS)
 endif()
 add_subdirectory(cort-eval)
 add_subdirectory(cort-config)
+# cort-tune: a Python 3 script that runs cort-track and cort-eval (tools/cort-tune/cort-tune),
+# copied beside them so that it finds them.
+configure_file(cort-tune/cort-tune ${CMAKE_CURRENT_BINARY_DIR}/cort-tune/cort-tune COPYONLY)
 
 if(TARGET cort_dds)
   add_subdirectory(cort-replay)
