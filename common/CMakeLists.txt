@@ -25,6 +25,7 @@ add_library(cort_core
   core/src/tracker/tracker.cpp
   core/src/tracker/lazy_reid.cpp
   core/src/offline/offline_track_buffer.cpp
+  core/src/offline/fixed_lag_refiner.cpp
 )
 target_include_directories(cort_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -46,6 +46,10 @@ sorted by frame (and PointRCNN roots) are read whole instead, with the same resu
 Output: --output FILE for one sequence, otherwise a folder of <sequence>.txt (with a
 subfolder per mode when several modes are compared).
 
+Refinement: the offline.* keys refine the tracks with the whole sequence (backfill, interpolation,
+dropping short tracks). --fixed-lag N refines each frame with only the N frames after it, as a
+live consumer that accepts N frames of delay gets it (cort/offline/fixed_lag_refiner.hpp).
+
 Configuration: --config takes a YAML file or a preset name (default, kitti, mot, synthetic);
 without it $CORT_CONFIG, then the configuration directory's tracker.yaml (docs/operating.md),
 else the preset matching the input: mot for MOT input, else kitti (the rule every CORT tool
@@ -85,6 +89,11 @@ int main(int argc, char** argv) {
   app.add_option("-r,--repeat", run_options.repeat, "Track each sequence N times and report the median time (results written once)")
       ->check(CLI::Range(1, 1000));
   app.add_option("--json", common.stats_path, "The same as --stats (kept for scripts)")->type_name("FILE");
+  app.add_option("--fixed-lag", run_options.fixed_lag,
+                 "Write each frame as a live consumer with N frames of delay would get it: the offline refinement "
+                 "(offline.*) of frame t-N with what frames up to t say (FixedLagRefiner); the limit as N grows is "
+                 "the offline output")
+      ->type_name("N")->check(CLI::Range(0, 100000));
 
   return app::runMain(app, argc, argv, [&] {
     std::vector<std::string> notes;

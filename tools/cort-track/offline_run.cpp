@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cort/offline/fixed_lag_refiner.hpp"
 #include "cort/offline/offline_track_buffer.hpp"
 #include "cort/tracker/lazy_reid.hpp"
 #include "cort/tracker/tracker.hpp"
@@ -43,8 +44,11 @@ OfflineRun::Timing OfflineRun::trackSequence(const TrackerConfig& config, const 
                                              SequenceRun& stats, app::ProgressBar& bar, std::size_t bar_base) {
   Tracker tracker(config);
   // Offline refinement writes each frame once no track can change it any more (a few frames on).
-  const bool offline = out != nullptr && config.offline.enabled();
+  const bool offline = out != nullptr && config.offline.enabled() && !options_.fixed_lag;
   OfflineTrackBuffer buffer(config.offline, config.output);
+  // --fixed-lag: each frame refined with the lag's frames after it (written with that delay).
+  std::optional<FixedLagRefiner> lagged;
+  if (out != nullptr && options_.fixed_lag) lagged.emplace(config.offline, config.output, *options_.fixed_lag);
   Timing t;
   const bool lazy = config.reid.mode == ReidMode::Lazy;
   Frame lazy_frame;  // lazy: the frame with only the asked-for embedding rows present
@@ -73,7 +77,9 @@ OfflineRun::Timing OfflineRun::trackSequence(const TrackerConfig& config, const 
     t.total_us += result.total_us;
     t.match_us += result.match_wall_us;
     stats.max_us = std::max(stats.max_us, result.total_us);
-    if (offline) {
+    if (lagged) {
+      for (const auto& [number, rows] : lagged->add(result)) out->writeRows(number, rows, lagged->reportedTracks());
+    } else if (offline) {
       buffer.add(result);
       for (const auto& [number, rows] : buffer.take()) out->writeRows(number, rows, buffer.reportedTracks());
     } else if (out != nullptr) {
@@ -81,7 +87,9 @@ OfflineRun::Timing OfflineRun::trackSequence(const TrackerConfig& config, const 
     }
     if ((f & 63) == 0) bar.update(bar_base + f * 1000 / std::max<std::size_t>(1, seq.frameCount()), input.name);
   }
-  if (offline) {
+  if (lagged) {
+    for (const auto& [number, rows] : lagged->finish()) out->writeRows(number, rows, lagged->reportedTracks());
+  } else if (offline) {
     for (const auto& [number, rows] : buffer.finish()) out->writeRows(number, rows, buffer.reportedTracks());
   }
   stats.embeddings = embeddings;

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,9 @@ struct OfflineRunOptions {
   // (OUT/<sequence>.txt, OUT/<mode>/<sequence>.txt when several modes are compared).
   std::string output = "out/cort-track";
   int repeat = 1;
+  // The offline refinement with this many frames of delay (FixedLagRefiner); none: with the
+  // whole sequence (OfflineTrackBuffer).
+  std::optional<std::size_t> fixed_lag;
   bool progress = true;  // the progress bar (on a terminal) and the per-sequence table on stdout
 };
 

@@ -140,6 +140,24 @@ std::vector<OfflineTrackBuffer::FrameRows> OfflineTrackBuffer::take() {
   return out;
 }
 
+void OfflineTrackBuffer::writeAsOnline(std::uint64_t id, Life& life) {
+  for (const Entry& e : life.waiting)
+    if (isReported(e.report, output_)) write(id, life, e.position, e.report);
+  life.waiting.clear();
+}
+
+std::vector<OfflineTrackBuffer::FrameRows> OfflineTrackBuffer::finishKeepingUndecided() {
+  for (auto& [id, life] : lives_) {
+    if (life.kept) {
+      process(id, life, /*ended=*/true);
+    } else {
+      writeAsOnline(id, life);
+    }
+  }
+  lives_.clear();
+  return take();
+}
+
 std::vector<OfflineTrackBuffer::FrameRows> OfflineTrackBuffer::finish() {
   for (auto& [id, life] : lives_) process(id, life, /*ended=*/true);
   lives_.clear();

@@ -50,6 +50,12 @@ class OfflineTrackBuffer {
   std::vector<FrameRows> take();
   // The sequence is over: every track has ended. The frames not taken yet, as take() gives them.
   std::vector<FrameRows> finish();
+  // The frames not taken yet as if the sequence were over, except that a track not yet known to
+  // be kept (hits still below min_track_hits) is written as the online output policy writes it
+  // (isReported) instead of being dropped: what is known so far, without judging a track that
+  // may still grow. For a fixed-lag output (fixed_lag_refiner.hpp); like finish(), it ends the
+  // buffer (use it on a copy).
+  std::vector<FrameRows> finishKeepingUndecided();
 
   std::size_t heldFrames() const { return frames_.size(); }  // added, not yet taken
   std::size_t maxHeldFrames() const { return max_held_frames_; }
@@ -76,6 +82,8 @@ class OfflineTrackBuffer {
   };
 
   void process(std::uint64_t id, Life& life, bool ended);
+  // A track not known to be kept, at finishKeepingUndecided: its waiting reports as online.
+  void writeAsOnline(std::uint64_t id, Life& life);
   void processEntry(std::uint64_t id, Life& life, const Entry& entry);
   std::vector<TrackReport>& rowsAt(std::size_t position);
   void write(std::uint64_t id, Life& life, std::size_t position, const TrackReport& row);
