@@ -146,6 +146,15 @@ each solver SIGHUP (their parent-death signal), and they stop and remove the sha
 killed tracker left in /dev/shm: no process and no file outlives it. --stats has
 solver_restarts.
 
+Fixed-lag refined output (--fixed-lag N): a second topic, cort/tracks/refined (TrackFrame, the
+same QoS), carries each frame's tracks N frames after it, refined with what the N frames after it
+say: the offline.* keys (backfill of tentative frames, interpolation of gaps, dropping short
+tracks) applied within the lag (cort/offline/fixed_lag_refiner.hpp); every track in it is an
+output row. N = 0 gives the online rows, and as N grows the rows become the offline ones
+(docs/results.md, "Fixed-lag refined output"). A run's last N frames are refined and published
+when the run ends, then an end_of_stream message. cort-track --fixed-lag N writes the same rows;
+cort-record --topic cort/tracks/refined records them.
+
 Start-up order: remote solvers (--wait-solvers), then --wait-subscribers cort/tracks readers
 (e.g. the recorder), and only then the input readers. A cort-replay that waits for its
 subscribers therefore starts once the whole chain listens, and no frame's tracks are lost.
@@ -216,8 +225,9 @@ void describe(const service::TrackerNode& node, const app::EffectiveConfig& effe
     std::cerr << "cort-tracker: remote groups " << names << " (solver timeout " << options.solver_timeout.count()
               << " ms, pipeline depth " << options.pipeline_depth << ")\n";
   }
-  if (config.offline.enabled())
-    std::cerr << "cort-tracker: note: offline.* refinement does not apply to the real-time service; ignored\n";
+  if (config.offline.enabled() && !options.fixed_lag)
+    std::cerr << "cort-tracker: note: offline.* refinement does not apply to the real-time service; ignored "
+                 "(--fixed-lag N publishes it with N frames of delay on cort/tracks/refined)\n";
   if (embeddings && !config.stage2.enabled)
     std::cerr << "cort-tracker: note: stage2 is disabled; embeddings are joined but unused\n";
 }
@@ -264,6 +274,10 @@ struct TrackerCli {
         ->type_name("DIR")->needs(spawn);
     app.add_option("--solver-timeout-ms", solver_timeout_ms, "Longest wait for a remote solver's answer before failover")
         ->capture_default_str()->check(CLI::Range(1, 600000));
+    app.add_option("--fixed-lag", options.fixed_lag,
+                   "Also publish cort/tracks/refined: each frame's tracks N frames later, refined with the N frames "
+                   "after it (the offline.* refinement within the lag; cort-track --fixed-lag N writes the same)")
+        ->type_name("N")->check(CLI::Range(0, 100000));
     app.add_flag("--state-recovery,!--no-state-recovery", options.state_recovery,
                  "Remote groups: a failover goes on from the solver's published state, and a hand-back gives the "
                  "solver the group's tracks, so ids continue (default: on)");

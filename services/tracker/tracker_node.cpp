@@ -2,6 +2,7 @@
 
 
 #include <algorithm>
+#include <thread>
 #include <cmath>
 #include <functional>
 #include <iostream>
@@ -88,6 +89,11 @@ TrackerNode::TrackerNode(TrackerNodeOptions options)
       participant_, dds::topic::kTracks,
       dds::tracksQos(options_.lossless ? dds::SlowReader::BlocksWriter : dds::SlowReader::LosesOldest)
           .withMaxStreams(writerStreams()));
+  if (options_.fixed_lag)
+    refined_ = std::make_unique<TracksWriter>(
+        participant_, dds::topic::kRefinedTracks,
+        dds::tracksQos(options_.lossless ? dds::SlowReader::BlocksWriter : dds::SlowReader::LosesOldest)
+            .withMaxStreams(writerStreams()));
   status_ = std::make_unique<StatusWriter>(participant_, dds::topic::kSolverStatus, dds::solverStatusQos());
   health_ = std::make_unique<dds::HealthPublisher>(participant_, "cort-tracker", options_.health_period_s);
   publishConfiguration();
@@ -334,6 +340,21 @@ void TrackerNode::endRun(const std::string& stream, std::int64_t stamp_ns, RunEn
   const auto it = streams_.find(stream);
   StreamState& s = it->second;
   if (s.last != nullptr) {
+    if (s.refiner) {
+      // The run's last frames, refined with the whole run, then its end on the refined topic.
+      std::vector<msg::TrackFrame> rest;
+      toRefinedMessages(s, stream, s.refiner->finish(), rest);
+      for (const msg::TrackFrame& m : rest) publish(m, *refined_);
+      msg::TrackFrame end;
+      end.stream(stream);
+      end.run(s.run);
+      end.frame(s.last_tracked);
+      end.stamp_ns(stamp_ns);
+      end.end_of_stream(true);
+      end.config_fingerprint(config_fingerprint_);
+      publish(end, *refined_);
+      refined_->unregisterWhenAcknowledged(end);
+    }
     publishRunEnd(stream, s, stamp_ns);
     switch (why) {
       case RunEnd::EndOfStream: ++runs_ended_end_of_stream_; break;
@@ -353,6 +374,7 @@ void TrackerNode::endRun(const std::string& stream, std::int64_t stamp_ns, RunEn
 
 void TrackerNode::unregisterEndedStreams() {
   tracks_->unregisterAcknowledged();
+  if (refined_) refined_->unregisterAcknowledged();
   for (auto& [g, link] : links_) link->unregisterEndedStreams();
 }
 
@@ -474,6 +496,31 @@ void TrackerNode::fill(FrameJob& job, const FrameResult& result) {
   job.message.run(job.stream->run);
   job.stream->last = &result;
   job.stream->last_tracked = job.number;
+  job.refined.clear();
+  if (StreamState& s = *job.stream; s.refiner) {
+    s.lagged.push_back({result.frame, job.number, job.stamp_ns});
+    toRefinedMessages(s, joined.stream, s.refiner->add(result), job.refined);
+  }
+}
+
+void TrackerNode::toRefinedMessages(StreamState& s, const std::string& stream,
+                                    std::vector<OfflineTrackBuffer::FrameRows> rows,
+                                    std::vector<msg::TrackFrame>& out) const {
+  for (auto& [clock, tracks] : rows) {
+    // Frames come out of the refiner in the order they went in.
+    while (!s.lagged.empty() && s.lagged.front().clock != clock) s.lagged.pop_front();
+    const StreamState::Lagged at = s.lagged.empty() ? StreamState::Lagged{clock, clock, 0} : s.lagged.front();
+    if (!s.lagged.empty()) s.lagged.pop_front();
+    FrameResult refined;
+    refined.frame = clock;
+    refined.tracks = std::move(tracks);
+    msg::TrackFrame& m = out.emplace_back(dds::toTracksMessage(refined, stream, at.stamp_ns, false, options_.config.output));
+    // Every refined row is an output row (backfilled tentative and interpolated ones too).
+    for (msg::Track& t : m.tracks()) t.reported(true);
+    m.frame(at.number);
+    m.run(s.run);
+    m.config_fingerprint(config_fingerprint_);
+  }
 }
 
 void TrackerNode::refuse(FrameJob& job, const std::invalid_argument& e) {
@@ -596,16 +643,17 @@ std::optional<msg::EmbeddingFrame> TrackerNode::awaitAnswer(const std::string& s
   }
 }
 
-void TrackerNode::publish(const msg::TrackFrame& message) {
+void TrackerNode::publish(const msg::TrackFrame& message) { publish(message, *tracks_); }
+
+void TrackerNode::publish(const msg::TrackFrame& message, TracksWriter& writer) {
   // A KEEP_ALL writer's write() gives up after the reliability max_blocking_time (100 ms) while a
   // reader is a whole history behind; --lossless means waiting as long as it takes.
-  bool written = tracks_->write(message);
-  while (!written && options_.lossless && !stopping() && tracks_->matchedReaders() > 0)
-    written = tracks_->write(message);
+  bool written = writer.write(message);
+  while (!written && options_.lossless && !stopping() && writer.matchedReaders() > 0) written = writer.write(message);
   if (!written)
     error(publish_failures_, "publish_failure", [&] {
-      return "frame " + std::to_string(message.frame()) + " not published: " +
-             tracks_->describeFailure(message, message.stream().to_string()) + " (counted: publish_failures)";
+      return writer.topicName() + " frame " + std::to_string(message.frame()) + " not published: " +
+             writer.describeFailure(message, message.stream().to_string()) + " (counted: publish_failures)";
     });
 }
 
@@ -653,6 +701,8 @@ void TrackerNode::track(std::vector<JoinedFrame>& released) {
       StreamState& s = *job.stream;
       if (!s.tracker) {
         s.tracker = makeTracker(job.joined->stream, s.run);
+        if (options_.fixed_lag)
+          s.refiner = std::make_unique<FixedLagRefiner>(options_.config.offline, options_.config.output, *options_.fixed_lag);
         ++runs_started_;
         if (s.run == 0) ++streams_started_;
       }
@@ -683,6 +733,7 @@ void TrackerNode::track(std::vector<JoinedFrame>& released) {
       step_us_.add(job.step_us);
       health_->addLatency(job.step_us);
       publish(job.message);
+      for (const msg::TrackFrame& m : job.refined) publish(m, *refined_);
       ++frames_;
     }
     begin = end;
@@ -720,10 +771,14 @@ void TrackerNode::startUp() {
   }
   if (options_.wait_subscribers > 0) {
     const auto deadline = Clock::now() + options_.wait_subscribers_timeout;
-    while (!stopping() && !tracks_->waitForReaders(options_.wait_subscribers, std::chrono::milliseconds(50))) {
+    // With --fixed-lag a subscriber of cort/tracks/refined counts as well (a recorder of it).
+    const auto subscribers = [this] { return tracks_->matchedReaders() + (refined_ ? refined_->matchedReaders() : 0); };
+    while (!stopping() && subscribers() < options_.wait_subscribers) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
       health_->poll([this] { return healthFigures(); }, msg::HEALTH_STARTING);
       if (Clock::now() >= deadline) {
         log_ << "cort-tracker: warning: fewer than " << options_.wait_subscribers << " " << dds::topic::kTracks
+             << (refined_ ? std::string(" or ") + dds::topic::kRefinedTracks : std::string())
              << " subscriber(s) after " << options_.wait_subscribers_timeout.count() << " ms; starting anyway\n";
         break;
       }

@@ -90,6 +90,7 @@
 #include "cort/app/stream_limits.hpp"
 #include "cort/app/stream_runs.hpp"
 #include "cort/tracker/class_names.hpp"
+#include "cort/offline/fixed_lag_refiner.hpp"
 #include "cort/tracker/tracker.hpp"
 #include "cort/tracker/tracker_config.hpp"
 #include "cort/tracker/worker_pool.hpp"
@@ -123,6 +124,9 @@ struct TrackerNodeOptions {
   // hand-back sends the solver the group's tracks, so ids continue (FailoverSolver, Recovery::On);
   // off: the group restarts empty at each switch.
   bool state_recovery = true;
+  // A second topic, cort/tracks/refined: each frame's tracks `fixed_lag` frames later, refined
+  // with the frames after it (FixedLagRefiner: offline.* within the lag); none: not published.
+  std::optional<std::size_t> fixed_lag;
   // Frames of a stream in flight to its remote solvers at once (Tracker::submit / collect): 1 is
   // one round trip per frame; more lets the solvers work on the next frames while an answer
   // travels. Bounded (1..Tracker::kMaxInFlight); the tracks are the same at any depth. The
@@ -281,6 +285,13 @@ class TrackerNode {
     bool class_table_reported = false;  // its mismatch was logged (once per stream)
     Clock::time_point last_input;       // its last message (idle expiry)
     std::int64_t last_stamp_ns = 0;     // its last DetectionFrame's stamp
+    // --fixed-lag: the run's refiner, and the frames in it not refined yet: their number on the
+    // tracking clock, their DetectionFrame number and stamp.
+    std::unique_ptr<FixedLagRefiner> refiner;
+    struct Lagged {
+      std::int64_t clock = 0, number = 0, stamp_ns = 0;
+    };
+    std::deque<Lagged> lagged;
   };
   enum class RunEnd { EndOfStream, Restart, Jump, Idle };
 
@@ -327,6 +338,7 @@ class TrackerNode {
     std::int64_t number = 0;        // the DetectionFrame's frame number
     std::int64_t stamp_ns = 0;
     msg::TrackFrame message;  // what publish() sends
+    std::vector<msg::TrackFrame> refined;  // --fixed-lag: sent on cort/tracks/refined after it
     double step_us = 0.0;
     std::string error;        // not empty: the frame was rejected
   };
@@ -353,7 +365,11 @@ class TrackerNode {
   void askForEmbeddings(FrameJob& job);
   // The answer to (stream, frame) from cort/embeddings within `deadline`, or null.
   std::optional<msg::EmbeddingFrame> awaitAnswer(const std::string& stream, std::int64_t frame, Clock::time_point deadline);
-  void publish(const msg::TrackFrame& message);
+  void publish(const msg::TrackFrame& message);  // on cort/tracks
+  void publish(const msg::TrackFrame& message, TracksWriter& writer);
+  // --fixed-lag: the refined frames `rows` of `stream`'s run as cort/tracks/refined messages.
+  void toRefinedMessages(StreamState& s, const std::string& stream, std::vector<OfflineTrackBuffer::FrameRows> rows,
+                         std::vector<msg::TrackFrame>& out) const;
   // Counts and logs (rate-limited per `kind`) a skipped message; make_line builds the text after
   // "cort-tracker: skipped: " only when it is printed.
   template <class MakeLine>
@@ -381,6 +397,7 @@ class TrackerNode {
   std::unique_ptr<DetectionsReader> detections_;
   std::unique_ptr<EmbeddingsReader> embeddings_;
   std::unique_ptr<TracksWriter> tracks_;
+  std::unique_ptr<TracksWriter> refined_;  // --fixed-lag only
   std::unique_ptr<StatusWriter> status_;
   std::unique_ptr<ConfigWriter> config_writer_;
   std::unique_ptr<RequestsWriter> requests_;  // lazy re-ID only

@@ -241,7 +241,9 @@ TEST(Pipeline, ASlowSubscriberWithoutLosslessCountsWhatItLoses) {
 // Real data, many streams: the ten KITTI dev sequences (PointRCNN detections) replayed at full
 // speed, one DDS stream each, tracked by cort-tracker (--lossless) and recorded, give cort-track's
 // files byte for byte. cort-track runs online only here: the offline refinement of the kitti
-// preset needs whole sequences and does not apply to the service. Skips without the data.
+// preset needs whole sequences and does not apply to cort/tracks. With --fixed-lag 10 the
+// service also publishes cort/tracks/refined, the refinement within 10 frames, recorded as
+// cort-track --fixed-lag 10 writes it, byte for byte. Skips without the data.
 TEST(Pipeline, KittiDevSplitOverDdsEqualsCortTrack) {
   constexpr int kDomain = 127;
   const char* data = std::getenv("CORT_SHARED_DATA");
@@ -255,10 +257,19 @@ TEST(Pipeline, KittiDevSplitOverDdsEqualsCortTrack) {
                                 " --set offline.backfill_tentative=false --set offline.max_interpolation_gap=0"
                                 " --set offline.min_track_hits=0");
   ASSERT_EQ(track.exit_code, 0) << track.output;
+  // The fixed-lag refined output (cort/tracks/refined) is cort-track --fixed-lag's, with the
+  // preset's offline.* refinement.
+  const auto lagged = runCommand(std::string(CORT_TRACK_BIN) + " " + detections.string() + " -c kitti -q -o " +
+                                 (dir / "lagged").string() + " --fixed-lag 10");
+  ASSERT_EQ(lagged.exit_code, 0) << lagged.output;
   Child record(std::string(CORT_RECORD_BIN) + " -q -o " + (dir / "live").string() + " --expect-frames 4100" +
                    domainArg(kDomain) + statsArg(dir / "record.json"),
                dir / "record.log");
-  Child tracker(std::string(CORT_TRACKER_BIN) + " -c kitti --lossless --wait-subscribers 1 --frames 4100" +
+  Child refined(std::string(CORT_RECORD_BIN) + " -q --topic cort/tracks/refined -o " + (dir / "refined").string() +
+                    " --expect-frames 4100" + domainArg(kDomain),
+                dir / "refined.log");
+  // Without --frames: the last run's refined frames come out when its end_of_stream arrives.
+  Child tracker(std::string(CORT_TRACKER_BIN) + " -c kitti --lossless --fixed-lag 10 --wait-subscribers 2 --idle-timeout 3" +
                     domainArg(kDomain) + statsArg(dir / "tracker.json"),
                 dir / "tracker.log");
   const auto replay = runCommand(std::string(CORT_REPLAY_BIN) + " " + detections.string() +
@@ -268,6 +279,7 @@ TEST(Pipeline, KittiDevSplitOverDdsEqualsCortTrack) {
   EXPECT_EQ(count(readStats(dir / "replay.json"), "frames"), 4100u);
   EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
   EXPECT_EQ(record.wait(60s), 0) << record.log();
+  EXPECT_EQ(refined.wait(60s), 0) << refined.log();
   const auto tracked = readStats(dir / "tracker.json");
   EXPECT_EQ(count(tracked, "streams"), 10u) << tracker.log();
   EXPECT_EQ(count(tracked, "frames"), 4100u) << tracker.log();
@@ -278,6 +290,14 @@ TEST(Pipeline, KittiDevSplitOverDdsEqualsCortTrack) {
     const fs::path live = dir / "live" / entry.path().filename();
     ASSERT_TRUE(fs::exists(live)) << live << "\n" << record.log();
     EXPECT_EQ(readFile(live), readFile(entry.path())) << entry.path().filename();
+    ++files;
+  }
+  EXPECT_EQ(files, 10);
+  files = 0;
+  for (const auto& entry : fs::directory_iterator(dir / "lagged")) {
+    const fs::path live = dir / "refined" / entry.path().filename();
+    ASSERT_TRUE(fs::exists(live)) << live << "\n" << refined.log();
+    EXPECT_EQ(readFile(live), readFile(entry.path())) << "refined " << entry.path().filename();
     ++files;
   }
   EXPECT_EQ(files, 10);

@@ -100,6 +100,9 @@ int main(int argc, char** argv) {
     app.add_option(name, configuration)->group("")->allow_extra_args(false)->expected(1);
   app.get_option("--busy-poll")->description("Poll for tracks instead of sleeping: lower latency, one core kept busy");
   app.get_option("--quiet")->description("Only the summary line");
+  app.add_option("--topic", options.topic,
+                 "cort/tracks, or cort/tracks/refined (cort-tracker --fixed-lag N: each frame N frames later, refined)")
+      ->capture_default_str()->check(CLI::IsMember({"cort/tracks", "cort/tracks/refined"}));
   app.add_flag("--echo", options.echo, "Print each Tracks message: stream frame ntracks total_us");
   app.add_option("--count", options.count, "Exit after N Tracks messages (0 = no limit)")->check(app::wholeNumber());
   app.add_option("--expect-frames", options.expect_frames, "Exit once N frames (over all streams) were written (0 = no limit)")

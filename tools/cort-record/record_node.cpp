@@ -61,7 +61,10 @@ RecordNode::RecordNode(RecordNodeOptions options)
   // The configurations first: TRANSIENT_LOCAL brings those of trackers already running.
   configs_ = std::make_unique<ConfigReader>(participant_, dds::topic::kTrackerConfig, dds::trackerConfigQos(), 64);
   // A deep queue: the listener never blocks, and a recorder must not drop what DDS delivered.
-  reader_ = std::make_unique<TracksReader>(participant_, dds::topic::kTracks,
+  if (options_.topic != dds::topic::kTracks && options_.topic != dds::topic::kRefinedTracks)
+    throw std::invalid_argument("topic must be " + std::string(dds::topic::kTracks) + " or " +
+                                dds::topic::kRefinedTracks + ", not '" + options_.topic + "'");
+  reader_ = std::make_unique<TracksReader>(participant_, options_.topic,
                                            dds::tracksQos().withMaxStreams(static_cast<std::int32_t>(options_.limits.max_streams)),
                                            1u << 16);
   if (options_.busy_poll) reader_->setWaitMode(dds::WaitMode::Spin);

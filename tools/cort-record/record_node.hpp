@@ -67,6 +67,8 @@ namespace cort::tools {
 struct RecordNodeOptions {
   std::string output;  // folder: OUT/<stream>.txt
   app::ResultFormat format = app::ResultFormat::Kitti;
+  // cort/tracks, or cort/tracks/refined (cort-tracker --fixed-lag): the same type and QoS.
+  std::string topic = "cort/tracks";
   int domain = -1;
   std::string security;             // security profile directory; empty: CORT_SECURITY, else none
   std::uint64_t count = 0;          // stop after N messages; 0 = no limit

@@ -30,6 +30,9 @@ inline constexpr const char* kEmbeddings = "cort/embeddings";
 // Lazy re-ID: the tracker's EmbeddingRequests to the re-ID service (docs/dds-interface.md).
 inline constexpr const char* kEmbeddingRequests = "cort/embedding_requests";
 inline constexpr const char* kTracks = "cort/tracks";
+// cort-tracker --fixed-lag N: the tracks of frame t - N, refined with the N frames after it
+// (cort/offline/fixed_lag_refiner.hpp); TrackFrame, every track reported, cort/tracks' QoS.
+inline constexpr const char* kRefinedTracks = "cort/tracks/refined";
 inline constexpr const char* kImages = "cort/images";
 inline constexpr const char* kSolverStatus = "cort/solver_status";
 // The tracker's effective configuration (TrackerConfiguration, keyed on `tracker`).
