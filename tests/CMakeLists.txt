@@ -362,15 +362,15 @@ if(TARGET cort_dds)
     CORT_SUBSCRIBER_BIN="$<TARGET_FILE:cort-track-subscriber>"
     CORT_PING_BIN="$<TARGET_FILE:cort-ping>")
   add_dependencies(security_test cort-replay cort-record cort-tracker cort-solver cort-track-subscriber cort-ping cort-track cort-synth)
-  # Incompatible QoS reported once per endpoint with the policy's name (this test process and
-  # cort-tracker, domains 135 and 136).
   # Type=notify readiness: cort-tracker's and cort-solver's READY=1 and STOPPING=1 on a
-  # NOTIFY_SOCKET the test opens (domains 30-32).
+  # NOTIFY_SOCKET the test opens (domains 30-32 and 34).
   cort_add_test(systemd_notify_test integration/systemd_notify_test.cpp)
   target_compile_definitions(systemd_notify_test PRIVATE
     CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>"
     CORT_SOLVER_BIN="$<TARGET_FILE:cort-solver>")
   add_dependencies(systemd_notify_test cort-tracker cort-solver)
+  # Incompatible QoS reported once per endpoint with the policy's name (this test process and
+  # cort-tracker, domains 135 and 136).
   cort_add_test(dds_incompatible_qos_test integration/dds_incompatible_qos_test.cpp)
   target_link_libraries(dds_incompatible_qos_test PRIVATE cort_dds)
   target_compile_definitions(dds_incompatible_qos_test PRIVATE CORT_TRACKER_BIN="$<TARGET_FILE:cort-tracker>")
@@ -396,8 +396,8 @@ set_tests_properties(cort_tune PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 ENVIRO
 # installed binaries on the installed presets; a consumer project built against the prefix alone
 # (find_package(cort), cort::core); systemd-analyze verify on the installed units (skipped, with
 # a message, without systemd-analyze); the installed units under a real systemd, PID 1 of a
-# private namespace (skipped, with a message, where it cannot run; DDS domain 33). They install what the build made, so they need the whole
-# build (as ctest runs after tools/build.sh).
+# private namespace (skipped, with a message, where it cannot run; DDS domain 33). They install
+# what the build made, so they need the whole build (as ctest runs after tools/build.sh).
 foreach(mode layout consumer units systemd)
   add_test(NAME install_${mode}
            COMMAND ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh ${mode} ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}

@@ -54,6 +54,7 @@ bin_eval="$build/tools/cort-eval/cort-eval"
 for b in "$bin_tracker" "$bin_solver" "$bin_replay" "$bin_record" "$bin_eval"; do
   [[ -x "$b" ]] || { echo "bench-failover: $b is not built (tools/build.sh)" >&2; exit 1; }
 done
+[[ -n "$out" && "$out" != / ]] || { echo "bench-failover: --out must name a folder of its own" >&2; exit 2; }
 rm -rf "$out" && mkdir -p "$out/input"
 # The one sequence, as a PointRCNN root.
 for class in Car Pedestrian Cyclist; do
@@ -63,7 +64,13 @@ done
 IFS=, read -r -a kill_at <<<"$kills"
 groups=(Car Pedestrian Cyclist)
 pids=() solvers=()
-cleanup() { for p in "${pids[@]}" "${solvers[@]}"; do kill -9 "$p" 2>/dev/null || true; done; }
+# The solvers this script SIGKILLs (and any process left at an error) leave their Fast DDS files
+# in /dev/shm: removed at the end with `fastdds shm clean` (Debian's fastdds-tools), which
+# leaves alone what a live process holds.
+cleanup() {
+  for p in "${pids[@]}" "${solvers[@]}"; do kill -9 "$p" 2>/dev/null || true; done
+  if command -v fastdds >/dev/null; then fastdds shm clean >/dev/null 2>&1 || true; fi
+}
 trap cleanup EXIT
 
 startSolvers() {  # startSolvers DIR TAG

@@ -61,7 +61,7 @@ hold() {
   done
   mkdir -p "$dir"
   dir=$(cd "$dir" && pwd)
-  rm -f "$dir"/*.pid "$dir/ready"
+  rm -f "$dir"/*.pid "$dir"/*.pid.tmp "$dir"/*.index "$dir/ready"
   # Globals, not locals: the EXIT trap runs teardown after hold has returned.
   parent=$PPID pids=() hold_dir=$dir
   teardown() {
@@ -69,15 +69,20 @@ hold() {
     # Whatever still runs on a host (a daemon's orphaned child, say) would keep its namespace:
     # every process in one of the namespaces goes, then the holders.
     local p q namespaces=" "
+    local ns
     for p in "${pids[@]:-}"; do
-      [[ -n "$p" ]] && namespaces+="$(readlink "/proc/$p/ns/net" 2>/dev/null) "
+      ns=""
+      [[ -n "$p" ]] && ns=$(readlink "/proc/$p/ns/net" 2>/dev/null || true)
+      # (A holder already gone names no namespace: an empty entry would match every process
+      # whose own readlink fails.)
+      [[ -n "$ns" ]] && namespaces+="$ns "
     done
     for q in /proc/[0-9]*; do
       [[ "$namespaces" == *" $(readlink "$q/ns/net" 2>/dev/null) "* ]] && kill -KILL "${q#/proc/}" 2>/dev/null || true
     done
     for p in "${pids[@]:-}"; do [[ -n "$p" ]] && kill -KILL "$p" 2>/dev/null || true; done
     wait 2>/dev/null || true
-    rm -f "$hold_dir"/*.pid "$hold_dir/ready"
+    rm -f "$hold_dir"/*.pid "$hold_dir"/*.pid.tmp "$hold_dir"/*.index "$hold_dir/ready"
   }
   trap teardown EXIT
   trap 'exit 0' INT TERM

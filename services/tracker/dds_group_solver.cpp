@@ -157,21 +157,20 @@ GroupLink::GroupLink(dds::Participant& participant, const std::string& group, co
 void GroupLink::takeStates() {
   while (auto m = states_->take(std::chrono::nanoseconds(0))) {
     const std::string stream = m->stream().to_string();
+    // The cheap checks first: a state of another group, configuration, stream or run is not
+    // worth validating.
+    bool ours = m->group() == group_ && m->config_fingerprint() == monitor_.fingerprint();
+    if (ours) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const auto box = mailboxes_.find(stream);
+      ours = box != mailboxes_.end() && box->second.run == m->run();
+    }
     try {
-      if (m->group() != group_ || m->config_fingerprint() != monitor_.fingerprint())
-        throw std::invalid_argument("another group or configuration");
+      if (!ours) throw std::invalid_argument("another group, configuration, stream or run");
       dds::validate(*m);
     } catch (const std::invalid_argument&) {
       ++refused_states_;
       continue;
-    }
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      const auto box = mailboxes_.find(stream);
-      if (box == mailboxes_.end() || box->second.run != m->run()) {
-        ++refused_states_;
-        continue;
-      }
     }
     HeldStates& held = held_[stream];
     if (held.run != m->run()) held = HeldStates{m->run(), {}};

@@ -207,11 +207,4 @@ std::uint64_t SolverProcesses::restarts() const {
   return restarts_;
 }
 
-std::vector<pid_t> SolverProcesses::pids() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  std::vector<pid_t> out;
-  for (const Child& c : children_) out.push_back(c.pid);
-  return out;
-}
-
 }  // namespace cort::service

@@ -48,7 +48,6 @@ class SolverProcesses {
   // Stops the supervision and the processes (SIGTERM, SIGKILL after stop_grace) and reaps them.
   void stop();
   std::uint64_t restarts() const;
-  std::vector<pid_t> pids() const;  // the running processes' (0: one waiting to restart)
 
  private:
   struct Child {

@@ -507,10 +507,9 @@ void TrackerNode::toRefinedMessages(StreamState& s, const std::string& stream,
                                     std::vector<OfflineTrackBuffer::FrameRows> rows,
                                     std::vector<msg::TrackFrame>& out) const {
   for (auto& [clock, tracks] : rows) {
-    // Frames come out of the refiner in the order they went in.
-    while (!s.lagged.empty() && s.lagged.front().clock != clock) s.lagged.pop_front();
-    const StreamState::Lagged at = s.lagged.empty() ? StreamState::Lagged{clock, clock, 0} : s.lagged.front();
-    if (!s.lagged.empty()) s.lagged.pop_front();
+    // The refiner gives each frame it was given once, in order: this one is the oldest lagged.
+    const StreamState::Lagged at = s.lagged.front();
+    s.lagged.pop_front();
     FrameResult refined;
     refined.frame = clock;
     refined.tracks = std::move(tracks);

@@ -19,12 +19,14 @@
 #
 #   install_test.sh MODE BUILD_DIR SOURCE_DIR SCRATCH_DIR
 set -euo pipefail
-mode=$1 build=$2 source=$3 scratch=$4
+usage="usage: install_test.sh MODE BUILD_DIR SOURCE_DIR SCRATCH_DIR"
+mode=${1:?$usage} build=${2:?$usage} source=${3:?$usage} scratch=${4:?$usage}
 prefix="$scratch/prefix"
+fail() { echo "install_test ($mode): $*" >&2; exit 1; }
 rm -rf "$scratch"
 mkdir -p "$scratch"
-cmake --install "$build" --prefix "$prefix" >"$scratch/install.log"
-fail() { echo "install_test ($mode): $*" >&2; exit 1; }
+cmake --install "$build" --prefix "$prefix" >"$scratch/install.log" ||
+  { cat "$scratch/install.log" >&2; fail "cmake --install failed"; }
 need() { for f; do [[ -e "$prefix/$f" ]] || fail "missing after cmake --install: $prefix/$f"; done; }
 
 case "$mode" in

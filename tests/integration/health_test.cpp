@@ -172,8 +172,10 @@ TEST(Health, EveryProcessOfAPipelineShowsItsFiguresAndAKilledOneIsGone) {
 TEST(Health, APeriodOfZeroPublishesNothing) {
   constexpr int kDomain = 51;
   const fs::path dir = scratchDir("health-off");
-  Child tracker(std::string(CORT_TRACKER_BIN) + " -c synthetic -q --health-period 0" + domainArg(kDomain),
+  Child tracker(std::string(CORT_TRACKER_BIN) + " -c synthetic --health-period 0" + domainArg(kDomain),
                 dir / "tracker.log");
+  // Up and running (its participant exists) before the question, or an empty answer proves nothing.
+  ASSERT_TRUE(waitForLog(tracker, "cort-tracker: domain 51")) << tracker.log();
   const auto r = runCommand(statusCommand(kDomain) + " --once --json --wait 2.5");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output, nullptr, false);

@@ -27,19 +27,15 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <map>
+#include <iostream>
 #include <memory>
 #include <regex>
-#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
-#include "cort/io/formats.hpp"
 #include "integration/child_process.hpp"
 #include "integration/dds_pipeline.hpp"
 #include "integration/run_command.hpp"
@@ -214,7 +210,8 @@ class MultiHost : public ::testing::Test {
     return failed;
   }
 
-  // Each phase, run again once when a secure handshake did not complete (handshakeFailed).
+  // Each phase, run again (up to kAttempts in all) when a secure handshake did not complete
+  // (handshakeFailed).
   void sameTracks(int domain) {
     bool retry = true;
     for (int attempt = 0; retry && attempt < kAttempts; ++attempt) expectTheSameTracks(domain, attempt, retry);

@@ -2,7 +2,7 @@
 // READY=1 through $NOTIFY_SOCKET once started up, and STOPPING=1 when they stop, as systemd's
 // sd_notify protocol has it (one datagram of KEY=VALUE lines on a unix socket). The test is
 // systemd's side: it opens the datagram socket, runs the process with NOTIFY_SOCKET naming it,
-// and reads what arrives. Domains 30-32.
+// and reads what arrives. Domains 30-32 and 34, one per test (ctest runs them at once).
 #include <poll.h>
 #include <sys/socket.h>
 #include <sys/un.h>
@@ -45,8 +45,8 @@ class NotifySocket {
   const fs::path& path() const { return path_; }
 
   // The messages received until one contains `line` (a whole line), or until `timeout` (a bound
-  // on a hung process, not a measurement): every message received, concatenated; empty
-  // `found` when the line never came.
+  // on a hung process, not a measurement): every message received, concatenated; `found`
+  // false when the line never came.
   std::string receiveUntil(const std::string& line, std::chrono::milliseconds timeout, bool& found) {
     std::string all;
     found = false;
@@ -142,7 +142,7 @@ TEST(SystemdNotify, ASolverThatDidNotComeIsNamedInTheReadyStatus) {
 TEST(SystemdNotify, AnUnreachableSocketIsAWarningOnly) {
   const fs::path dir = cort::testing::scratchDir("notify-unreachable");
   const std::string warning = "cannot notify systemd through NOTIFY_SOCKET=" + (dir / "nobody.sock").string();
-  Child tracker("/usr/bin/env NOTIFY_SOCKET=" + (dir / "nobody.sock").string() + " " + domainEnv(32) +
+  Child tracker("/usr/bin/env NOTIFY_SOCKET=" + (dir / "nobody.sock").string() + " " + domainEnv(34) +
                     CORT_TRACKER_BIN + " -c synthetic",
                 dir / "tracker.log");
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);

@@ -9,7 +9,7 @@
 #
 #   cort_tune_test.sh BUILD_DIR SCRATCH_DIR
 set -euo pipefail
-build=$1 scratch=$2
+build=${1:?usage: cort_tune_test.sh BUILD_DIR SCRATCH_DIR} scratch=${2:?usage: cort_tune_test.sh BUILD_DIR SCRATCH_DIR}
 data="${CORT_SHARED_DATA:-}"
 kitti="$data/kitti"
 if [[ -z "$data" || ! -d "$kitti/detections/pointrcnn" || ! -d "$kitti/label_02" ]]; then

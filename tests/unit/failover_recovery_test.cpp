@@ -6,7 +6,6 @@
 // frames kept for a replay are bounded.
 
 #include <algorithm>
-#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -231,7 +230,9 @@ TEST(FailoverRecovery, AHandBackCarriesTheTracksToTheRemoteAndALaterFailoverGoes
                                            "failover 30",    "recovered 30 from 28 replaying 1",
                                            "hand-back 33",   "handed 33 carried",
                                            "failover 40",    "recovered 40 from 36 replaying 3"};
-    if (depth == 1) EXPECT_EQ(h.events, want);
+    if (depth == 1) {
+      EXPECT_EQ(h.events, want);
+    }
     // (Pipelined, the frames in flight at a failure differ, not the tracks.)
     EXPECT_EQ(std::count_if(h.events.begin(), h.events.end(),
                             [](const std::string& e) { return e.rfind("recovered", 0) == 0; }),

@@ -62,7 +62,9 @@ Rows lagged(const std::vector<FrameResult>& frames, std::size_t lag) {
   for (std::size_t k = 0; k < frames.size(); ++k) {
     Rows now = refiner.add(frames[k]);
     EXPECT_EQ(now.size(), k >= lag ? 1u : 0u) << "add " << k;
-    if (!now.empty()) EXPECT_EQ(now.front().first, frames[k - lag].frame) << "add " << k << ": frame k - lag comes out";
+    if (!now.empty()) {
+      EXPECT_EQ(now.front().first, frames[k - lag].frame) << "add " << k << ": frame k - lag comes out";
+    }
     for (auto& r : now) out.push_back(std::move(r));
   }
   Rows rest = refiner.finish();
@@ -100,6 +102,7 @@ TEST(FixedLagRefiner, ALagAsLongAsTheRefinementHoldsGivesTheOfflineRows) {
   expectSameRows(lagged(frames, frames.size() + 10), whole, "a lag longer than the run");
   // Shorter lags differ somewhere (the test would not see a refiner that ignored its lag).
   const Rows short_lag = lagged(frames, 2);
+  ASSERT_EQ(short_lag.size(), whole.size());
   bool differs = false;
   for (std::size_t i = 0; i < whole.size() && !differs; ++i) differs = short_lag[i].second.size() != whole[i].second.size();
   EXPECT_TRUE(differs) << "a lag of 2 should not already give the offline rows on this scene";

@@ -1,7 +1,6 @@
 #include "cort/dds/health.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <stdexcept>
 
 #include "cort/dds/message_keys.hpp"

@@ -17,6 +17,13 @@ std::string oneLine(std::string text) {
   return text;
 }
 
+// Whether $NOTIFY_SOCKET is set: whether the notices go anywhere (and the warning has a socket
+// to name).
+bool notifySocketSet() {
+  const char* socket = std::getenv("NOTIFY_SOCKET");
+  return socket != nullptr && *socket != '\0';
+}
+
 void send(const std::string& state) {
   if (!notifySocketSet()) return;
   // unset_environment 0: the process's children (none today) could still notify.
@@ -31,13 +38,7 @@ void send(const std::string& state) {
 
 }  // namespace
 
-bool notifySocketSet() {
-  const char* socket = std::getenv("NOTIFY_SOCKET");
-  return socket != nullptr && *socket != '\0';
-}
-
 void notifyReady(const std::string& status) { send("READY=1\nSTATUS=" + oneLine(status)); }
 void notifyStopping(const std::string& status) { send("STOPPING=1\nSTATUS=" + oneLine(status)); }
-void notifyStatus(const std::string& status) { send("STATUS=" + oneLine(status)); }
 
 }  // namespace cort::systemd

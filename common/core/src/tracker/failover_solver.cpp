@@ -1,5 +1,6 @@
 #include "cort/tracker/failover_solver.hpp"
 
+#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -54,24 +55,21 @@ void FailoverSolver::retireBackend() {
 }
 
 void FailoverSolver::keep(const Frame& frame, const std::vector<int>& detections) {
-  Kept k;
-  k.frame.number = frame.number;
-  k.frame.detections.reserve(detections.size());
-  for (int d : detections) k.frame.detections.push_back(frame.detections[static_cast<std::size_t>(d)]);
+  Frame& k = kept_.emplace_back();
+  k.number = frame.number;
+  k.detections.reserve(detections.size());
+  for (int d : detections) k.detections.push_back(frame.detections[static_cast<std::size_t>(d)]);
   if (frame.hasEmbeddings()) {
-    k.frame.embeddings.resize(static_cast<Eigen::Index>(detections.size()), frame.embeddings.cols());
+    k.embeddings.resize(static_cast<Eigen::Index>(detections.size()), frame.embeddings.cols());
     for (std::size_t i = 0; i < detections.size(); ++i)
-      k.frame.embeddings.row(static_cast<Eigen::Index>(i)) = frame.embeddings.row(detections[i]);
+      k.embeddings.row(static_cast<Eigen::Index>(i)) = frame.embeddings.row(detections[i]);
     if (!frame.embedded.empty()) {
-      k.frame.embedded.reserve(detections.size());
-      for (int d : detections) k.frame.embedded.push_back(frame.embedded[static_cast<std::size_t>(d)]);
+      k.embedded.reserve(detections.size());
+      for (int d : detections) k.embedded.push_back(frame.embedded[static_cast<std::size_t>(d)]);
     }
   }
-  k.detections.resize(detections.size());
-  for (std::size_t i = 0; i < detections.size(); ++i) k.detections[i] = static_cast<int>(i);
-  kept_.push_back(std::move(k));
   if (kept_.size() > kMaxReplayFrames) {
-    kept_after_ = kept_.front().frame.number;
+    kept_after_ = kept_.front().number;
     kept_.pop_front();
   }
   // The newest state the remote published for a frame it answered: what came before is covered.
@@ -79,7 +77,7 @@ void FailoverSolver::keep(const Frame& frame, const std::vector<int>& detections
   if (!covered || (kept_after_ && *covered <= *kept_after_)) return;
   if (handed_ && *covered <= handed_->last_frame) return;  // (an older solver's)
   handed_.reset();
-  while (!kept_.empty() && kept_.front().frame.number <= *covered) kept_.pop_front();
+  while (!kept_.empty() && kept_.front().number <= *covered) kept_.pop_front();
   kept_after_ = *covered;
 }
 
@@ -110,12 +108,15 @@ std::unique_ptr<ClassSolver> FailoverSolver::recover(const Frame& frame, std::st
   }
   std::size_t replayed = 0;
   const std::vector<TrackReport>* reports = nullptr;
-  for (const Kept& k : kept_) {
-    if (state->stepped && k.frame.number <= state->last_frame) continue;
+  std::vector<int> all;  // a kept frame holds only the group's detections: all of them
+  for (const Frame& k : kept_) {
+    if (state->stepped && k.number <= state->last_frame) continue;
+    all.resize(k.detections.size());
+    std::iota(all.begin(), all.end(), 0);
     try {
-      reports = &local->step(k.frame, k.detections);
+      reports = &local->step(k, all);
     } catch (const std::exception& e) {
-      why = after + ": frame " + std::to_string(k.frame.number) + " cannot be stepped again: " + e.what();
+      why = after + ": frame " + std::to_string(k.number) + " cannot be stepped again: " + e.what();
       return nullptr;
     }
     ++replayed;
@@ -123,7 +124,7 @@ std::unique_ptr<ClassSolver> FailoverSolver::recover(const Frame& frame, std::st
   if (reports != nullptr && last_ != nullptr) {
     const std::string difference = firstDifference(*reports, *last_);
     if (!difference.empty()) {
-      why = after + " replayed to frame " + std::to_string(kept_.back().frame.number) +
+      why = after + " replayed to frame " + std::to_string(kept_.back().number) +
             " does not give the remote's answer (" + difference + ")";
       return nullptr;
     }
@@ -211,7 +212,6 @@ void FailoverSolver::handBackWithState(Submitted& s) {
   }
   // This frame and the deferred ones after it go to the remote now, in order; from the first
   // that cannot be sent on, they are solved locally (that one fails over when stepped).
-  bool sent = true;
   const auto send = [this](Submitted& x) {
     try {
       remote_->submit(*x.deferred_frame, *x.deferred_detections);
@@ -222,7 +222,7 @@ void FailoverSolver::handBackWithState(Submitted& s) {
     x.deferred_detections = nullptr;
     return x.failure.empty();
   };
-  sent = send(s);
+  bool sent = send(s);
   for (Submitted& later : submitted_) {
     if (later.deferred_frame == nullptr) continue;
     if (sent) {

@@ -135,11 +135,6 @@ class FailoverSolver final : public GroupSolver {
     const Frame* deferred_frame = nullptr;
     const std::vector<int>* deferred_detections = nullptr;
   };
-  // A frame the remote answered, as the group's detections alone (what the remote was given).
-  struct Kept {
-    Frame frame;
-    std::vector<int> detections;  // 0..n-1
-  };
 
   GroupSolver& backend() const;
   // The current backend's live tracks end: appended to ended_ as Deleted.
@@ -148,7 +143,8 @@ class FailoverSolver final : public GroupSolver {
   // Recovery::On: the local solver restored and replayed up to the frame before `frame`, or null
   // (`why` says why not).
   std::unique_ptr<ClassSolver> recover(const Frame& frame, std::string& why);
-  // Recovery::On, after the remote answered `frame`: keeps a copy, lets go what a state covers.
+  // Recovery::On, after the remote answered `frame`: keeps a copy of the group's detections
+  // alone (what the remote was given), lets go what a state covers.
   void keep(const Frame& frame, const std::vector<int>& detections);
   // Recovery::On, the hand-back frame is stepped: the remote gets the local state and the
   // deferred frames.
@@ -169,7 +165,7 @@ class FailoverSolver final : public GroupSolver {
   bool deferring_ = false;           // a hand-back with state is submitted, not yet stepped
   // Recovery::On: the frames the remote answered since the state a failover would start from,
   // in order; and the state the remote was handed back (until it publishes a newer one).
-  std::deque<Kept> kept_;
+  std::deque<Frame> kept_;
   std::optional<GroupSnapshot> handed_;
   // kept_ holds every frame the remote answered after this one (none: since the group started).
   std::optional<std::int64_t> kept_after_;

@@ -56,9 +56,6 @@ class HealthPublisher {
   HealthPublisher(const HealthPublisher&) = delete;
   HealthPublisher& operator=(const HealthPublisher&) = delete;
 
-  bool enabled() const { return writer_ != nullptr; }
-  const std::string& processId() const { return process_; }
-
   // One frame's own time (microseconds), for the period's percentiles.
   void addLatency(double us) {
     if (writer_) latency_.add(us);

@@ -4,8 +4,8 @@
 // (fastrtps_port<N>, with its semaphore sem.fastrtps_port<N>_mutex) has an "_el" lock file that
 // its owner holds locked (flock) while it is alive, so a lock that can be taken means the owner
 // is gone. This is what eProsima's `fastdds shm clean` (Debian's fastdds-tools) does, written
-// here so that a cort-solver spawned by cort-tracker can clean up after a tracker that was killed
-// (services/tracker/solver_processes.hpp).
+// here so that a cort-solver spawned by cort-tracker can clean up after a tracker that was killed,
+// and the tracker after a spawned solver that was (services/tracker/solver_processes.hpp).
 
 #include <cstddef>
 #include <string>
