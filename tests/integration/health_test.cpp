@@ -96,7 +96,9 @@ TEST(Health, EveryProcessOfAPipelineShowsItsFiguresAndAKilledOneIsGone) {
                     "--wait-solvers 20 --wait-subscribers 1 --wait-timeout 30 -q --health-period 0.2" +
                     domainArg(kDomain) + statsArg(dir / "tracker.json"),
                 dir / "tracker.log");
-  const auto replay = runCommand(std::string(CORT_REPLAY_BIN) + " " + scene + " -q --max-speed --wait-timeout 30" +
+  // At 100 frames/s the replay lives about 1.2 s, several health periods: at --max-speed it could
+  // stop before the live cort-status had discovered it (seen once in CI under load).
+  const auto replay = runCommand(std::string(CORT_REPLAY_BIN) + " " + scene + " -q --rate 100 --wait-timeout 30" +
                                  " --health-period 0.2" + domainArg(kDomain) + statsArg(dir / "replay.json"));
   ASSERT_EQ(replay.exit_code, 0) << replay.output;
   EXPECT_EQ(count(readStats(dir / "replay.json"), "frames"), frames);
