@@ -100,8 +100,11 @@ systemd)
   root="$scratch/systemd"
   units="$root/units"
   mkdir -p "$units" "$root/empty" "$root/state"
-  cp "$prefix/lib/systemd/system/cort-tracker.service" "$prefix/lib/systemd/system/cort-solver@.service" \
-     "$prefix/lib/systemd/system/cort-record.service" "$units/"
+  cp "$prefix/lib/systemd/system/cort-tracker.service" "$prefix/lib/systemd/system/cort-solver@.service" "$units/"
+  # The recorder must listen before the first frame (tracks are VOLATILE), so the tracker waits for
+  # it (--wait-subscribers 1 below) and the recorder is not ordered after the tracker: the edit a
+  # site makes for that (systemctl edit --full cort-record, docs/operating.md).
+  grep -vx "After=cort-tracker.service" "$prefix/lib/systemd/system/cort-record.service" >"$units/cort-record.service"
   for u in systemd-journald.service systemd-journald.socket systemd-journald-dev-log.socket; do
     if [[ -r "/lib/systemd/system/$u" ]]; then cp "/lib/systemd/system/$u" "$units/"; fi
   done
@@ -117,7 +120,7 @@ systemd)
   frames=$((frames + 1))
   env="$prefix/etc/cort/cort.env"
   sed -i -e "s|^CORT_DOMAIN_ID=.*|CORT_DOMAIN_ID=$domain|" -e "s|^CORT_CONFIG=.*|CORT_CONFIG=synthetic|" \
-      -e "s|^CORT_TRACKER_ARGS=.*|CORT_TRACKER_ARGS=--remote-groups Car --wait-solvers 30 --solver-timeout-ms 1000|" \
+      -e "s|^CORT_TRACKER_ARGS=.*|CORT_TRACKER_ARGS=--remote-groups Car --wait-solvers 30 --solver-timeout-ms 1000 --wait-subscribers 1 --wait-timeout 60|" \
       -e "s|^CORT_RECORD_ARGS=.*|CORT_RECORD_ARGS=--format kitti|" "$env"
   # PID 1 of the test's namespaces: private /proc, /run, /dev/shm, /var/lib, /var/log and unit
   # directories, loopback only; then systemd.
@@ -166,7 +169,10 @@ systemd)
   journal() { in_ns journalctl --no-pager -o cat -u "$1" 2>&1; }
   show() { in_ns systemctl show -P "$2" "$1"; }
   # The solver waits for the tracker's configuration, so its start is not waited for
-  # (--no-block); the tracker's returns once it is ready: its remote group's solver matched.
+  # (--no-block); the tracker's returns once it is ready: its remote group's solver and the
+  # recorder matched.
+  in_ns systemctl start cort-record.service
+  [[ $(show cort-record.service ActiveState) == active ]] || fail "cort-record.service is not active"
   in_ns systemctl start --no-block cort-solver@Car.service
   timeout 90 nsenter -t "$pid1" -m -p -n systemctl start cort-tracker.service ||
     { journal cort-tracker >&2; journal cort-solver@Car >&2; fail "cort-tracker.service did not start"; }
@@ -178,8 +184,6 @@ systemd)
     sleep 0.1
   done
   [[ $(show cort-solver@Car.service ActiveState) == active ]] || fail "cort-solver@Car.service is not active"
-  in_ns systemctl start cort-record.service
-  [[ $(show cort-record.service ActiveState) == active ]] || fail "cort-record.service is not active"
   # The sample through the units, as cort-track tracks it.
   "$prefix/bin/cort-track" -c synthetic "$sample/detections.txt" -q -o "$root/track.txt" ||
     fail "cort-track failed on the sample"
