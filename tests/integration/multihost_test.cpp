@@ -222,6 +222,7 @@ class MultiHost : public ::testing::Test {
   }
 
   void expectTheSameTracks(int domain, int attempt, bool& retry) {
+    retry = false;  // set again below only when a secure handshake did not complete
     const fs::path run = dir_ / ("same" + (attempt > 0 ? "-" + std::to_string(attempt + 1) : std::string()));
     const auto seq = makeScene(run / "scene", 150, 17);
     const std::string scene = sceneArgs(run / "scene");
@@ -261,6 +262,7 @@ class MultiHost : public ::testing::Test {
   // The solver host goes down mid-run (its cable pulled, its solvers killed) and comes back: no
 // frame lost, and with state recovery no id changed.
   void expectFailoverAndHandBack(int domain, int attempt, bool& retry) {
+    retry = false;  // set again below only when a secure handshake did not complete
     const fs::path run = dir_ / ("failover" + (attempt > 0 ? "-" + std::to_string(attempt + 1) : std::string()));
     // 500 frames at 50 Hz: 10 s. Down at frame 60, back at frame 120; each group is handed back
     // about 1.5 s after its new solver matched (kHandBackDelay), well before frame 500 even on a loaded machine.
