@@ -9,14 +9,18 @@ mode: cort
 threads: 0
 parallel_min_pairs: 300
 detection:
-  min_score: 0.9
+  min_score: 0.87
 track:
   in_patience: 1
-  out_patience: 20
-  init_score: 0.95
+  out_patience: 10
+  init_score: 0.96
+  # A detection at 0.97 or more is reported from its first frame.
+  confirm_score: 0.97
 stage1:
   metric: ciou
-  max_cost: 0.9
+  # Above 1: boxes that do not overlap can still match (CIoU > -0.065), for the walkers of the
+  # 7-14 frames/s sequences.
+  max_cost: 1.065
 stage2:
   enabled: true
   history: 10
@@ -28,8 +32,8 @@ recovery:
 motion:
   reupdate_after_misses: true
   std_position: 0.05
-  std_velocity: 0.0125
-  std_measurement: 0.05
+  std_velocity: 0.0115
+  std_measurement: 0.053
 assignment:
   algorithm: jonker-volgenant
   dummy_margin: 1.0

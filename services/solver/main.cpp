@@ -159,6 +159,7 @@ int main(int argc, char** argv) {
         std::cout << config::toYaml(config.printable());
         return 0;
       }
+      for (const auto& n : config.notes) std::cerr << "cort-solver: " << n << "\n";
       options.config = cort::dds::pipelineConfig(config.tracker(), config.modes.front());
     } else if (common.print_config) {
       throw app::UsageError("--print-config needs -c, --set, --groups or --mode: without them cort-solver adopts the "

@@ -370,6 +370,7 @@ int main(int argc, char** argv) {
       std::cout << config::toYaml(config.printable());
       return 0;
     }
+    for (const auto& n : config.notes) std::cerr << "cort-tracker: " << n << "\n";
     options.config = config.tracker();
     options.mode = config.modes.front();
     options.wait_mode = common.busy_poll ? cort::dds::WaitMode::Spin : cort::dds::WaitMode::Block;

@@ -67,8 +67,8 @@ class StreamJoiner {
   // counted in run_end, when their embeddings have not come), and the stream is forgotten. With
   // `restarting`, a new run of the stream follows at once: the embeddings that came for frame
   // numbers already released are kept for it (those it uses are no longer counted stale), and so
-  // are those that came early for frames numbered `keep_from` or more (a run that ends because its
-  // frame numbers jumped ahead: the frame that starts the next run came after its embeddings).
+  // are those that came early for frames numbered `keep_from` or more (the number of the frame
+  // that starts the next run, a jump ahead or a restart back: it came after its embeddings).
   std::vector<JoinedFrame> endStream(const std::string& stream, bool restarting,
                                      std::int64_t keep_from = std::numeric_limits<std::int64_t>::max());
   // Streams the joiner holds state for (bounded by the streams that are running).

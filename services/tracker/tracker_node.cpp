@@ -332,10 +332,13 @@ void TrackerNode::endRun(const std::string& stream, std::int64_t stamp_ns, RunEn
   // Embeddings the readers queued already may be the waiting frames' (a publisher sends its
   // last frame and its end right after): join them first.
   drainEmbeddings();
-  // A jump's frame (numbered above every frame of the run) came after its embeddings: keep them.
+  // The frame that starts the next run (a jump's, numbered above every frame of the run, or a
+  // restart's, numbered back) came after its embeddings, and so may the frames after it: keep the
+  // embeddings from its number on. (A restart's were dropped before, when they came ahead of the
+  // old run's last frame: under load the new run's first frame then went IoU-only.)
+  const bool next_run = why == RunEnd::Restart || why == RunEnd::Jump;
   std::vector<JoinedFrame> waiting =
-      joiner_.endStream(stream, why == RunEnd::Restart || why == RunEnd::Jump,
-                        why == RunEnd::Jump ? next_frame : std::numeric_limits<std::int64_t>::max());
+      joiner_.endStream(stream, next_run, next_run ? next_frame : std::numeric_limits<std::int64_t>::max());
   if (!waiting.empty()) track(waiting);
   const auto it = streams_.find(stream);
   StreamState& s = it->second;

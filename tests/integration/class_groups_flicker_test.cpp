@@ -32,11 +32,12 @@ namespace {
 
 constexpr int kFrames = 300;
 // The KITTI preset tracking online: every detection (the synthetic scores are 0.5..1, the
-// preset's thresholds are PointRCNN's 0.9), no offline backfill or interpolation, which would
-// fill a per-class track's flicker gaps after the fact.
+// preset's thresholds are PointRCNN's 0.89; recovery's first, as it may not exceed the
+// detection threshold), no offline backfill or interpolation, which would fill a per-class
+// track's flicker gaps after the fact.
 const std::string kOnline =
-    "--set detection.min_score=0 --set track.init_score=0 --set offline.max_interpolation_gap=0 "
-    "--set offline.backfill_tentative=false";
+    "--set recovery.min_score=0 --set detection.min_score=0 --set track.init_score=0 "
+    "--set offline.max_interpolation_gap=0 --set offline.backfill_tentative=false";
 
 struct Scores {
   double idf1, hota, mota;

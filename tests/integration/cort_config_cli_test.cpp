@@ -34,10 +34,11 @@ TEST(CortConfigCli, CheckFailsOnABadConfigurationWithExitCode1) {
   EXPECT_EQ(unknown.exit_code, 1);
   EXPECT_NE(unknown.output.find("groups.Pedestrain: no class group of that name"), std::string::npos) << unknown.output;
   EXPECT_EQ(runCommand(cortConfig("check -c no-such-preset")).exit_code, 1);
-  // Under its own mode: monolithic leaves one group, "all".
+  // Under its own mode: monolithic leaves one group, "all", and says which groups' parameters
+  // (the preset's and this one) it does not use.
   const auto mode = runCommand(cortConfig("check -c kitti --set mode=monolithic --set groups.Car.stage1.max_cost=0.9"));
-  EXPECT_EQ(mode.exit_code, 1);
-  EXPECT_NE(mode.output.find("with mode monolithic"), std::string::npos) << mode.output;
+  EXPECT_EQ(mode.exit_code, 0) << mode.output;
+  EXPECT_NE(mode.output.find("the parameters of groups Pedestrian, Car are not used"), std::string::npos) << mode.output;
 }
 
 TEST(CortConfigCli, ReferenceAndSchemaAreTheGeneratedOnes) {

@@ -15,9 +15,11 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <numeric>
+#include <regex>
 #include <set>
 #include <string>
 #include <utility>
@@ -292,7 +294,11 @@ TEST(Pipeline, KillingARemoteSolverWithFramesInFlightLosesNoFrame) {
   EXPECT_NE(log.find("failover #1: group Car"), std::string::npos) << log;
   const auto tracked = readStats(dir / "tracker.json");
   EXPECT_EQ(count(tracked, "frames"), seq.frames.size()) << log;
-  EXPECT_EQ(count(tracked, "failovers"), 1u) << log;
+  // Car's, once. A Pedestrian solver starved of CPU past its liveliness lease on a loaded machine
+  // is failed over too (a CI run saw it): that is the service working, not this test's subject.
+  const std::regex car_failover("failover #[0-9]+: group Car,");
+  EXPECT_EQ(std::distance(std::sregex_iterator(log.begin(), log.end(), car_failover), std::sregex_iterator()), 1) << log;
+  EXPECT_GE(count(tracked, "failovers"), 1u) << log;
   // How many frames were in flight behind the failed one depends on timing (a clean CI run saw 0):
   // at most the depth less the failed frame, and when there were any the log says so.
   // TrackerPipeline.ARemoteThatFailsWithFramesInFlightLosesNoFrame fails over with frames in flight

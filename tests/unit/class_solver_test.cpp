@@ -4,6 +4,11 @@
 
 #include "cort/tracker/class_solver.hpp"
 
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -23,6 +28,20 @@ struct Scenario {
     config.lifecycle = {/*in_patience=*/2, /*out_patience=*/5};
     config.stage2.history = 3;
     solver = std::make_unique<ClassSolver>(ClassGroup{"car", {0}}, config);
+  }
+
+  void rebuild() { solver = std::make_unique<ClassSolver>(ClassGroup{"car", {0}}, config); }
+
+  // One frame of boxes with their scores.
+  std::vector<TrackReport> stepScored(const std::vector<std::pair<Box, float>>& boxes) {
+    Frame f;
+    f.number = frame++;
+    std::vector<int> indices;
+    for (const auto& [b, score] : boxes) {
+      indices.push_back(static_cast<int>(f.detections.size()));
+      f.detections.push_back({0, score, b});
+    }
+    return solver->step(f, indices);
   }
 
   // One frame: boxes, with an embedding per box when `features` is not empty.
@@ -202,6 +221,129 @@ TEST(ClassSolverScenario, ReupdateReplaysTheGapAsIfInterpolatedBoxesHadBeenSeen)
   EXPECT_NEAR(replayed.box.x1, seen.box.x1, 1e-9);
   EXPECT_NEAR(replayed.box.x2, seen.box.x2, 1e-9);
   EXPECT_GT(std::abs(plain.vx - seen.vx), 0.01) << "the re-update must make a difference";
+}
+
+}  // namespace
+}  // namespace cort
+
+namespace cort {
+namespace {
+
+const TrackReport& reportOf(const std::vector<TrackReport>& reports, std::uint64_t id) {
+  for (const TrackReport& r : reports) {
+    if (r.id == id) return r;
+  }
+  throw std::runtime_error("no report of track " + std::to_string(id));
+}
+
+TEST(ClassSolverScenario, AConfidentBirthIsReportedEffectiveADoubtfulOneTentative) {
+  Scenario s;
+  s.config.lifecycle.confirm_score = 0.95;
+  s.rebuild();
+  const auto r = s.stepScored({{carAt(100), 0.97f}, {carAt(500), 0.9f}});
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r[0].state, TrackState::Effective);
+  EXPECT_EQ(r[1].state, TrackState::Tentative);
+}
+
+TEST(ClassSolverScenario, BirthVelocityIsTheMedianOfTheEstablishedTracksMatchedInTheBirthFrame) {
+  // Three cars pan right at 20, 30 and 25 px/frame (a turning camera); a fourth appears at
+  // frame 6. With motion.birth_velocity it starts at the median of the three filters' velocities;
+  // without, at rest. One established track is no consensus: then it starts at rest too.
+  const auto run = [](bool birth_velocity, int established) {
+    Scenario s;
+    s.config.lifecycle = {/*in_patience=*/1, /*out_patience=*/5};
+    s.config.stage1.max_cost = 1.0;
+    s.config.birth_velocity = birth_velocity;
+    s.rebuild();
+    const double speed[] = {20, 30, 25};
+    std::vector<TrackReport> r;
+    for (int f = 0; f <= 6; ++f) {
+      std::vector<std::pair<Box, float>> boxes;
+      for (int k = 0; k < established; ++k) boxes.push_back({Box::fromXywh(100 + 200 * k + speed[k] * f, 100, 60, 40), 0.9f});
+      if (f == 6) boxes.push_back({Box::fromXywh(1000, 300, 60, 40), 0.9f});
+      r = s.stepScored(boxes);
+    }
+    EXPECT_EQ(r.size(), static_cast<std::size_t>(established + 1));
+    std::vector<double> vx, vy;
+    for (int k = 0; k < established; ++k) {
+      EXPECT_GE(r[static_cast<std::size_t>(k)].hits, 3u);
+      vx.push_back(r[static_cast<std::size_t>(k)].vx);
+      vy.push_back(r[static_cast<std::size_t>(k)].vy);
+    }
+    std::sort(vx.begin(), vx.end());
+    std::sort(vy.begin(), vy.end());
+    const TrackReport& born = r.back();
+    EXPECT_EQ(born.hits, 1u);
+    return std::make_tuple(born.vx, born.vy, vx[vx.size() / 2], vy[vy.size() / 2]);
+  };
+  const auto [vx, vy, median_vx, median_vy] = run(true, 3);
+  EXPECT_GT(median_vx, 10.0);  // the filters have picked up the pan
+  EXPECT_DOUBLE_EQ(vx, median_vx);
+  EXPECT_DOUBLE_EQ(vy, median_vy);
+  const auto [off_vx, off_vy, m1, m2] = run(false, 3);
+  EXPECT_EQ(off_vx, 0.0);
+  EXPECT_EQ(off_vy, 0.0);
+  const auto [lone_vx, lone_vy, m3, m4] = run(true, 1);
+  EXPECT_EQ(lone_vx, 0.0);
+  EXPECT_EQ(lone_vy, 0.0);
+}
+
+TEST(ClassSolverScenario, BirthVelocityKeepsANewTrackOfAPanningSceneOnItsObject) {
+  // The camera starts to pan, 10 px/frame faster each frame up to 40 px/frame (half a car's
+  // width), and the cars' filters follow. Then a new car appears: born at rest, its prediction is
+  // left 40 px behind and fails the gate, so its next detection starts another track; born at
+  // the scene's velocity, it keeps its object.
+  const auto ids = [](bool birth_velocity) {
+    Scenario s;
+    s.config.lifecycle = {/*in_patience=*/0, /*out_patience=*/5};
+    s.config.stage1.metric = BoxMetric::Iou;
+    s.config.stage1.max_cost = 0.5;  // IoU > 0.5
+    s.config.birth_velocity = birth_velocity;
+    s.config.motion.std_velocity = 0.5;  // filters that learn a velocity from two detections
+    s.rebuild();
+    std::vector<std::uint64_t> newcomer;
+    double pan = 0.0;
+    for (int f = 0; f < 12; ++f) {
+      pan += std::min(10.0 * f, 40.0);
+      std::vector<std::pair<Box, float>> boxes;
+      for (int k = 0; k < 3; ++k) boxes.push_back({Box::fromXywh(100 + 200 * k + pan, 100, 80, 40), 0.9f});
+      if (f >= 9) boxes.push_back({Box::fromXywh(pan, 300, 80, 40), 0.9f});
+      const auto r = s.stepScored(boxes);
+      for (const TrackReport& t : r) {
+        if (f < 9) EXPECT_LE(t.id, 3u) << "frame " << f << ": the panning cars keep their tracks";
+        if (f >= 9 && t.detection_index == 3) newcomer.push_back(t.id);
+      }
+    }
+    return newcomer;
+  };
+  const auto with = ids(true), without = ids(false);
+  ASSERT_EQ(with.size(), 3u);
+  EXPECT_EQ(with[0], with[1]);
+  EXPECT_EQ(with[1], with[2]);
+  ASSERT_EQ(without.size(), 3u);
+  EXPECT_NE(without[0], without[1]);
+}
+
+TEST(ClassSolverScenario, RecoveryTentativeKeepsANewTrackOnALowScoringDetection) {
+  // A new car (tentative, in_patience 2) is partly occluded in its second frame: its detection
+  // scores 0.5, under detection.min_score. Recovery alone offers it only to effective tracks, so
+  // the tentative track is deleted; with recovery.tentative it takes it and lives on.
+  const auto second = [](bool tentative) {
+    Scenario s;
+    s.config.min_score = 0.8;
+    s.config.recovery.enabled = true;
+    s.config.recovery.min_score = 0.3;
+    s.config.recovery.tentative = tentative;
+    s.rebuild();
+    s.stepScored({{carAt(100), 0.9f}});
+    return reportOf(s.stepScored({{carAt(102), 0.5f}}), 1);
+  };
+  const TrackReport kept = second(true), lost = second(false);
+  EXPECT_EQ(kept.state, TrackState::Tentative);
+  EXPECT_EQ(kept.hits, 2u);
+  EXPECT_EQ(kept.detection_index, 0);
+  EXPECT_EQ(lost.state, TrackState::Deleted);
 }
 
 }  // namespace

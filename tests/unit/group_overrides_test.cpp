@@ -87,7 +87,7 @@ TEST(GroupOverrides, SetWorksOnPerClassAllAndStringPresets) {
   // kitti: per-class.
   const CortConfig kitti = config::loadConfigOrPreset("kitti", {"groups.Pedestrian.stage1.max_cost=0.9"});
   EXPECT_DOUBLE_EQ(paramsOf(kitti.tracker, "Pedestrian").stage1.max_cost, 0.9);
-  EXPECT_DOUBLE_EQ(paramsOf(kitti.tracker, "Car").stage1.max_cost, 0.8);  // the preset's
+  EXPECT_DOUBLE_EQ(paramsOf(kitti.tracker, "Car").stage1.max_cost, 0.86);  // the preset's
   EXPECT_EQ(describeGroups(kitti.tracker), describeGroups(config::loadConfigOrPreset("kitti").tracker));
   // all: the one group is "all".
   const CortConfig all = config::loadConfigOrPreset("kitti", {"groups=all", "groups.all.track.out_patience=5"});
@@ -105,7 +105,7 @@ TEST(GroupOverrides, SetWorksOnPerClassAllAndStringPresets) {
   EXPECT_DOUBLE_EQ(paramsOf(string_form.tracker, "Pedestrian").stage1.max_cost, 0.9);
   EXPECT_EQ(paramsOf(string_form.tracker, "Car+Van").lifecycle.out_patience, 40);
   EXPECT_EQ(paramsOf(string_form.tracker, "Cyclist").lifecycle.in_patience, 0);
-  EXPECT_EQ(paramsOf(string_form.tracker, "Truck").lifecycle.out_patience, 15);
+  EXPECT_EQ(paramsOf(string_form.tracker, "Truck").lifecycle.out_patience, 25);  // the preset's
   const CortConfig list = parseConfig("classes: [a, b, c]\ngroups: [{name: ab, classes: [a, b]}]\n", "l.yaml",
                                       {"groups.ab.stage2.history=3", "groups.c.stage2.history=4"});
   EXPECT_EQ(describeGroups(list.tracker), "ab | c");
@@ -163,14 +163,19 @@ TEST(GroupOverrides, ModesApplyToEveryGroup) {
   CortConfig c = parseConfig("classes: [Car, Pedestrian]\n", "t.yaml", {"groups.Pedestrian.stage2.enabled=true"});
   applyMode(c.tracker, TrackerMode::IouOnly);
   EXPECT_FALSE(paramsOf(c.tracker, "Pedestrian").stage2.enabled);
-  CortConfig m = parseConfig("classes: [Car, Pedestrian]\n", "t.yaml", {"groups.Pedestrian.stage1.max_cost=0.9"});
+  // Monolithic is one group with the top-level parameters: another group's are dropped (and
+  // named, for the tools' note); group all's stay.
+  CortConfig m = parseConfig("classes: [Car, Pedestrian]\nstage1: {max_cost: 0.7}\n", "t.yaml",
+                             {"groups.Pedestrian.stage1.max_cost=0.9"});
+  EXPECT_EQ(monolithicDropsOverrides(m.tracker), std::vector<std::string>{"Pedestrian"});
   applyMode(m.tracker, TrackerMode::Monolithic);
-  try {
-    validate(m.tracker);
-    ADD_FAILURE() << "a Pedestrian group's parameters passed under mode monolithic";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("(groups: all)"), std::string::npos) << e.what();
-  }
+  EXPECT_NO_THROW(validate(m.tracker));
+  EXPECT_TRUE(m.tracker.group_overrides.empty());
+  EXPECT_EQ(paramsOf(m.tracker, "all").stage1.max_cost, 0.7);
+  CortConfig a = parseConfig("classes: [Car, Pedestrian]\ngroups: all\n", "t.yaml", {"groups.all.stage1.max_cost=0.9"});
+  EXPECT_TRUE(monolithicDropsOverrides(a.tracker).empty());
+  applyMode(a.tracker, TrackerMode::Monolithic);
+  EXPECT_EQ(paramsOf(a.tracker, "all").stage1.max_cost, 0.9);
 }
 
 // Two objects, a car and a pedestrian far apart, each jumping 6 px right (boxes 10 px wide)

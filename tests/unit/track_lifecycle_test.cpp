@@ -19,6 +19,25 @@ TEST(TrackLifecycle, ConfirmsAfterInPatienceConsecutiveMatches) {
   EXPECT_EQ(t.age(), 2u);
 }
 
+TEST(TrackLifecycle, AConfidentBirthIsEffectiveAtOnceADoubtfulOneWaitsInPatience) {
+  const LifecycleParams params{/*in_patience=*/2, /*out_patience=*/3, /*confirm_score=*/0.95};
+  EXPECT_EQ(TrackLifecycle(params, 0.95).state(), TrackState::Effective);  // at the threshold
+  EXPECT_EQ(TrackLifecycle(params, 0.99).state(), TrackState::Effective);
+  TrackLifecycle doubtful(params, 0.94);
+  EXPECT_EQ(doubtful.state(), TrackState::Tentative);
+  doubtful.beginFrame();
+  doubtful.onMatch();
+  doubtful.beginFrame();
+  doubtful.onMatch();
+  EXPECT_EQ(doubtful.state(), TrackState::Effective);
+  // 0 is off: every birth waits, whatever its score.
+  EXPECT_EQ(TrackLifecycle({2, 3, 0.0}, 1.0).state(), TrackState::Tentative);
+  // A confident birth is an effective track like any other: out_patience misses delete it.
+  TrackLifecycle confident(params, 0.99);
+  for (int i = 0; i < 3; ++i) confident.onMiss();
+  EXPECT_EQ(confident.state(), TrackState::Deleted);
+}
+
 TEST(TrackLifecycle, TentativeTrackThatMissesIsDeleted) {
   TrackLifecycle t({2, 30});
   t.beginFrame();

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cort/app/config_search.hpp"
+#include "cort/app/effective_config.hpp"
 #include "cort/app/output_file.hpp"
 #include "cort/config/config_reference.hpp"
 #include "cort/config/service_option_tables.hpp"
@@ -49,6 +50,9 @@ std::string readFile(const std::string& path) {
 void check(const std::string& name_or_path, const std::vector<std::string>& overrides) {
   const cort::config::CortConfig config = cort::config::loadConfigOrPreset(name_or_path, overrides);
   cort::TrackerConfig effective = config.tracker;
+  if (config.mode == cort::TrackerMode::Monolithic) {
+    if (const std::string note = cort::app::monolithicNote(effective); !note.empty()) std::cerr << "cort-config: " << note << "\n";
+  }
   cort::applyMode(effective, config.mode);
   try {
     cort::validate(effective);

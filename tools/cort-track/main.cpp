@@ -109,6 +109,7 @@ int main(int argc, char** argv) {
                          : format == app::InputFormat::Mot ? app::ResultFormat::Mot : app::ResultFormat::Kitti;
     run_options.progress = !common.quiet;
     for (const auto& n : notes) std::cerr << "cort-track: " << n << "\n";
+    for (const auto& n : run_options.config.notes) std::cerr << "cort-track: " << n << "\n";
     app::StatsFile stats(common.stats_path, "cort-track");
 
     tools::OfflineRun run(std::move(run_options));

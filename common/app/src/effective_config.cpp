@@ -8,6 +8,15 @@ namespace cort::app {
 
 std::string defaultPreset(InputFormat input) { return input == InputFormat::Mot ? "mot" : "kitti"; }
 
+std::string monolithicNote(const TrackerConfig& config) {
+  const std::vector<std::string> dropped = monolithicDropsOverrides(config);
+  if (dropped.empty()) return {};
+  std::string names;
+  for (const std::string& g : dropped) names += (names.empty() ? "" : ", ") + g;
+  return "mode monolithic is one group, all, with the top-level parameters: the parameters of group" +
+         std::string(dropped.size() > 1 ? "s " : " ") + names + " are not used";
+}
+
 TrackerConfig EffectiveConfig::tracker(TrackerMode mode) const {
   TrackerConfig c = config.tracker;
   applyMode(c, mode);
@@ -67,6 +76,9 @@ EffectiveConfig effectiveConfig(const CommonOptions& options, InputFormat input,
                        " (which is one group of every class)");
     }
     validate(e.tracker(mode));
+    if (mode == TrackerMode::Monolithic) {
+      if (std::string note = monolithicNote(e.config.tracker); !note.empty()) e.notes.push_back(std::move(note));
+    }
   }
   return e;
 }

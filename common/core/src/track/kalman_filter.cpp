@@ -11,10 +11,10 @@ namespace {
 constexpr double kMinSize = 1e-3;
 }  // namespace
 
-KalmanBoxFilter::KalmanBoxFilter(const Box& initial, const MotionNoise& noise) : noise_(noise) {
+KalmanBoxFilter::KalmanBoxFilter(const Box& initial, const MotionNoise& noise, double vx, double vy) : noise_(noise) {
   const double w = std::max(initial.width(), kMinSize);
   const double h = std::max(initial.height(), kMinSize);
-  x_ << initial.cx(), initial.cy(), w, h, 0.0, 0.0, 0.0, 0.0;
+  x_ << initial.cx(), initial.cy(), w, h, vx, vy, 0.0, 0.0;
   State std;
   const double p = 2.0 * noise_.std_position;
   const double v = 10.0 * noise_.std_velocity;

@@ -6,6 +6,10 @@ TrackLifecycle::TrackLifecycle(const LifecycleParams& params) : params_(params) 
   if (params_.in_patience <= 0) state_ = TrackState::Effective;
 }
 
+TrackLifecycle::TrackLifecycle(const LifecycleParams& params, double birth_score) : TrackLifecycle(params) {
+  if (params_.confirm_score > 0.0 && birth_score >= params_.confirm_score) state_ = TrackState::Effective;
+}
+
 void TrackLifecycle::onMatch() {
   if (state_ == TrackState::Deleted) return;
   ++hits_;

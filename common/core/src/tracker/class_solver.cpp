@@ -5,11 +5,14 @@
 //   3. stage 2   leftover *effective* tracks x leftover detections,
 //                cost 1 - max_k cos(f_track_k, f_detection), gated; skipped when the frame has
 //                no embeddings (the paper's IoU-only mode) or stage 2 is disabled
-//   3b. recovery (optional, off by default) effective tracks still unmatched x low-score
-//                detections, on the stage-1 metric; low-score detections never start tracks
+//   3b. recovery (optional, off by default) effective tracks still unmatched (and tentative ones,
+//                with recovery.tentative) x low-score detections, on the stage-1 metric;
+//                low-score detections never start tracks
 //   4. lifecycle matched tracks update; unmatched tentative tracks are deleted (they had their
 //                one chance in stage 1); unmatched effective tracks count a miss and are deleted
 //                at out_patience; leftover detections scoring >= init_score start tentative tracks
+//                (effective ones from track.confirm_score up), at rest or, with
+//                motion.birth_velocity, moving as the group's established tracks do
 //
 // Before step 1, missing frame numbers since the last frame are stepped as empty frames
 // (bridgeGap): predict and a miss for every track, which is all an empty frame does.
@@ -61,6 +64,18 @@ constexpr int kMinRowsPerChunk = 32;
 constexpr int kMinCellsPerTask = 4096;
 // Per-track loops (a Kalman predict or update is about 0.1-0.3 us): chunks of at least this many.
 constexpr int kMinTracksPerChunk = 48;
+// motion.birth_velocity: the tracks whose velocity a birth takes (matched in the birth frame, at
+// least this many times: two matches give a velocity, the third confirms it), and how many of them
+// make a consensus.
+constexpr std::uint32_t kBirthVelocityHits = 3;
+constexpr std::size_t kBirthVelocityTracks = 2;
+
+// The median of `values` (reordered), which is not empty.
+double median(std::vector<double>& values) {
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
 
 }  // namespace
 
@@ -74,6 +89,7 @@ ClassSolver::ClassSolver(ClassGroup group, const TrackerConfig& config, Executor
       recovery_(config.recovery),
       min_score_(config.min_score),
       reupdate_(config.reupdate_after_misses),
+      birth_velocity_(config.birth_velocity),
       init_score_(config.init_score),
       limits_(config.limits),
       assignment_kind_(config.assignment.algorithm),
@@ -437,7 +453,8 @@ void ClassSolver::recoverWithLowScores(const Frame& frame) {
   stage_rows_.clear();
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     const Track& t = tracks_[i];
-    if (t.stage == MatchStage::None && t.lifecycle.isEffective()) stage_rows_.push_back(static_cast<int>(i));
+    if (t.stage == MatchStage::None && (t.lifecycle.isEffective() || recovery_.tentative))
+      stage_rows_.push_back(static_cast<int>(i));
   }
   if (stage_rows_.empty()) return;
   track_boxes_.clear();
@@ -501,6 +518,21 @@ void ClassSolver::finishFrame(const Frame& frame, const std::vector<int>& detect
                                [](const Track& t) { return t.lifecycle.isDeleted(); }),
                 tracks_.end());
 
+  double birth_vx = 0.0, birth_vy = 0.0;
+  if (birth_velocity_) {
+    birth_vx_.clear();
+    birth_vy_.clear();
+    for (const Track& t : tracks_) {
+      if (t.stage != MatchStage::None && t.lifecycle.hits() >= kBirthVelocityHits) {
+        birth_vx_.push_back(t.filter.vx());
+        birth_vy_.push_back(t.filter.vy());
+      }
+    }
+    if (birth_vx_.size() >= kBirthVelocityTracks) {
+      birth_vx = median(birth_vx_);
+      birth_vy = median(birth_vy_);
+    }
+  }
   for (std::size_t j = 0; j < detections.size(); ++j) {
     if (detection_taken_[j]) continue;
     const int index = detections[j];
@@ -508,9 +540,9 @@ void ClassSolver::finishFrame(const Frame& frame, const std::vector<int>& detect
     if (det.score < init_score_) continue;
     Track t;
     t.local_id = next_local_id_++;
-    t.filter = KalmanBoxFilter(det.box, motion_);
+    t.filter = KalmanBoxFilter(det.box, motion_, birth_vx, birth_vy);
     if (reupdate_) t.last_observed = t.filter;
-    t.lifecycle = TrackLifecycle(lifecycle_);
+    t.lifecycle = TrackLifecycle(lifecycle_, det.score);
     t.vote = ClassVote(group_.classes.size());
     t.vote.add(positionInGroup(det.class_id), det.score);
     t.last_detection = det.box;

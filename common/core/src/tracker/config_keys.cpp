@@ -174,6 +174,12 @@ std::vector<ConfigKey> makeTable() {
   t.push_back(numberKey(
       "track.init_score", kPerGroup, [](auto& c) -> auto& { return c.init_score; }, kNone, kNone,
       "A leftover detection must score at least this to start a track."));
+  t.push_back(numberKey(
+      "track.confirm_score", kPerGroup, [](auto& c) -> auto& { return c.lifecycle.confirm_score; }, atLeast(0), kNone,
+      "A track whose birth detection scores at least this is effective at once, and so reported from its first "
+      "frame; other births still wait `in_patience` matches. Online, the frames a confident track waits are "
+      "lost (only the offline backfill gives them back), while a doubtful one is still held back until it is "
+      "seen again. 0 turns it off (`in_patience: 0` confirms every birth)."));
 
   t.push_back(choiceKey<BoxMetric>(
       "stage1.metric", kPerGroup,
@@ -238,6 +244,11 @@ std::vector<ConfigKey> makeTable() {
   t.push_back(numberKey(
       "recovery.max_cost", kPerGroup, [](auto& c) -> auto& { return c.recovery.max_cost; }, above(0), atMost(2),
       "Gate on the stage-1 cost."));
+  t.push_back(boolKey(
+      "recovery.tentative", kPerGroup, [](auto& c) -> auto& { return c.recovery.tentative; },
+      "Also offer those detections to the tentative tracks that stage 1 left unmatched (a miss deletes a "
+      "tentative track), in the same assignment as the effective ones. A new object that is partly occluded "
+      "then still gets confirmed."));
 
   t.push_back(boolKey(
       "motion.reupdate_after_misses", kPerGroup, [](auto& c) -> auto& { return c.reupdate_after_misses; },
@@ -245,6 +256,12 @@ std::vector<ConfigKey> makeTable() {
       "filter goes back to its state at the last match and replays the k missed frames with boxes "
       "interpolated on a straight line to the new detection. The velocity therefore reflects the "
       "observed motion, not k frames of drift."));
+  t.push_back(boolKey(
+      "motion.birth_velocity", kPerGroup, [](auto& c) -> auto& { return c.birth_velocity; },
+      "A new track starts with the median centre velocity of the group's established tracks (matched at least 3 "
+      "times) that were matched in its birth frame, when there are at least 2 of them, instead of at rest. When "
+      "the camera turns every object moves the same way; a track born at rest is left behind, and its next "
+      "detection starts another track or is taken by a neighbour. Off, new tracks start at rest."));
   t.push_back(numberKey(
       "motion.std_position", kPerGroup, [](auto& c) -> auto& { return c.motion.std_position; }, atLeast(kMinNoise),
       atMost(kMaxNoise),

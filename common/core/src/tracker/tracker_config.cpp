@@ -54,6 +54,11 @@ void applyMode(TrackerConfig& config, TrackerMode mode) {
     case TrackerMode::Monolithic:
       config.monolithic_groups = true;
       config.assignment.algorithm = AssignmentKind::Hungarian;
+      // One problem with the top-level parameters: the configured groups are gone, and so are
+      // their parameters (monolithicDropsOverrides names them, for the tools to say so).
+      config.group_overrides.erase(std::remove_if(config.group_overrides.begin(), config.group_overrides.end(),
+                                                  [](const GroupOverrides& g) { return g.group != "all"; }),
+                                   config.group_overrides.end());
       break;
     case TrackerMode::IouOnly:
       config.stage2.enabled = false;
@@ -65,6 +70,14 @@ void applyMode(TrackerConfig& config, TrackerMode mode) {
       }
       break;
   }
+}
+
+std::vector<std::string> monolithicDropsOverrides(const TrackerConfig& config) {
+  std::vector<std::string> groups;
+  for (const GroupOverrides& g : config.group_overrides) {
+    if (g.group != "all" && !g.parameters.empty()) groups.push_back(g.group);
+  }
+  return groups;
 }
 
 TrackerMode parseTrackerMode(const std::string& name) {

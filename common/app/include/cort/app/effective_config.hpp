@@ -8,7 +8,8 @@
 //   3. -t threads, -g groups (per-class, all, or a spec list)
 //   4. the mode: -m, else the configuration's `mode` key
 //   5. checks: -g conflicts with the monolithic mode (one group of every class) unless it is
-//      `all`; validate() for every mode
+//      `all`; validate() for every mode. The monolithic mode leaves the configured groups'
+//      parameters out (applyMode), which `notes` says.
 // Errors: a missing or malformed file or preset is config::ConfigError (exit 1); a --set that does
 // not apply, a bad -g or -m, or the conflict are UsageError (exit 2); validation failures are
 // std::invalid_argument (exit 1).
@@ -30,6 +31,10 @@ namespace cort::app {
 // processes that read no input files: cort-tracker, cort-record, cort-solver).
 std::string defaultPreset(InputFormat input = InputFormat::Auto);
 
+// What a tool says when the monolithic mode leaves out the parameters `config` gives class groups
+// (applyMode), or "" when it gives none.
+std::string monolithicNote(const TrackerConfig& config);
+
 struct EffectiveConfig {
   config::CortConfig config;       // steps 1-3; `mode` is modes.front()
   std::vector<TrackerMode> modes;  // one, or several when the tool compares modes (cort-track)
@@ -37,6 +42,9 @@ struct EffectiveConfig {
   std::string source;              // "preset kitti" or the file's path
   std::string origin;              // where it was chosen: "-c", "$CORT_CONFIG", the directory's file; empty: none
   bool default_config = false;     // none given (config_search.hpp): `source` is defaultPreset()
+  // What the tool should say before it runs (one line each): per-group parameters a monolithic
+  // mode does not use.
+  std::vector<std::string> notes;
 
   // config.tracker with `mode` applied (already validated).
   TrackerConfig tracker(TrackerMode mode) const;

@@ -25,7 +25,8 @@ class KalmanBoxFilter {
   using Covariance = Eigen::Matrix<double, 8, 8>;
 
   KalmanBoxFilter() = default;
-  KalmanBoxFilter(const Box& initial, const MotionNoise& noise);
+  // At `initial`, its centre moving at (vx, vy) pixels per frame, its size still.
+  KalmanBoxFilter(const Box& initial, const MotionNoise& noise, double vx = 0.0, double vy = 0.0);
   // A filter at a given state and covariance (a restored snapshot).
   KalmanBoxFilter(const State& state, const Covariance& covariance, const MotionNoise& noise)
       : noise_(noise), x_(state), p_(covariance) {}

@@ -7,7 +7,9 @@
 //            Deleted                                           Deleted
 //
 // in_counter counts the matches after the birth detection, so in_patience = 0 makes a track
-// effective at birth and in_patience = 2 confirms it on its third consecutive detection. An
+// effective at birth and in_patience = 2 confirms it on its third consecutive detection. A birth
+// detection scoring at least confirm_score (when it is > 0) also makes its track effective at
+// birth: a confident detection needs no confirmation, a doubtful one still waits in_patience. An
 // effective track dead-reckons on the Kalman prediction through misses 1 .. out_patience - 1 and
 // is deleted at miss number out_patience (the paper's "out_counter reaches out_patience").
 
@@ -20,12 +22,15 @@ namespace cort {
 struct LifecycleParams {
   int in_patience = 2;
   int out_patience = 30;
+  double confirm_score = 0.0;  // 0 = off
 };
 
 class TrackLifecycle {
  public:
   TrackLifecycle() : TrackLifecycle(LifecycleParams{}) {}
   explicit TrackLifecycle(const LifecycleParams& params);
+  // A track born from a detection of this score (confirm_score applies).
+  TrackLifecycle(const LifecycleParams& params, double birth_score);
   // A lifecycle at given counters (a restored snapshot).
   TrackLifecycle(const LifecycleParams& params, TrackState state, std::uint32_t in_counter, std::uint32_t age,
                  std::uint32_t hits, std::uint32_t misses)

@@ -123,6 +123,7 @@ class ClassSolver final : public GroupSolver {
   RecoveryParams recovery_;
   double min_score_;
   bool reupdate_;
+  bool birth_velocity_;
   double init_score_;
   FrameLimits limits_;
   AssignmentKind assignment_kind_;
@@ -141,6 +142,7 @@ class ClassSolver final : public GroupSolver {
   // Per-frame scratch, kept to avoid allocating on the hot path.
   CostMatrix cost_;
   std::vector<Box> track_boxes_, detection_boxes_;  // stage-1 rows and columns
+  std::vector<double> birth_vx_, birth_vy_;         // motion.birth_velocity's samples
   std::vector<int> open_tracks_;      // track positions still unmatched
   std::vector<int> open_detections_;  // positions in `detections` still unmatched
   std::vector<int> appearance_cols_;  // positions in open_detections_ whose embedding is there

@@ -57,6 +57,9 @@ struct RecoveryParams {
   bool enabled = false;
   double min_score = 0.1;
   double max_cost = 0.5;  // on the stage-1 metric: 1 - CIoU < 0.5
+  // Also offer them to the tentative tracks stage 1 left unmatched (which a miss would delete), in
+  // the same assignment, so a partly occluded new object can still be confirmed.
+  bool tentative = false;
 };
 
 struct AssignmentParams {
@@ -130,6 +133,12 @@ struct TrackerConfig {
   // the missed frames with observations interpolated between the last detection and this one,
   // so the velocity is not left corrupted by a long stretch of dead reckoning.
   bool reupdate_after_misses = false;
+  // A new track starts with the median centre velocity of the group's established tracks (at
+  // least 3 matches) matched in its birth frame, when there are at least 2 of them, instead of
+  // at rest (ClassSolver). When the camera turns, every object moves
+  // the same way at once; a track born at rest is left behind, and its next detection starts
+  // another track (or is taken by a neighbour).
+  bool birth_velocity = false;
   AssignmentParams assignment;
   OutputParams output;
   OfflineParams offline;
@@ -137,9 +146,12 @@ struct TrackerConfig {
 };
 
 // Applies a mode on top of a configuration: Monolithic forces one group and the Hungarian
-// algorithm, IouOnly disables stage 2 (in every group: it drops stage2.enabled overrides), Cort
-// changes nothing.
+// algorithm, and keeps only group "all"'s parameters (the baseline solves one problem with the
+// top-level parameters, so a preset's per-group parameters do not apply there); IouOnly disables
+// stage 2 (in every group: it drops stage2.enabled overrides); Cort changes nothing.
 void applyMode(TrackerConfig& config, TrackerMode mode);
+// The groups whose parameters applyMode(Monolithic) drops from `config`, in order.
+std::vector<std::string> monolithicDropsOverrides(const TrackerConfig& config);
 TrackerMode parseTrackerMode(const std::string& name);  // "cort" | "monolithic" | "iou-only"
 const char* toString(TrackerMode mode);
 
