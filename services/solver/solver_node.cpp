@@ -307,8 +307,9 @@ void SolverNode::solve(const msg::GroupFrame& message, const dds::WriterId& trac
   ++summary_.batches;
   publish();
   held.since_state += static_cast<std::uint32_t>(message.frames().size());
-  const auto now = std::chrono::steady_clock::now();
-  if (states_ && held.since_state >= options_.state_period && now - held.last_state >= kMinStateInterval) {
+  if (!states_ || held.since_state < options_.state_period) return;
+  const auto now = std::chrono::steady_clock::now();  // (read only when a state is due)
+  if (now - held.last_state >= kMinStateInterval) {
     // After the answer, so that it costs the tracker's wait nothing.
     held.since_state = 0;
     held.last_state = now;

@@ -165,8 +165,11 @@ void GroupLink::takeStates() {
       const auto box = mailboxes_.find(stream);
       ours = box != mailboxes_.end() && box->second.run == m->run();
     }
+    if (!ours) {
+      ++refused_states_;
+      continue;
+    }
     try {
-      if (!ours) throw std::invalid_argument("another group, configuration, stream or run");
       dds::validate(*m);
     } catch (const std::invalid_argument&) {
       ++refused_states_;

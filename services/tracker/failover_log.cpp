@@ -38,13 +38,13 @@ void FailoverLog::onFailover(std::int64_t frame, const std::string& reason) {
 }
 
 void FailoverLog::onHandBack(std::int64_t frame) {
-  const auto n = ++stats_.handbacks;
-  if (recovery_ == Recovery::On) return;  // onStateHandedBack prints the line
-  stats_.print("cort-tracker: hand-back #" + std::to_string(n) + ": " + where(frame) +
-               ": a remote solver is back; it solves the group from this frame (tracks restart empty)");
+  ++stats_.handbacks;
+  if (recovery_ == Recovery::Off) printHandBack(frame, false);  // else onStateHandedBack prints it
 }
 
-void FailoverLog::onStateHandedBack(std::int64_t frame, bool carried) {
+void FailoverLog::onStateHandedBack(std::int64_t frame, bool carried) { printHandBack(frame, carried); }
+
+void FailoverLog::printHandBack(std::int64_t frame, bool carried) {
   stats_.print("cort-tracker: hand-back #" + std::to_string(stats_.handbacks.load()) + ": " + where(frame) +
                ": a remote solver is back; it solves the group from this frame" +
                (carried ? " and goes on with its tracks" : " (tracks restart empty)"));

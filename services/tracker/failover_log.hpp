@@ -35,7 +35,8 @@ struct RemoteStats {
   // Failovers after which the group's tracks and ids went on: from the solver's state, or with
   // no live track to lose.
   std::atomic<std::uint64_t> state_recoveries{0};
-  std::atomic<std::uint64_t> state_losses{0};      // failovers with state recovery on that could not
+  // Failovers with state recovery on that could not carry the tracks over (they restarted empty).
+  std::atomic<std::uint64_t> state_losses{0};
   // The most frames in flight after a failed one at a failover (pipelining; solved locally).
   std::atomic<std::uint64_t> failover_in_flight{0};
   // The most frames of one stream in flight to its remote groups at once (TrackerNode).
@@ -59,6 +60,7 @@ class FailoverLog final : public FailoverObserver {
 
  private:
   std::string where(std::int64_t frame) const;  // "group G, stream 'S', frame F"
+  void printHandBack(std::int64_t frame, bool carried);  // the hand-back line
 
   RemoteStats& stats_;
   std::string group_, stream_;

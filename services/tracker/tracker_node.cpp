@@ -85,15 +85,12 @@ TrackerNode::TrackerNode(TrackerNodeOptions options)
         dds::embeddingRequestsQos().withMaxStreams(static_cast<std::int32_t>(2 * options_.limits.max_streams)));
   // Writers first: a subscriber that matched cort/tracks before the first detection arrives
   // gets every frame.
-  tracks_ = std::make_unique<TracksWriter>(
-      participant_, dds::topic::kTracks,
+  // (cort/tracks/refined: the same QoS.)
+  const auto tracks_qos =
       dds::tracksQos(options_.lossless ? dds::SlowReader::BlocksWriter : dds::SlowReader::LosesOldest)
-          .withMaxStreams(writerStreams()));
-  if (options_.fixed_lag)
-    refined_ = std::make_unique<TracksWriter>(
-        participant_, dds::topic::kRefinedTracks,
-        dds::tracksQos(options_.lossless ? dds::SlowReader::BlocksWriter : dds::SlowReader::LosesOldest)
-            .withMaxStreams(writerStreams()));
+          .withMaxStreams(writerStreams());
+  tracks_ = std::make_unique<TracksWriter>(participant_, dds::topic::kTracks, tracks_qos);
+  if (options_.fixed_lag) refined_ = std::make_unique<TracksWriter>(participant_, dds::topic::kRefinedTracks, tracks_qos);
   status_ = std::make_unique<StatusWriter>(participant_, dds::topic::kSolverStatus, dds::solverStatusQos());
   health_ = std::make_unique<dds::HealthPublisher>(participant_, "cort-tracker", options_.health_period_s);
   publishConfiguration();
@@ -501,7 +498,7 @@ void TrackerNode::fill(FrameJob& job, const FrameResult& result) {
   job.stream->last_tracked = job.number;
   job.refined.clear();
   if (StreamState& s = *job.stream; s.refiner) {
-    s.lagged.push_back({result.frame, job.number, job.stamp_ns});
+    s.lagged.push_back({job.number, job.stamp_ns});
     toRefinedMessages(s, joined.stream, s.refiner->add(result), job.refined);
   }
 }

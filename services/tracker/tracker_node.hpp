@@ -285,11 +285,11 @@ class TrackerNode {
     bool class_table_reported = false;  // its mismatch was logged (once per stream)
     Clock::time_point last_input;       // its last message (idle expiry)
     std::int64_t last_stamp_ns = 0;     // its last DetectionFrame's stamp
-    // --fixed-lag: the run's refiner, and the frames in it not refined yet: their number on the
-    // tracking clock, their DetectionFrame number and stamp.
+    // --fixed-lag: the run's refiner, and the frames in it not refined yet: their DetectionFrame
+    // number and stamp (the refiner gives back their tracking-clock number).
     std::unique_ptr<FixedLagRefiner> refiner;
     struct Lagged {
-      std::int64_t clock = 0, number = 0, stamp_ns = 0;
+      std::int64_t number = 0, stamp_ns = 0;
     };
     std::deque<Lagged> lagged;
   };

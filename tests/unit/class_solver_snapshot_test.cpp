@@ -10,20 +10,21 @@
 
 #include <gtest/gtest.h>
 
-#include "cort/synth/synthetic_scene.hpp"
 #include "cort/tracker/class_solver.hpp"
 #include "unit/track_report_checks.hpp"
+#include "unit/voting_scene.hpp"
 
 namespace cort {
 namespace {
 
+using testing::everyDetection;
 using testing::expectSameReports;
 
-const std::vector<std::string> kClasses = {"Car", "Van", "Pedestrian", "Cyclist"};
+const ClassGroup& kAll = testing::kVotingGroup;
 
 TrackerConfig config(bool reupdate) {
   TrackerConfig c;
-  c.classes = kClasses;
+  c.classes = testing::kVotingClasses;
   c.lifecycle = {/*in_patience=*/1, /*out_patience=*/8};
   c.reupdate_after_misses = reupdate;
   c.output.dead_reckoned = true;
@@ -31,25 +32,7 @@ TrackerConfig config(bool reupdate) {
   return c;
 }
 
-synth::Scene scene() {
-  synth::SceneSpec spec;
-  spec.objects_per_class = {6, 2, 5, 3};
-  spec.frames = 120;
-  spec.flicker_rate = 0.05;
-  spec.flicker_to = {1, 0, -1, -1};  // Car <-> Van: the votes matter
-  spec.embedding_dim = 8;
-  spec.seed = 7;
-  return synth::generateScene(spec, ClassNames(kClasses));
-}
-
-// Every class in one group (a vote per track), every detection of the frame.
-const ClassGroup kAll{"all", {0, 1, 2, 3}};
-
-std::vector<int> everyDetection(const Frame& f) {
-  std::vector<int> all(f.detections.size());
-  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-  return all;
-}
+synth::Scene scene() { return testing::votingScene(120); }
 
 void expectSameSnapshot(const GroupSnapshot& a, const GroupSnapshot& b) {
   EXPECT_EQ(a.next_local_id, b.next_local_id);

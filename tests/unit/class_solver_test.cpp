@@ -27,31 +27,20 @@ struct Scenario {
     config.classes = {"car"};
     config.lifecycle = {/*in_patience=*/2, /*out_patience=*/5};
     config.stage2.history = 3;
-    solver = std::make_unique<ClassSolver>(ClassGroup{"car", {0}}, config);
+    rebuild();
   }
 
   void rebuild() { solver = std::make_unique<ClassSolver>(ClassGroup{"car", {0}}, config); }
 
-  // One frame of boxes with their scores.
-  std::vector<TrackReport> stepScored(const std::vector<std::pair<Box, float>>& boxes) {
+  // One frame of boxes with their scores, with an embedding per box when `features` is not empty.
+  std::vector<TrackReport> stepScored(const std::vector<std::pair<Box, float>>& boxes,
+                                      const std::vector<std::vector<float>>& features = {}) {
     Frame f;
     f.number = frame++;
     std::vector<int> indices;
     for (const auto& [b, score] : boxes) {
       indices.push_back(static_cast<int>(f.detections.size()));
       f.detections.push_back({0, score, b});
-    }
-    return solver->step(f, indices);
-  }
-
-  // One frame: boxes, with an embedding per box when `features` is not empty.
-  std::vector<TrackReport> step(const std::vector<Box>& boxes, const std::vector<std::vector<float>>& features = {}) {
-    Frame f;
-    f.number = frame++;
-    std::vector<int> indices;
-    for (const Box& b : boxes) {
-      indices.push_back(static_cast<int>(f.detections.size()));
-      f.detections.push_back({0, 0.9f, b});
     }
     if (!features.empty()) {
       f.embeddings.resize(static_cast<Eigen::Index>(features.size()), kDim);
@@ -60,6 +49,13 @@ struct Scenario {
       }
     }
     return solver->step(f, indices);
+  }
+
+  // One frame: boxes scoring 0.9, with an embedding per box when `features` is not empty.
+  std::vector<TrackReport> step(const std::vector<Box>& boxes, const std::vector<std::vector<float>>& features = {}) {
+    std::vector<std::pair<Box, float>> scored;
+    for (const Box& b : boxes) scored.emplace_back(b, 0.9f);
+    return stepScored(scored, features);
   }
 };
 
@@ -311,7 +307,9 @@ TEST(ClassSolverScenario, BirthVelocityKeepsANewTrackOfAPanningSceneOnItsObject)
       if (f >= 9) boxes.push_back({Box::fromXywh(pan, 300, 80, 40), 0.9f});
       const auto r = s.stepScored(boxes);
       for (const TrackReport& t : r) {
-        if (f < 9) EXPECT_LE(t.id, 3u) << "frame " << f << ": the panning cars keep their tracks";
+        if (f < 9) {
+          EXPECT_LE(t.id, 3u) << "frame " << f << ": the panning cars keep their tracks";
+        }
         if (f >= 9 && t.detection_index == 3) newcomer.push_back(t.id);
       }
     }

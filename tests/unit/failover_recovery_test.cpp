@@ -14,16 +14,18 @@
 
 #include <gtest/gtest.h>
 
-#include "cort/synth/synthetic_scene.hpp"
 #include "cort/tracker/class_solver.hpp"
 #include "cort/tracker/failover_solver.hpp"
 #include "cort/tracker/tracker.hpp"
 #include "unit/track_report_checks.hpp"
+#include "unit/voting_scene.hpp"
 
 namespace cort {
 namespace {
 
+using testing::everyDetection;
 using testing::expectSameReports;
+using testing::votingScene;
 
 struct RemoteScript {
   std::set<std::int64_t> fail_step;    // step() of these frames throws
@@ -138,35 +140,18 @@ struct EventLog final : FailoverObserver {
   std::vector<std::string>& events;
 };
 
-const std::vector<std::string> kClasses = {"Car", "Van", "Pedestrian", "Cyclist"};
-
 TrackerConfig config() {
   TrackerConfig c;
-  c.classes = kClasses;
+  c.classes = testing::kVotingClasses;
   c.lifecycle = {/*in_patience=*/1, /*out_patience=*/8};
   c.output.dead_reckoned = true;
   c.stage2.history = 4;
   return c;
 }
 
-synth::Scene scene(int frames, std::uint32_t seed = 7) {
-  synth::SceneSpec spec;
-  spec.objects_per_class = {6, 2, 5, 3};
-  spec.frames = frames;
-  spec.flicker_rate = 0.05;
-  spec.flicker_to = {1, 0, -1, -1};
-  spec.embedding_dim = 8;
-  spec.seed = seed;
-  return synth::generateScene(spec, ClassNames(kClasses));
-}
+synth::Scene scene(int frames, std::uint32_t seed = 7) { return votingScene(frames, seed); }
 
-const ClassGroup kAll{"all", {0, 1, 2, 3}};
-
-std::vector<int> everyDetection(const Frame& f) {
-  std::vector<int> all(f.detections.size());
-  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-  return all;
-}
+const ClassGroup& kAll = testing::kVotingGroup;
 
 struct Harness {
   RemoteScript script;

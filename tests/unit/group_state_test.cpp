@@ -14,8 +14,8 @@
 
 #include "cort/dds/convert.hpp"
 #include "cort/dds/group_state.hpp"
-#include "cort/synth/synthetic_scene.hpp"
 #include "cort/tracker/class_solver.hpp"
+#include "unit/voting_scene.hpp"
 
 namespace cort {
 namespace {
@@ -29,12 +29,11 @@ std::string errorOf(const std::function<void()>& f) {
   return "(no error)";
 }
 
-const std::vector<std::string> kClasses = {"Car", "Van", "Pedestrian", "Cyclist"};
-const ClassGroup kAll{"all", {0, 1, 2, 3}};
+const ClassGroup& kAll = testing::kVotingGroup;
 
 TrackerConfig config() {
   TrackerConfig c;
-  c.classes = kClasses;
+  c.classes = testing::kVotingClasses;
   c.lifecycle = {1, 8};
   c.stage2.history = 30;
   return c;
@@ -43,20 +42,9 @@ TrackerConfig config() {
 // A solver 40 frames into a scene with embeddings and class flicker: votes, full and partly
 // filled appearance rings, tentative and effective tracks.
 ClassSolver busySolver() {
-  synth::SceneSpec spec;
-  spec.objects_per_class = {5, 2, 4, 2};
-  spec.frames = 40;
-  spec.flicker_rate = 0.05;
-  spec.flicker_to = {1, 0, -1, -1};
-  spec.embedding_dim = 6;
-  spec.seed = 3;
-  const auto scene = synth::generateScene(spec, ClassNames(kClasses));
+  const auto scene = testing::votingScene(40, /*seed=*/3, {5, 2, 4, 2}, /*embedding_dim=*/6);
   ClassSolver solver(kAll, config());
-  for (const Frame& f : scene.detections.frames) {
-    std::vector<int> all(f.detections.size());
-    for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-    solver.step(f, all);
-  }
+  for (const Frame& f : scene.detections.frames) solver.step(f, testing::everyDetection(f));
   return solver;
 }
 

@@ -8,6 +8,7 @@
 #include "cort/dds/message_keys.hpp"
 #include "cort/dds/qos.hpp"
 #include "cort/geometry/box_check.hpp"
+#include "message_fields.hpp"
 
 namespace cort::dds {
 
@@ -25,10 +26,6 @@ const char* nonFinite(double value) {
   return nullptr;
 }
 
-// The field name of array element i ("detections[3]"), built only when there is an error to
-// report: validation runs on every incoming frame.
-std::string element(const char* array, std::size_t i) { return std::string(array) + "[" + std::to_string(i) + "]"; }
-
 // The core's box rule (box_check.hpp), so a box is refused here exactly as Tracker::step would
 // refuse it, but with the topic, frame and field. Detections get the whole rule; tracks are the
 // tracker's own predictions, which may leave the coordinate bound: they must only be finite.
@@ -44,12 +41,6 @@ void checkDetectionBox(const msg::BoundingBox& box, const std::string& prefix, s
 
 void checkTrackBox(const msg::BoundingBox& box, const std::string& prefix, std::size_t i) {
   checkBox(box, prefix, "tracks", i, std::numeric_limits<double>::max());
-}
-
-void checkSize(const std::string& prefix, const char* array, std::size_t size, std::size_t limit) {
-  if (size > limit)
-    throw std::invalid_argument(prefix + array + " has " + std::to_string(size) + " elements, more than the limit of " +
-                                std::to_string(limit));
 }
 
 // The key of every stream-scoped message.
@@ -94,17 +85,6 @@ void checkTrackElements(const std::string& prefix, const std::vector<msg::Track>
                                   " is not a MatchStage");
   }
 }
-
-msg::BoundingBox toBoxMessage(const Box& box) {
-  msg::BoundingBox m;
-  m.x1(box.x1);
-  m.y1(box.y1);
-  m.x2(box.x2);
-  m.y2(box.y2);
-  return m;
-}
-
-Box toBox(const msg::BoundingBox& m) { return {m.x1(), m.y1(), m.x2(), m.y2()}; }
 
 }  // namespace
 

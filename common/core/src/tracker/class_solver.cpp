@@ -70,7 +70,8 @@ constexpr int kMinTracksPerChunk = 48;
 constexpr std::uint32_t kBirthVelocityHits = 3;
 constexpr std::size_t kBirthVelocityTracks = 2;
 
-// The median of `values` (reordered), which is not empty.
+// The median of `values` (reordered), which is not empty: for an even count the upper of the two
+// middle values.
 double median(std::vector<double>& values) {
   const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
   std::nth_element(values.begin(), middle, values.end());
@@ -518,26 +519,30 @@ void ClassSolver::finishFrame(const Frame& frame, const std::vector<int>& detect
                                [](const Track& t) { return t.lifecycle.isDeleted(); }),
                 tracks_.end());
 
+  // motion.birth_velocity, worked out at the frame's first birth (most frames have none). Births
+  // are appended after the tracks it reads, and have no matches yet, so it is the same for all.
   double birth_vx = 0.0, birth_vy = 0.0;
-  if (birth_velocity_) {
-    birth_vx_.clear();
-    birth_vy_.clear();
-    for (const Track& t : tracks_) {
-      if (t.stage != MatchStage::None && t.lifecycle.hits() >= kBirthVelocityHits) {
-        birth_vx_.push_back(t.filter.vx());
-        birth_vy_.push_back(t.filter.vy());
-      }
-    }
-    if (birth_vx_.size() >= kBirthVelocityTracks) {
-      birth_vx = median(birth_vx_);
-      birth_vy = median(birth_vy_);
-    }
-  }
+  bool birth_velocity_known = !birth_velocity_;
   for (std::size_t j = 0; j < detections.size(); ++j) {
     if (detection_taken_[j]) continue;
     const int index = detections[j];
     const Detection& det = frame.detections[static_cast<std::size_t>(index)];
     if (det.score < init_score_) continue;
+    if (!birth_velocity_known) {
+      birth_velocity_known = true;
+      birth_vx_.clear();
+      birth_vy_.clear();
+      for (const Track& t : tracks_) {
+        if (t.stage != MatchStage::None && t.lifecycle.hits() >= kBirthVelocityHits) {
+          birth_vx_.push_back(t.filter.vx());
+          birth_vy_.push_back(t.filter.vy());
+        }
+      }
+      if (birth_vx_.size() >= kBirthVelocityTracks) {
+        birth_vx = median(birth_vx_);
+        birth_vy = median(birth_vy_);
+      }
+    }
     Track t;
     t.local_id = next_local_id_++;
     t.filter = KalmanBoxFilter(det.box, motion_, birth_vx, birth_vy);

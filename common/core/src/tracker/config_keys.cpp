@@ -258,8 +258,8 @@ std::vector<ConfigKey> makeTable() {
       "observed motion, not k frames of drift."));
   t.push_back(boolKey(
       "motion.birth_velocity", kPerGroup, [](auto& c) -> auto& { return c.birth_velocity; },
-      "A new track starts with the median centre velocity of the group's established tracks (matched at least 3 "
-      "times) that were matched in its birth frame, when there are at least 2 of them, instead of at rest. When "
+      "A new track starts with the median centre velocity (the upper one for an even count) of the group's "
+      "established tracks (matched at least 3 times) that were matched in its birth frame, when there are at least 2 of them, instead of at rest. When "
       "the camera turns every object moves the same way; a track born at rest is left behind, and its next "
       "detection starts another track or is taken by a neighbour. Off, new tracks start at rest."));
   t.push_back(numberKey(

@@ -9,9 +9,10 @@ namespace cort {
 
 namespace {
 
-// Whether the replayed solver reports what the remote answered for the same frame: the same
-// tracks in the same states and boxes (detection indices differ: the remote's are frame-level).
-// A state from another solver (a diverged peer) would not.
+// The first difference between what the replayed solver reports and what the remote answered
+// for the same frame, empty when none: the same tracks in the same states and boxes are expected
+// (detection indices differ: the remote's are frame-level). A state from another solver (a
+// diverged peer) would differ.
 std::string firstDifference(const std::vector<TrackReport>& replayed, const std::vector<TrackReport>& answered) {
   if (replayed.size() != answered.size())
     return std::to_string(replayed.size()) + " tracks, the remote answered " + std::to_string(answered.size());
@@ -19,7 +20,7 @@ std::string firstDifference(const std::vector<TrackReport>& replayed, const std:
     const TrackReport& a = replayed[i];
     const TrackReport& b = answered[i];
     if (a.id != b.id || a.state != b.state || a.hits != b.hits || a.misses != b.misses || a.class_id != b.class_id ||
-        !(a.box.x1 == b.box.x1 && a.box.y1 == b.box.y1 && a.box.x2 == b.box.x2 && a.box.y2 == b.box.y2))
+        a.box != b.box)
       return "track " + std::to_string(a.id) + " differs from the remote's track " + std::to_string(b.id);
   }
   return {};
@@ -54,30 +55,44 @@ void FailoverSolver::retireBackend() {
   last_ = nullptr;
 }
 
+void FailoverSolver::letGoOfOldestKept() {
+  spare_.push_back(std::move(kept_.front()));
+  kept_.pop_front();
+}
+
 void FailoverSolver::keep(const Frame& frame, const std::vector<int>& detections) {
-  Frame& k = kept_.emplace_back();
+  // Into a frame let go of earlier when there is one: its vectors keep their capacity, so a
+  // group in steady state allocates nothing here.
+  Frame k;
+  if (!spare_.empty()) {
+    k = std::move(spare_.back());
+    spare_.pop_back();
+  }
   k.number = frame.number;
-  k.detections.reserve(detections.size());
+  k.detections.clear();
   for (int d : detections) k.detections.push_back(frame.detections[static_cast<std::size_t>(d)]);
+  k.embedded.clear();
   if (frame.hasEmbeddings()) {
     k.embeddings.resize(static_cast<Eigen::Index>(detections.size()), frame.embeddings.cols());
     for (std::size_t i = 0; i < detections.size(); ++i)
       k.embeddings.row(static_cast<Eigen::Index>(i)) = frame.embeddings.row(detections[i]);
     if (!frame.embedded.empty()) {
-      k.embedded.reserve(detections.size());
       for (int d : detections) k.embedded.push_back(frame.embedded[static_cast<std::size_t>(d)]);
     }
+  } else {
+    k.embeddings.resize(0, 0);
   }
+  kept_.push_back(std::move(k));
   if (kept_.size() > kMaxReplayFrames) {
     kept_after_ = kept_.front().number;
-    kept_.pop_front();
+    letGoOfOldestKept();
   }
   // The newest state the remote published for a frame it answered: what came before is covered.
   const std::optional<std::int64_t> covered = remote_->stateFrameAtMost(frame.number);
   if (!covered || (kept_after_ && *covered <= *kept_after_)) return;
   if (handed_ && *covered <= handed_->last_frame) return;  // (an older solver's)
   handed_.reset();
-  while (!kept_.empty() && kept_.front().number <= *covered) kept_.pop_front();
+  while (!kept_.empty() && kept_.front().number <= *covered) letGoOfOldestKept();
   kept_after_ = *covered;
 }
 
@@ -145,10 +160,9 @@ void FailoverSolver::failover(const Frame& frame, const std::string& reason) {
     local_ = std::move(recovered);
     return;
   }
-  bool live = false;
-  if (last_ != nullptr)
-    for (const TrackReport& r : *last_) live = live || r.state != TrackState::Deleted;
+  const std::size_t ended_before = ended_.size();  // (a hand-back in this step may have ended some)
   retireBackend();
+  const bool live = ended_.size() > ended_before;
   local_ = make_local_();
   if (!local_) throw std::logic_error("FailoverSolver: the local solver factory returned null");
   if (!observer_ || recovery_ == Recovery::Off) return;

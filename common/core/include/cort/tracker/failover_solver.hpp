@@ -136,6 +136,8 @@ class FailoverSolver final : public GroupSolver {
     const std::vector<int>* deferred_detections = nullptr;
   };
 
+  // kept_'s oldest frame goes to spare_.
+  void letGoOfOldestKept();
   GroupSolver& backend() const;
   // The current backend's live tracks end: appended to ended_ as Deleted.
   void retireBackend();
@@ -166,6 +168,8 @@ class FailoverSolver final : public GroupSolver {
   // Recovery::On: the frames the remote answered since the state a failover would start from,
   // in order; and the state the remote was handed back (until it publishes a newer one).
   std::deque<Frame> kept_;
+  // Kept frames let go of, reused by keep() (so at most kMaxReplayFrames + 1 frames in all).
+  std::vector<Frame> spare_;
   std::optional<GroupSnapshot> handed_;
   // kept_ holds every frame the remote answered after this one (none: since the group started).
   std::optional<std::int64_t> kept_after_;

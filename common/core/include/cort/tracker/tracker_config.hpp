@@ -133,9 +133,9 @@ struct TrackerConfig {
   // the missed frames with observations interpolated between the last detection and this one,
   // so the velocity is not left corrupted by a long stretch of dead reckoning.
   bool reupdate_after_misses = false;
-  // A new track starts with the median centre velocity of the group's established tracks (at
-  // least 3 matches) matched in its birth frame, when there are at least 2 of them, instead of
-  // at rest (ClassSolver). When the camera turns, every object moves
+  // A new track starts with the median (the upper one for an even count) centre velocity of the
+  // group's established tracks (at least 3 matches) matched in its birth frame, when there are at
+  // least 2 of them, instead of at rest (ClassSolver). When the camera turns, every object moves
   // the same way at once; a track born at rest is left behind, and its next detection starts
   // another track (or is taken by a neighbour).
   bool birth_velocity = false;
