@@ -70,8 +70,10 @@ an instance only then); samples DDS dropped because that table was full are coun
 
 Embeddings: with --embeddings a frame waits at most --join-wait-ms for its Embeddings message
 (same stream and frame); a frame whose embeddings are late or missing is tracked IoU-only
-(stage 2 skipped, TrackFrame.iou_only true) and counted. Without --embeddings every frame is
-tracked IoU-only as soon as it arrives.
+(stage 2 skipped, TrackFrame.iou_only true) and counted. A stream's embeddings come in frame
+order, so a frame whose embeddings are overtaken by a later frame's goes at once (skipped). While
+a stream has 64 frames waiting, detections stay queued (back-pressure on a publisher that
+outruns its re-ID). Without --embeddings every frame is tracked IoU-only as soon as it arrives.
 
 Lazy re-ID (--embeddings with the configuration's reid.mode: lazy, e.g. --set reid.mode=lazy):
 per frame the tracker runs stage 1, publishes an EmbeddingRequest on cort/embedding_requests

@@ -39,6 +39,7 @@ void StreamJoiner::addEmbeddings(const std::string& stream, std::int64_t frame, 
     while (s.behind.size() > kMaxBehind) s.behind.pop_front();
     return;
   }
+  s.newest_embeddings = std::max(s.newest_embeddings, frame);
   for (Pending& p : s.frames) {
     if (p.frame.number != frame) continue;
     if (static_cast<std::size_t>(embeddings.rows()) != p.frame.detections.size()) {
@@ -65,13 +66,14 @@ std::vector<JoinedFrame> StreamJoiner::release(Clock::time_point now) {
     while (!s.frames.empty()) {
       Pending& p = s.frames.front();
       const bool ready = !expect_embeddings_ || p.has_embeddings;
+      const bool skipped = s.newest_embeddings > p.frame.number;
       const bool timed_out = now >= p.deadline;
       const bool overflow = s.frames.size() > max_pending_;
-      if (!ready && !timed_out && !overflow) break;
+      if (!ready && !skipped && !timed_out && !overflow) break;
       JoinedFrame j{name, std::move(p.frame), expect_embeddings_ && !p.has_embeddings};
       if (j.iou_only) {
         j.frame.embeddings.resize(0, 0);
-        ++(timed_out ? stats_.late : stats_.overflow);
+        ++(skipped ? stats_.skipped : timed_out ? stats_.late : stats_.overflow);
       } else if (expect_embeddings_) {
         ++stats_.joined;
       }
@@ -122,11 +124,18 @@ std::vector<JoinedFrame> StreamJoiner::endStream(const std::string& stream, bool
     }
   }
   if (!next.early.empty()) {
+    next.newest_embeddings = next.early.rbegin()->first;
     s = std::move(next);
   } else {
     streams_.erase(it);
   }
   return out;
+}
+
+bool StreamJoiner::full() const {
+  if (!expect_embeddings_) return false;  // frames leave at the next release, whatever comes
+  return std::any_of(streams_.begin(), streams_.end(),
+                     [&](const auto& named) { return named.second.frames.size() >= max_pending_; });
 }
 
 StreamJoiner::Clock::time_point StreamJoiner::nextDeadline() const {

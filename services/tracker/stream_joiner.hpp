@@ -7,11 +7,20 @@
 // and the event is counted. Embeddings that arrive after their frame was released are counted and
 // dropped. Everything is bounded: at most `max_pending` frames wait per stream.
 //
+// Embeddings of a stream come in frame order (one re-ID writer per stream, RELIABLE or not,
+// keeps its order): once a later frame's embeddings are here, a waiting frame's will not come
+// (the re-ID skipped the frame, or its message was lost), and the frame is released IoU-only at
+// once instead of at its deadline (counted as skipped).
+//
 // A stream's run can end (an end-of-stream message, or a frame number going back: the
 // publisher restarted): endStream() hands out the frames still waiting and forgets the stream.
 // A restarted publisher's first embeddings can arrive before the detections that show the
 // restart, and then look stale (their frame number was released already): the last few such
 // embeddings are kept, and endStream(..., restarting = true) offers them to the new run.
+//
+// full() is the back-pressure signal: the service stops taking detections while a stream has
+// max_pending frames waiting, so it does not release frames IoU-only merely because the
+// detections' topic ran ahead of the embeddings' one.
 //
 // No DDS in here: the service feeds it from its readers, and the tests feed it directly with
 // a fake clock.
@@ -40,6 +49,7 @@ struct JoinStats {
   std::uint64_t joined = 0;          // frames released with their embeddings
   std::uint64_t late = 0;            // frames released IoU-only after max_wait
   std::uint64_t overflow = 0;        // frames released IoU-only because max_pending was reached
+  std::uint64_t skipped = 0;         // frames released IoU-only as a later frame's embeddings came
   std::uint64_t stale_embeddings = 0;  // embeddings for a frame already released (dropped)
   std::uint64_t mismatched_embeddings = 0;  // row count differs from the detection count (dropped)
   std::uint64_t run_end = 0;         // frames released IoU-only because their stream's run ended first
@@ -62,6 +72,12 @@ class StreamJoiner {
 
   // When the next waiting frame times out (Clock::time_point::max() when none waits).
   Clock::time_point nextDeadline() const;
+
+  // A stream has max_pending frames waiting for their embeddings: one more frame of it would
+  // push the oldest out IoU-only (overflow). The service takes no detections while it is full,
+  // so a publisher that outruns its re-ID waits in the tracker's input queue instead (where it
+  // is bounded and counted too); overflow is then left for callers that add regardless.
+  bool full() const;
 
   // The run of `stream` ends: its waiting frames, in arrival order, ready or not (IoU-only, and
   // counted in run_end, when their embeddings have not come), and the stream is forgotten. With
@@ -86,6 +102,7 @@ class StreamJoiner {
     std::deque<Pending> frames;
     std::map<std::int64_t, EmbeddingMatrix> early;  // embeddings that came before their frame
     std::int64_t last_released = INT64_MIN;
+    std::int64_t newest_embeddings = INT64_MIN;  // the run's highest frame number with embeddings
     // Embeddings that came for a frame number already released (counted stale), the last
     // kMaxBehind to come: a restart may show they were the next run's. Those in `early` that
     // came from here are in `adopted`.

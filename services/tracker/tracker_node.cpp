@@ -440,7 +440,9 @@ bool TrackerNode::ingest(Clock::time_point until) {
     return std::min<std::chrono::nanoseconds>(until - now, slice);
   };
   bool any = false;
-  // Block on the queue whose message we are most likely waiting for, then drain both.
+  // Block on the queue whose message we are most likely waiting for, then drain both. While the
+  // joiner is full (a stream's frames all wait for embeddings), detections stay in their queue:
+  // taking more would only force frames out IoU-only.
   const bool joining = embeddings_ && !lazy_ && joiner_.nextDeadline() != Clock::time_point::max();
   if (joining) {
     if (auto m = embeddings_->take(wait(kJoinSlice))) {
@@ -451,7 +453,7 @@ bool TrackerNode::ingest(Clock::time_point until) {
     onDetections(*m, Clock::now());
     any = true;
   }
-  for (int i = 0; i < kDrainBatch; ++i) {
+  for (int i = 0; i < kDrainBatch && !joiner_.full(); ++i) {
     auto m = detections_->take(std::chrono::nanoseconds(0));
     if (!m) break;
     onDetections(*m, Clock::now());
@@ -874,6 +876,7 @@ TrackerNodeSummary TrackerNode::summary() const {
   const JoinStats& j = joiner_.stats();
   s.iou_only_late = j.late;
   s.iou_only_overflow = j.overflow;
+  s.iou_only_skipped = j.skipped;
   s.iou_only_run_end = j.run_end;
   s.stale_embeddings = j.stale_embeddings;
   s.mismatched_embeddings = j.mismatched_embeddings;

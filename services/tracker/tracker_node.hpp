@@ -185,6 +185,7 @@ struct TrackerNodeSummary {
   std::uint64_t tracks = 0;             // distinct reported track ids, summed over streams and runs
   std::uint64_t iou_only_late = 0;      // embeddings expected, not there within --join-wait-ms
   std::uint64_t iou_only_overflow = 0;  // released early because too many frames waited
+  std::uint64_t iou_only_skipped = 0;   // a later frame's embeddings came first: theirs never will
   std::uint64_t iou_only_run_end = 0;   // the stream's run ended before their embeddings came
   std::uint64_t invalid_frames = 0;     // detections rejected by validation or Tracker::step
   std::uint64_t class_table_mismatches = 0;  // of those: class_names differ from the configured classes

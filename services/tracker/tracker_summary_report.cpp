@@ -28,6 +28,7 @@ nlohmann::json toJson(const TrackerNodeSummary& s) {
           {"tracks", s.tracks},
           {"iou_only_late", s.iou_only_late},
           {"iou_only_overflow", s.iou_only_overflow},
+          {"iou_only_skipped", s.iou_only_skipped},
           {"iou_only_run_end", s.iou_only_run_end},
           {"invalid_frames", s.invalid_frames},
           {"class_table_mismatches", s.class_table_mismatches},
@@ -76,6 +77,7 @@ void printSummary(const TrackerNodeSummary& s, bool remote_groups, std::FILE* ou
   line("tracks", s.tracks);
   line("iou_only_late", s.iou_only_late);
   line("iou_only_overflow", s.iou_only_overflow);
+  line("iou_only_skipped", s.iou_only_skipped);
   line("invalid_frames", s.invalid_frames);
   line("class_table_mismatches", s.class_table_mismatches);
   line("refused_frames", s.refused_frames);

@@ -167,7 +167,8 @@ nlohmann::json runWithReid(const fs::path& dir, int domain) {
   // Frames tracked without their embeddings (they came too late or the join was full): timing,
   // so not asserted, but printed: many of them would explain a failing comparison below.
   std::cout << "frames tracked IoU-only: late " << count(tracked, "iou_only_late") << ", overflow "
-            << count(tracked, "iou_only_overflow") << ", at the run's end " << count(tracked, "iou_only_run_end") << "\n";
+            << count(tracked, "iou_only_overflow") << ", skipped by the re-ID " << count(tracked, "iou_only_skipped")
+            << ", at the run's end " << count(tracked, "iou_only_run_end") << "\n";
   EXPECT_EQ(count(readStats(dir / "record.json"), "frames"), static_cast<std::uint64_t>(kFrames));
   return scoresOf(dir);
 }

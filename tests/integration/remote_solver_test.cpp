@@ -251,6 +251,9 @@ TEST(Pipeline, PipelinedRemoteSolversGiveTheSameTracks) {
     EXPECT_EQ(count(tracked, "frames"), seq.frames.size()) << tracker.log();
     EXPECT_EQ(count(tracked, "failovers"), 0u) << tracker.log();
     EXPECT_EQ(count(tracked, "refused_answers"), 0u) << tracker.log();
+    // The replay outruns the tracker; the tracker then leaves detections queued while a stream's
+    // join is full, instead of tracking frames without their embeddings.
+    EXPECT_EQ(count(tracked, "iou_only_overflow"), 0u) << tracker.log();
     EXPECT_GE(count(tracked, "pipeline_peak"), 1u) << tracker.log();
     EXPECT_LE(count(tracked, "pipeline_peak"), static_cast<std::uint64_t>(depth)) << "the depth bounds it";
     const auto recorded = readStats(run / "record.json");

@@ -59,18 +59,22 @@ TEST(StreamJoiner, FramesLeaveInOrderAndStreamsAreIndependent) {
   const auto t0 = Clock::time_point{};
   j.addDetections("cam0", frameOf(1, 1), t0);
   j.addDetections("cam0", frameOf(2, 1), t0);
+  j.addDetections("cam0", frameOf(3, 1), t0 + 1ms);
   j.addDetections("cam1", frameOf(1, 1), t0);
-  j.addEmbeddings("cam0", 2, rows(1), t0);  // frame 2 is ready, but frame 1 still waits
   j.addEmbeddings("cam1", 1, rows(1), t0);
-  auto out = j.release(t0 + 1ms);
+  auto out = j.release(t0 + 1ms);  // cam1's frame does not wait for cam0's
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].stream, "cam1");
-  out = j.release(t0 + 5ms);  // frame 1 of cam0 times out, then frame 2 follows joined
+  out = j.release(t0 + 5ms);  // frames 1 and 2 of cam0 time out, in order; frame 3 waits on
   ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(out[0].frame.number, 1);
   EXPECT_TRUE(out[0].iou_only);
   EXPECT_EQ(out[1].frame.number, 2);
-  EXPECT_FALSE(out[1].iou_only);
+  EXPECT_EQ(j.stats().late, 2u);
+  j.addEmbeddings("cam0", 3, rows(1), t0 + 5ms);
+  out = j.release(t0 + 5ms);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_FALSE(out[0].iou_only);
 }
 
 TEST(StreamJoiner, MismatchedEmbeddingsAreCountedNotUsed) {
@@ -95,6 +99,65 @@ TEST(StreamJoiner, BoundedPendingAndNoWaitWithoutEmbeddings) {
   const auto p = plain.release(t0);
   ASSERT_EQ(p.size(), 1u);
   EXPECT_FALSE(p[0].iou_only);
+}
+
+// full() is what the service's back-pressure reads: true from max_pending waiting frames of any
+// one stream on, false again once a frame leaves, and never without embeddings to wait for.
+TEST(StreamJoiner, FullAtMaxPendingWaitingFramesOfOneStream) {
+  StreamJoiner j(true, 1h, 3);
+  const auto t0 = Clock::time_point{};
+  EXPECT_FALSE(j.full());
+  j.addDetections("cam0", frameOf(0, 1), t0);
+  j.addDetections("cam0", frameOf(1, 1), t0);
+  j.addDetections("cam1", frameOf(0, 1), t0);
+  j.addDetections("cam1", frameOf(1, 1), t0);
+  EXPECT_FALSE(j.full()) << "four frames wait, but no stream has three";
+  j.addDetections("cam0", frameOf(2, 1), t0);
+  EXPECT_TRUE(j.full());
+  EXPECT_TRUE(j.release(t0).empty()) << "full is not overflow: nothing is forced out";
+  EXPECT_EQ(j.stats().overflow, 0u);
+  j.addEmbeddings("cam0", 0, rows(1), t0);
+  ASSERT_EQ(j.release(t0).size(), 1u);
+  EXPECT_FALSE(j.full());
+
+  StreamJoiner plain(false, 1h, 1);
+  plain.addDetections("cam0", frameOf(0, 1), t0);
+  plain.addDetections("cam0", frameOf(1, 1), t0);
+  EXPECT_FALSE(plain.full()) << "without embeddings every frame leaves at the next release";
+}
+
+// Embeddings come in frame order: frame 2's show that frame 1's will not come, so frame 1 leaves
+// IoU-only at once (skipped), not at its deadline an hour later, and frame 2 follows joined. A
+// frame whose embeddings are merely slow (3, with nothing later here) still waits.
+TEST(StreamJoiner, AWaitingFrameLeavesOnceALaterFramesEmbeddingsCame) {
+  StreamJoiner j(true, 1h);
+  const auto t0 = Clock::time_point{};
+  j.addDetections("cam0", frameOf(1, 1), t0);
+  j.addDetections("cam0", frameOf(2, 1), t0);
+  j.addDetections("cam0", frameOf(3, 1), t0);
+  j.addDetections("cam1", frameOf(1, 1), t0);
+  EXPECT_TRUE(j.release(t0).empty());
+  j.addEmbeddings("cam0", 2, rows(1), t0);
+  const auto out = j.release(t0);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].frame.number, 1);
+  EXPECT_TRUE(out[0].iou_only);
+  EXPECT_EQ(out[1].frame.number, 2);
+  EXPECT_FALSE(out[1].iou_only);
+  EXPECT_EQ(j.stats().skipped, 1u);
+  EXPECT_EQ(j.stats().late, 0u);
+  EXPECT_TRUE(j.release(t0 + 1min).empty()) << "frame 3 and the other stream's frame 1 wait on";
+
+  // Early embeddings count too: frame 5's came before frames 4 and 5.
+  j.addEmbeddings("cam0", 5, rows(1), t0);
+  j.addDetections("cam0", frameOf(4, 1), t0);
+  j.addDetections("cam0", frameOf(5, 1), t0);
+  const auto rest = j.release(t0);
+  ASSERT_EQ(rest.size(), 3u);
+  EXPECT_TRUE(rest[0].iou_only);  // 3
+  EXPECT_TRUE(rest[1].iou_only);  // 4
+  EXPECT_FALSE(rest[2].iou_only);
+  EXPECT_EQ(j.stats().skipped, 3u);
 }
 
 TEST(StreamJoinerRuns, EndingARunHandsOutTheWaitingFramesAndForgetsTheStream) {
