@@ -5,9 +5,14 @@
 # configuration for every sequence and class. docs/results.md has the search and the scores.
 classes: [Car, Van, Truck, Pedestrian, Person, Cyclist, Tram, Misc]
 groups:
-  # Low-score recovery gives pedestrians as much clutter as it recovers (docs/results.md).
+  # Pedestrian boxes projected from PointRCNN's 3D boxes are loose and jitter (their width is
+  # the cuboid's footprint, which turns with the heading), so the filter trusts them less. Stage
+  # 1 takes them from 0.85; cars get their low-score boxes through recovery, which gives
+  # pedestrians as much clutter as it recovers. docs/results.md has the held-out figures.
   Pedestrian:
+    detection: {min_score: 0.85}
     recovery: {enabled: false}
+    motion: {std_measurement: 0.055}
 mode: cort
 threads: 0
 parallel_min_pairs: 300

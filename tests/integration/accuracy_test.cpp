@@ -80,14 +80,15 @@ TEST(Accuracy, KittiPresetOnTheDevSplit) {
   EXPECT_GE(score(j, "pedestrian", "HOTA", "HOTA"), 43.0);
 }
 
-// Online, the targets (car HOTA 74, MOTA 80, pedestrian HOTA 43) are not reached yet:
-// these are the figures the online techniques reached (docs/results.md), kept as a floor.
+// Online, the targets (car HOTA 74, MOTA 80, pedestrian HOTA 43) are not reached
+// (docs/results.md, "What the online targets need", says what they would take): these are the
+// figures the online techniques reached, kept as a floor.
 TEST(Accuracy, KittiPresetOnlineOnTheDevSplit) {
   if (!haveKitti()) GTEST_SKIP() << "KITTI data not found (CORT_SHARED_DATA=" << (data() ? data() : "unset") << ")";
   const auto j = trackAndScore(kittiDev(), "kitti-online", kOnline);
   EXPECT_GE(score(j, "car", "HOTA", "HOTA"), 73.4);
   EXPECT_GE(score(j, "car", "CLEAR", "MOTA"), 78.6);
-  EXPECT_GE(score(j, "pedestrian", "HOTA", "HOTA"), 40.3);
+  EXPECT_GE(score(j, "pedestrian", "HOTA", "HOTA"), 41.0);
 }
 
 TEST(Accuracy, MotPresetOnTheFiveMot15Sequences) {

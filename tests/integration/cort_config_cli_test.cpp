@@ -21,7 +21,10 @@ TEST(CortConfigCli, CheckPrintsTheEffectiveYamlAndItsFingerprint) {
   const auto expected = cort::config::loadConfigOrPreset("kitti", {"groups.Pedestrian.stage1.max_cost=0.9"});
   EXPECT_EQ(r.output, cort::config::toYaml(expected) + "# fingerprint: " +
                           cort::config::formatFingerprint(cort::config::configFingerprint(expected)) + "\n");
-  EXPECT_NE(r.output.find("  Pedestrian:\n    stage1:\n      max_cost: 0.9\n"), std::string::npos) << r.output;
+  // The override joins the preset's own Pedestrian keys, in the configuration's section order.
+  EXPECT_NE(r.output.find("  Pedestrian:\n    detection:\n      min_score: 0.85\n    stage1:\n      max_cost: 0.9\n"),
+            std::string::npos)
+      << r.output;
   // The same keys from a file give the same fingerprint.
   const auto dir = cort::testing::scratchDir("cort-config");
   cort::testing::writeFile(dir / "same.yaml", cort::config::toYaml(expected));

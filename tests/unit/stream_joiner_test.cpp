@@ -1,5 +1,8 @@
 #include "tracker/stream_joiner.hpp"
 
+#include <utility>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 namespace cort::service {
@@ -16,6 +19,14 @@ Frame frameOf(std::int64_t n, int detections) {
 }
 
 EmbeddingMatrix rows(int n) { return EmbeddingMatrix::Ones(n, 4); }
+
+// Released frames as (frame number, tracked IoU-only) pairs, in release order.
+using Released = std::vector<std::pair<std::int64_t, bool>>;
+Released numbersAndIouOnly(const std::vector<JoinedFrame>& out) {
+  Released v;
+  for (const JoinedFrame& j : out) v.emplace_back(j.frame.number, j.iou_only);
+  return v;
+}
 
 TEST(StreamJoiner, JoinsEmbeddingsThatArriveInTime) {
   StreamJoiner j(true, 5ms);
@@ -138,12 +149,7 @@ TEST(StreamJoiner, AWaitingFrameLeavesOnceALaterFramesEmbeddingsCame) {
   j.addDetections("cam1", frameOf(1, 1), t0);
   EXPECT_TRUE(j.release(t0).empty());
   j.addEmbeddings("cam0", 2, rows(1), t0);
-  const auto out = j.release(t0);
-  ASSERT_EQ(out.size(), 2u);
-  EXPECT_EQ(out[0].frame.number, 1);
-  EXPECT_TRUE(out[0].iou_only);
-  EXPECT_EQ(out[1].frame.number, 2);
-  EXPECT_FALSE(out[1].iou_only);
+  EXPECT_EQ(numbersAndIouOnly(j.release(t0)), (Released{{1, true}, {2, false}}));
   EXPECT_EQ(j.stats().skipped, 1u);
   EXPECT_EQ(j.stats().late, 0u);
   EXPECT_TRUE(j.release(t0 + 1min).empty()) << "frame 3 and the other stream's frame 1 wait on";
@@ -152,11 +158,7 @@ TEST(StreamJoiner, AWaitingFrameLeavesOnceALaterFramesEmbeddingsCame) {
   j.addEmbeddings("cam0", 5, rows(1), t0);
   j.addDetections("cam0", frameOf(4, 1), t0);
   j.addDetections("cam0", frameOf(5, 1), t0);
-  const auto rest = j.release(t0);
-  ASSERT_EQ(rest.size(), 3u);
-  EXPECT_TRUE(rest[0].iou_only);  // 3
-  EXPECT_TRUE(rest[1].iou_only);  // 4
-  EXPECT_FALSE(rest[2].iou_only);
+  EXPECT_EQ(numbersAndIouOnly(j.release(t0)), (Released{{3, true}, {4, true}, {5, false}}));
   EXPECT_EQ(j.stats().skipped, 3u);
 }
 
