@@ -286,6 +286,9 @@ TrackerNode::StreamState* TrackerNode::runOf(const msg::DetectionFrame& message,
 
 void TrackerNode::expireIdleStreams(Clock::time_point now) {
   if (!options_.limits.expires() || now < next_expiry_check_) return;
+  // While the join is full, detections wait unread in their queue (ingest): a stream whose
+  // messages are queued is not idle. The hold lasts at most a join wait.
+  if (joiner_.full()) return;
   const auto timeout = options_.limits.idleTimeout();
   // A few looks per timeout: a stream expires within 1.25 timeouts of its last message.
   next_expiry_check_ = now + std::min<Clock::duration>(timeout / 4, kPollSlice);
