@@ -154,8 +154,10 @@ say: the offline.* keys (backfill of tentative frames, interpolation of gaps, dr
 tracks) applied within the lag (cort/offline/fixed_lag_refiner.hpp); every track in it is an
 output row. N = 0 gives the online rows, and as N grows the rows become the offline ones
 (docs/results.md, "Fixed-lag refined output"). A run's last N frames are refined and published
-when the run ends, then an end_of_stream message. cort-track --fixed-lag N writes the same rows;
-cort-record --topic cort/tracks/refined records them.
+when the run ends, then an end_of_stream message; at a stop (--frames, a signal, --idle-timeout)
+each stream's last N frames are published too, refined with what came, and no run ends.
+cort-track --fixed-lag N writes the same rows (for the input up to the stop); cort-record --topic
+cort/tracks/refined records them.
 
 Start-up order: remote solvers (--wait-solvers), then --wait-subscribers cort/tracks readers
 (e.g. the recorder), and only then the input readers. A cort-replay that waits for its

@@ -381,6 +381,15 @@ void TrackerNode::unregisterEndedStreams() {
   for (auto& [g, link] : links_) link->unregisterEndedStreams();
 }
 
+void TrackerNode::publishRefinedRest() {
+  for (auto& [stream, s] : streams_) {
+    if (!s.refiner || s.last == nullptr) continue;
+    std::vector<msg::TrackFrame> rest;
+    toRefinedMessages(s, stream, s.refiner->finish(), rest);
+    for (const msg::TrackFrame& m : rest) publish(m, *refined_);
+  }
+}
+
 void TrackerNode::forgetRemoteStreams() {
   // The runs do not end (no TrackFrame says so), but remote solvers outlive this process: a
   // tracker started later must not continue these tracks.
@@ -831,10 +840,14 @@ void TrackerNode::run(std::chrono::milliseconds ack_timeout) {
     if (options_.idle_timeout_s > 0 && had_input && Clock::now() - last_input > idle) break;
   }
   if (options_.on_stopping) options_.on_stopping("stopping after " + std::to_string(frames_) + " frames");
+  publishRefinedRest();
   health_->stop(healthFigures());
   forgetRemoteStreams();
   if (tracks_->matchedReaders() > 0 && !tracks_->waitForAcknowledgments(ack_timeout))
     log_ << "cort-tracker: warning: not every " << dds::topic::kTracks << " reader acknowledged within "
+         << ack_timeout.count() << " ms\n";
+  if (refined_ && refined_->matchedReaders() > 0 && !refined_->waitForAcknowledgments(ack_timeout))
+    log_ << "cort-tracker: warning: not every " << dds::topic::kRefinedTracks << " reader acknowledged within "
          << ack_timeout.count() << " ms\n";
   // A recorder names classes from the configuration: it must have it before this writer goes
   // (TRANSIENT_LOCAL only helps while the tracker runs).

@@ -327,6 +327,10 @@ class TrackerNode {
   void publishRunEnd(const std::string& stream, const StreamState& s, std::int64_t stamp_ns);
   // At exit: remote solvers forget the streams (GroupLink::endStream).
   void forgetRemoteStreams();
+  // At a stop (--frames, a signal, the idle timeout) the runs do not end, but the frames each
+  // stream's refiner still holds go out on cort/tracks/refined, refined with what the run gave so
+  // far: its consumers get every frame cort/tracks got.
+  void publishRefinedRest();
   // Unregisters the DDS instances of ended streams once their samples are acknowledged
   // (dds::Writer::unregisterWhenAcknowledged): a writer holds a bounded number at once.
   void unregisterEndedStreams();

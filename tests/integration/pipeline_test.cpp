@@ -7,7 +7,7 @@
 // --wait-subscribers 1 subscribes to detections only once the recorder (or this test's reader)
 // is matched, and cort-replay waits for the tracker's readers.
 //
-// Each test has its own DDS domain (114, 115, 120, 126, 127; 62 for lazy re-ID).
+// Each test has its own DDS domain (114, 115, 120, 126, 127, 229; 62 for lazy re-ID).
 
 #include <algorithm>
 #include <atomic>
@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -76,6 +77,51 @@ TEST(Pipeline, ReplayTrackerRecordEqualsCortTrack) {
     EXPECT_EQ(count(tracked, "iou_only_late"), 0u);
     EXPECT_EQ(count(readStats(dir / ("record" + n + ".json")), "frames"), seq.frames.size());
   }
+}
+
+// A stop (--frames here; a signal or the idle timeout alike) ends no run, but the frames the
+// fixed-lag refiner still holds go out on cort/tracks/refined: its recorder gets every tracked
+// frame, as cort-track --fixed-lag writes them for the input up to the stop, byte for byte.
+TEST(Pipeline, AStopPublishesTheRefinedFramesStillHeld) {
+  constexpr int kDomain = 229;
+  constexpr int kTracked = 120;
+  const fs::path dir = scratchDir("pipeline-refined-stop");
+  makeScene(dir / "scene", 200, 23);
+  // The input up to the stop: the scene's first kTracked frames (both files lead with the frame).
+  fs::create_directories(dir / "first");
+  for (const char* name : {"detections.txt", "embeddings.csv"}) {
+    std::ifstream in(dir / "scene" / name);
+    std::ofstream out(dir / "first" / name);
+    for (std::string line; std::getline(in, line);)
+      if (std::stoi(line) < kTracked) out << line << '\n';
+  }
+  // Backfill and interpolation on, so that the held frames differ from the online ones.
+  const std::string refine =
+      " --fixed-lag 8 --set offline.backfill_tentative=true --set offline.max_interpolation_gap=5";
+  const auto lagged = runCommand(std::string(CORT_TRACK_BIN) + " " + sceneArgs(dir / "first") + " -q" + refine +
+                                 " -o " + (dir / "lagged.txt").string());
+  ASSERT_EQ(lagged.exit_code, 0) << lagged.output;
+  const auto online = runCommand(std::string(CORT_TRACK_BIN) + " " + sceneArgs(dir / "first") + " -q -o " +
+                                 (dir / "online.txt").string());
+  ASSERT_EQ(online.exit_code, 0) << online.output;
+  ASSERT_NE(readFile(dir / "lagged.txt"), readFile(dir / "online.txt")) << "the refinement changes nothing here";
+
+  Child refined(std::string(CORT_RECORD_BIN) + " -q --topic cort/tracks/refined -o " + (dir / "refined").string() +
+                    " --expect-frames " + std::to_string(kTracked) + " --idle-timeout 10" + domainArg(kDomain) +
+                    statsArg(dir / "record.json"),
+                dir / "record.log");
+  Child tracker(std::string(CORT_TRACKER_BIN) + " -q -c synthetic --embeddings --join-wait-ms 2000 --lossless" + refine +
+                    " --wait-subscribers 1 --wait-timeout 30 --frames " + std::to_string(kTracked) +
+                    domainArg(kDomain) + statsArg(dir / "tracker.json"),
+                dir / "tracker.log");
+  const auto replay = runCommand(std::string(CORT_REPLAY_BIN) + " " + sceneArgs(dir / "scene") +
+                                 " -q --max-speed --wait-timeout 30" + domainArg(kDomain));
+  ASSERT_EQ(replay.exit_code, 0) << replay.output;
+  EXPECT_EQ(tracker.wait(60s), 0) << tracker.log();
+  EXPECT_EQ(refined.wait(60s), 0) << refined.log();
+  EXPECT_EQ(count(readStats(dir / "tracker.json"), "frames"), static_cast<std::uint64_t>(kTracked)) << tracker.log();
+  EXPECT_EQ(count(readStats(dir / "record.json"), "frames"), static_cast<std::uint64_t>(kTracked)) << refined.log();
+  EXPECT_EQ(readFile(dir / "refined" / "scene.txt"), readFile(dir / "lagged.txt")) << tracker.log();
 }
 
 // Lazy re-ID over DDS gives cort-track's lazy file byte for byte: cort-replay publishes the
@@ -268,7 +314,8 @@ TEST(Pipeline, KittiDevSplitOverDdsEqualsCortTrack) {
   Child refined(std::string(CORT_RECORD_BIN) + " -q --topic cort/tracks/refined -o " + (dir / "refined").string() +
                     " --expect-frames 4100" + domainArg(kDomain),
                 dir / "refined.log");
-  // Without --frames: the last run's refined frames come out when its end_of_stream arrives.
+  // The last run's refined frames come out when its end_of_stream arrives (a stop would publish
+  // them too: AStopPublishesTheRefinedFramesStillHeld).
   Child tracker(std::string(CORT_TRACKER_BIN) + " -c kitti --lossless --fixed-lag 10 --wait-subscribers 2 --idle-timeout 3" +
                     domainArg(kDomain) + statsArg(dir / "tracker.json"),
                 dir / "tracker.log");
