@@ -26,6 +26,7 @@
 #include "cort/dds/topic_io.hpp"
 #include "cort/geometry/box_check.hpp"
 #include "cortPubSubTypes.h"
+#include "support/thrown_message.hpp"
 
 namespace {
 
@@ -60,12 +61,7 @@ void expectSameFrame(const cort::Frame& a, const cort::Frame& b) {
 }
 
 std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return cort::testing::thrownMessage<std::invalid_argument>(f, "(no error)");
 }
 
 TEST(DdsSmoke, ReliableDetectionsArriveCompleteAndIdentical) {

@@ -11,6 +11,7 @@
 
 #include "cort/config/presets.hpp"
 #include "cort/config/tracker_config_yaml.hpp"
+#include "support/thrown_message.hpp"
 
 namespace cort {
 namespace {
@@ -63,12 +64,7 @@ std::vector<ConfigValue> outsideValues(const ConfigKey& key) {
 }
 
 std::string errorOf(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
-  try {
-    parseConfig(yaml, "test.yaml", overrides);
-  } catch (const config::ConfigError& e) {
-    return e.what();
-  }
-  return "";
+  return cort::testing::thrownMessage<config::ConfigError>([&] { parseConfig(yaml, "test.yaml", overrides); });
 }
 
 // The YAML of one key set to `value`, e.g. "stage1:\n  max_cost: 3.0\n".

@@ -8,17 +8,13 @@
 #include <gtest/gtest.h>
 
 #include "cort/config/presets.hpp"
+#include "support/thrown_message.hpp"
 
 namespace cort::config {
 namespace {
 
 std::string errorOf(const std::string& yaml) {
-  try {
-    parseConfig(yaml, "test.yaml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
+  return cort::testing::thrownMessage<ConfigError>([&] { parseConfig(yaml, "test.yaml"); });
 }
 
 TEST(Config, EmptyFileIsTheDefaults) {

@@ -29,6 +29,7 @@
 #include "cort/dds/tracker_configuration.hpp"
 #include "cortPubSubTypes.h"
 #include "cort_unboundedPubSubTypes.h"
+#include "support/thrown_message.hpp"
 
 namespace {
 
@@ -349,12 +350,7 @@ TEST(MessageKeys, BoundsComeFromTheIdl) {
 // The validation error of `check`, or "" when it passes.
 template <class F>
 std::string errorOf(F check) {
-  try {
-    check();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return {};
+  return cort::testing::thrownMessage<std::invalid_argument>(check);
 }
 
 TEST(ReceivedNames, AreBoundedBeforeUse) {

@@ -9,6 +9,7 @@
 
 #include "cort/tracker/class_names.hpp"
 #include "integration/run_command.hpp"
+#include "support/thrown_message.hpp"
 
 namespace cort::detector::test_support {
 
@@ -18,14 +19,7 @@ inline const ClassNames& classes() {
 }
 
 // What `f` throws, or "" when it returns.
-inline std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+inline std::string errorOf(const std::function<void()>& f) { return cort::testing::thrownMessage(f); }
 
 // The folder (scratch `name`) of the models tests/support/`script` writes with Debian's
 // /usr/bin/python3 (python3-onnx), or empty when it cannot import onnx: the caller skips then.

@@ -9,6 +9,7 @@
 #include "cort/config/tracker_config_yaml.hpp"
 #include "cort/tracker/config_keys.hpp"
 #include "cort/tracker/tracker.hpp"
+#include "support/thrown_message.hpp"
 
 namespace cort {
 namespace {
@@ -18,12 +19,7 @@ using config::parseConfig;
 using config::toYaml;
 
 std::string errorOf(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
-  try {
-    parseConfig(yaml, "test.yaml", overrides);
-  } catch (const config::ConfigError& e) {
-    return e.what();
-  }
-  return "";
+  return cort::testing::thrownMessage<config::ConfigError>([&] { parseConfig(yaml, "test.yaml", overrides); });
 }
 
 // The named group's effective parameters.

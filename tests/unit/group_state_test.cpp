@@ -16,17 +16,13 @@
 #include "cort/dds/group_state.hpp"
 #include "cort/tracker/class_solver.hpp"
 #include "unit/voting_scene.hpp"
+#include "support/thrown_message.hpp"
 
 namespace cort {
 namespace {
 
 std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return cort::testing::thrownMessage<std::invalid_argument>(f, "(no error)");
 }
 
 const ClassGroup& kAll = testing::kVotingGroup;

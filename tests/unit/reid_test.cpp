@@ -13,6 +13,7 @@
 #include "cort/reid/hsv_stripe_embedder.hpp"
 #include "cort/synth/scene_renderer.hpp"
 #include "cort/vision/image_message.hpp"
+#include "support/thrown_message.hpp"
 
 namespace cort {
 namespace {
@@ -91,13 +92,8 @@ TEST(ImageMessage, RawAndJpegRoundTripAndBadSamplesAreRefused) {
   EXPECT_EQ(jpeg.encoding(), "jpeg");
   EXPECT_EQ(vision::fromImageMessage(jpeg).size(), image.size());
 
-  const auto errorOf = [](msg::Image m) {
-    try {
-      vision::fromImageMessage(m);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string();
+  const auto errorOf = [](const msg::Image& m) {
+    return cort::testing::thrownMessage<std::invalid_argument>([&] { vision::fromImageMessage(m); });
   };
   msg::Image short_raw = raw;
   short_raw.data().pop_back();

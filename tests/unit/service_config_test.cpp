@@ -15,6 +15,7 @@
 #include "detector_config.hpp"
 #include "integration/run_command.hpp"
 #include "reid_config.hpp"
+#include "support/thrown_message.hpp"
 
 namespace cort::config {
 namespace {
@@ -23,12 +24,7 @@ namespace fs = std::filesystem;
 const fs::path kConfigDir = fs::path(CORT_SOURCE_DIR) / "deploy" / "config";
 
 std::string errorOf(const OptionTable& table, const std::string& yaml, const std::vector<std::string>& overrides = {}) {
-  try {
-    (void)parseOptions(table, yaml, "f.yaml", overrides);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
+  return cort::testing::thrownMessage<ConfigError>([&] { (void)parseOptions(table, yaml, "f.yaml", overrides); });
 }
 
 // What applying `yaml` (read against `table`) to a default `Options` throws, or "".
