@@ -71,9 +71,12 @@ an instance only then); samples DDS dropped because that table was full are coun
 Embeddings: with --embeddings a frame waits at most --join-wait-ms for its Embeddings message
 (same stream and frame); a frame whose embeddings are late or missing is tracked IoU-only
 (stage 2 skipped, TrackFrame.iou_only true) and counted. A stream's embeddings come in frame
-order, so a frame whose embeddings are overtaken by a later frame's goes at once (skipped). While
-a stream has 64 frames waiting, detections stay queued (back-pressure on a publisher that
-outruns its re-ID). Without --embeddings every frame is tracked IoU-only as soon as it arrives.
+order, so a frame goes at once (skipped) when a later frame has been joined first or its
+Embeddings message has dimension 0 (none). While a stream has 64 frames waiting and its
+embeddings still come, no detections are taken (back-pressure on a publisher that outruns its
+re-ID: every stream waits); a stream whose embeddings stopped for --join-wait-ms holds nobody
+back, and its oldest frames go IoU-only (overflow). Without --embeddings every frame is tracked
+IoU-only as soon as it arrives.
 
 Lazy re-ID (--embeddings with the configuration's reid.mode: lazy, e.g. --set reid.mode=lazy):
 per frame the tracker runs stage 1, publishes an EmbeddingRequest on cort/embedding_requests
@@ -181,8 +184,8 @@ sleeping until a message arrives. It saves a thread wake-up per frame (about 0.3
 
 Stops on SIGINT/SIGTERM, after --frames frames or --idle-timeout seconds without input, waits
 for the tracks subscribers to acknowledge what was published, and prints: frames, streams,
-runs and the runs ended (by end_of_stream, a restart, a jump, expiry), tracks, IoU-only (late)
-frames, invalid frames (class_table_mismatches among them), refused and duplicate frames,
+runs and the runs ended (by end_of_stream, a restart, a jump, expiry), tracks, IoU-only frames
+(late, overflow, skipped), invalid frames (class_table_mismatches among them), refused and duplicate frames,
 dropped and lost input, refused samples (input that did not deserialize or fit its type, e.g. a
 stream name longer than 80 bytes: each one also counted, the 1st, 2nd, 4th... on stderr), and the
 mean and p99 Tracker::step time (and the remote groups' frames, failovers, hand-backs and invalid

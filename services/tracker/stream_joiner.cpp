@@ -11,27 +11,37 @@ StreamJoiner::StreamJoiner(bool expect_embeddings, std::chrono::microseconds max
 void StreamJoiner::addDetections(const std::string& stream, Frame frame, Clock::time_point now) {
   StreamState& s = streams_[stream];
   Pending p{std::move(frame), now + max_wait_, false};
-  joinEarly(s, p);
+  joinEarly(s, p, now);
   s.frames.push_back(std::move(p));
 }
 
-void StreamJoiner::joinEarly(StreamState& s, Pending& p) {
+void StreamJoiner::joinEarly(StreamState& s, Pending& p, Clock::time_point now) {
   const auto early = s.early.find(p.frame.number);
   if (early == s.early.end()) return;
   const bool adopted = s.adopted.erase(p.frame.number) > 0;
-  if (static_cast<std::size_t>(early->second.rows()) == p.frame.detections.size()) {
-    p.frame.embeddings = std::move(early->second);
-    p.has_embeddings = true;
-    // Counted stale when it came, before the restart showed it belonged to the new run.
-    if (adopted) --stats_.stale_embeddings;
-  } else {
-    ++stats_.mismatched_embeddings;
-  }
+  // Counted stale when it came, before the restart showed it belonged to the new run.
+  if (join(s, p, std::move(early->second), now) && adopted) --stats_.stale_embeddings;
   s.early.erase(early);
 }
 
+bool StreamJoiner::join(StreamState& s, Pending& p, EmbeddingMatrix embeddings, Clock::time_point now) {
+  if (embeddings.cols() == 0) {
+    // None for this frame: nothing to wait for. A frame without detections needs none.
+    (p.frame.detections.empty() ? p.has_embeddings : p.none) = true;
+  } else if (static_cast<std::size_t>(embeddings.rows()) != p.frame.detections.size()) {
+    ++stats_.mismatched_embeddings;
+    return false;
+  } else {
+    p.frame.embeddings = std::move(embeddings);
+    p.has_embeddings = true;
+  }
+  s.newest_joined = std::max(s.newest_joined, p.frame.number);
+  s.joined_at = now;
+  return true;
+}
+
 void StreamJoiner::addEmbeddings(const std::string& stream, std::int64_t frame, EmbeddingMatrix embeddings,
-                                 Clock::time_point) {
+                                 Clock::time_point now) {
   StreamState& s = streams_[stream];
   if (frame <= s.last_released) {
     ++stats_.stale_embeddings;
@@ -39,15 +49,9 @@ void StreamJoiner::addEmbeddings(const std::string& stream, std::int64_t frame, 
     while (s.behind.size() > kMaxBehind) s.behind.pop_front();
     return;
   }
-  s.newest_embeddings = std::max(s.newest_embeddings, frame);
   for (Pending& p : s.frames) {
     if (p.frame.number != frame) continue;
-    if (static_cast<std::size_t>(embeddings.rows()) != p.frame.detections.size()) {
-      ++stats_.mismatched_embeddings;
-      return;
-    }
-    p.frame.embeddings = std::move(embeddings);
-    p.has_embeddings = true;
+    join(s, p, std::move(embeddings), now);
     return;
   }
   // Before its frame: keep it, boundedly (the oldest goes first).
@@ -66,7 +70,7 @@ std::vector<JoinedFrame> StreamJoiner::release(Clock::time_point now) {
     while (!s.frames.empty()) {
       Pending& p = s.frames.front();
       const bool ready = !expect_embeddings_ || p.has_embeddings;
-      const bool skipped = s.newest_embeddings > p.frame.number;
+      const bool skipped = p.none || s.newest_joined > p.frame.number;
       const bool timed_out = now >= p.deadline;
       const bool overflow = s.frames.size() > max_pending_;
       if (!ready && !skipped && !timed_out && !overflow) break;
@@ -124,7 +128,7 @@ std::vector<JoinedFrame> StreamJoiner::endStream(const std::string& stream, bool
     }
   }
   if (!next.early.empty()) {
-    next.newest_embeddings = next.early.rbegin()->first;
+    next.joined_at = s.joined_at;
     s = std::move(next);
   } else {
     streams_.erase(it);
@@ -132,10 +136,12 @@ std::vector<JoinedFrame> StreamJoiner::endStream(const std::string& stream, bool
   return out;
 }
 
-bool StreamJoiner::full() const {
+bool StreamJoiner::full(Clock::time_point now) const {
   if (!expect_embeddings_) return false;  // frames leave at the next release, whatever comes
-  return std::any_of(streams_.begin(), streams_.end(),
-                     [&](const auto& named) { return named.second.frames.size() >= max_pending_; });
+  return std::any_of(streams_.begin(), streams_.end(), [&](const auto& named) {
+    const StreamState& s = named.second;
+    return s.frames.size() >= max_pending_ && now < std::max(s.joined_at + max_wait_, s.frames.front().deadline);
+  });
 }
 
 StreamJoiner::Clock::time_point StreamJoiner::nextDeadline() const {

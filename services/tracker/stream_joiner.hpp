@@ -8,9 +8,11 @@
 // dropped. Everything is bounded: at most `max_pending` frames wait per stream.
 //
 // Embeddings of a stream come in frame order (one re-ID writer per stream, RELIABLE or not,
-// keeps its order): once a later frame's embeddings are here, a waiting frame's will not come
-// (the re-ID skipped the frame, or its message was lost), and the frame is released IoU-only at
-// once instead of at its deadline (counted as skipped).
+// keeps its order): once a later frame has been joined with its embeddings, a waiting frame's
+// will not come (the re-ID skipped the frame, or its message was lost), and the frame is
+// released IoU-only at once instead of at its deadline (counted as skipped). So is a frame whose
+// embeddings message says it has none (no columns: dimension 0). Only joined embeddings count:
+// one for a frame that never comes (a far-off number from a buggy peer) changes nothing.
 //
 // A stream's run can end (an end-of-stream message, or a frame number going back: the
 // publisher restarted): endStream() hands out the frames still waiting and forgets the stream.
@@ -19,8 +21,9 @@
 // embeddings are kept, and endStream(..., restarting = true) offers them to the new run.
 //
 // full() is the back-pressure signal: the service stops taking detections while a stream has
-// max_pending frames waiting, so it does not release frames IoU-only merely because the
-// detections' topic ran ahead of the embeddings' one.
+// max_pending frames waiting and its embeddings are still coming, so it does not release frames
+// IoU-only merely because the detections' topic ran ahead of the embeddings' one. A stream whose
+// embeddings have stopped (its re-ID is down) holds nobody back after one max_wait.
 //
 // No DDS in here: the service feeds it from its readers, and the tests feed it directly with
 // a fake clock.
@@ -73,11 +76,15 @@ class StreamJoiner {
   // When the next waiting frame times out (Clock::time_point::max() when none waits).
   Clock::time_point nextDeadline() const;
 
-  // A stream has max_pending frames waiting for their embeddings: one more frame of it would
-  // push the oldest out IoU-only (overflow). The service takes no detections while it is full,
-  // so a publisher that outruns its re-ID waits in the tracker's input queue instead (where it
-  // is bounded and counted too); overflow is then left for callers that add regardless.
-  bool full() const;
+  // A stream has max_pending frames waiting for their embeddings (one more frame of it would
+  // push the oldest out IoU-only: overflow), and its embeddings have not been silent for
+  // max_wait (counted from the later of the last frame joined and the oldest waiting frame:
+  // embeddings for frames that never come are no sign of life). The
+  // service takes no detections while it is full, so a publisher that outruns its re-ID waits in
+  // the tracker's input queue and then in DDS (reliable input is flow-controlled, topic_io.hpp);
+  // every stream's detections wait with it, as behind a slow tracker. Overflow is left for a
+  // stream whose re-ID went silent, and for callers that add regardless.
+  bool full(Clock::time_point now) const;
 
   // The run of `stream` ends: its waiting frames, in arrival order, ready or not (IoU-only, and
   // counted in run_end, when their embeddings have not come), and the stream is forgotten. With
@@ -97,12 +104,14 @@ class StreamJoiner {
     Frame frame;
     Clock::time_point deadline;
     bool has_embeddings = false;
+    bool none = false;  // its embeddings message said it has none (dimension 0)
   };
   struct StreamState {
     std::deque<Pending> frames;
     std::map<std::int64_t, EmbeddingMatrix> early;  // embeddings that came before their frame
     std::int64_t last_released = INT64_MIN;
-    std::int64_t newest_embeddings = INT64_MIN;  // the run's highest frame number with embeddings
+    std::int64_t newest_joined = INT64_MIN;  // the run's highest frame joined with its embeddings
+    Clock::time_point joined_at = Clock::time_point::min();  // when a frame was last joined
     // Embeddings that came for a frame number already released (counted stale), the last
     // kMaxBehind to come: a restart may show they were the next run's. Those in `early` that
     // came from here are in `adopted`.
@@ -112,7 +121,10 @@ class StreamJoiner {
   static constexpr std::size_t kMaxBehind = 8;
 
   // Moves p.frame's embeddings from s.early when they are there.
-  void joinEarly(StreamState& s, Pending& p);
+  void joinEarly(StreamState& s, Pending& p, Clock::time_point now);
+  // Gives p the embeddings of its frame (no columns: none, dimension 0); false when their row
+  // count is not its detection count (counted, not used).
+  bool join(StreamState& s, Pending& p, EmbeddingMatrix embeddings, Clock::time_point now);
 
   bool expect_embeddings_;
   std::chrono::microseconds max_wait_;

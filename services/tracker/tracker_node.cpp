@@ -287,8 +287,9 @@ TrackerNode::StreamState* TrackerNode::runOf(const msg::DetectionFrame& message,
 void TrackerNode::expireIdleStreams(Clock::time_point now) {
   if (!options_.limits.expires() || now < next_expiry_check_) return;
   // While the join is full, detections wait unread in their queue (ingest): a stream whose
-  // messages are queued is not idle. The hold lasts at most a join wait.
-  if (joiner_.full()) return;
+  // messages are queued is not idle. (The hold ends at most a join wait after a stream's
+  // embeddings stop.)
+  if (joiner_.full(now)) return;
   const auto timeout = options_.limits.idleTimeout();
   // A few looks per timeout: a stream expires within 1.25 timeouts of its last message.
   next_expiry_check_ = now + std::min<Clock::duration>(timeout / 4, kPollSlice);
@@ -424,13 +425,15 @@ void TrackerNode::onEmbeddings(const msg::EmbeddingFrame& message, Clock::time_p
     error(invalid_embeddings_, std::string(e.what()) + " (stream '" + dds::printable(message.stream().c_str()) + "')");
     return;
   }
-  // Dimension 0 means "no embeddings for this frame": the frame is released IoU-only when its
-  // wait expires.
+  // Dimension 0 means "no embeddings for this frame": the joiner releases it IoU-only at once.
   StreamState* state = streamState(message.stream().to_string(), dds::topic::kEmbeddings, message.frame(), now);
   if (state == nullptr) return;  // refused: counted and logged
   StreamState& s = *state;
   s.last_input = now;
-  if (message.dimension() == 0) return;
+  if (message.dimension() == 0) {
+    joiner_.addEmbeddings(message.stream().to_string(), message.frame(), EmbeddingMatrix(0, 0), now);
+    return;
+  }
   if (s.embedding_dimension == 0) s.embedding_dimension = message.dimension();
   if (message.dimension() != s.embedding_dimension) {
     // Vectors of another size (another model) cannot be compared with the tracks' history.
@@ -465,7 +468,7 @@ bool TrackerNode::ingest(Clock::time_point until) {
     onDetections(*m, Clock::now());
     any = true;
   }
-  for (int i = 0; i < kDrainBatch && !joiner_.full(); ++i) {
+  for (int i = 0; i < kDrainBatch && !joiner_.full(Clock::now()); ++i) {
     auto m = detections_->take(std::chrono::nanoseconds(0));
     if (!m) break;
     onDetections(*m, Clock::now());
@@ -827,7 +830,8 @@ void TrackerNode::run(std::chrono::milliseconds ack_timeout) {
   while (!stopping() && !finished()) {
     auto until = joiner_.nextDeadline();
     if (until == Clock::time_point::max()) until = Clock::now() + kPollSlice;
-    if (ingest(until)) {
+    // Holding the input back (a full join) is not idleness: the detections are there, unread.
+    if (ingest(until) || joiner_.full(Clock::now())) {
       had_input = true;
       last_input = Clock::now();
     }

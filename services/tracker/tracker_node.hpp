@@ -329,7 +329,8 @@ class TrackerNode {
   void forgetRemoteStreams();
   // At a stop (--frames, a signal, the idle timeout) the runs do not end, but the frames each
   // stream's refiner still holds go out on cort/tracks/refined, refined with what the run gave so
-  // far: its consumers get every frame cort/tracks got.
+  // far, so that its consumers get the frames cort/tracks got (as far as the writer's history
+  // takes them: after a signal --lossless no longer waits for a slow reader).
   void publishRefinedRest();
   // Unregisters the DDS instances of ended streams once their samples are acknowledged
   // (dds::Writer::unregisterWhenAcknowledged): a writer holds a bounded number at once.

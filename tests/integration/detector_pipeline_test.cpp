@@ -164,8 +164,9 @@ nlohmann::json runWithReid(const fs::path& dir, int domain) {
   EXPECT_EQ(count(tracked, "frames"), static_cast<std::uint64_t>(kFrames));
   for (const char* bad : {"invalid_embeddings", "stale_embeddings", "mismatched_embeddings", "invalid_frames"})
     EXPECT_EQ(count(tracked, bad), 0u) << bad << ": " << tracked.dump();
-  // Frames tracked without their embeddings (they came too late or the join was full): timing,
-  // so not asserted, but printed: many of them would explain a failing comparison below.
+  // Frames tracked without their embeddings (they came too late, the join overflowed, or the
+  // re-ID skipped them): timing, so not asserted, but printed: many of them would explain a
+  // failing comparison below.
   std::cout << "frames tracked IoU-only: late " << count(tracked, "iou_only_late") << ", overflow "
             << count(tracked, "iou_only_overflow") << ", skipped by the re-ID " << count(tracked, "iou_only_skipped")
             << ", at the run's end " << count(tracked, "iou_only_run_end") << "\n";

@@ -253,7 +253,8 @@ TEST(Pipeline, PipelinedRemoteSolversGiveTheSameTracks) {
     EXPECT_EQ(count(tracked, "refused_answers"), 0u) << tracker.log();
     // The replay outruns the tracker; the tracker then leaves detections queued while a stream's
     // join is full, instead of tracking frames without their embeddings.
-    EXPECT_EQ(count(tracked, "iou_only_overflow"), 0u) << tracker.log();
+    for (const char* iou_only : {"iou_only_overflow", "iou_only_late", "iou_only_skipped"})
+      EXPECT_EQ(count(tracked, iou_only), 0u) << iou_only << "\n" << tracker.log();
     EXPECT_GE(count(tracked, "pipeline_peak"), 1u) << tracker.log();
     EXPECT_LE(count(tracked, "pipeline_peak"), static_cast<std::uint64_t>(depth)) << "the depth bounds it";
     const auto recorded = readStats(run / "record.json");

@@ -112,35 +112,42 @@ TEST(StreamJoiner, BoundedPendingAndNoWaitWithoutEmbeddings) {
   EXPECT_FALSE(p[0].iou_only);
 }
 
-// full() is what the service's back-pressure reads: true from max_pending waiting frames of any
-// one stream on, false again once a frame leaves, and never without embeddings to wait for.
-TEST(StreamJoiner, FullAtMaxPendingWaitingFramesOfOneStream) {
-  StreamJoiner j(true, 1h, 3);
+// full() is what the service's back-pressure reads: true from max_pending waiting frames of one
+// stream on while its embeddings are still coming; false once a frame leaves, once the stream's
+// embeddings have been silent for a whole wait (its re-ID is down: overflow takes over), and
+// without embeddings to wait for.
+TEST(StreamJoiner, FullAtMaxPendingWaitingFramesWhileTheirEmbeddingsCome) {
+  StreamJoiner j(true, 10ms, 3);
   const auto t0 = Clock::time_point{};
-  EXPECT_FALSE(j.full());
+  EXPECT_FALSE(j.full(t0));
   j.addDetections("cam0", frameOf(0, 1), t0);
   j.addDetections("cam0", frameOf(1, 1), t0);
   j.addDetections("cam1", frameOf(0, 1), t0);
   j.addDetections("cam1", frameOf(1, 1), t0);
-  EXPECT_FALSE(j.full()) << "four frames wait, but no stream has three";
+  EXPECT_FALSE(j.full(t0)) << "four frames wait, but no stream has three";
   j.addDetections("cam0", frameOf(2, 1), t0);
-  EXPECT_TRUE(j.full());
+  EXPECT_TRUE(j.full(t0));
   EXPECT_TRUE(j.release(t0).empty()) << "full is not overflow: nothing is forced out";
   EXPECT_EQ(j.stats().overflow, 0u);
-  j.addEmbeddings("cam0", 0, rows(1), t0);
-  ASSERT_EQ(j.release(t0).size(), 1u);
-  EXPECT_FALSE(j.full());
+  EXPECT_TRUE(j.full(t0 + 9ms)) << "the oldest frame has waited less than a wait";
+  EXPECT_FALSE(j.full(t0 + 10ms)) << "no embeddings for a whole wait";
+  j.addEmbeddings("cam0", 0, rows(1), t0 + 8ms);  // late, but they come: a wait from then
+  EXPECT_TRUE(j.full(t0 + 17ms));
+  EXPECT_FALSE(j.full(t0 + 18ms));
+  EXPECT_EQ(numbersAndIouOnly(j.release(t0 + 8ms)), (Released{{0, false}}));
+  EXPECT_FALSE(j.full(t0 + 8ms));
 
   StreamJoiner plain(false, 1h, 1);
   plain.addDetections("cam0", frameOf(0, 1), t0);
   plain.addDetections("cam0", frameOf(1, 1), t0);
-  EXPECT_FALSE(plain.full()) << "without embeddings every frame leaves at the next release";
+  EXPECT_FALSE(plain.full(t0)) << "without embeddings every frame leaves at the next release";
 }
 
 // Embeddings come in frame order: frame 2's show that frame 1's will not come, so frame 1 leaves
 // IoU-only at once (skipped), not at its deadline an hour later, and frame 2 follows joined. A
-// frame whose embeddings are merely slow (3, with nothing later here) still waits.
-TEST(StreamJoiner, AWaitingFrameLeavesOnceALaterFramesEmbeddingsCame) {
+// frame whose embeddings are merely slow (3, with nothing later joined) still waits, and so it
+// does when embeddings come for a frame that is not there (a far-off number).
+TEST(StreamJoiner, AWaitingFrameLeavesOnceALaterFrameIsJoined) {
   StreamJoiner j(true, 1h);
   const auto t0 = Clock::time_point{};
   j.addDetections("cam0", frameOf(1, 1), t0);
@@ -152,14 +159,31 @@ TEST(StreamJoiner, AWaitingFrameLeavesOnceALaterFramesEmbeddingsCame) {
   EXPECT_EQ(numbersAndIouOnly(j.release(t0)), (Released{{1, true}, {2, false}}));
   EXPECT_EQ(j.stats().skipped, 1u);
   EXPECT_EQ(j.stats().late, 0u);
+  j.addEmbeddings("cam0", 1000000000000, rows(1), t0);
   EXPECT_TRUE(j.release(t0 + 1min).empty()) << "frame 3 and the other stream's frame 1 wait on";
 
-  // Early embeddings count too: frame 5's came before frames 4 and 5.
+  // Early embeddings count once joined: frame 5's came before frames 4 and 5.
   j.addEmbeddings("cam0", 5, rows(1), t0);
+  EXPECT_TRUE(j.release(t0 + 1min).empty());
   j.addDetections("cam0", frameOf(4, 1), t0);
   j.addDetections("cam0", frameOf(5, 1), t0);
   EXPECT_EQ(numbersAndIouOnly(j.release(t0)), (Released{{3, true}, {4, true}, {5, false}}));
   EXPECT_EQ(j.stats().skipped, 3u);
+}
+
+// Embeddings of dimension 0 say "none for this frame": the frame leaves IoU-only at once
+// (skipped), and a frame without detections, which needs none, leaves joined.
+TEST(StreamJoiner, NoEmbeddingsForAFrameReleaseItAtOnce) {
+  StreamJoiner j(true, 1h);
+  const auto t0 = Clock::time_point{};
+  j.addDetections("cam0", frameOf(1, 2), t0);
+  j.addEmbeddings("cam0", 1, EmbeddingMatrix(0, 0), t0);
+  j.addEmbeddings("cam0", 2, EmbeddingMatrix(0, 0), t0);  // before its frame
+  j.addDetections("cam0", frameOf(2, 0), t0);
+  EXPECT_EQ(numbersAndIouOnly(j.release(t0)), (Released{{1, true}, {2, false}}));
+  EXPECT_EQ(j.stats().skipped, 1u);
+  EXPECT_EQ(j.stats().joined, 1u);
+  EXPECT_EQ(j.stats().mismatched_embeddings, 0u);
 }
 
 TEST(StreamJoinerRuns, EndingARunHandsOutTheWaitingFramesAndForgetsTheStream) {
@@ -217,6 +241,29 @@ TEST(StreamJoinerRuns, ARestartKeepsTheNewRunsEmbeddingsThatCameFirst) {
 // A run ends because a frame number jumped far ahead (the tracker treats it as a restart): that
 // frame's embeddings came first, as early ones, and the next run keeps them; early ones for
 // frames below the jump go with the old run (counted stale).
+// A restart back starts the skip rule afresh: the old run's stale embeddings (frames 8 and 9,
+// kept for the new run) do not make the new run's first frames look skipped; they wait for
+// their own embeddings as usual.
+TEST(StreamJoinerRuns, ARestartDoesNotSkipTheNewRunsFrames) {
+  StreamJoiner j(true, 1h);
+  const auto t0 = StreamJoiner::Clock::time_point{};
+  for (int f = 0; f < 10; ++f) {
+    j.addEmbeddings("cam0", f, rows(1), t0);
+    j.addDetections("cam0", frameOf(f, 1), t0);
+  }
+  EXPECT_EQ(j.release(t0).size(), 10u);
+  j.addEmbeddings("cam0", 8, rows(1), t0);  // late duplicates of the old run's
+  j.addEmbeddings("cam0", 9, rows(1), t0);
+  EXPECT_TRUE(j.endStream("cam0", true, 0).empty());
+  j.addDetections("cam0", frameOf(0, 1), t0);
+  j.addDetections("cam0", frameOf(1, 1), t0);
+  EXPECT_TRUE(j.release(t0).empty()) << "frames 0 and 1 of the new run wait for their embeddings";
+  j.addEmbeddings("cam0", 0, rows(1), t0);
+  j.addEmbeddings("cam0", 1, rows(1), t0);
+  EXPECT_EQ(numbersAndIouOnly(j.release(t0)), (Released{{0, false}, {1, false}}));
+  EXPECT_EQ(j.stats().skipped, 0u);
+}
+
 TEST(StreamJoinerRuns, AJumpKeepsTheEmbeddingsOfTheFrameThatStartsTheNextRun) {
   StreamJoiner j(true, 1h);
   const auto t0 = StreamJoiner::Clock::time_point{};
