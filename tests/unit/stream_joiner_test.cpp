@@ -28,6 +28,16 @@ Released numbersAndIouOnly(const std::vector<JoinedFrame>& out) {
   return v;
 }
 
+// Frames 0 .. n - 1 of `stream`, each joined with its embeddings (they come first) and released:
+// a run under way. Returns how many were released.
+std::size_t runJoined(StreamJoiner& j, const std::string& stream, int n, StreamJoiner::Clock::time_point t) {
+  for (int f = 0; f < n; ++f) {
+    j.addEmbeddings(stream, f, rows(1), t);
+    j.addDetections(stream, frameOf(f, 1), t);
+  }
+  return j.release(t).size();
+}
+
 TEST(StreamJoiner, JoinsEmbeddingsThatArriveInTime) {
   StreamJoiner j(true, 5ms);
   const auto t0 = Clock::time_point{};
@@ -216,11 +226,7 @@ TEST(StreamJoinerRuns, EndingARunHandsOutTheWaitingFramesAndForgetsTheStream) {
 TEST(StreamJoinerRuns, ARestartKeepsTheNewRunsEmbeddingsThatCameFirst) {
   StreamJoiner j(true, 1h);
   const auto t0 = StreamJoiner::Clock::time_point{};
-  for (int f = 0; f < 5; ++f) {
-    j.addEmbeddings("cam0", f, rows(1), t0);
-    j.addDetections("cam0", frameOf(f, 1), t0);
-  }
-  EXPECT_EQ(j.release(t0).size(), 5u);
+  EXPECT_EQ(runJoined(j, "cam0", 5, t0), 5u);
   // The publisher restarts: frame 0's embeddings come before the detections that show it.
   j.addEmbeddings("cam0", 0, rows(2), t0);
   EXPECT_EQ(j.stats().stale_embeddings, 1u);  // as far as anyone can tell yet
@@ -238,20 +244,13 @@ TEST(StreamJoinerRuns, ARestartKeepsTheNewRunsEmbeddingsThatCameFirst) {
   EXPECT_EQ(j.stats().stale_embeddings, 1u);
 }
 
-// A run ends because a frame number jumped far ahead (the tracker treats it as a restart): that
-// frame's embeddings came first, as early ones, and the next run keeps them; early ones for
-// frames below the jump go with the old run (counted stale).
 // A restart back starts the skip rule afresh: the old run's stale embeddings (frames 8 and 9,
 // kept for the new run) do not make the new run's first frames look skipped; they wait for
 // their own embeddings as usual.
 TEST(StreamJoinerRuns, ARestartDoesNotSkipTheNewRunsFrames) {
   StreamJoiner j(true, 1h);
   const auto t0 = StreamJoiner::Clock::time_point{};
-  for (int f = 0; f < 10; ++f) {
-    j.addEmbeddings("cam0", f, rows(1), t0);
-    j.addDetections("cam0", frameOf(f, 1), t0);
-  }
-  EXPECT_EQ(j.release(t0).size(), 10u);
+  EXPECT_EQ(runJoined(j, "cam0", 10, t0), 10u);
   j.addEmbeddings("cam0", 8, rows(1), t0);  // late duplicates of the old run's
   j.addEmbeddings("cam0", 9, rows(1), t0);
   EXPECT_TRUE(j.endStream("cam0", true, 0).empty());
@@ -264,14 +263,13 @@ TEST(StreamJoinerRuns, ARestartDoesNotSkipTheNewRunsFrames) {
   EXPECT_EQ(j.stats().skipped, 0u);
 }
 
+// A run ends because a frame number jumped far ahead (the tracker treats it as a restart): that
+// frame's embeddings came first, as early ones, and the next run keeps them; early ones for
+// frames below the jump go with the old run (counted stale).
 TEST(StreamJoinerRuns, AJumpKeepsTheEmbeddingsOfTheFrameThatStartsTheNextRun) {
   StreamJoiner j(true, 1h);
   const auto t0 = StreamJoiner::Clock::time_point{};
-  for (int f = 0; f < 3; ++f) {
-    j.addEmbeddings("cam0", f, rows(1), t0);
-    j.addDetections("cam0", frameOf(f, 1), t0);
-  }
-  EXPECT_EQ(j.release(t0).size(), 3u);
+  EXPECT_EQ(runJoined(j, "cam0", 3, t0), 3u);
   constexpr std::int64_t kJump = 1000000000000;
   j.addEmbeddings("cam0", 7, rows(1), t0);  // its frame never comes
   j.addEmbeddings("cam0", kJump, rows(3), t0);
