@@ -26,8 +26,9 @@ void StreamJoiner::joinEarly(StreamState& s, Pending& p, Clock::time_point now) 
 
 bool StreamJoiner::join(StreamState& s, Pending& p, EmbeddingMatrix embeddings, Clock::time_point now) {
   if (embeddings.cols() == 0) {
-    // None for this frame: nothing to wait for. A frame without detections needs none.
-    (p.frame.detections.empty() ? p.has_embeddings : p.none) = true;
+    // None for this frame: nothing to wait for (release sees it joined without embeddings). A
+    // frame without detections needs none.
+    p.has_embeddings = p.frame.detections.empty();
   } else if (static_cast<std::size_t>(embeddings.rows()) != p.frame.detections.size()) {
     ++stats_.mismatched_embeddings;
     return false;
@@ -70,7 +71,8 @@ std::vector<JoinedFrame> StreamJoiner::release(Clock::time_point now) {
     while (!s.frames.empty()) {
       Pending& p = s.frames.front();
       const bool ready = !expect_embeddings_ || p.has_embeddings;
-      const bool skipped = p.none || s.newest_joined > p.frame.number;
+      // Joined without embeddings (none), or a later frame was joined first.
+      const bool skipped = s.newest_joined >= p.frame.number;
       const bool timed_out = now >= p.deadline;
       const bool overflow = s.frames.size() > max_pending_;
       if (!ready && !skipped && !timed_out && !overflow) break;

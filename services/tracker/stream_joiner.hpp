@@ -104,7 +104,6 @@ class StreamJoiner {
     Frame frame;
     Clock::time_point deadline;
     bool has_embeddings = false;
-    bool none = false;  // its embeddings message said it has none (dimension 0)
   };
   struct StreamState {
     std::deque<Pending> frames;
@@ -122,8 +121,9 @@ class StreamJoiner {
 
   // Moves p.frame's embeddings from s.early when they are there.
   void joinEarly(StreamState& s, Pending& p, Clock::time_point now);
-  // Gives p the embeddings of its frame (no columns: none, dimension 0); false when their row
-  // count is not its detection count (counted, not used).
+  // Gives p the embeddings of its frame (no columns: none, dimension 0, which leaves a frame with
+  // detections without embeddings but joined all the same); false when their row count is not its
+  // detection count (counted, not used).
   bool join(StreamState& s, Pending& p, EmbeddingMatrix embeddings, Clock::time_point now);
 
   bool expect_embeddings_;

@@ -346,9 +346,7 @@ void TrackerNode::endRun(const std::string& stream, std::int64_t stamp_ns, RunEn
   if (s.last != nullptr) {
     if (s.refiner) {
       // The run's last frames, refined with the whole run, then its end on the refined topic.
-      std::vector<msg::TrackFrame> rest;
-      toRefinedMessages(s, stream, s.refiner->finish(), rest);
-      for (const msg::TrackFrame& m : rest) publish(m, *refined_);
+      publishRefinedRest(stream, s);
       msg::TrackFrame end;
       end.stream(stream);
       end.run(s.run);
@@ -382,13 +380,10 @@ void TrackerNode::unregisterEndedStreams() {
   for (auto& [g, link] : links_) link->unregisterEndedStreams();
 }
 
-void TrackerNode::publishRefinedRest() {
-  for (auto& [stream, s] : streams_) {
-    if (!s.refiner || s.last == nullptr) continue;
-    std::vector<msg::TrackFrame> rest;
-    toRefinedMessages(s, stream, s.refiner->finish(), rest);
-    for (const msg::TrackFrame& m : rest) publish(m, *refined_);
-  }
+void TrackerNode::publishRefinedRest(const std::string& stream, StreamState& s) {
+  std::vector<msg::TrackFrame> rest;
+  toRefinedMessages(s, stream, s.refiner->finish(), rest);
+  for (const msg::TrackFrame& m : rest) publish(m, *refined_);
 }
 
 void TrackerNode::forgetRemoteStreams() {
@@ -456,8 +451,8 @@ bool TrackerNode::ingest(Clock::time_point until) {
   };
   bool any = false;
   // Block on the queue whose message we are most likely waiting for, then drain both. While the
-  // joiner is full (a stream's frames all wait for embeddings), detections stay in their queue:
-  // taking more would only force frames out IoU-only.
+  // joiner is full (a stream has max_pending frames waiting and its embeddings still come),
+  // detections stay in their queue: taking more would only force frames out IoU-only.
   const bool joining = embeddings_ && !lazy_ && joiner_.nextDeadline() != Clock::time_point::max();
   if (joining) {
     if (auto m = embeddings_->take(wait(kJoinSlice))) {
@@ -844,7 +839,10 @@ void TrackerNode::run(std::chrono::milliseconds ack_timeout) {
     if (options_.idle_timeout_s > 0 && had_input && Clock::now() - last_input > idle) break;
   }
   if (options_.on_stopping) options_.on_stopping("stopping after " + std::to_string(frames_) + " frames");
-  publishRefinedRest();
+  // The runs do not end at a stop, but the frames each refiner still holds go out, refined with
+  // what the run gave so far (publishRefinedRest).
+  for (auto& [stream, s] : streams_)
+    if (s.refiner && s.last != nullptr) publishRefinedRest(stream, s);
   health_->stop(healthFigures());
   forgetRemoteStreams();
   if (tracks_->matchedReaders() > 0 && !tracks_->waitForAcknowledgments(ack_timeout))

@@ -185,7 +185,7 @@ struct TrackerNodeSummary {
   std::uint64_t tracks = 0;             // distinct reported track ids, summed over streams and runs
   std::uint64_t iou_only_late = 0;      // embeddings expected, not there within --join-wait-ms
   std::uint64_t iou_only_overflow = 0;  // released early because too many frames waited
-  std::uint64_t iou_only_skipped = 0;   // a later frame's embeddings came first: theirs never will
+  std::uint64_t iou_only_skipped = 0;   // the re-ID said none (dimension 0), or a later frame was joined first
   std::uint64_t iou_only_run_end = 0;   // the stream's run ended before their embeddings came
   std::uint64_t invalid_frames = 0;     // detections rejected by validation or Tracker::step
   std::uint64_t class_table_mismatches = 0;  // of those: class_names differ from the configured classes
@@ -327,11 +327,11 @@ class TrackerNode {
   void publishRunEnd(const std::string& stream, const StreamState& s, std::int64_t stamp_ns);
   // At exit: remote solvers forget the streams (GroupLink::endStream).
   void forgetRemoteStreams();
-  // At a stop (--frames, a signal, the idle timeout) the runs do not end, but the frames each
-  // stream's refiner still holds go out on cort/tracks/refined, refined with what the run gave so
-  // far, so that its consumers get the frames cort/tracks got (as far as the writer's history
-  // takes them: after a signal --lossless no longer waits for a slow reader).
-  void publishRefinedRest();
+  // The frames the stream's refiner still holds, refined with what the run gave (finish), on
+  // cort/tracks/refined: at the run's end, and at a stop (--frames, a signal, the idle timeout),
+  // where the runs do not end but its consumers should get the frames cort/tracks got (as far as
+  // the writer's history takes them: after a signal --lossless no longer waits for a slow reader).
+  void publishRefinedRest(const std::string& stream, StreamState& s);
   // Unregisters the DDS instances of ended streams once their samples are acknowledged
   // (dds::Writer::unregisterWhenAcknowledged): a writer holds a bounded number at once.
   void unregisterEndedStreams();
